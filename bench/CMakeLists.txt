@@ -1,0 +1,1 @@
+# Benchmarks (not part of ctest): added with the forced-response issue.

@@ -1,0 +1,12 @@
+add_library(torsim_engine
+  modes.cpp
+  holzer.cpp
+  results_json.cpp)
+add_library(torsim::engine ALIAS torsim_engine)
+target_link_libraries(torsim_engine
+  PUBLIC torsim::models torsim::excitation torsim::integrators
+  PRIVATE torsim_warnings)
+
+add_executable(torsim main.cpp)
+target_link_libraries(torsim PRIVATE torsim::engine CLI11::CLI11 torsim_warnings)
+set_target_properties(torsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

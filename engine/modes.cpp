@@ -1,0 +1,134 @@
+#include "engine/modes.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "engine/holzer.hpp"
+#include "models/errors.hpp"
+
+namespace torsim::engine {
+
+using models::Model;
+
+namespace {
+
+Eigen::MatrixXd select(const Eigen::MatrixXd& a, const std::vector<int>& rows,
+                       const std::vector<int>& cols) {
+  Eigen::MatrixXd out(rows.size(), cols.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < cols.size(); ++j) out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = a(rows[i], cols[j]);
+  }
+  return out;
+}
+
+/// Relative size below which a shape entry counts as zero when looking for sign changes.
+constexpr double kNodeZero = 1e-12;
+/// Entries within this relative distance of the largest are ties for the sign convention.
+constexpr double kLargestTie = 1e-9;
+
+}  // namespace
+
+Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::VectorXd& q) {
+  Mode mode;
+  mode.omega = omega;
+  mode.rigid_body = rigid_body;
+  const auto ns = static_cast<Eigen::Index>(model.stations.size());
+  mode.shape.resize(ns);
+  for (Eigen::Index s = 0; s < ns; ++s) {
+    const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+    mode.shape[s] = st.dof_factor * q[st.dof];
+  }
+  const double largest = mode.shape.cwiseAbs().maxCoeff();
+  if (!(largest > 0) || !std::isfinite(largest)) {
+    throw NumericalError(fmt::format("modes: mode shape at {:.6g} rad/s is zero or not finite", omega));
+  }
+  Eigen::Index pick = 0;
+  while (std::abs(mode.shape[pick]) < (1.0 - kLargestTie) * largest) ++pick;
+  mode.shape /= (mode.shape[pick] > 0 ? largest : -largest);
+
+  if (rigid_body) return mode;
+  // Nodes: where the (linear, within an element) twist distribution crosses zero
+  // between two stations of opposite sign (Tiwari eqs. 16-19: l1/l2 = |θ1/θ2|).
+  for (const models::Element& e : model.elements) {
+    if (e.b == models::kGround) continue;
+    const double a = mode.shape[e.a];
+    const double b = mode.shape[e.b];
+    if (std::abs(a) < kNodeZero || std::abs(b) < kNodeZero || a * b > 0) continue;
+    const double t = a / (a - b);
+    ModeNode node;
+    node.shaft = e.shaft;
+    node.flexibility_fraction = e.flex_a + t * (e.flex_b - e.flex_a);
+    const models::ShaftData& shaft = model.shafts[static_cast<std::size_t>(e.shaft)];
+    if (shaft.has_geometry()) node.position = shaft.position_at_flexibility(node.flexibility_fraction);
+    mode.nodes.push_back(node);
+  }
+  return mode;
+}
+
+ModalBasis compute_modal_basis(const Model& model) {
+  const Eigen::MatrixXd k = Eigen::MatrixXd(model.stiffness);
+  const Eigen::MatrixXd m = Eigen::MatrixXd(model.mass);
+  const std::vector<int>& dyn = model.dynamic_dofs;
+  const std::vector<int>& zero = model.massless_dofs;
+
+  // Exact static condensation of the zero-inertia coordinates q0:
+  //   K00 q0 + K0m qm = 0  =>  q0 = −K00⁻¹ K0m qm,  Kc = Kmm − Km0 K00⁻¹ K0m.
+  Eigen::MatrixXd kc = select(k, dyn, dyn);
+  const Eigen::MatrixXd mc = select(m, dyn, dyn);
+  Eigen::MatrixXd recover;  // q0 = recover · qm
+  if (!zero.empty()) {
+    const Eigen::LLT<Eigen::MatrixXd> k00(select(k, zero, zero));
+    if (k00.info() != Eigen::Success) {
+      throw NumericalError(
+          "modes: the stiffness among zero-inertia coordinates is singular, so they cannot be "
+          "condensed (a zero-inertia disc held only by other zero-inertia discs?)");
+    }
+    recover = -k00.solve(select(k, zero, dyn));
+    kc += select(k, dyn, zero) * recover;
+    kc = 0.5 * (kc + kc.transpose()).eval();
+  }
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(
+      kc, mc, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
+  if (solver.info() != Eigen::Success) {
+    throw NumericalError("modes: the generalized eigen solver (Eigen, Cholesky of M) failed; "
+                         "is every coordinate with inertia > 0?");
+  }
+  ModalBasis basis;
+  basis.omega_squared = solver.eigenvalues();
+  const Eigen::MatrixXd& v = solver.eigenvectors();  // Vᵀ Mc V = I
+  basis.vectors.setZero(model.dof_count, v.cols());
+  for (std::size_t i = 0; i < dyn.size(); ++i) basis.vectors.row(dyn[i]) = v.row(static_cast<Eigen::Index>(i));
+  if (!zero.empty()) {
+    const Eigen::MatrixXd q0 = recover * v;
+    for (std::size_t i = 0; i < zero.size(); ++i) basis.vectors.row(zero[i]) = q0.row(static_cast<Eigen::Index>(i));
+  }
+  return basis;
+}
+
+ModesResult compute_modes(const Model& model, const ModesOptions& options) {
+  if (options.method == ModesMethod::kHolzer) return compute_modes_holzer(model, options);
+  ModesResult result;
+  result.method = ModesMethod::kEigen;
+  const ModalBasis basis = compute_modal_basis(model);
+  const auto n = static_cast<int>(basis.omega_squared.size());
+  const int wanted = options.count > 0 ? std::min(options.count, n) : n;
+  const double scale = std::max(1.0, basis.omega_squared.cwiseAbs().maxCoeff());
+  for (int i = 0; i < wanted; ++i) {
+    const bool rigid = i < model.rigid_body_modes;
+    const double lambda = basis.omega_squared[i];
+    if (!rigid && !(lambda > 1e-13 * scale)) {
+      throw NumericalError(fmt::format(
+          "modes: elastic mode {} has ω² = {:.6g} rad²/s², not > 0; the model has more free "
+          "motions than its topology shows",
+          i + 1, lambda));
+    }
+    result.modes.push_back(make_mode(model, rigid ? 0.0 : std::sqrt(lambda), rigid, basis.vectors.col(i)));
+  }
+  return result;
+}
+
+}  // namespace torsim::engine

@@ -1,0 +1,66 @@
+#pragma once
+/// \file
+/// Free vibration of the undamped model: K φ = ω² M φ (Tiwari eq. 121), by two
+/// independent methods that must agree:
+///  - kEigen: the generalized symmetric eigenproblem on the statically condensed
+///    matrices (zero-inertia coordinates eliminated exactly);
+///  - kHolzer: Holzer's transfer-matrix method on the tree of the shaft line (branches
+///    at gears included), with a Sturm-count root search that brackets every natural
+///    frequency in order (docs/architecture.md, "Holzer").
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+enum class ModesMethod { kEigen, kHolzer };
+
+struct ModesOptions {
+  ModesMethod method = ModesMethod::kEigen;
+  int count = 0;  ///< modes wanted, lowest first (rigid-body modes included); 0: all.
+};
+
+/// A point along a shaft where a mode shape changes sign (a torsional node, Tiwari eqs. 16-23).
+struct ModeNode {
+  int shaft = 0;
+  double flexibility_fraction = 0;  ///< of the shaft's compliance from its "from" end, in [0, 1].
+  double position = -1;             ///< [m] from the "from" end; < 0 when the shaft has no geometry.
+};
+
+struct Mode {
+  double omega = 0;         ///< natural circular frequency [rad/s]; 0 for rigid-body modes.
+  bool rigid_body = false;
+  /// Angle amplitude of every station in its own coordinates (gear sense and ratio included),
+  /// scaled so that max |a| = 1 with the largest entry positive. Size: stations.
+  Eigen::VectorXd shape;
+  std::vector<ModeNode> nodes;
+};
+
+struct ModesResult {
+  ModesMethod method = ModesMethod::kEigen;
+  std::vector<Mode> modes;  ///< ascending frequency.
+};
+
+/// Natural frequencies and mode shapes.
+/// \throws NumericalError when the solver fails; InputError when --method holzer is asked
+///         for a model whose shafts close a loop (not a tree).
+ModesResult compute_modes(const models::Model& model, const ModesOptions& options);
+
+/// Eigenvalues ω² of the condensed problem by the dense symmetric solver, with the
+/// reduced-coordinate eigenvectors expanded to all coordinates (columns). Also used to
+/// build modal damping. Ascending.
+struct ModalBasis {
+  Eigen::VectorXd omega_squared;  ///< size n_dynamic
+  Eigen::MatrixXd vectors;        ///< dof_count × n_dynamic, mass-normalised (Φᵀ M Φ = I)
+};
+ModalBasis compute_modal_basis(const models::Model& model);
+
+/// Scales a station shape (max |a| = 1, largest positive) and finds its nodes along shafts.
+Mode make_mode(const models::Model& model, double omega, bool rigid_body,
+               const Eigen::VectorXd& dof_vector);
+
+}  // namespace torsim::engine

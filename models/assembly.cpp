@@ -1,0 +1,492 @@
+/// \file
+/// build_model(): the one place that knows every element kind (STYLE.md 2).
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <numeric>
+
+#include <fmt/format.h>
+
+#include "models/errors.hpp"
+#include "models/json_reader.hpp"
+#include "models/model.hpp"
+#include "models/shaft_geometry.hpp"
+#include "models/units.hpp"
+
+namespace torsim::models {
+
+double ShaftData::length() const {
+  double l = 0.0;
+  for (const ShaftSection& s : sections) l += s.length;
+  return l;
+}
+
+double ShaftData::position_at_flexibility(double flexibility) const {
+  TORSIM_ASSERT(has_geometry());
+  std::vector<double> compliance;
+  double total = 0.0;
+  for (const ShaftSection& s : sections) {
+    compliance.push_back(1.0 / section_stiffness(s, shear_modulus));
+    total += compliance.back();
+  }
+  double target = std::clamp(flexibility, 0.0, 1.0) * total;
+  double x = 0.0;
+  for (std::size_t i = 0; i < sections.size(); ++i) {
+    if (target <= compliance[i] || i + 1 == sections.size()) {
+      return x + sections[i].length * std::min(1.0, target / compliance[i]);
+    }
+    target -= compliance[i];
+    x += sections[i].length;
+  }
+  return x;
+}
+
+double Model::total_inertia() const {
+  double j = 0.0;
+  for (std::size_t i = 0; i < discs.size(); ++i) {
+    const double s = stations[i].speed_factor;
+    j += discs[i].inertia * s * s;
+  }
+  for (const Element& e : elements) {
+    const double s = stations[static_cast<std::size_t>(e.a)].speed_factor;
+    j += 6.0 * e.m * s * s;  // element inertia ρ·I_p·l = 6m
+  }
+  return j;
+}
+
+std::string Model::station_label(int station) const {
+  const Station& s = stations[static_cast<std::size_t>(station)];
+  if (s.disc >= 0) return discs[static_cast<std::size_t>(s.disc)].id;
+  return fmt::format("{}#{}", shafts[static_cast<std::size_t>(s.shaft)].id, s.node);
+}
+
+int Model::disc_index(const std::string& id) const {
+  for (std::size_t i = 0; i < discs.size(); ++i) {
+    if (discs[i].id == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+namespace {
+
+/// Union-find over integer nodes.
+class DisjointSets {
+ public:
+  explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int find(int x) {
+    while (parent_[static_cast<std::size_t>(x)] != x) {
+      auto& p = parent_[static_cast<std::size_t>(x)];
+      p = parent_[static_cast<std::size_t>(p)];
+      x = p;
+    }
+    return x;
+  }
+  /// Returns false when a and b were already joined.
+  bool unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    if (b < a) std::swap(a, b);
+    parent_[static_cast<std::size_t>(b)] = a;  // the smaller index stays the root
+    return true;
+  }
+
+ private:
+  std::vector<int> parent_;
+};
+
+std::string shaft_path(std::size_t i) { return json::child_path("/shafts", i); }
+std::string gear_path(std::size_t i) { return json::child_path("/gears", i); }
+std::string disc_path(std::size_t i) { return json::child_path("/discs", i); }
+
+/// Splits `count` FE elements over sections in proportion to their lengths, at least one
+/// each (largest-remainder rounding, so that the result is deterministic).
+std::vector<int> elements_per_section(const std::vector<ShaftSection>& sections, int count) {
+  const std::size_t n = sections.size();
+  std::vector<int> out(n, 1);
+  int left = count - static_cast<int>(n);
+  double total = 0.0;
+  for (const ShaftSection& s : sections) total += s.length;
+  std::vector<double> share(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    share[i] = left * sections[i].length / total;
+    const int whole = static_cast<int>(std::floor(share[i]));
+    out[i] += whole;
+    share[i] -= whole;
+  }
+  left = count - std::accumulate(out.begin(), out.end(), 0);
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return share[a] > share[b]; });
+  for (int i = 0; i < left; ++i) ++out[order[static_cast<std::size_t>(i) % n]];
+  return out;
+}
+
+}  // namespace
+
+Model build_model(const Scenario& sc) {
+  Model m;
+  m.name = sc.name;
+  m.source_file = sc.source_file;
+  const std::string& file = sc.source_file;
+
+  std::map<std::string, int> disc_of;
+  for (std::size_t i = 0; i < sc.discs.size(); ++i) disc_of[sc.discs[i].id] = static_cast<int>(i);
+  auto disc = [&](const std::string& id) { return disc_of.at(id); };
+
+  // Discs; throw inertia from engine data: J = J_crank + m_rot·r² + ½·m_rec·r²
+  // (Tiwari, "Modelling of reciprocating machine systems": I = I_rot + ½·m_rec·r²).
+  for (const DiscSpec& d : sc.discs) m.discs.push_back(DiscData{d.id, d.inertia.value_or(0.0), d.damping, false});
+  if (sc.engine) {
+    const double r = 0.5 * sc.engine->stroke;
+    for (const std::string& id : sc.engine->throws) {
+      DiscData& d = m.discs[static_cast<std::size_t>(disc(id))];
+      d.is_throw = true;
+      if (sc.engine->crank_inertia) {
+        d.inertia = *sc.engine->crank_inertia + sc.engine->rotating_mass * r * r +
+                    0.5 * sc.engine->reciprocating_mass * r * r;
+      }
+      m.throw_discs.push_back(disc(id));
+    }
+  }
+
+  // Shafts: stiffness as given, from sections in series, or from crank-throw geometry.
+  for (const ShaftSpec& s : sc.shafts) {
+    ShaftData d;
+    d.id = s.id;
+    d.from = disc(s.from);
+    d.to = s.to == kGroundId ? kGround : disc(s.to);
+    d.damping = s.damping;
+    d.loss_factor = s.loss_factor + s.relative_damping / (2.0 * units::kPi);  // η = ψ/2π
+    d.sections = s.sections;
+    d.shear_modulus = s.shear_modulus;
+    if (s.stiffness) {
+      d.stiffness = *s.stiffness;
+    } else if (!s.sections.empty()) {
+      d.stiffness = series_stiffness(s.sections, s.shear_modulus);
+    } else {
+      d.stiffness = crank_throw_stiffness(*s.crank_throw, s.shear_modulus);
+    }
+    if (s.distributed_inertia) {
+      d.inertia = shaft_inertia(s.sections, s.density);
+      d.element_count = s.elements;
+    }
+    m.shafts.push_back(d);
+  }
+  for (const GearSpec& g : sc.gears) m.gears.push_back(GearData{g.id, disc(g.from), disc(g.to), g.speed_ratio});
+
+  // Stations: the discs, then the inner nodes of FE shafts; elements along each shaft.
+  for (std::size_t i = 0; i < m.discs.size(); ++i) m.stations.push_back(Station{static_cast<int>(i)});
+  for (std::size_t si = 0; si < sc.shafts.size(); ++si) {
+    const ShaftSpec& spec = sc.shafts[si];
+    ShaftData& shaft = m.shafts[si];
+    shaft.first_element = static_cast<int>(m.elements.size());
+    if (!spec.distributed_inertia) {
+      m.elements.push_back(Element{static_cast<int>(si), shaft.from, shaft.to, shaft.stiffness, 0.0,
+                                   shaft.damping, shaft.loss_factor, 0.0, 1.0});
+      continue;
+    }
+    // Consistent-mass FE elements (Tiwari eqs. 105-108); the shaft's relative damping is
+    // spread in proportion to element stiffness, c_e = c·k_e/k, so that c_e/k_e = c/k.
+    const std::vector<int> per_section = elements_per_section(spec.sections, spec.elements);
+    const double total_compliance = 1.0 / shaft.stiffness;
+    double flex = 0.0;
+    int previous = shaft.from;
+    int node = 0;
+    for (std::size_t k = 0; k < spec.sections.size(); ++k) {
+      const ShaftSection& sec = spec.sections[k];
+      const double ip = polar_moment(sec.outer_diameter, sec.inner_diameter);
+      const double le = sec.length / per_section[k];
+      const double ke = spec.shear_modulus * ip / le;
+      const double me = spec.density * ip * le / 6.0;
+      for (int e = 0; e < per_section[k]; ++e) {
+        ++node;
+        const bool last = node == spec.elements;
+        int next = shaft.to;
+        if (!last) {
+          m.stations.push_back(Station{-1, static_cast<int>(si), node});
+          next = static_cast<int>(m.stations.size()) - 1;
+        }
+        const double flex_next = last ? 1.0 : flex + (1.0 / ke) / total_compliance;
+        m.elements.push_back(Element{static_cast<int>(si), previous, next, ke, me,
+                                     shaft.damping * ke / shaft.stiffness, shaft.loss_factor, flex,
+                                     flex_next});
+        flex = flex_next;
+        previous = next;
+      }
+    }
+    shaft.element_count = spec.elements;
+  }
+
+  // Reference disc and the signed speed of every disc relative to it.
+  if (sc.operating && !sc.operating->reference_disc.empty()) {
+    m.reference_disc = disc(sc.operating->reference_disc);
+  } else if (!m.throw_discs.empty()) {
+    m.reference_disc = m.throw_discs.front();
+  }
+  const std::size_t nd = m.discs.size();
+  {
+    // Adjacency over discs: shafts (same speed) and gears (ω_to = −ratio·ω_from).
+    struct Link {
+      int other;
+      double factor;  // s_other = factor · s_this
+      bool is_gear;
+      std::size_t index;
+    };
+    std::vector<std::vector<Link>> links(nd);
+    for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+      const ShaftData& s = m.shafts[i];
+      if (s.to == kGround) continue;
+      links[static_cast<std::size_t>(s.from)].push_back({s.to, 1.0, false, i});
+      links[static_cast<std::size_t>(s.to)].push_back({s.from, 1.0, false, i});
+    }
+    for (std::size_t i = 0; i < m.gears.size(); ++i) {
+      const GearData& g = m.gears[i];
+      links[static_cast<std::size_t>(g.from)].push_back({g.to, -g.speed_ratio, true, i});
+      links[static_cast<std::size_t>(g.to)].push_back({g.from, -1.0 / g.speed_ratio, true, i});
+    }
+    std::vector<double> s(nd, 0.0);
+    std::vector<bool> seen(nd, false);
+    std::deque<int> queue{m.reference_disc};
+    s[static_cast<std::size_t>(m.reference_disc)] = 1.0;
+    seen[static_cast<std::size_t>(m.reference_disc)] = true;
+    while (!queue.empty()) {
+      const int v = queue.front();
+      queue.pop_front();
+      for (const Link& l : links[static_cast<std::size_t>(v)]) {
+        const double expect = l.factor * s[static_cast<std::size_t>(v)];
+        const auto o = static_cast<std::size_t>(l.other);
+        if (!seen[o]) {
+          seen[o] = true;
+          s[o] = expect;
+          queue.push_back(l.other);
+        } else if (std::abs(s[o] - expect) > 1e-12 * std::abs(expect)) {
+          const std::string a = m.discs[static_cast<std::size_t>(v)].id;
+          const std::string b = m.discs[o].id;
+          if (l.is_gear) {
+            throw InputError(file, json::child_path(gear_path(l.index), "speed_ratio"),
+                             "a gear consistent with the rest of the gear train",
+                             fmt::format("a gear that would turn \"{}\" at {:.6g}× the reference "
+                                         "speed where the rest of the line turns it at {:.6g}×",
+                                         b, expect, s[o]),
+                             "the shafts and gears between these discs form an inconsistent loop");
+          }
+          throw InputError(file, shaft_path(l.index),
+                           "a shaft between discs that turn at the same speed",
+                           fmt::format("\"{}\" at {:.6g}× and \"{}\" at {:.6g}× the reference speed",
+                                       a, s[static_cast<std::size_t>(v)], b, s[o]),
+                           "discs at different speeds are joined by a gear, not a shaft");
+        }
+      }
+    }
+    for (std::size_t i = 0; i < nd; ++i) {
+      if (!seen[i]) {
+        throw InputError(file, disc_path(i),
+                         "a disc connected to the rest of the line by shafts or gears",
+                         fmt::format("\"{}\", not connected to the reference disc \"{}\"",
+                                     m.discs[i].id,
+                                     m.discs[static_cast<std::size_t>(m.reference_disc)].id),
+                         "every disc must belong to one shaft line; ground does not connect");
+      }
+      m.stations[i].speed_factor = s[i];
+    }
+    for (Station& st : m.stations) {
+      if (st.disc < 0) st.speed_factor = s[static_cast<std::size_t>(m.shafts[static_cast<std::size_t>(st.shaft)].from)];
+    }
+  }
+
+  // Gear groups: discs locked together by meshes share one reduced coordinate.
+  DisjointSets groups(m.stations.size());
+  for (std::size_t i = 0; i < m.gears.size(); ++i) {
+    if (!groups.unite(m.gears[i].from, m.gears[i].to)) {
+      throw InputError(file, gear_path(i), "a gear train without loops (a tree of meshes)",
+                       fmt::format("gear \"{}\" closing a loop of meshes between \"{}\" and \"{}\"",
+                                   m.gears[i].id, m.discs[static_cast<std::size_t>(m.gears[i].from)].id,
+                                   m.discs[static_cast<std::size_t>(m.gears[i].to)].id),
+                       "a circular gear train is over-constrained");
+    }
+  }
+  for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+    const ShaftData& s = m.shafts[i];
+    if (s.to != kGround && groups.find(s.from) == groups.find(s.to)) {
+      throw InputError(file, shaft_path(i), "a shaft between discs free to twist relative to each other",
+                       fmt::format("shaft \"{}\" between \"{}\" and \"{}\", which gears already lock "
+                                   "together",
+                                   s.id, m.discs[static_cast<std::size_t>(s.from)].id,
+                                   m.discs[static_cast<std::size_t>(s.to)].id),
+                       "the shaft and the gear train form an over-constrained loop");
+    }
+  }
+  {
+    std::vector<int> dof_of_root(m.stations.size(), -1);
+    for (std::size_t i = 0; i < m.stations.size(); ++i) {
+      const int root = groups.find(static_cast<int>(i));
+      int& d = dof_of_root[static_cast<std::size_t>(root)];
+      if (d < 0) d = m.dof_count++;
+      Station& st = m.stations[i];
+      st.dof = d;
+      st.dof_factor = st.speed_factor / m.stations[static_cast<std::size_t>(root)].speed_factor;
+    }
+  }
+
+  // Assembly in reduced coordinates: with θ_s = f_s·q_d, an element contributes
+  // f_a·f_b·(element matrix entry) to (d_a, d_b) (notes' geared element, eq. 137).
+  using Triplet = Eigen::Triplet<double>;
+  std::vector<Triplet> tm, tk, tc, th;
+  for (std::size_t i = 0; i < m.discs.size(); ++i) {
+    const Station& st = m.stations[i];
+    const double f2 = st.dof_factor * st.dof_factor;
+    if (m.discs[i].inertia > 0) tm.emplace_back(st.dof, st.dof, f2 * m.discs[i].inertia);
+    if (m.discs[i].damping > 0) tc.emplace_back(st.dof, st.dof, f2 * m.discs[i].damping);
+  }
+  for (const Element& e : m.elements) {
+    const Station& sa = m.stations[static_cast<std::size_t>(e.a)];
+    const int da = sa.dof;
+    const double fa = sa.dof_factor;
+    auto add = [&](std::vector<Triplet>& t, double diag, double off) {
+      if (diag == 0.0 && off == 0.0) return;
+      t.emplace_back(da, da, fa * fa * diag);
+      if (e.b == kGround) return;
+      const Station& sb = m.stations[static_cast<std::size_t>(e.b)];
+      t.emplace_back(sb.dof, sb.dof, sb.dof_factor * sb.dof_factor * diag);
+      t.emplace_back(da, sb.dof, fa * sb.dof_factor * off);
+      t.emplace_back(sb.dof, da, fa * sb.dof_factor * off);
+    };
+    add(tk, e.k, -e.k);
+    add(tm, 2.0 * e.m, e.m);
+    add(tc, e.c, -e.c);
+    add(th, e.eta * e.k, -e.eta * e.k);
+  }
+  const auto n = static_cast<Eigen::Index>(m.dof_count);
+  for (auto* p : {&m.mass, &m.stiffness, &m.damping, &m.hysteretic}) p->resize(n, n);
+  m.mass.setFromTriplets(tm.begin(), tm.end());
+  m.stiffness.setFromTriplets(tk.begin(), tk.end());
+  m.damping.setFromTriplets(tc.begin(), tc.end());
+  m.hysteretic.setFromTriplets(th.begin(), th.end());
+
+  // Zero-inertia coordinates are condensed statically; that needs each group of them to
+  // hang elastically on something with inertia or on ground.
+  std::vector<bool> massless(m.dof_count, false);
+  for (int d = 0; d < m.dof_count; ++d) {
+    massless[static_cast<std::size_t>(d)] = m.mass.coeff(d, d) == 0.0;
+    (massless[static_cast<std::size_t>(d)] ? m.massless_dofs : m.dynamic_dofs).push_back(d);
+  }
+  if (m.dynamic_dofs.empty()) {
+    throw InputError(file, "/discs", "at least one disc (or FE shaft) with inertia > 0",
+                     "every inertia 0");
+  }
+  {
+    DisjointSets elastic(static_cast<std::size_t>(m.dof_count));
+    for (const Element& e : m.elements) {
+      if (e.k > 0 && e.b != kGround) {
+        const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
+        const int db = m.stations[static_cast<std::size_t>(e.b)].dof;
+        if (massless[static_cast<std::size_t>(da)] && massless[static_cast<std::size_t>(db)]) {
+          elastic.unite(da, db);
+        }
+      }
+    }
+    std::vector<bool> held(static_cast<std::size_t>(m.dof_count), false);
+    for (const Element& e : m.elements) {
+      if (e.k <= 0) continue;
+      const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
+      const int db = e.b == kGround ? -1 : m.stations[static_cast<std::size_t>(e.b)].dof;
+      if (massless[static_cast<std::size_t>(da)] && (db < 0 || !massless[static_cast<std::size_t>(db)])) {
+        held[static_cast<std::size_t>(elastic.find(da))] = true;
+      }
+      if (db >= 0 && massless[static_cast<std::size_t>(db)] && !massless[static_cast<std::size_t>(da)]) {
+        held[static_cast<std::size_t>(elastic.find(db))] = true;
+      }
+    }
+    for (std::size_t i = 0; i < m.discs.size(); ++i) {
+      const int d = m.stations[i].dof;
+      if (massless[static_cast<std::size_t>(d)] && !held[static_cast<std::size_t>(elastic.find(d))]) {
+        throw InputError(file, json::child_path(disc_path(i), "inertia"),
+                         "an inertia > 0, or an elastic connection (stiffness > 0) to a disc with "
+                         "inertia or to ground",
+                         fmt::format("\"{}\" with zero inertia and nothing elastic holding it",
+                                     m.discs[i].id),
+                         "a zero-inertia disc at a free end, or on a damper only, has no defined "
+                         "motion");
+      }
+    }
+  }
+
+  // Rigid-body modes: components joined by elastic elements and gears with no elastic
+  // element to ground.
+  {
+    DisjointSets elastic(static_cast<std::size_t>(m.dof_count));
+    std::vector<bool> grounded(static_cast<std::size_t>(m.dof_count), false);
+    for (const Element& e : m.elements) {
+      if (e.k <= 0) continue;
+      const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
+      if (e.b == kGround) {
+        grounded[static_cast<std::size_t>(da)] = true;
+      } else {
+        elastic.unite(da, m.stations[static_cast<std::size_t>(e.b)].dof);
+      }
+    }
+    std::vector<bool> root_grounded(static_cast<std::size_t>(m.dof_count), false);
+    for (int d = 0; d < m.dof_count; ++d) {
+      if (grounded[static_cast<std::size_t>(d)]) root_grounded[static_cast<std::size_t>(elastic.find(d))] = true;
+    }
+    for (int d = 0; d < m.dof_count; ++d) {
+      if (elastic.find(d) == d && !root_grounded[static_cast<std::size_t>(d)]) ++m.rigid_body_modes;
+    }
+  }
+
+  // Load disc: as given, or the disc farthest (in shafts and gears) from the engine
+  // (from the reference disc without one); ties go to the larger inertia, then the first.
+  if (sc.operating && !sc.operating->load_disc.empty()) {
+    m.load_disc = disc(sc.operating->load_disc);
+  } else {
+    std::vector<int> dist(nd, -1);
+    std::deque<int> queue;
+    const std::vector<int> sources = m.throw_discs.empty() ? std::vector<int>{m.reference_disc} : m.throw_discs;
+    for (int s : sources) {
+      dist[static_cast<std::size_t>(s)] = 0;
+      queue.push_back(s);
+    }
+    std::vector<std::vector<int>> adj(nd);
+    for (const ShaftData& s : m.shafts) {
+      if (s.to == kGround) continue;
+      adj[static_cast<std::size_t>(s.from)].push_back(s.to);
+      adj[static_cast<std::size_t>(s.to)].push_back(s.from);
+    }
+    for (const GearData& g : m.gears) {
+      adj[static_cast<std::size_t>(g.from)].push_back(g.to);
+      adj[static_cast<std::size_t>(g.to)].push_back(g.from);
+    }
+    while (!queue.empty()) {
+      const int v = queue.front();
+      queue.pop_front();
+      for (int w : adj[static_cast<std::size_t>(v)]) {
+        if (dist[static_cast<std::size_t>(w)] < 0) {
+          dist[static_cast<std::size_t>(w)] = dist[static_cast<std::size_t>(v)] + 1;
+          queue.push_back(w);
+        }
+      }
+    }
+    int best = 0;
+    for (std::size_t i = 1; i < nd; ++i) {
+      const auto b = static_cast<std::size_t>(best);
+      if (dist[i] > dist[b] || (dist[i] == dist[b] && m.discs[i].inertia > m.discs[b].inertia)) {
+        best = static_cast<int>(i);
+      }
+    }
+    m.load_disc = best;
+  }
+
+  m.modal_damping_ratio = sc.modal_damping_ratio;
+  m.engine = sc.engine;
+  m.excitations = sc.excitations;
+  m.operating = sc.operating;
+  m.limits = sc.limits;
+  m.analyses = sc.analyses;
+  return m;
+}
+
+}  // namespace torsim::models

@@ -1,0 +1,132 @@
+#pragma once
+/// \file
+/// The assembled shaft-line model: what the installation *is* (STYLE.md 1). Built once by
+/// build_model(), then passed as `const Model&` to every analysis.
+///
+/// Equation of motion in reduced coordinates q (docs/notation.md):
+///
+///   M q̈ + C q̇ + (K + i·H) q = T(t)        (H only in the frequency domain)
+///
+/// Physical station angles follow from θ_s = f_s · q_{dof(s)}: a rigid gear mesh
+/// eliminates the angle of every wheel but one per gear-connected group (the constraint
+/// transformation of the notes' geared element, Tiwari eqs. 132-137, generalised to trees).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "models/scenario.hpp"
+
+namespace torsim::models {
+
+/// Marks the fixed end (ground) in element and shaft end indices.
+inline constexpr int kGround = -1;
+
+/// A disc as used by the analyses (inertia derived where the engine data define it).
+struct DiscData {
+  std::string id;
+  double inertia = 0;     ///< [kg·m²]; >= 0.
+  double damping = 0;     ///< absolute viscous damping to ground [N·m·s/rad]; >= 0.
+  bool is_throw = false;  ///< a crank throw of the engine.
+};
+
+/// A shaft, coupling or crank-throw spring between two discs (or a disc and ground).
+struct ShaftData {
+  std::string id;
+  int from = 0;              ///< disc index.
+  int to = kGround;          ///< disc index or kGround.
+  double stiffness = 0;      ///< total series stiffness [N·m/rad]; >= 0.
+  double damping = 0;        ///< relative viscous damping [N·m·s/rad]; >= 0.
+  double loss_factor = 0;    ///< hysteretic η [-], relative_damping ψ included as ψ/2π.
+  double inertia = 0;        ///< distributed inertia ρ·I_p·L [kg·m²] (FE shafts), else 0.
+  std::vector<ShaftSection> sections;  ///< geometry, from "from" to "to" (empty: none).
+  double shear_modulus = 0;  ///< [Pa] (with sections).
+  int first_element = 0;     ///< into Model::elements.
+  int element_count = 1;
+
+  bool has_geometry() const { return !sections.empty(); }
+  /// Total length [m] (with sections).
+  double length() const;
+  /// Position from the "from" end [m] where the cumulative flexibility (compliance) from
+  /// "from" reaches the fraction `flexibility` in [0, 1] of the total. Needs sections.
+  double position_at_flexibility(double flexibility) const;
+};
+
+struct GearData {
+  std::string id;
+  int from = 0;            ///< disc index.
+  int to = 0;              ///< disc index.
+  double speed_ratio = 1;  ///< ω_to/ω_from > 0; the mesh reverses the sense of rotation.
+};
+
+/// A point of the model with one angle: a disc, or an inner node of an FE shaft.
+struct Station {
+  int disc = -1;           ///< disc index, or -1 for an FE inner node.
+  int shaft = -1;          ///< for FE inner nodes: the shaft.
+  int node = 0;            ///< for FE inner nodes: 1..elements-1 from the "from" end.
+  double speed_factor = 1; ///< signed speed relative to the reference disc, ω_s/ω_ref.
+  int dof = 0;             ///< reduced coordinate this station moves with.
+  double dof_factor = 1;   ///< θ_s = dof_factor · q_dof.
+};
+
+/// Two-node torsional element between stations a and b (b may be kGround):
+///   K_e = k·[1 −1; −1 1] (Tiwari eq. 108), M_e = m·[2 1; 1 2] with m = ρ·I_p·l/6
+///   (consistent mass, Tiwari eq. 106), C_e = c·[1 −1; −1 1], H_e = η·K_e.
+struct Element {
+  int shaft = 0;
+  int a = 0;
+  int b = kGround;
+  double k = 0;    ///< [N·m/rad]
+  double m = 0;    ///< consistent-mass coefficient ρ·I_p·l/6 [kg·m²]
+  double c = 0;    ///< [N·m·s/rad]
+  double eta = 0;  ///< [-]
+  double flex_a = 0;  ///< cumulative flexibility fraction of the shaft at end a, in [0, 1].
+  double flex_b = 1;  ///< ... at end b.
+};
+
+struct Model {
+  std::string name;
+  std::string source_file;
+
+  std::vector<DiscData> discs;
+  std::vector<ShaftData> shafts;
+  std::vector<GearData> gears;
+  std::vector<Station> stations;  ///< discs first (station i is disc i), then FE inner nodes.
+  std::vector<Element> elements;
+
+  int reference_disc = 0;  ///< speeds are this disc's speed.
+  int load_disc = 0;       ///< absorbs the mean engine torque.
+  std::vector<int> throw_discs;  ///< engine throws, cylinder 1 first (empty without engine).
+
+  int dof_count = 0;                ///< reduced coordinates (massless ones included).
+  std::vector<int> massless_dofs;   ///< zero inertia: condensed out statically.
+  std::vector<int> dynamic_dofs;    ///< the others, ascending.
+  int rigid_body_modes = 0;         ///< elastically free components (0 when grounded).
+
+  /// Reduced matrices, dof_count × dof_count, symmetric.
+  Eigen::SparseMatrix<double> mass, stiffness, damping, hysteretic;
+
+  double modal_damping_ratio = 0;
+  std::optional<EngineSpec> engine;
+  std::vector<ExcitationSpec> excitations;
+  std::optional<OperatingSpec> operating;
+  LimitsSpec limits;
+  AnalysesSpec analyses;
+
+  /// Moment of inertia of the whole line referred to the reference disc's speed,
+  /// Σ J_s·s_s² over discs plus the FE shafts' consistent mass [kg·m²].
+  double total_inertia() const;
+  /// Display name of a station: the disc id, or "shaft#node" for FE inner nodes.
+  std::string station_label(int station) const;
+  int disc_index(const std::string& id) const;  ///< -1 when absent.
+};
+
+/// Builds the model: derives stiffnesses and inertias from geometry and engine data,
+/// checks the topology (connected, consistent speeds, no gear loops, zero-inertia discs
+/// held elastically) and assembles the reduced matrices.
+/// \throws InputError naming the file and JSON path of the offending element.
+Model build_model(const Scenario& scenario);
+
+}  // namespace torsim::models

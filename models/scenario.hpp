@@ -1,0 +1,183 @@
+#pragma once
+/// \file
+/// The scenario as the user described it, after validation and conversion to SI
+/// (STYLE.md 4). Nothing here is derived: build_model() derives stiffnesses, inertias
+/// and the assembled matrices. Every key of ../shared/CONTRACT.md has a field here;
+/// docs/scenario-format.md documents them one by one.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace torsim::models {
+
+/// One section of a stepped, possibly hollow shaft. All lengths [m].
+struct ShaftSection {
+  double length = 0;          ///< [m]; > 0.
+  double outer_diameter = 0;  ///< [m]; > 0.
+  double inner_diameter = 0;  ///< [m]; >= 0 and < outer_diameter.
+};
+
+enum class CrankThrowFormula { kCarter, kKerWilson };
+
+/// Crank-throw geometry for the equivalent-length formulas (standards.md §6). Lengths [m].
+struct CrankThrowGeometry {
+  CrankThrowFormula formula = CrankThrowFormula::kCarter;
+  double journal_diameter = 0;  ///< D_j [m]; > 0.
+  double journal_bore = 0;      ///< d_j [m]; >= 0, < D_j.
+  double journal_length = 0;    ///< L_j, both half-journals of the throw [m]; > 0.
+  double pin_diameter = 0;      ///< D_p [m]; > 0.
+  double pin_bore = 0;          ///< d_p [m]; >= 0, < D_p.
+  double pin_length = 0;        ///< L_p [m]; > 0.
+  double web_thickness = 0;     ///< h, axial [m]; > 0.
+  double web_width = 0;         ///< B [m]; > 0.
+  double crank_radius = 0;      ///< R [m]; > 0.
+};
+
+struct DiscSpec {
+  std::string id;
+  std::optional<double> inertia;  ///< [kg·m²]; >= 0. Absent only for throws derived from engine data.
+  double damping = 0;             ///< absolute viscous damping to ground [N·m·s/rad]; >= 0.
+};
+
+/// Index used for the fixed end in from/to references.
+inline constexpr const char* kGroundId = "ground";
+
+struct ShaftSpec {
+  std::string id;
+  std::string from;  ///< disc id.
+  std::string to;    ///< disc id or "ground".
+  std::optional<double> stiffness;  ///< [N·m/rad]; >= 0. Exactly one of stiffness/sections/crank_throw.
+  double damping = 0;               ///< relative viscous damping [N·m·s/rad]; >= 0.
+  double loss_factor = 0;           ///< hysteretic η [-]; >= 0.
+  double relative_damping = 0;      ///< ψ (DIN 740) [-]; >= 0; η = ψ/2π.
+  std::vector<ShaftSection> sections;  ///< stepped shaft, sections in series from "from" to "to".
+  double shear_modulus = 80e9;         ///< G [Pa]; > 0.
+  double density = 7850;               ///< ρ [kg/m³]; > 0.
+  bool distributed_inertia = false;    ///< consistent-mass FE elements (Tiwari eqs. 105-108).
+  int elements = 1;                    ///< number of FE elements; >= 1.
+  std::optional<CrankThrowGeometry> crank_throw;
+};
+
+struct GearSpec {
+  std::string id;
+  std::string from;
+  std::string to;
+  double speed_ratio = 1;  ///< ω_to/ω_from [-]; > 0. The mesh reverses the sense of rotation.
+};
+
+enum class EngineCycle { kFourStroke, kTwoStroke };
+
+struct PeakPressureTable {
+  std::vector<double> speed;          ///< [rad/s], strictly ascending, > 0.
+  std::vector<double> peak_pressure;  ///< [Pa] absolute, > 0.
+};
+
+/// One working cycle of absolute cylinder pressure.
+struct GasPressureTrace {
+  std::vector<double> crank_angle;  ///< [rad], strictly ascending, within one working cycle.
+  std::vector<double> pressure;     ///< [Pa] absolute, >= 0.
+  double firing_tdc = 0;            ///< crank angle of firing TDC in the trace [rad].
+  std::optional<PeakPressureTable> peak_pressure_vs_speed;
+};
+
+struct TangentialHarmonic {
+  double order = 0;      ///< q per crankshaft revolution; > 0 (multiple of 0.5 four-stroke, integer two-stroke).
+  double amplitude = 0;  ///< tangential pressure amplitude [Pa]; >= 0. Torque = p·A_piston·r.
+  double phase = 0;      ///< [rad].
+};
+
+struct EngineSpec {
+  EngineCycle cycle = EngineCycle::kFourStroke;
+  std::vector<std::string> throws;        ///< disc ids, cylinder 1 first.
+  std::vector<int> firing_order;          ///< cylinder numbers 1..z (empty if firing_angles given).
+  std::vector<double> firing_angles;      ///< [rad] per throw after cylinder 1 (derived from firing_order if not given).
+  double bore = 0;                        ///< [m]; > 0.
+  double stroke = 0;                      ///< [m]; > 0.
+  double conrod_length = 0;               ///< [m]; > stroke/2.
+  double reciprocating_mass = 0;          ///< [kg] per cylinder; >= 0.
+  std::optional<double> crank_inertia;    ///< [kg·m²]; >= 0. When given, throw inertias are derived.
+  double rotating_mass = 0;               ///< [kg] per cylinder; >= 0 (used with crank_inertia).
+  double crankcase_pressure = 1e5;        ///< [Pa]; >= 0.
+  std::optional<GasPressureTrace> gas_pressure;
+  std::vector<TangentialHarmonic> tangential_harmonics;  ///< alternative to gas_pressure.
+  std::vector<int> misfire;               ///< cylinder numbers without combustion.
+};
+
+enum class ExcitationScaling { kConstant, kSpeedSquared };
+
+/// Generic harmonic torque T = A·cos(q·φ + phase) at a disc.
+struct ExcitationSpec {
+  std::string disc;
+  double order = 0;      ///< q per revolution of the disc it acts on; > 0.
+  double amplitude = 0;  ///< [N·m]; >= 0.
+  double phase = 0;      ///< [rad].
+  ExcitationScaling scaling = ExcitationScaling::kConstant;
+  double reference_speed = 0;  ///< [rad/s] of the reference disc; > 0 with speed_squared.
+};
+
+struct OperatingSpec {
+  std::string reference_disc;  ///< speeds in inputs and outputs are this disc's speed.
+  double speed_min = 0;        ///< [rad/s]; > 0.
+  double speed_max = 0;        ///< [rad/s]; > speed_min.
+  double rated_speed = 0;      ///< [rad/s]; within [speed_min, speed_max].
+  std::string load_disc;       ///< absorbs the mean engine torque; empty: the disc farthest from the engine.
+};
+
+enum class ShaftRule { kNone, kIacsM68 };
+
+struct ShaftLimit {
+  ShaftRule rule = ShaftRule::kNone;
+  double tensile_strength = 0;  ///< σ_B [Pa] (M68); > 0.
+  double ck = 1;                ///< C_K [-] (M68); > 0, <= 1.
+  double diameter = 0;          ///< d [m] (M68); > 0.
+  double inner_diameter = 0;    ///< d_i [m] (M68); >= 0, < d.
+  std::optional<double> allowable_stress;  ///< [Pa]; > 0.
+  std::optional<double> allowable_torque;  ///< [N·m]; > 0.
+};
+
+struct CouplingLimit {
+  std::optional<double> tkw;    ///< T_KW permissible vibratory torque at 10 Hz [N·m]; > 0.
+  std::optional<double> pkw;    ///< P_KW permissible damping power [W]; > 0.
+  std::optional<double> tkmax;  ///< T_Kmax [N·m]; > 0.
+};
+
+struct GearLimit {
+  bool hammering = false;  ///< vibratory mesh torque must stay below mean mesh torque.
+};
+
+struct DiscLimit {
+  std::optional<double> max_cyclic_irregularity;  ///< [-]; > 0.
+  std::optional<int> pole_pairs;                  ///< >= 1.
+  std::optional<double> max_electrical_angle;     ///< [rad]; > 0.
+};
+
+struct LimitsSpec {
+  std::map<std::string, ShaftLimit> shafts;
+  std::map<std::string, CouplingLimit> couplings;
+  std::map<std::string, GearLimit> gears;
+  std::map<std::string, DiscLimit> discs;
+};
+
+/// Options of the analyses (the scenario key "analyses", torsim's own, docs/scenario-format.md).
+struct AnalysesSpec {
+  int mode_count = 0;  ///< modes to report; 0: all.
+};
+
+struct Scenario {
+  std::string source_file;  ///< where it was read from (used in error messages).
+  std::string name;
+  std::string description;
+  std::vector<DiscSpec> discs;
+  std::vector<ShaftSpec> shafts;
+  std::vector<GearSpec> gears;
+  double modal_damping_ratio = 0;  ///< ζ [-]; >= 0, < 1.
+  std::optional<EngineSpec> engine;
+  std::vector<ExcitationSpec> excitations;
+  std::optional<OperatingSpec> operating;
+  LimitsSpec limits;
+  AnalysesSpec analyses;
+};
+
+}  // namespace torsim::models

@@ -1,0 +1,21 @@
+#pragma once
+/// \file
+/// Reading a scenario file (../shared/CONTRACT.md, docs/scenario-format.md).
+
+#include <string>
+
+#include "models/scenario.hpp"
+
+namespace torsim::models {
+
+/// Largest scenario file accepted [bytes]; larger files are rejected before parsing.
+inline constexpr std::size_t kMaxScenarioBytes = 64u * 1024u * 1024u;
+
+/// Reads, parses and validates a scenario file; converts every value to SI.
+/// \throws InputError naming the file, JSON path, expected and found value.
+Scenario load_scenario(const std::string& path);
+
+/// Same, from text already in memory; `file` is used in messages.
+Scenario parse_scenario(const std::string& text, const std::string& file);
+
+}  // namespace torsim::models

@@ -1,0 +1,100 @@
+#pragma once
+/// \file
+/// Fill-in-free LDLᵀ of matrices with the coupling pattern of the shaft line.
+///
+/// A shaft line with branches at gears is a tree in reduced coordinates (gear groups are
+/// single coordinates). Eliminating the coordinates leaves first, toward a root, creates no
+/// fill-in: the factorization and the solve are O(n) for any chain or branched tree. The same
+/// recursion on K − ω²M is the Riccati (dynamic-stiffness) form of Holzer's transfer-matrix
+/// method, and its negative pivots count the natural frequencies below ω (Sylvester's law of
+/// inertia; Wittrick-Williams). Used by the Holzer modes, the forced response (complex
+/// dynamic stiffness) and the integrator's Newton matrix.
+
+#include <complex>
+#include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+namespace torsim::models {
+
+struct Model;
+
+/// Elimination tree of the reduced coordinates (a forest when parts are coupled by
+/// damping only). Built once per model.
+class TreeStructure {
+ public:
+  /// Returns nullopt, with `loop_shaft` set to a shaft closing a loop, when the coupling
+  /// pattern of M, K, C and H is not a forest.
+  static std::optional<TreeStructure> build(const Model& model, int* loop_shaft = nullptr);
+
+  int size() const { return static_cast<int>(parent_.size()); }
+  /// Coordinates in elimination order: every child before its parent.
+  const std::vector<int>& order() const { return order_; }
+  /// Parent coordinate, or -1 for a root.
+  int parent(int v) const { return parent_[static_cast<std::size_t>(v)]; }
+
+  /// Diagonal of a reduced matrix, and each coordinate's coupling to its parent A(v, parent(v))
+  /// (0 for roots).
+  Eigen::VectorXd diagonal(const Eigen::SparseMatrix<double>& a) const;
+  Eigen::VectorXd to_parent(const Eigen::SparseMatrix<double>& a) const;
+
+ private:
+  std::vector<int> order_;
+  std::vector<int> parent_;
+};
+
+/// LDLᵀ (no pivoting, leaves first) of a symmetric (real) or complex-symmetric matrix
+/// with tree pattern, given its diagonal d and couplings e to the parent.
+template <class Scalar>
+class TreeLdl {
+ public:
+  explicit TreeLdl(const TreeStructure& tree) : tree_(&tree), pivot_(tree.size()), coupling_(tree.size()) {}
+
+  /// Factorizes; a pivot that is exactly zero is replaced by `tiny` times the scale of its
+  /// row (a perturbation that leaves the inertia count consistent). Returns the number of
+  /// negative pivots (real part), which for K − λM is the count of eigenvalues below λ.
+  int factor(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& diagonal,
+             const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_parent) {
+    const TreeStructure& t = *tree_;
+    pivot_ = diagonal;
+    coupling_ = to_parent;
+    int negative = 0;
+    for (int v : t.order()) {
+      Scalar& d = pivot_[v];
+      if (d == Scalar(0)) d = Scalar(kTiny * (std::abs(diagonal[v]) + 1e-300));
+      if (std::real(d) < 0) ++negative;
+      const int p = t.parent(v);
+      if (p >= 0) pivot_[p] -= coupling_[v] * coupling_[v] / d;
+    }
+    return negative;
+  }
+
+  /// Solves A x = b in place (after factor()).
+  void solve(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) const {
+    const TreeStructure& t = *tree_;
+    const std::vector<int>& order = t.order();
+    for (int v : order) {
+      const int p = t.parent(v);
+      if (p >= 0) b[p] -= coupling_[v] / pivot_[v] * b[v];
+    }
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      const int v = *it;
+      const int p = t.parent(v);
+      b[v] = (p >= 0 ? b[v] - coupling_[v] * b[p] : b[v]) / pivot_[v];
+    }
+  }
+
+  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& pivots() const { return pivot_; }
+
+ private:
+  static constexpr double kTiny = 1e-14;
+  const TreeStructure* tree_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> pivot_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> coupling_;
+};
+
+}  // namespace torsim::models
