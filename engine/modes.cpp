@@ -25,8 +25,8 @@ Eigen::MatrixXd select(const Eigen::MatrixXd& a, const std::vector<int>& rows,
   return out;
 }
 
-/// Relative size below which a shape entry counts as zero when looking for sign changes.
-constexpr double kNodeZero = 1e-12;
+/// Shape entries (max |a| = 1) below this count as zero: a node sits at that station.
+constexpr double kNodeZero = 1e-9;
 /// Entries within this relative distance of the largest are ties for the sign convention.
 constexpr double kLargestTie = 1e-9;
 
@@ -52,13 +52,38 @@ Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::V
 
   if (rigid_body) return mode;
   // Nodes: where the (linear, within an element) twist distribution crosses zero
-  // between two stations of opposite sign (Tiwari eqs. 16-19: l1/l2 = |θ1/θ2|).
+  // between two stations of opposite sign (Tiwari eqs. 16-19: l1/l2 = |θ1/θ2|). A node
+  // exactly at a station (entry ~0 between neighbours of opposite sign) is reported once,
+  // on the first element that ends there.
+  auto zero = [&](int s) { return std::abs(mode.shape[s]) < kNodeZero; };
+  std::vector<int> sign_seen(model.stations.size(), 0);  // +1, -1, or 2 for both
+  for (const models::Element& e : model.elements) {
+    if (e.b == models::kGround) continue;
+    for (const auto& [at, other] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
+      if (!zero(at) || zero(other)) continue;
+      int& seen = sign_seen[static_cast<std::size_t>(at)];
+      const int sign = mode.shape[other] > 0 ? 1 : -1;
+      seen = seen == 0 ? sign : (seen == sign ? seen : 2);
+    }
+  }
+  std::vector<bool> reported(model.stations.size(), false);
   for (const models::Element& e : model.elements) {
     if (e.b == models::kGround) continue;
     const double a = mode.shape[e.a];
     const double b = mode.shape[e.b];
-    if (std::abs(a) < kNodeZero || std::abs(b) < kNodeZero || a * b > 0) continue;
-    const double t = a / (a - b);
+    double t = -1.0;
+    if (!zero(e.a) && !zero(e.b) && a * b < 0) {
+      t = a / (a - b);
+    } else {
+      for (const auto& [at, frac] : {std::pair{e.b, 1.0}, std::pair{e.a, 0.0}}) {
+        const auto i = static_cast<std::size_t>(at);
+        if (t < 0 && zero(at) && sign_seen[i] == 2 && !reported[i]) {
+          reported[i] = true;
+          t = frac;
+        }
+      }
+    }
+    if (t < 0) continue;
     ModeNode node;
     node.shaft = e.shaft;
     node.flexibility_fraction = e.flex_a + t * (e.flex_b - e.flex_a);
@@ -116,14 +141,14 @@ ModesResult compute_modes(const Model& model, const ModesOptions& options) {
   const ModalBasis basis = compute_modal_basis(model);
   const auto n = static_cast<int>(basis.omega_squared.size());
   const int wanted = options.count > 0 ? std::min(options.count, n) : n;
-  const double scale = std::max(1.0, basis.omega_squared.cwiseAbs().maxCoeff());
   for (int i = 0; i < wanted; ++i) {
     const bool rigid = i < model.rigid_body_modes;
     const double lambda = basis.omega_squared[i];
-    if (!rigid && !(lambda > 1e-13 * scale)) {
+    if (!rigid && !(lambda > 0)) {
       throw NumericalError(fmt::format(
-          "modes: elastic mode {} has ω² = {:.6g} rad²/s², not > 0; the model has more free "
-          "motions than its topology shows",
+          "modes (eigen): elastic mode {} has ω² = {:.6g} rad²/s², not > 0: the model is too "
+          "ill-conditioned for the dense solver (stiffness or inertia ratios near 1e16?); try "
+          "--method holzer",
           i + 1, lambda));
     }
     result.modes.push_back(make_mode(model, rigid ? 0.0 : std::sqrt(lambda), rigid, basis.vectors.col(i)));

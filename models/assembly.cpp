@@ -105,23 +105,26 @@ std::string disc_path(std::size_t i) { return json::child_path("/discs", i); }
 /// each (largest-remainder rounding, so that the result is deterministic).
 std::vector<int> elements_per_section(const std::vector<ShaftSection>& sections, int count) {
   const std::size_t n = sections.size();
-  std::vector<int> out(n, 1);
-  int left = count - static_cast<int>(n);
   double total = 0.0;
   for (const ShaftSection& s : sections) total += s.length;
   std::vector<double> share(n);
+  std::vector<int> out(n);
   for (std::size_t i = 0; i < n; ++i) {
-    share[i] = left * sections[i].length / total;
-    const int whole = static_cast<int>(std::floor(share[i]));
-    out[i] += whole;
-    share[i] -= whole;
+    share[i] = count * sections[i].length / total;
+    out[i] = std::max(1, static_cast<int>(std::floor(share[i])));
   }
-  left = count - std::accumulate(out.begin(), out.end(), 0);
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return share[a] > share[b]; });
-  for (int i = 0; i < left; ++i) ++out[order[static_cast<std::size_t>(i) % n]];
+  int left = count - std::accumulate(out.begin(), out.end(), 0);
+  while (left != 0) {
+    // Give to the section furthest below its share, or take from the one furthest above.
+    std::size_t pick = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (left < 0 && out[i] <= 1) continue;
+      const double gap = (share[i] - out[i]) * (left > 0 ? 1.0 : -1.0);
+      if (pick == n || gap > (share[pick] - out[pick]) * (left > 0 ? 1.0 : -1.0)) pick = i;
+    }
+    out[pick] += left > 0 ? 1 : -1;
+    left += left > 0 ? -1 : 1;
+  }
   return out;
 }
 

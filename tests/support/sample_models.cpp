@@ -1,0 +1,59 @@
+#include "tests/support/sample_models.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "models/scenario_loader.hpp"
+
+namespace torsim::testing {
+
+models::Scenario scenario_from_json(const std::string& text) {
+  return models::parse_scenario(text, "test.json");
+}
+
+models::Model model_from_json(const std::string& text) {
+  return models::build_model(scenario_from_json(text));
+}
+
+std::string two_disc(double j1, double j2, double k) {
+  return fmt::format(R"({{"torsim": 1, "name": "two discs",
+    "discs": [{{"id": "a", "inertia": {}}}, {{"id": "b", "inertia": {}}}],
+    "shafts": [{{"id": "s", "from": "a", "to": "b", "stiffness": {}}}]}})",
+                     j1, j2, k);
+}
+
+std::string uniform_chain(int n, double j, double k, bool grounded) {
+  std::string discs;
+  std::string shafts;
+  for (int i = 0; i < n; ++i) {
+    discs += fmt::format(R"({}{{"id": "d{}", "inertia": {}}})", i ? ", " : "", i, j);
+    if (i > 0) {
+      shafts += fmt::format(R"({}{{"id": "s{}", "from": "d{}", "to": "d{}", "stiffness": {}}})",
+                            shafts.empty() ? "" : ", ", i, i - 1, i, k);
+    }
+  }
+  if (grounded) {
+    shafts += fmt::format(R"({}{{"id": "s0", "from": "d0", "to": "ground", "stiffness": {}}})",
+                          shafts.empty() ? "" : ", ", k);
+  }
+  return fmt::format(R"({{"torsim": 1, "name": "uniform chain", "discs": [{}], "shafts": [{}]}})",
+                     discs, shafts);
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string source_dir() { return TORSIM_SOURCE_DIR; }
+
+std::string torsim_exe() { return TORSIM_EXE; }
+
+}  // namespace torsim::testing

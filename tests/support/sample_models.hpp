@@ -1,0 +1,33 @@
+#pragma once
+/// \file
+/// Shared sample models for tests and examples (STYLE.md 16), with their analytic
+/// companions where they exist.
+
+#include <string>
+
+#include "models/model.hpp"
+#include "models/scenario.hpp"
+
+namespace torsim::testing {
+
+/// Parses scenario text (file name "test.json" in messages) and builds the model.
+models::Model model_from_json(const std::string& text);
+models::Scenario scenario_from_json(const std::string& text);
+
+/// Two discs J1, J2 on a spring k, free-free: ω = sqrt(k (J1 + J2)/(J1 J2)).
+std::string two_disc(double j1, double j2, double k);
+
+/// n equal discs J joined by n-1 springs k, free-free, and (grounded = true) with an extra
+/// spring k from the first disc to ground (fixed-free). Closed forms:
+///   free-free:  ω_r = 2 sqrt(k/J) sin(r π/(2n)),        r = 0..n-1
+///   fixed-free: ω_r = 2 sqrt(k/J) sin((2r-1) π/(2(2n+1))), r = 1..n
+std::string uniform_chain(int n, double j, double k, bool grounded);
+
+/// Whole file as text.
+std::string read_file(const std::string& path);
+/// Path of the source tree; ../shared beside it holds the benchmark models.
+std::string source_dir();
+/// Path of the built torsim executable.
+std::string torsim_exe();
+
+}  // namespace torsim::testing

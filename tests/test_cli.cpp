@@ -1,0 +1,91 @@
+/// Regression tests of the torsim command: exit codes, --json output, error messages
+/// (CONTRACT.md "Command line"; docs/cli.md).
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/sample_models.hpp"
+
+namespace torsim {
+namespace {
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+
+CommandResult run(const std::string& args) {
+  const std::string err_file = ::testing::TempDir() + "torsim_cli_stderr.txt";
+  const std::string cmd = testing::torsim_exe() + " " + args + " 2>" + err_file;
+  CommandResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = testing::read_file(err_file);
+  return r;
+}
+
+std::string bench(const char* name) { return testing::source_dir() + "/../shared/bench/" + name; }
+
+TEST(Cli, CheckJsonHasContractKeys) {
+  const CommandResult r = run("check " + bench("genset6.json") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // nothing but JSON on stdout
+  EXPECT_DOUBLE_EQ(j["discs"]["flywheel"]["inertia"].get<double>(), 25.0);
+  EXPECT_DOUBLE_EQ(j["shafts"]["flexible_coupling"]["stiffness"].get<double>(), 8e5);
+  EXPECT_EQ(j["dofs"].get<int>(), 10);
+  // Σ J of genset6.json: 0.9 + 0.5 + 6·1.2 + 25 + 40 = 73.6 kg·m².
+  EXPECT_NEAR(j["total_inertia"].get<double>(), 73.6, 1e-12);
+}
+
+TEST(Cli, ModesJsonEigenAndHolzerAgree) {
+  const CommandResult e = run("modes " + bench("shaftline80.json") + " --json --count 8");
+  const CommandResult h = run("modes " + bench("shaftline80.json") + " --json --count 8 --method holzer");
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  const auto je = nlohmann::json::parse(e.out);
+  const auto jh = nlohmann::json::parse(h.out);
+  ASSERT_EQ(je["modes"].size(), 8u);
+  EXPECT_TRUE(je["modes"][0]["rigid_body"].get<bool>());
+  for (std::size_t i = 1; i < 8; ++i) {
+    const double fe = je["modes"][i]["frequency_hz"].get<double>();
+    const double fh = jh["modes"][i]["frequency_hz"].get<double>();
+    EXPECT_NEAR(fe / fh, 1.0, 1e-6) << "mode " << i + 1;  // issue 2: agree to 1e-6
+    double largest = 0;
+    for (const auto& [id, a] : je["modes"][i]["shape"].items()) largest = std::max(largest, std::abs(a.get<double>()));
+    EXPECT_LE(largest, 1.0 + 1e-12);  // max |a| = 1 over all stations (discs and shaft nodes)
+  }
+}
+
+TEST(Cli, BadInputExitsTwoWithPath) {
+  const std::string file = ::testing::TempDir() + "torsim_bad.json";
+  std::ofstream(file) << R"({"torsim": 1, "name": "x", "discs": [{"id": "a", "inertia": -1}]})";
+  const CommandResult r = run("modes " + file + " --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << "nothing on stdout when input is rejected";
+  EXPECT_NE(r.err.find(file + ": /discs/0/inertia: expected a number >= 0, found -1"), std::string::npos) << r.err;
+}
+
+TEST(Cli, UsageErrorsExitTwo) {
+  EXPECT_EQ(run("modes").exit_code, 2);                                    // no scenario
+  EXPECT_EQ(run("modes " + bench("genset6.json") + " --method x").exit_code, 2);  // bad option value
+  EXPECT_EQ(run("frobnicate x.json").exit_code, 2);                        // unknown command
+  EXPECT_EQ(run("check /nonexistent/file.json").exit_code, 2);
+  EXPECT_EQ(run("--help").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace torsim
