@@ -15,7 +15,7 @@ case "$mode" in
 esac
 
 # Everything torsim builds with, by Debian package name (see cmake/TorsimDependencies.cmake).
-packages=(cmake make g++ pkg-config libeigen3-dev libsundials-dev libfmt-dev nlohmann-json3-dev
+packages=(cmake make g++ libeigen3-dev libsundials-dev libfmt-dev nlohmann-json3-dev
           libgtest-dev libcli11-dev)
 missing=()
 for p in "${packages[@]}"; do

@@ -46,10 +46,12 @@ class Holzer {
   double upper_bound() {
     double lambda = 1.0;
     for (int v = 0; v < tree_.size(); ++v) {
-      if (md_[v] > 0) lambda = std::max(lambda, 2.0 * std::abs(kd_[v]) / md_[v]);
+      if (md_[v] > 0)
+        lambda = std::max(lambda, 2.0 * std::abs(kd_[v]) / md_[v]);
     }
     const auto finite = static_cast<int>(model_.dynamic_dofs.size());
-    for (int i = 0; i < 2000 && count(lambda) < finite; ++i) lambda *= 2.0;
+    for (int i = 0; i < 2000 && count(lambda) < finite; ++i)
+      lambda *= 2.0;
     if (count(lambda) < finite) {
       throw NumericalError("modes (holzer): no upper bound found for the natural frequencies");
     }
@@ -59,16 +61,19 @@ class Holzer {
   /// Solves (K − σM) x = M x_prev repeatedly; returns the reduced-coordinate vector.
   Eigen::VectorXd inverse_iteration(double sigma, const std::vector<Eigen::VectorXd>& cluster) {
     Eigen::VectorXd x(tree_.size());
-    for (int v = 0; v < tree_.size(); ++v) x[v] = 1.0 + 0.5 * std::sin(1.7 * v + 0.3);
+    for (int v = 0; v < tree_.size(); ++v)
+      x[v] = 1.0 + 0.5 * std::sin(1.7 * v + 0.3);
     ldl_.factor(kd_ - sigma * md_, ke_ - sigma * me_);
     for (int it = 0; it < kInverseIterations; ++it) {
       Eigen::VectorXd b = model_.mass * x;
       ldl_.solve(b);
       x = b;
-      for (const Eigen::VectorXd& y : cluster) x -= (y.dot(model_.mass * x) / y.dot(model_.mass * y)) * y;
+      for (const Eigen::VectorXd& y : cluster)
+        x -= (y.dot(model_.mass * x) / y.dot(model_.mass * y)) * y;
       const double norm = x.cwiseAbs().maxCoeff();
       if (!(norm > 0) || !std::isfinite(norm)) {
-        throw NumericalError(fmt::format("modes (holzer): inverse iteration failed at ω² = {:.6g}", sigma));
+        throw NumericalError(
+            fmt::format("modes (holzer): inverse iteration failed at ω² = {:.6g}", sigma));
       }
       x /= norm;
     }
@@ -78,13 +83,15 @@ class Holzer {
  private:
   static TreeStructure build(const Model& model) {
     int shaft = -1;
-    auto t = TreeStructure::build(model, &shaft);
+    auto t = TreeStructure::build(model, TreeStructure::Pattern::kUndamped, &shaft);
     if (!t) {
       const std::string where =
-          shaft >= 0 ? models::json::child_path("/shafts", static_cast<std::size_t>(shaft)) : "/shafts";
+          shaft >= 0 ? models::json::child_path("/shafts", static_cast<std::size_t>(shaft))
+                     : "/shafts";
       throw InputError(model.source_file, where,
                        "a shaft line without closed loops for --method holzer (a chain or a tree)",
-                       shaft >= 0 ? fmt::format("shaft \"{}\" closing a loop", model.shafts[static_cast<std::size_t>(shaft)].id)
+                       shaft >= 0 ? fmt::format("shaft \"{}\" closing a loop",
+                                                model.shafts[static_cast<std::size_t>(shaft)].id)
                                   : "a closed loop",
                        "use --method eigen for looped models");
     }
@@ -92,7 +99,8 @@ class Holzer {
   }
   int negatives() const {
     int n = 0;
-    for (int v = 0; v < tree_.size(); ++v) n += ldl_.pivots()[v] < 0 ? 1 : 0;
+    for (int v = 0; v < tree_.size(); ++v)
+      n += ldl_.pivots()[v] < 0 ? 1 : 0;
     return n;
   }
 
@@ -104,7 +112,9 @@ class Holzer {
 
 }  // namespace
 
-int count_frequencies_below(const Model& model, double lambda) { return Holzer(model).count(lambda); }
+int count_frequencies_below(const Model& model, double lambda) {
+  return Holzer(model).count(lambda);
+}
 
 ModesResult compute_modes_holzer(const Model& model, const ModesOptions& options) {
   Holzer h(model);
@@ -120,7 +130,8 @@ ModesResult compute_modes_holzer(const Model& model, const ModesOptions& options
     double hi = top;
     for (int it = 0; it < kMaxBisections && hi - lo > kHolzerRelativeTolerance * hi; ++it) {
       const double mid = (lo > 0 && hi > 4.0 * lo) ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
-      if (mid <= lo || mid >= hi) break;
+      if (mid <= lo || mid >= hi)
+        break;
       (h.count(mid) >= k ? hi : lo) = mid;
     }
     lambdas.push_back(0.5 * (lo + hi));
@@ -130,18 +141,22 @@ ModesResult compute_modes_holzer(const Model& model, const ModesOptions& options
   const double first = lambdas.empty() ? 1.0 : lambdas.front();
   std::vector<Eigen::VectorXd> shapes;
   std::vector<double> shifts;
-  for (int i = 0; i < std::min(model.rigid_body_modes, wanted); ++i) shifts.push_back(-1e-6 * first);
-  for (double l : lambdas) shifts.push_back(l);
+  for (int i = 0; i < std::min(model.rigid_body_modes, wanted); ++i)
+    shifts.push_back(-1e-6 * first);
+  for (double l : lambdas)
+    shifts.push_back(l);
   for (std::size_t i = 0; i < shifts.size(); ++i) {
     std::vector<Eigen::VectorXd> cluster;
     for (std::size_t j = 0; j < i; ++j) {
-      if (std::abs(shifts[j] - shifts[i]) <= kClusterTolerance * std::max(std::abs(shifts[i]), first)) {
+      if (std::abs(shifts[j] - shifts[i]) <=
+          kClusterTolerance * std::max(std::abs(shifts[i]), first)) {
         cluster.push_back(shapes[j]);
       }
     }
     shapes.push_back(h.inverse_iteration(shifts[i], cluster));
     const bool rigid = static_cast<int>(i) < model.rigid_body_modes;
-    result.modes.push_back(make_mode(model, rigid ? 0.0 : std::sqrt(shifts[i]), rigid, shapes.back()));
+    result.modes.push_back(
+        make_mode(model, rigid ? 0.0 : std::sqrt(shifts[i]), rigid, shapes.back()));
   }
   return result;
 }

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <fmt/format.h>
 
 #include "engine/holzer.hpp"
 #include "models/errors.hpp"
@@ -20,7 +20,8 @@ Eigen::MatrixXd select(const Eigen::MatrixXd& a, const std::vector<int>& rows,
                        const std::vector<int>& cols) {
   Eigen::MatrixXd out(rows.size(), cols.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    for (std::size_t j = 0; j < cols.size(); ++j) out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = a(rows[i], cols[j]);
+    for (std::size_t j = 0; j < cols.size(); ++j)
+      out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = a(rows[i], cols[j]);
   }
   return out;
 }
@@ -44,31 +45,43 @@ Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::V
   }
   const double largest = mode.shape.cwiseAbs().maxCoeff();
   if (!(largest > 0) || !std::isfinite(largest)) {
-    throw NumericalError(fmt::format("modes: mode shape at {:.6g} rad/s is zero or not finite", omega));
+    throw NumericalError(
+        fmt::format("modes: mode shape at {:.6g} rad/s is zero or not finite", omega));
   }
   Eigen::Index pick = 0;
-  while (std::abs(mode.shape[pick]) < (1.0 - kLargestTie) * largest) ++pick;
+  while (std::abs(mode.shape[pick]) < (1.0 - kLargestTie) * largest)
+    ++pick;
   mode.shape /= (mode.shape[pick] > 0 ? largest : -largest);
 
-  if (rigid_body) return mode;
+  if (rigid_body)
+    return mode;
   // Nodes: where the (linear, within an element) twist distribution crosses zero
-  // between two stations of opposite sign (Tiwari eqs. 16-19: l1/l2 = |θ1/θ2|). A node
-  // exactly at a station (entry ~0 between neighbours of opposite sign) is reported once,
-  // on the first element that ends there.
+  // between two stations of opposite sign (Tiwari eqs. 16-19: l1/l2 = |θ1/θ2|). Signs are
+  // compared in referred coordinates θ_s/s_s, so that a node at a gear mesh (the whole
+  // gear-locked group at rest) is found too: a coordinate at ~0 between neighbours of
+  // opposite referred sign is reported once, on the first element that ends at it.
   auto zero = [&](int s) { return std::abs(mode.shape[s]) < kNodeZero; };
-  std::vector<int> sign_seen(model.stations.size(), 0);  // +1, -1, or 2 for both
+  auto referred_sign = [&](int s) {
+    return mode.shape[s] / model.stations[static_cast<std::size_t>(s)].speed_factor > 0 ? 1 : -1;
+  };
+  auto dof_of = [&](int s) { return model.stations[static_cast<std::size_t>(s)].dof; };
+  std::vector<int> sign_seen(static_cast<std::size_t>(model.dof_count),
+                             0);  // +1, -1, or 2 for both
   for (const models::Element& e : model.elements) {
-    if (e.b == models::kGround) continue;
+    if (e.b == models::kGround)
+      continue;
     for (const auto& [at, other] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
-      if (!zero(at) || zero(other)) continue;
-      int& seen = sign_seen[static_cast<std::size_t>(at)];
-      const int sign = mode.shape[other] > 0 ? 1 : -1;
+      if (!zero(at) || zero(other))
+        continue;
+      int& seen = sign_seen[static_cast<std::size_t>(dof_of(at))];
+      const int sign = referred_sign(other);
       seen = seen == 0 ? sign : (seen == sign ? seen : 2);
     }
   }
-  std::vector<bool> reported(model.stations.size(), false);
+  std::vector<bool> reported(static_cast<std::size_t>(model.dof_count), false);
   for (const models::Element& e : model.elements) {
-    if (e.b == models::kGround) continue;
+    if (e.b == models::kGround)
+      continue;
     const double a = mode.shape[e.a];
     const double b = mode.shape[e.b];
     double t = -1.0;
@@ -76,19 +89,21 @@ Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::V
       t = a / (a - b);
     } else {
       for (const auto& [at, frac] : {std::pair{e.b, 1.0}, std::pair{e.a, 0.0}}) {
-        const auto i = static_cast<std::size_t>(at);
+        const auto i = static_cast<std::size_t>(dof_of(at));
         if (t < 0 && zero(at) && sign_seen[i] == 2 && !reported[i]) {
           reported[i] = true;
           t = frac;
         }
       }
     }
-    if (t < 0) continue;
+    if (t < 0)
+      continue;
     ModeNode node;
     node.shaft = e.shaft;
     node.flexibility_fraction = e.flex_a + t * (e.flex_b - e.flex_a);
     const models::ShaftData& shaft = model.shafts[static_cast<std::size_t>(e.shaft)];
-    if (shaft.has_geometry()) node.position = shaft.position_at_flexibility(node.flexibility_fraction);
+    if (shaft.has_geometry())
+      node.position = shaft.position_at_flexibility(node.flexibility_fraction);
     mode.nodes.push_back(node);
   }
   return mode;
@@ -119,23 +134,27 @@ ModalBasis compute_modal_basis(const Model& model) {
   const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(
       kc, mc, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
   if (solver.info() != Eigen::Success) {
-    throw NumericalError("modes: the generalized eigen solver (Eigen, Cholesky of M) failed; "
-                         "is every coordinate with inertia > 0?");
+    throw NumericalError(
+        "modes: the generalized eigen solver (Eigen, Cholesky of M) failed; "
+        "is every coordinate with inertia > 0?");
   }
   ModalBasis basis;
   basis.omega_squared = solver.eigenvalues();
   const Eigen::MatrixXd& v = solver.eigenvectors();  // Vᵀ Mc V = I
   basis.vectors.setZero(model.dof_count, v.cols());
-  for (std::size_t i = 0; i < dyn.size(); ++i) basis.vectors.row(dyn[i]) = v.row(static_cast<Eigen::Index>(i));
+  for (std::size_t i = 0; i < dyn.size(); ++i)
+    basis.vectors.row(dyn[i]) = v.row(static_cast<Eigen::Index>(i));
   if (!zero.empty()) {
     const Eigen::MatrixXd q0 = recover * v;
-    for (std::size_t i = 0; i < zero.size(); ++i) basis.vectors.row(zero[i]) = q0.row(static_cast<Eigen::Index>(i));
+    for (std::size_t i = 0; i < zero.size(); ++i)
+      basis.vectors.row(zero[i]) = q0.row(static_cast<Eigen::Index>(i));
   }
   return basis;
 }
 
 ModesResult compute_modes(const Model& model, const ModesOptions& options) {
-  if (options.method == ModesMethod::kHolzer) return compute_modes_holzer(model, options);
+  if (options.method == ModesMethod::kHolzer)
+    return compute_modes_holzer(model, options);
   ModesResult result;
   result.method = ModesMethod::kEigen;
   const ModalBasis basis = compute_modal_basis(model);
@@ -151,7 +170,8 @@ ModesResult compute_modes(const Model& model, const ModesOptions& options) {
           "--method holzer",
           i + 1, lambda));
     }
-    result.modes.push_back(make_mode(model, rigid ? 0.0 : std::sqrt(lambda), rigid, basis.vectors.col(i)));
+    result.modes.push_back(
+        make_mode(model, rigid ? 0.0 : std::sqrt(lambda), rigid, basis.vectors.col(i)));
   }
   return result;
 }

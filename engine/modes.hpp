@@ -28,11 +28,11 @@ struct ModesOptions {
 struct ModeNode {
   int shaft = 0;
   double flexibility_fraction = 0;  ///< of the shaft's compliance from its "from" end, in [0, 1].
-  double position = -1;             ///< [m] from the "from" end; < 0 when the shaft has no geometry.
+  double position = -1;  ///< [m] from the "from" end; < 0 when the shaft has no geometry.
 };
 
 struct Mode {
-  double omega = 0;         ///< natural circular frequency [rad/s]; 0 for rigid-body modes.
+  double omega = 0;  ///< natural circular frequency [rad/s]; 0 for rigid-body modes.
   bool rigid_body = false;
   /// Angle amplitude of every station in its own coordinates (gear sense and ratio included),
   /// scaled so that max |a| = 1 with the largest entry positive. Size: stations.

@@ -29,7 +29,8 @@ Json check_to_json(const Model& model) {
       e["inertia"] = s.inertia;
       e["elements"] = s.element_count;
     }
-    if (s.has_geometry()) e["length_m"] = s.length();
+    if (s.has_geometry())
+      e["length_m"] = s.length();
     shafts[s.id] = e;
   }
   j["shafts"] = shafts;
@@ -62,20 +63,24 @@ Json modes_to_json(const Model& model, const ModesResult& result) {
     e["omega_rad_s"] = m.omega;
     e["rigid_body"] = m.rigid_body;
     Json shape = Json::object();
-    for (std::size_t d = 0; d < model.discs.size(); ++d) shape[model.discs[d].id] = m.shape[static_cast<Eigen::Index>(d)];
+    for (std::size_t d = 0; d < model.discs.size(); ++d)
+      shape[model.discs[d].id] = m.shape[static_cast<Eigen::Index>(d)];
     e["shape"] = shape;
     // Inner nodes of distributed-inertia shafts, from "from" to "to".
     Json inner = Json::object();
     for (std::size_t s = model.discs.size(); s < model.stations.size(); ++s) {
       const models::Station& st = model.stations[s];
-      inner[model.shafts[static_cast<std::size_t>(st.shaft)].id].push_back(m.shape[static_cast<Eigen::Index>(s)]);
+      inner[model.shafts[static_cast<std::size_t>(st.shaft)].id].push_back(
+          m.shape[static_cast<Eigen::Index>(s)]);
     }
-    if (!inner.empty()) e["shaft_inner_shape"] = inner;
+    if (!inner.empty())
+      e["shaft_inner_shape"] = inner;
     Json nodes = Json::array();
     for (const ModeNode& n : m.nodes) {
       Json node = {{"shaft", model.shafts[static_cast<std::size_t>(n.shaft)].id},
                    {"flexibility_fraction", n.flexibility_fraction}};
-      if (n.position >= 0) node["position_m"] = n.position;
+      if (n.position >= 0)
+        node["position_m"] = n.position;
       nodes.push_back(node);
     }
     e["nodes"] = nodes;

@@ -19,7 +19,8 @@ namespace torsim::models {
 
 double ShaftData::length() const {
   double l = 0.0;
-  for (const ShaftSection& s : sections) l += s.length;
+  for (const ShaftSection& s : sections)
+    l += s.length;
   return l;
 }
 
@@ -58,13 +59,15 @@ double Model::total_inertia() const {
 
 std::string Model::station_label(int station) const {
   const Station& s = stations[static_cast<std::size_t>(station)];
-  if (s.disc >= 0) return discs[static_cast<std::size_t>(s.disc)].id;
+  if (s.disc >= 0)
+    return discs[static_cast<std::size_t>(s.disc)].id;
   return fmt::format("{}#{}", shafts[static_cast<std::size_t>(s.shaft)].id, s.node);
 }
 
 int Model::disc_index(const std::string& id) const {
   for (std::size_t i = 0; i < discs.size(); ++i) {
-    if (discs[i].id == id) return static_cast<int>(i);
+    if (discs[i].id == id)
+      return static_cast<int>(i);
   }
   return -1;
 }
@@ -74,7 +77,9 @@ namespace {
 /// Union-find over integer nodes.
 class DisjointSets {
  public:
-  explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  explicit DisjointSets(std::size_t n) : parent_(n) {
+    std::iota(parent_.begin(), parent_.end(), 0);
+  }
   int find(int x) {
     while (parent_[static_cast<std::size_t>(x)] != x) {
       auto& p = parent_[static_cast<std::size_t>(x)];
@@ -87,8 +92,10 @@ class DisjointSets {
   bool unite(int a, int b) {
     a = find(a);
     b = find(b);
-    if (a == b) return false;
-    if (b < a) std::swap(a, b);
+    if (a == b)
+      return false;
+    if (b < a)
+      std::swap(a, b);
     parent_[static_cast<std::size_t>(b)] = a;  // the smaller index stays the root
     return true;
   }
@@ -97,16 +104,23 @@ class DisjointSets {
   std::vector<int> parent_;
 };
 
-std::string shaft_path(std::size_t i) { return json::child_path("/shafts", i); }
-std::string gear_path(std::size_t i) { return json::child_path("/gears", i); }
-std::string disc_path(std::size_t i) { return json::child_path("/discs", i); }
+std::string shaft_path(std::size_t i) {
+  return json::child_path("/shafts", i);
+}
+std::string gear_path(std::size_t i) {
+  return json::child_path("/gears", i);
+}
+std::string disc_path(std::size_t i) {
+  return json::child_path("/discs", i);
+}
 
 /// Splits `count` FE elements over sections in proportion to their lengths, at least one
 /// each (largest-remainder rounding, so that the result is deterministic).
 std::vector<int> elements_per_section(const std::vector<ShaftSection>& sections, int count) {
   const std::size_t n = sections.size();
   double total = 0.0;
-  for (const ShaftSection& s : sections) total += s.length;
+  for (const ShaftSection& s : sections)
+    total += s.length;
   std::vector<double> share(n);
   std::vector<int> out(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -118,9 +132,11 @@ std::vector<int> elements_per_section(const std::vector<ShaftSection>& sections,
     // Give to the section furthest below its share, or take from the one furthest above.
     std::size_t pick = n;
     for (std::size_t i = 0; i < n; ++i) {
-      if (left < 0 && out[i] <= 1) continue;
+      if (left < 0 && out[i] <= 1)
+        continue;
       const double gap = (share[i] - out[i]) * (left > 0 ? 1.0 : -1.0);
-      if (pick == n || gap > (share[pick] - out[pick]) * (left > 0 ? 1.0 : -1.0)) pick = i;
+      if (pick == n || gap > (share[pick] - out[pick]) * (left > 0 ? 1.0 : -1.0))
+        pick = i;
     }
     out[pick] += left > 0 ? 1 : -1;
     left += left > 0 ? -1 : 1;
@@ -137,12 +153,14 @@ Model build_model(const Scenario& sc) {
   const std::string& file = sc.source_file;
 
   std::map<std::string, int> disc_of;
-  for (std::size_t i = 0; i < sc.discs.size(); ++i) disc_of[sc.discs[i].id] = static_cast<int>(i);
+  for (std::size_t i = 0; i < sc.discs.size(); ++i)
+    disc_of[sc.discs[i].id] = static_cast<int>(i);
   auto disc = [&](const std::string& id) { return disc_of.at(id); };
 
   // Discs; throw inertia from engine data: J = J_crank + m_rot·r² + ½·m_rec·r²
   // (Tiwari, "Modelling of reciprocating machine systems": I = I_rot + ½·m_rec·r²).
-  for (const DiscSpec& d : sc.discs) m.discs.push_back(DiscData{d.id, d.inertia.value_or(0.0), d.damping, false});
+  for (const DiscSpec& d : sc.discs)
+    m.discs.push_back(DiscData{d.id, d.inertia.value_or(0.0), d.damping, false});
   if (sc.engine) {
     const double r = 0.5 * sc.engine->stroke;
     for (const std::string& id : sc.engine->throws) {
@@ -179,10 +197,12 @@ Model build_model(const Scenario& sc) {
     }
     m.shafts.push_back(d);
   }
-  for (const GearSpec& g : sc.gears) m.gears.push_back(GearData{g.id, disc(g.from), disc(g.to), g.speed_ratio});
+  for (const GearSpec& g : sc.gears)
+    m.gears.push_back(GearData{g.id, disc(g.from), disc(g.to), g.speed_ratio});
 
   // Stations: the discs, then the inner nodes of FE shafts; elements along each shaft.
-  for (std::size_t i = 0; i < m.discs.size(); ++i) m.stations.push_back(Station{static_cast<int>(i)});
+  for (std::size_t i = 0; i < m.discs.size(); ++i)
+    m.stations.push_back(Station{static_cast<int>(i)});
   for (std::size_t si = 0; si < sc.shafts.size(); ++si) {
     const ShaftSpec& spec = sc.shafts[si];
     ShaftData& shaft = m.shafts[si];
@@ -242,7 +262,8 @@ Model build_model(const Scenario& sc) {
     std::vector<std::vector<Link>> links(nd);
     for (std::size_t i = 0; i < m.shafts.size(); ++i) {
       const ShaftData& s = m.shafts[i];
-      if (s.to == kGround) continue;
+      if (s.to == kGround)
+        continue;
       links[static_cast<std::size_t>(s.from)].push_back({s.to, 1.0, false, i});
       links[static_cast<std::size_t>(s.to)].push_back({s.from, 1.0, false, i});
     }
@@ -277,27 +298,28 @@ Model build_model(const Scenario& sc) {
                                          b, expect, s[o]),
                              "the shafts and gears between these discs form an inconsistent loop");
           }
-          throw InputError(file, shaft_path(l.index),
-                           "a shaft between discs that turn at the same speed",
-                           fmt::format("\"{}\" at {:.6g}× and \"{}\" at {:.6g}× the reference speed",
-                                       a, s[static_cast<std::size_t>(v)], b, s[o]),
-                           "discs at different speeds are joined by a gear, not a shaft");
+          throw InputError(
+              file, shaft_path(l.index), "a shaft between discs that turn at the same speed",
+              fmt::format("\"{}\" at {:.6g}× and \"{}\" at {:.6g}× the reference speed", a,
+                          s[static_cast<std::size_t>(v)], b, s[o]),
+              "discs at different speeds are joined by a gear, not a shaft");
         }
       }
     }
     for (std::size_t i = 0; i < nd; ++i) {
       if (!seen[i]) {
-        throw InputError(file, disc_path(i),
-                         "a disc connected to the rest of the line by shafts or gears",
-                         fmt::format("\"{}\", not connected to the reference disc \"{}\"",
-                                     m.discs[i].id,
-                                     m.discs[static_cast<std::size_t>(m.reference_disc)].id),
-                         "every disc must belong to one shaft line; ground does not connect");
+        throw InputError(
+            file, disc_path(i), "a disc connected to the rest of the line by shafts or gears",
+            fmt::format("\"{}\", not connected to the reference disc \"{}\"", m.discs[i].id,
+                        m.discs[static_cast<std::size_t>(m.reference_disc)].id),
+            "every disc must belong to one shaft line; ground does not connect");
       }
       m.stations[i].speed_factor = s[i];
     }
     for (Station& st : m.stations) {
-      if (st.disc < 0) st.speed_factor = s[static_cast<std::size_t>(m.shafts[static_cast<std::size_t>(st.shaft)].from)];
+      if (st.disc < 0)
+        st.speed_factor =
+            s[static_cast<std::size_t>(m.shafts[static_cast<std::size_t>(st.shaft)].from)];
     }
   }
 
@@ -305,22 +327,24 @@ Model build_model(const Scenario& sc) {
   DisjointSets groups(m.stations.size());
   for (std::size_t i = 0; i < m.gears.size(); ++i) {
     if (!groups.unite(m.gears[i].from, m.gears[i].to)) {
-      throw InputError(file, gear_path(i), "a gear train without loops (a tree of meshes)",
-                       fmt::format("gear \"{}\" closing a loop of meshes between \"{}\" and \"{}\"",
-                                   m.gears[i].id, m.discs[static_cast<std::size_t>(m.gears[i].from)].id,
-                                   m.discs[static_cast<std::size_t>(m.gears[i].to)].id),
-                       "a circular gear train is over-constrained");
+      throw InputError(
+          file, gear_path(i), "a gear train without loops (a tree of meshes)",
+          fmt::format("gear \"{}\" closing a loop of meshes between \"{}\" and \"{}\"",
+                      m.gears[i].id, m.discs[static_cast<std::size_t>(m.gears[i].from)].id,
+                      m.discs[static_cast<std::size_t>(m.gears[i].to)].id),
+          "a circular gear train is over-constrained");
     }
   }
   for (std::size_t i = 0; i < m.shafts.size(); ++i) {
     const ShaftData& s = m.shafts[i];
     if (s.to != kGround && groups.find(s.from) == groups.find(s.to)) {
-      throw InputError(file, shaft_path(i), "a shaft between discs free to twist relative to each other",
-                       fmt::format("shaft \"{}\" between \"{}\" and \"{}\", which gears already lock "
-                                   "together",
-                                   s.id, m.discs[static_cast<std::size_t>(s.from)].id,
-                                   m.discs[static_cast<std::size_t>(s.to)].id),
-                       "the shaft and the gear train form an over-constrained loop");
+      throw InputError(
+          file, shaft_path(i), "a shaft between discs free to twist relative to each other",
+          fmt::format("shaft \"{}\" between \"{}\" and \"{}\", which gears already lock "
+                      "together",
+                      s.id, m.discs[static_cast<std::size_t>(s.from)].id,
+                      m.discs[static_cast<std::size_t>(s.to)].id),
+          "the shaft and the gear train form an over-constrained loop");
     }
   }
   {
@@ -328,7 +352,8 @@ Model build_model(const Scenario& sc) {
     for (std::size_t i = 0; i < m.stations.size(); ++i) {
       const int root = groups.find(static_cast<int>(i));
       int& d = dof_of_root[static_cast<std::size_t>(root)];
-      if (d < 0) d = m.dof_count++;
+      if (d < 0)
+        d = m.dof_count++;
       Station& st = m.stations[i];
       st.dof = d;
       st.dof_factor = st.speed_factor / m.stations[static_cast<std::size_t>(root)].speed_factor;
@@ -342,17 +367,21 @@ Model build_model(const Scenario& sc) {
   for (std::size_t i = 0; i < m.discs.size(); ++i) {
     const Station& st = m.stations[i];
     const double f2 = st.dof_factor * st.dof_factor;
-    if (m.discs[i].inertia > 0) tm.emplace_back(st.dof, st.dof, f2 * m.discs[i].inertia);
-    if (m.discs[i].damping > 0) tc.emplace_back(st.dof, st.dof, f2 * m.discs[i].damping);
+    if (m.discs[i].inertia > 0)
+      tm.emplace_back(st.dof, st.dof, f2 * m.discs[i].inertia);
+    if (m.discs[i].damping > 0)
+      tc.emplace_back(st.dof, st.dof, f2 * m.discs[i].damping);
   }
   for (const Element& e : m.elements) {
     const Station& sa = m.stations[static_cast<std::size_t>(e.a)];
     const int da = sa.dof;
     const double fa = sa.dof_factor;
     auto add = [&](std::vector<Triplet>& t, double diag, double off) {
-      if (diag == 0.0 && off == 0.0) return;
+      if (diag == 0.0 && off == 0.0)
+        return;
       t.emplace_back(da, da, fa * fa * diag);
-      if (e.b == kGround) return;
+      if (e.b == kGround)
+        return;
       const Station& sb = m.stations[static_cast<std::size_t>(e.b)];
       t.emplace_back(sb.dof, sb.dof, sb.dof_factor * sb.dof_factor * diag);
       t.emplace_back(da, sb.dof, fa * sb.dof_factor * off);
@@ -364,7 +393,8 @@ Model build_model(const Scenario& sc) {
     add(th, e.eta * e.k, -e.eta * e.k);
   }
   const auto n = static_cast<Eigen::Index>(m.dof_count);
-  for (auto* p : {&m.mass, &m.stiffness, &m.damping, &m.hysteretic}) p->resize(n, n);
+  for (auto* p : {&m.mass, &m.stiffness, &m.damping, &m.hysteretic})
+    p->resize(n, n);
   m.mass.setFromTriplets(tm.begin(), tm.end());
   m.stiffness.setFromTriplets(tk.begin(), tk.end());
   m.damping.setFromTriplets(tc.begin(), tc.end());
@@ -394,26 +424,30 @@ Model build_model(const Scenario& sc) {
     }
     std::vector<bool> held(static_cast<std::size_t>(m.dof_count), false);
     for (const Element& e : m.elements) {
-      if (e.k <= 0) continue;
+      if (e.k <= 0)
+        continue;
       const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
       const int db = e.b == kGround ? -1 : m.stations[static_cast<std::size_t>(e.b)].dof;
-      if (massless[static_cast<std::size_t>(da)] && (db < 0 || !massless[static_cast<std::size_t>(db)])) {
+      if (massless[static_cast<std::size_t>(da)] &&
+          (db < 0 || !massless[static_cast<std::size_t>(db)])) {
         held[static_cast<std::size_t>(elastic.find(da))] = true;
       }
-      if (db >= 0 && massless[static_cast<std::size_t>(db)] && !massless[static_cast<std::size_t>(da)]) {
+      if (db >= 0 && massless[static_cast<std::size_t>(db)] &&
+          !massless[static_cast<std::size_t>(da)]) {
         held[static_cast<std::size_t>(elastic.find(db))] = true;
       }
     }
     for (std::size_t i = 0; i < m.discs.size(); ++i) {
       const int d = m.stations[i].dof;
-      if (massless[static_cast<std::size_t>(d)] && !held[static_cast<std::size_t>(elastic.find(d))]) {
-        throw InputError(file, json::child_path(disc_path(i), "inertia"),
-                         "an inertia > 0, or an elastic connection (stiffness > 0) to a disc with "
-                         "inertia or to ground",
-                         fmt::format("\"{}\" with zero inertia and nothing elastic holding it",
-                                     m.discs[i].id),
-                         "a zero-inertia disc at a free end, or on a damper only, has no defined "
-                         "motion");
+      if (massless[static_cast<std::size_t>(d)] &&
+          !held[static_cast<std::size_t>(elastic.find(d))]) {
+        throw InputError(
+            file, json::child_path(disc_path(i), "inertia"),
+            "an inertia > 0, or an elastic connection (stiffness > 0) to a disc with "
+            "inertia or to ground",
+            fmt::format("\"{}\" with zero inertia and nothing elastic holding it", m.discs[i].id),
+            "a zero-inertia disc at a free end, or on a damper only, has no defined "
+            "motion");
       }
     }
   }
@@ -424,7 +458,8 @@ Model build_model(const Scenario& sc) {
     DisjointSets elastic(static_cast<std::size_t>(m.dof_count));
     std::vector<bool> grounded(static_cast<std::size_t>(m.dof_count), false);
     for (const Element& e : m.elements) {
-      if (e.k <= 0) continue;
+      if (e.k <= 0)
+        continue;
       const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
       if (e.b == kGround) {
         grounded[static_cast<std::size_t>(da)] = true;
@@ -434,10 +469,12 @@ Model build_model(const Scenario& sc) {
     }
     std::vector<bool> root_grounded(static_cast<std::size_t>(m.dof_count), false);
     for (int d = 0; d < m.dof_count; ++d) {
-      if (grounded[static_cast<std::size_t>(d)]) root_grounded[static_cast<std::size_t>(elastic.find(d))] = true;
+      if (grounded[static_cast<std::size_t>(d)])
+        root_grounded[static_cast<std::size_t>(elastic.find(d))] = true;
     }
     for (int d = 0; d < m.dof_count; ++d) {
-      if (elastic.find(d) == d && !root_grounded[static_cast<std::size_t>(d)]) ++m.rigid_body_modes;
+      if (elastic.find(d) == d && !root_grounded[static_cast<std::size_t>(d)])
+        ++m.rigid_body_modes;
     }
   }
 
@@ -448,14 +485,16 @@ Model build_model(const Scenario& sc) {
   } else {
     std::vector<int> dist(nd, -1);
     std::deque<int> queue;
-    const std::vector<int> sources = m.throw_discs.empty() ? std::vector<int>{m.reference_disc} : m.throw_discs;
+    const std::vector<int> sources =
+        m.throw_discs.empty() ? std::vector<int>{m.reference_disc} : m.throw_discs;
     for (int s : sources) {
       dist[static_cast<std::size_t>(s)] = 0;
       queue.push_back(s);
     }
     std::vector<std::vector<int>> adj(nd);
     for (const ShaftData& s : m.shafts) {
-      if (s.to == kGround) continue;
+      if (s.to == kGround)
+        continue;
       adj[static_cast<std::size_t>(s.from)].push_back(s.to);
       adj[static_cast<std::size_t>(s.to)].push_back(s.from);
     }

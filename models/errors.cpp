@@ -28,7 +28,7 @@ InputError::InputError(std::string file, std::string json_path, std::string expe
                        std::string found, std::string hint)
     : std::runtime_error(compose(file, json_path, expected, found, hint)),
       file_(std::move(file)),
-      json_path_(std::move(json_path)),
+      json_path_(json_path.empty() ? std::string("/") : std::move(json_path)),
       expected_(std::move(expected)),
       found_(std::move(found)) {}
 

@@ -13,23 +13,38 @@ std::string Bound::describe(const char* what) const {
   std::string s = what;
   const bool has_lo = std::isfinite(lo);
   const bool has_hi = std::isfinite(hi);
-  if (has_lo) s += fmt::format(" {} {:g}", lo_open ? ">" : ">=", lo);
-  if (has_lo && has_hi) s += " and";
-  if (has_hi) s += fmt::format(" {} {:g}", hi_open ? "<" : "<=", hi);
+  if (has_lo)
+    s += fmt::format(" {} {:g}", lo_open ? ">" : ">=", lo);
+  if (has_lo && has_hi)
+    s += " and";
+  if (has_hi)
+    s += fmt::format(" {} {:g}", hi_open ? "<" : "<=", hi);
   return s;
 }
 
 bool Bound::contains(double v) const {
-  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
-  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo))
+    return false;
+  if (hi_open ? !(v < hi) : !(v <= hi))
+    return false;
   return true;
 }
 
-Bound any_number() { return {}; }
-Bound positive() { return {0.0, true}; }
-Bound non_negative() { return {0.0, false}; }
-Bound closed(double lo, double hi) { return {lo, false, hi, false}; }
-Bound half_open(double lo, double hi) { return {lo, false, hi, true}; }
+Bound any_number() {
+  return {};
+}
+Bound positive() {
+  return {0.0, true};
+}
+Bound non_negative() {
+  return {0.0, false};
+}
+Bound closed(double lo, double hi) {
+  return {lo, false, hi, false};
+}
+Bound half_open(double lo, double hi) {
+  return {lo, false, hi, true};
+}
 
 std::string describe(const Json& value) {
   switch (value.type()) {
@@ -45,7 +60,12 @@ std::string describe(const Json& value) {
       return fmt::format("{}", value.get<double>());
     case Json::value_t::string: {
       std::string s = value.get<std::string>();
-      if (s.size() > 40) s = s.substr(0, 37) + "...";
+      if (s.size() > 40) {
+        std::size_t cut = 37;  // back up to the start of a UTF-8 character
+        while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80)
+          --cut;
+        s = s.substr(0, cut) + "...";
+      }
       std::string out = "\"";
       for (char c : s) {
         const auto u = static_cast<unsigned char>(c);
@@ -108,11 +128,11 @@ class PathTracker {
       case E::key: {
         Frame& f = frames_.back();
         const std::string key = parsed.get<std::string>();
+        f.key = key;
         if (!f.keys.insert(key).second) {
-          throw InputError(file_, path_with(key), "each key at most once in an object",
+          throw InputError(file_, path(), "each key at most once in an object",
                            fmt::format("key \"{}\" a second time", key));
         }
-        f.key = key;
         break;
       }
       case E::value:
@@ -130,8 +150,9 @@ class PathTracker {
     std::string p;
     for (const Frame& f : frames_) {
       if (f.is_array) {
-        if (f.count > 0) p = child_path(p, f.count - 1);
-      } else if (!f.key.empty() || !f.keys.empty()) {
+        if (f.count > 0)
+          p = child_path(p, f.count - 1);
+      } else if (!f.keys.empty()) {
         p = child_path(p, f.key);
       }
     }
@@ -147,7 +168,8 @@ class PathTracker {
   };
 
   void enter_value() {
-    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().count;
+    if (!frames_.empty() && frames_.back().is_array)
+      ++frames_.back().count;
   }
   void check_depth(int depth) const {
     if (depth >= kMaxDepth) {
@@ -155,8 +177,6 @@ class PathTracker {
                        "deeper nesting");
     }
   }
-  std::string path_with(const std::string& key) const { return child_path(path(), key); }
-
   const std::string& file_;
   std::vector<Frame> frames_;
 };
@@ -176,9 +196,16 @@ Json parse_strict(const std::string& text, const std::string& file) {
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line L, column C: ...".
     std::string what = e.what();
     const auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    const std::string where = tracker.path();
-    throw InputError(file, where.empty() ? "/" : where, "valid JSON (RFC 8259, UTF-8)", what);
+    if (pos != std::string::npos)
+      what = what.substr(pos + 2);
+    throw InputError(file, tracker.path(), "valid JSON (RFC 8259, UTF-8)", what);
+  } catch (const Json::out_of_range& e) {
+    // A number beyond the range of a double ("1e999"): nlohmann refuses to store it.
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    if (pos != std::string::npos)
+      what = what.substr(pos + 2);
+    throw InputError(file, tracker.path(), "a finite number", what);
   }
 }
 
@@ -187,28 +214,35 @@ void Value::fail(const std::string& expected, const std::string& hint) const {
 }
 
 double Value::number(const Bound& bound) const {
-  if (!j_->is_number()) fail(bound.describe());
+  if (!j_->is_number())
+    fail(bound.describe());
   const double v = j_->get<double>();
-  if (!std::isfinite(v)) fail(bound.describe("a finite number"));
-  if (!bound.contains(v)) fail(bound.describe());
+  if (!std::isfinite(v))
+    fail(bound.describe("a finite number"));
+  if (!bound.contains(v))
+    fail(bound.describe());
   return v;
 }
 
 int Value::integer(int lo, int hi) const {
   const std::string expected = fmt::format("a whole number from {} to {}", lo, hi);
-  if (!j_->is_number()) fail(expected);
+  if (!j_->is_number())
+    fail(expected);
   const double v = j_->get<double>();
-  if (!std::isfinite(v) || v != std::floor(v) || v < lo || v > hi) fail(expected);
+  if (!std::isfinite(v) || v != std::floor(v) || v < lo || v > hi)
+    fail(expected);
   return static_cast<int>(v);
 }
 
 std::string Value::string() const {
-  if (!j_->is_string() || j_->get_ref<const std::string&>().empty()) fail("a non-empty string");
+  if (!j_->is_string() || j_->get_ref<const std::string&>().empty())
+    fail("a non-empty string");
   return j_->get<std::string>();
 }
 
 bool Value::boolean() const {
-  if (!j_->is_boolean()) fail("true or false");
+  if (!j_->is_boolean())
+    fail("true or false");
   return j_->get<bool>();
 }
 
@@ -220,21 +254,32 @@ std::vector<Value> Value::array(std::size_t min_size) const {
   }
   std::vector<Value> out;
   out.reserve(j_->size());
-  for (std::size_t i = 0; i < j_->size(); ++i) out.emplace_back((*j_)[i], child_path(path_, i), *file_);
+  for (std::size_t i = 0; i < j_->size(); ++i)
+    out.emplace_back((*j_)[i], child_path(path_, i), *file_);
   return out;
 }
 
 std::vector<double> Value::number_array(const Bound& bound, std::size_t min_size) const {
   std::vector<double> out;
-  for (const Value& v : array(min_size)) out.push_back(v.number(bound));
+  for (const Value& v : array(min_size))
+    out.push_back(v.number(bound));
   return out;
 }
 
 Object::Object(const Value& v) : self_(v) {
-  if (!v.json().is_object()) v.fail("an object");
+  if (!v.json().is_object())
+    v.fail("an object");
 }
 
-bool Object::has(const std::string& key) const { return self_.json().contains(key); }
+Object::Object(const Value& v, std::initializer_list<const char*> allowed) : Object(v) {
+  for (const char* k : allowed)
+    known_.insert(k);
+  finish();
+}
+
+bool Object::has(const std::string& key) const {
+  return self_.json().contains(key);
+}
 
 Value Object::required(const std::string& key) const {
   known_.insert(key);
@@ -247,7 +292,8 @@ Value Object::required(const std::string& key) const {
 
 std::optional<Value> Object::optional(const std::string& key) const {
   known_.insert(key);
-  if (!has(key)) return std::nullopt;
+  if (!has(key))
+    return std::nullopt;
   return Value(self_.json().at(key), child_path(self_.path(), key), self_.file());
 }
 
@@ -262,16 +308,21 @@ double Object::number_or(const std::string& key, double fallback, const Bound& b
 
 std::optional<double> Object::optional_number(const std::string& key, const Bound& bound) const {
   const auto v = optional(key);
-  if (!v) return std::nullopt;
+  if (!v)
+    return std::nullopt;
   return v->number(bound);
 }
 
-std::string Object::string(const std::string& key) const { return required(key).string(); }
+std::string Object::string(const std::string& key) const {
+  return required(key).string();
+}
 
 std::string Object::string_or(const std::string& key, const std::string& fallback) const {
   const auto v = optional(key);
-  if (!v) return fallback;
-  if (!v->json().is_string()) v->fail("a string");
+  if (!v)
+    return fallback;
+  if (!v->json().is_string())
+    v->fail("a string");
   return v->json().get<std::string>();
 }
 
@@ -289,7 +340,8 @@ void Object::finish() const {
   for (const auto& item : self_.json().items()) {
     if (known_.count(item.key()) == 0) {
       std::string list;
-      for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
+      for (const std::string& k : known_)
+        list += (list.empty() ? "" : ", ") + k;
       throw InputError(self_.file(), child_path(self_.path(), item.key()),
                        fmt::format("one of the keys {}", list),
                        fmt::format("unknown key \"{}\"", item.key()));

@@ -3,6 +3,7 @@
 /// Strict reading of JSON objects with JSON-pointer paths in every error (STYLE.md 8).
 /// Used only at the scenario boundary; nothing past models/ sees JSON.
 
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <set>
@@ -75,6 +76,9 @@ class Value {
 class Object {
  public:
   explicit Object(const Value& v);
+  /// Also rejects at once any key not in `allowed`, listing all of them (so that a
+  /// misspelt key is reported as such before any rule about the keys that are there).
+  Object(const Value& v, std::initializer_list<const char*> allowed);
 
   const Value& self() const { return self_; }
   bool has(const std::string& key) const;

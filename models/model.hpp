@@ -35,15 +35,15 @@ struct DiscData {
 /// A shaft, coupling or crank-throw spring between two discs (or a disc and ground).
 struct ShaftData {
   std::string id;
-  int from = 0;              ///< disc index.
-  int to = kGround;          ///< disc index or kGround.
-  double stiffness = 0;      ///< total series stiffness [N·m/rad]; >= 0.
-  double damping = 0;        ///< relative viscous damping [N·m·s/rad]; >= 0.
-  double loss_factor = 0;    ///< hysteretic η [-], relative_damping ψ included as ψ/2π.
-  double inertia = 0;        ///< distributed inertia ρ·I_p·L [kg·m²] (FE shafts), else 0.
+  int from = 0;            ///< disc index.
+  int to = kGround;        ///< disc index or kGround.
+  double stiffness = 0;    ///< total series stiffness [N·m/rad]; >= 0.
+  double damping = 0;      ///< relative viscous damping [N·m·s/rad]; >= 0.
+  double loss_factor = 0;  ///< hysteretic η [-], relative_damping ψ included as ψ/2π.
+  double inertia = 0;      ///< distributed inertia ρ·I_p·L [kg·m²] (FE shafts), else 0.
   std::vector<ShaftSection> sections;  ///< geometry, from "from" to "to" (empty: none).
-  double shear_modulus = 0;  ///< [Pa] (with sections).
-  int first_element = 0;     ///< into Model::elements.
+  double shear_modulus = 0;            ///< [Pa] (with sections).
+  int first_element = 0;               ///< into Model::elements.
   int element_count = 1;
 
   bool has_geometry() const { return !sections.empty(); }
@@ -63,12 +63,12 @@ struct GearData {
 
 /// A point of the model with one angle: a disc, or an inner node of an FE shaft.
 struct Station {
-  int disc = -1;           ///< disc index, or -1 for an FE inner node.
-  int shaft = -1;          ///< for FE inner nodes: the shaft.
-  int node = 0;            ///< for FE inner nodes: 1..elements-1 from the "from" end.
-  double speed_factor = 1; ///< signed speed relative to the reference disc, ω_s/ω_ref.
-  int dof = 0;             ///< reduced coordinate this station moves with.
-  double dof_factor = 1;   ///< θ_s = dof_factor · q_dof.
+  int disc = -1;            ///< disc index, or -1 for an FE inner node.
+  int shaft = -1;           ///< for FE inner nodes: the shaft.
+  int node = 0;             ///< for FE inner nodes: 1..elements-1 from the "from" end.
+  double speed_factor = 1;  ///< signed speed relative to the reference disc, ω_s/ω_ref.
+  int dof = 0;              ///< reduced coordinate this station moves with.
+  double dof_factor = 1;    ///< θ_s = dof_factor · q_dof.
 };
 
 /// Two-node torsional element between stations a and b (b may be kGround):
@@ -78,10 +78,10 @@ struct Element {
   int shaft = 0;
   int a = 0;
   int b = kGround;
-  double k = 0;    ///< [N·m/rad]
-  double m = 0;    ///< consistent-mass coefficient ρ·I_p·l/6 [kg·m²]
-  double c = 0;    ///< [N·m·s/rad]
-  double eta = 0;  ///< [-]
+  double k = 0;       ///< [N·m/rad]
+  double m = 0;       ///< consistent-mass coefficient ρ·I_p·l/6 [kg·m²]
+  double c = 0;       ///< [N·m·s/rad]
+  double eta = 0;     ///< [-]
   double flex_a = 0;  ///< cumulative flexibility fraction of the shaft at end a, in [0, 1].
   double flex_b = 1;  ///< ... at end b.
 };
@@ -96,14 +96,14 @@ struct Model {
   std::vector<Station> stations;  ///< discs first (station i is disc i), then FE inner nodes.
   std::vector<Element> elements;
 
-  int reference_disc = 0;  ///< speeds are this disc's speed.
-  int load_disc = 0;       ///< absorbs the mean engine torque.
+  int reference_disc = 0;        ///< speeds are this disc's speed.
+  int load_disc = 0;             ///< absorbs the mean engine torque.
   std::vector<int> throw_discs;  ///< engine throws, cylinder 1 first (empty without engine).
 
-  int dof_count = 0;                ///< reduced coordinates (massless ones included).
-  std::vector<int> massless_dofs;   ///< zero inertia: condensed out statically.
-  std::vector<int> dynamic_dofs;    ///< the others, ascending.
-  int rigid_body_modes = 0;         ///< elastically free components (0 when grounded).
+  int dof_count = 0;               ///< reduced coordinates (massless ones included).
+  std::vector<int> massless_dofs;  ///< zero inertia: condensed out statically.
+  std::vector<int> dynamic_dofs;   ///< the others, ascending.
+  int rigid_body_modes = 0;        ///< elastically free components (0 when grounded).
 
   /// Reduced matrices, dof_count × dof_count, symmetric.
   Eigen::SparseMatrix<double> mass, stiffness, damping, hysteretic;

@@ -37,8 +37,9 @@ struct CrankThrowGeometry {
 
 struct DiscSpec {
   std::string id;
-  std::optional<double> inertia;  ///< [kg·m²]; >= 0. Absent only for throws derived from engine data.
-  double damping = 0;             ///< absolute viscous damping to ground [N·m·s/rad]; >= 0.
+  std::optional<double>
+      inertia;         ///< [kg·m²]; >= 0. Absent only for throws derived from engine data.
+  double damping = 0;  ///< absolute viscous damping to ground [N·m·s/rad]; >= 0.
 };
 
 /// Index used for the fixed end in from/to references.
@@ -48,10 +49,11 @@ struct ShaftSpec {
   std::string id;
   std::string from;  ///< disc id.
   std::string to;    ///< disc id or "ground".
-  std::optional<double> stiffness;  ///< [N·m/rad]; >= 0. Exactly one of stiffness/sections/crank_throw.
-  double damping = 0;               ///< relative viscous damping [N·m·s/rad]; >= 0.
-  double loss_factor = 0;           ///< hysteretic η [-]; >= 0.
-  double relative_damping = 0;      ///< ψ (DIN 740) [-]; >= 0; η = ψ/2π.
+  std::optional<double>
+      stiffness;           ///< [N·m/rad]; >= 0. Exactly one of stiffness/sections/crank_throw.
+  double damping = 0;      ///< relative viscous damping [N·m·s/rad]; >= 0.
+  double loss_factor = 0;  ///< hysteretic η [-]; >= 0.
+  double relative_damping = 0;         ///< ψ (DIN 740) [-]; >= 0; η = ψ/2π.
   std::vector<ShaftSection> sections;  ///< stepped shaft, sections in series from "from" to "to".
   double shear_modulus = 80e9;         ///< G [Pa]; > 0.
   double density = 7850;               ///< ρ [kg/m³]; > 0.
@@ -83,26 +85,28 @@ struct GasPressureTrace {
 };
 
 struct TangentialHarmonic {
-  double order = 0;      ///< q per crankshaft revolution; > 0 (multiple of 0.5 four-stroke, integer two-stroke).
+  double order =
+      0;  ///< q per crankshaft revolution; > 0 (multiple of 0.5 four-stroke, integer two-stroke).
   double amplitude = 0;  ///< tangential pressure amplitude [Pa]; >= 0. Torque = p·A_piston·r.
   double phase = 0;      ///< [rad].
 };
 
 struct EngineSpec {
   EngineCycle cycle = EngineCycle::kFourStroke;
-  std::vector<std::string> throws;        ///< disc ids, cylinder 1 first.
-  std::vector<int> firing_order;          ///< cylinder numbers 1..z (empty if firing_angles given).
-  std::vector<double> firing_angles;      ///< [rad] per throw after cylinder 1 (derived from firing_order if not given).
-  double bore = 0;                        ///< [m]; > 0.
-  double stroke = 0;                      ///< [m]; > 0.
-  double conrod_length = 0;               ///< [m]; > stroke/2.
-  double reciprocating_mass = 0;          ///< [kg] per cylinder; >= 0.
-  std::optional<double> crank_inertia;    ///< [kg·m²]; >= 0. When given, throw inertias are derived.
-  double rotating_mass = 0;               ///< [kg] per cylinder; >= 0 (used with crank_inertia).
-  double crankcase_pressure = 1e5;        ///< [Pa]; >= 0.
+  std::vector<std::string> throws;      ///< disc ids, cylinder 1 first.
+  std::vector<int> firing_order;        ///< cylinder numbers 1..z (empty if firing_angles given).
+  std::vector<double> firing_angles;    ///< [rad] per throw after cylinder 1 (derived from
+                                        ///< firing_order if not given).
+  double bore = 0;                      ///< [m]; > 0.
+  double stroke = 0;                    ///< [m]; > 0.
+  double conrod_length = 0;             ///< [m]; > stroke/2.
+  double reciprocating_mass = 0;        ///< [kg] per cylinder; >= 0.
+  std::optional<double> crank_inertia;  ///< [kg·m²]; >= 0. When given, throw inertias are derived.
+  double rotating_mass = 0;             ///< [kg] per cylinder; >= 0 (used with crank_inertia).
+  double crankcase_pressure = 1e5;      ///< [Pa]; >= 0.
   std::optional<GasPressureTrace> gas_pressure;
   std::vector<TangentialHarmonic> tangential_harmonics;  ///< alternative to gas_pressure.
-  std::vector<int> misfire;               ///< cylinder numbers without combustion.
+  std::vector<int> misfire;                              ///< cylinder numbers without combustion.
 };
 
 enum class ExcitationScaling { kConstant, kSpeedSquared };
@@ -122,17 +126,18 @@ struct OperatingSpec {
   double speed_min = 0;        ///< [rad/s]; > 0.
   double speed_max = 0;        ///< [rad/s]; > speed_min.
   double rated_speed = 0;      ///< [rad/s]; within [speed_min, speed_max].
-  std::string load_disc;       ///< absorbs the mean engine torque; empty: the disc farthest from the engine.
+  std::string
+      load_disc;  ///< absorbs the mean engine torque; empty: the disc farthest from the engine.
 };
 
 enum class ShaftRule { kNone, kIacsM68 };
 
 struct ShaftLimit {
   ShaftRule rule = ShaftRule::kNone;
-  double tensile_strength = 0;  ///< σ_B [Pa] (M68); > 0.
-  double ck = 1;                ///< C_K [-] (M68); > 0, <= 1.
-  double diameter = 0;          ///< d [m] (M68); > 0.
-  double inner_diameter = 0;    ///< d_i [m] (M68); >= 0, < d.
+  double tensile_strength = 0;             ///< σ_B [Pa] (M68); > 0.
+  double ck = 1;                           ///< C_K [-] (M68); > 0, <= 1.
+  double diameter = 0;                     ///< d [m] (M68); > 0.
+  double inner_diameter = 0;               ///< d_i [m] (M68); >= 0, < d.
   std::optional<double> allowable_stress;  ///< [Pa]; > 0.
   std::optional<double> allowable_torque;  ///< [N·m]; > 0.
 };

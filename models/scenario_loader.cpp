@@ -30,7 +30,8 @@ struct IdTable {
   std::map<std::string, std::pair<IdKind, std::string>> ids;  // id -> kind, path of definition
 
   void add(const Value& v, const std::string& id, IdKind kind) {
-    if (id == kGroundId) v.fail("an id other than \"ground\" (reserved for the fixed end)");
+    if (id == kGroundId)
+      v.fail("an id other than \"ground\" (reserved for the fixed end)");
     const auto [it, inserted] = ids.emplace(id, std::make_pair(kind, v.path()));
     if (!inserted) {
       v.fail("an id unique across discs, shafts and gears",
@@ -43,21 +44,25 @@ struct IdTable {
   }
   /// Reads a string that must name an existing id of the given kind.
   std::string reference(const Value& v, IdKind kind, bool allow_ground = false) const {
-    if (!v.json().is_string()) v.fail(expected(kind, allow_ground));
+    if (!v.json().is_string())
+      v.fail(expected(kind, allow_ground));
     const std::string id = v.json().get<std::string>();
-    if (allow_ground && id == kGroundId) return id;
-    if (!is(id, kind)) v.fail(expected(kind, allow_ground), hint_for(id, kind));
+    if (allow_ground && id == kGroundId)
+      return id;
+    if (!is(id, kind))
+      v.fail(expected(kind, allow_ground), hint_for(id, kind));
     return id;
   }
   static std::string expected(IdKind kind, bool allow_ground) {
-    const char* what = kind == IdKind::kDisc ? "the id of a disc" : kind == IdKind::kShaft
-                                                                        ? "the id of a shaft"
-                                                                        : "the id of a gear";
+    const char* what = kind == IdKind::kDisc    ? "the id of a disc"
+                       : kind == IdKind::kShaft ? "the id of a shaft"
+                                                : "the id of a gear";
     return allow_ground ? fmt::format("{} or \"ground\"", what) : std::string(what);
   }
   std::string hint_for(const std::string& id, IdKind kind) const {
     const auto it = ids.find(id);
-    if (it == ids.end()) return "no disc, shaft or gear has this id";
+    if (it == ids.end())
+      return "no disc, shaft or gear has this id";
     (void)kind;
     const char* actual = it->second.first == IdKind::kDisc    ? "disc"
                          : it->second.first == IdKind::kShaft ? "shaft"
@@ -67,7 +72,7 @@ struct IdTable {
 };
 
 ShaftSection read_section(const Value& v) {
-  const Object o(v);
+  const Object o(v, {"length_mm", "outer_diameter_mm", "inner_diameter_mm"});
   ShaftSection s;
   s.length = o.number("length_mm", json::positive()) * kMm;
   s.outer_diameter = o.number("outer_diameter_mm", json::positive()) * kMm;
@@ -82,7 +87,9 @@ ShaftSection read_section(const Value& v) {
 }
 
 CrankThrowGeometry read_crank_throw(const Value& v) {
-  const Object o(v);
+  const Object o(v, {"formula", "journal_diameter_mm", "journal_bore_mm", "journal_length_mm",
+                     "pin_diameter_mm", "pin_bore_mm", "pin_length_mm", "web_thickness_mm",
+                     "web_width_mm", "crank_radius_mm"});
   CrankThrowGeometry g;
   const std::string formula = o.string_or("formula", "carter");
   if (formula == "carter") {
@@ -116,7 +123,7 @@ CrankThrowGeometry read_crank_throw(const Value& v) {
 }
 
 DiscSpec read_disc(const Value& v, IdTable& ids) {
-  const Object o(v);
+  const Object o(v, {"id", "inertia", "damping"});
   DiscSpec d;
   const Value id = o.required("id");
   d.id = id.string();
@@ -128,7 +135,9 @@ DiscSpec read_disc(const Value& v, IdTable& ids) {
 }
 
 ShaftSpec read_shaft(const Value& v, IdTable& ids) {
-  const Object o(v);
+  const Object o(
+      v, {"id", "from", "to", "stiffness", "sections", "crank_throw", "damping", "loss_factor",
+          "relative_damping", "shear_modulus", "density", "distributed_inertia", "elements"});
   ShaftSpec s;
   const Value id = o.required("id");
   s.id = id.string();
@@ -145,9 +154,11 @@ ShaftSpec read_shaft(const Value& v, IdTable& ids) {
   }
   s.stiffness = o.optional_number("stiffness", json::non_negative());
   if (const auto sections = o.optional("sections")) {
-    for (const Value& sv : sections->array(1)) s.sections.push_back(read_section(sv));
+    for (const Value& sv : sections->array(1))
+      s.sections.push_back(read_section(sv));
   }
-  if (const auto ct = o.optional("crank_throw")) s.crank_throw = read_crank_throw(*ct);
+  if (const auto ct = o.optional("crank_throw"))
+    s.crank_throw = read_crank_throw(*ct);
 
   s.damping = o.number_or("damping", 0.0, json::non_negative());
   s.loss_factor = o.number_or("loss_factor", 0.0, json::non_negative());
@@ -158,7 +169,8 @@ ShaftSpec read_shaft(const Value& v, IdTable& ids) {
   }
   const bool geometric = !s.sections.empty() || s.crank_throw.has_value();
   if (const auto g = o.optional("shear_modulus")) {
-    if (!geometric) g->fail("no shear_modulus (it is used only with sections or crank_throw)");
+    if (!geometric)
+      g->fail("no shear_modulus (it is used only with sections or crank_throw)");
     s.shear_modulus = g->number(json::positive());
   }
   s.distributed_inertia = o.boolean_or("distributed_inertia", false);
@@ -167,11 +179,15 @@ ShaftSpec read_shaft(const Value& v, IdTable& ids) {
                "distributed inertia is computed from the sections and the density");
   }
   if (const auto d = o.optional("density")) {
-    if (!s.distributed_inertia) d->fail("no density (it is used only with distributed_inertia)");
+    if (!s.distributed_inertia)
+      d->fail("no density (it is used only with distributed_inertia)");
     s.density = d->number(json::positive());
   }
+  if (s.distributed_inertia)
+    s.elements = static_cast<int>(s.sections.size());  // default: one per section
   if (const auto e = o.optional("elements")) {
-    if (!s.distributed_inertia) e->fail("no elements (used only with distributed_inertia)");
+    if (!s.distributed_inertia)
+      e->fail("no elements (used only with distributed_inertia)");
     s.elements = e->integer(1, 100000);
     if (s.elements < static_cast<int>(s.sections.size())) {
       e->fail(fmt::format("at least one element per section ({})", s.sections.size()));
@@ -186,7 +202,7 @@ ShaftSpec read_shaft(const Value& v, IdTable& ids) {
 }
 
 GearSpec read_gear(const Value& v, IdTable& ids) {
-  const Object o(v);
+  const Object o(v, {"id", "from", "to", "speed_ratio"});
   GearSpec g;
   const Value id = o.required("id");
   g.id = id.string();
@@ -200,7 +216,7 @@ GearSpec read_gear(const Value& v, IdTable& ids) {
 }
 
 PeakPressureTable read_peak_table(const Value& v) {
-  const Object o(v);
+  const Object o(v, {"speed_rpm", "peak_pressure_bar"});
   PeakPressureTable t;
   const Value speeds = o.required("speed_rpm");
   const Value peaks = o.required("peak_pressure_bar");
@@ -215,14 +231,17 @@ PeakPressureTable read_peak_table(const Value& v) {
           .fail(fmt::format("a speed > {:g} (speeds strictly ascending)", t.speed[i - 1]));
     }
   }
-  for (double& s : t.speed) s = units::rpm_to_rad_per_s(s);
-  for (double& p : t.peak_pressure) p *= units::kBarToPa;
+  for (double& s : t.speed)
+    s = units::rpm_to_rad_per_s(s);
+  for (double& p : t.peak_pressure)
+    p *= units::kBarToPa;
   o.finish();
   return t;
 }
 
 GasPressureTrace read_gas_pressure(const Value& v, double cycle_deg) {
-  const Object o(v);
+  const Object o(
+      v, {"crank_angle_deg", "pressure_bar", "firing_tdc_deg", "peak_pressure_bar_vs_speed"});
   GasPressureTrace g;
   const Value angles = o.required("crank_angle_deg");
   const Value pressures = o.required("pressure_bar");
@@ -238,13 +257,17 @@ GasPressureTrace read_gas_pressure(const Value& v, double cycle_deg) {
     }
   }
   if (!(a.back() - a.front() > 0.5 * cycle_deg)) {
-    angles.fail(fmt::format("crank angles covering one working cycle of {:g}°", cycle_deg),
-                "the trace is interpolated linearly and repeated every working cycle");
+    angles.fail(
+        fmt::format("crank angles spanning at least half of the {:g}° working cycle", cycle_deg),
+        "the trace is repeated every working cycle; gaps, also across the cycle's end, "
+        "are interpolated linearly");
   }
-  g.firing_tdc = o.number_or("firing_tdc_deg", 360.0, json::closed(0.0, cycle_deg)) *
-                 units::kDegToRad;
-  for (double x : a) g.crank_angle.push_back(x * units::kDegToRad);
-  for (double x : p) g.pressure.push_back(x * units::kBarToPa);
+  g.firing_tdc =
+      o.number_or("firing_tdc_deg", 360.0, json::closed(0.0, cycle_deg)) * units::kDegToRad;
+  for (double x : a)
+    g.crank_angle.push_back(x * units::kDegToRad);
+  for (double x : p)
+    g.pressure.push_back(x * units::kBarToPa);
   if (const auto t = o.optional("peak_pressure_bar_vs_speed")) {
     g.peak_pressure_vs_speed = read_peak_table(*t);
   }
@@ -253,7 +276,9 @@ GasPressureTrace read_gas_pressure(const Value& v, double cycle_deg) {
 }
 
 EngineSpec read_engine(const Value& v, const IdTable& ids) {
-  const Object o(v);
+  const Object o(v, {"cycle", "throws", "firing_order", "firing_angles_deg", "bore_mm", "stroke_mm",
+                     "conrod_length_mm", "reciprocating_mass", "crank_inertia", "rotating_mass",
+                     "crankcase_pressure_bar", "gas_pressure", "tangential_harmonics", "misfire"});
   EngineSpec e;
   const std::string cycle = o.string_or("cycle", "four-stroke");
   if (cycle == "four-stroke") {
@@ -269,7 +294,8 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
   std::set<std::string> seen;
   for (const Value& t : throws.array(1)) {
     const std::string id = ids.reference(t, IdKind::kDisc);
-    if (!seen.insert(id).second) t.fail("a disc not already listed as a throw");
+    if (!seen.insert(id).second)
+      t.fail("a disc not already listed as a throw");
     e.throws.push_back(id);
   }
   const std::size_t z = e.throws.size();
@@ -282,12 +308,14 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
   }
   if (has_order) {
     const Value fo = o.required("firing_order");
-    const auto items = fo.array(z);
-    if (items.size() != z) fo.fail(fmt::format("an array of {} cylinder numbers", z));
+    const auto items = fo.array();
+    if (items.size() != z)
+      fo.fail(fmt::format("an array of exactly {} cylinder numbers, one per throw", z));
     std::set<int> used;
     for (const Value& item : items) {
       const int c = item.integer(1, static_cast<int>(z));
-      if (!used.insert(c).second) item.fail("a cylinder number not already in the firing order");
+      if (!used.insert(c).second)
+        item.fail("a cylinder number not already in the firing order");
       e.firing_order.push_back(c);
     }
     if (e.firing_order.front() != 1) {
@@ -301,29 +329,32 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
     }
   } else {
     const Value fa = o.required("firing_angles_deg");
-    const auto items = fa.array(z);
-    if (items.size() != z) fa.fail(fmt::format("an array of {} firing angles, one per throw", z));
+    const auto items = fa.array();
+    if (items.size() != z)
+      fa.fail(fmt::format("an array of exactly {} firing angles, one per throw", z));
     for (const Value& item : items) {
       e.firing_angles.push_back(item.number(json::half_open(0.0, cycle_deg)) * units::kDegToRad);
     }
-    if (e.firing_angles.front() != 0.0) items.front().fail("0 (angles are after cylinder 1)");
+    if (e.firing_angles.front() != 0.0)
+      items.front().fail("0 (angles are after cylinder 1)");
   }
 
   e.bore = o.number("bore_mm", json::positive()) * kMm;
   e.stroke = o.number("stroke_mm", json::positive()) * kMm;
   e.conrod_length = o.number("conrod_length_mm", json::positive()) * kMm;
   if (!(e.conrod_length > 0.5 * e.stroke)) {
-    o.fail_key("conrod_length_mm",
-               fmt::format("a con-rod longer than the crank radius ({:g} mm)", 0.5 * e.stroke / kMm));
+    o.fail_key("conrod_length_mm", fmt::format("a con-rod longer than the crank radius ({:g} mm)",
+                                               0.5 * e.stroke / kMm));
   }
   e.reciprocating_mass = o.number_or("reciprocating_mass", 0.0, json::non_negative());
   e.crank_inertia = o.optional_number("crank_inertia", json::non_negative());
   if (const auto rm = o.optional("rotating_mass")) {
-    if (!e.crank_inertia) rm->fail("no rotating_mass (it is used only with crank_inertia)");
+    if (!e.crank_inertia)
+      rm->fail("no rotating_mass (it is used only with crank_inertia)");
     e.rotating_mass = rm->number(json::non_negative());
   }
-  e.crankcase_pressure = o.number_or("crankcase_pressure_bar", 1.0, json::non_negative()) *
-                         units::kBarToPa;
+  e.crankcase_pressure =
+      o.number_or("crankcase_pressure_bar", 1.0, json::non_negative()) * units::kBarToPa;
 
   const bool has_trace = o.has("gas_pressure");
   const bool has_harmonics = o.has("tangential_harmonics");
@@ -332,11 +363,12 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
                      "exactly one of \"gas_pressure\" or \"tangential_harmonics\"",
                      has_trace ? std::string("both") : std::string("neither"));
   }
-  if (has_trace) e.gas_pressure = read_gas_pressure(o.required("gas_pressure"), cycle_deg);
+  if (has_trace)
+    e.gas_pressure = read_gas_pressure(o.required("gas_pressure"), cycle_deg);
   if (has_harmonics) {
     std::set<double> orders;
     for (const Value& h : o.required("tangential_harmonics").array(1)) {
-      const Object ho(h);
+      const Object ho(h, {"order", "amplitude_bar", "phase_deg"});
       TangentialHarmonic th;
       const Value order = ho.required("order");
       th.order = order.number(json::positive());
@@ -347,7 +379,10 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
                        : "a whole order (two-stroke)");
       }
       th.order = std::round(th.order / step) * step;
-      if (!orders.insert(th.order).second) order.fail("an order not already listed");
+      if (th.order <= 0.0)
+        order.fail(fmt::format("an order >= {:g}", step));
+      if (!orders.insert(th.order).second)
+        order.fail("an order not already listed");
       th.amplitude = ho.number("amplitude_bar", json::non_negative()) * units::kBarToPa;
       th.phase = ho.number_or("phase_deg", 0.0, json::any_number()) * units::kDegToRad;
       ho.finish();
@@ -358,7 +393,8 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
     std::set<int> used;
     for (const Value& item : mf->array()) {
       const int c = item.integer(1, static_cast<int>(z));
-      if (!used.insert(c).second) item.fail("a cylinder number not already listed");
+      if (!used.insert(c).second)
+        item.fail("a cylinder number not already listed");
       e.misfire.push_back(c);
     }
   }
@@ -367,7 +403,7 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
 }
 
 ExcitationSpec read_excitation(const Value& v, const IdTable& ids) {
-  const Object o(v);
+  const Object o(v, {"disc", "order", "amplitude", "phase_deg", "scaling", "reference_speed_rpm"});
   ExcitationSpec x;
   x.disc = ids.reference(o.required("disc"), IdKind::kDisc);
   x.order = o.number("order", json::positive());
@@ -394,10 +430,13 @@ ExcitationSpec read_excitation(const Value& v, const IdTable& ids) {
 }
 
 OperatingSpec read_operating(const Value& v, const IdTable& ids) {
-  const Object o(v);
+  const Object o(
+      v, {"reference_disc", "speed_min_rpm", "speed_max_rpm", "rated_speed_rpm", "load_disc"});
   OperatingSpec op;
-  if (const auto r = o.optional("reference_disc")) op.reference_disc = ids.reference(*r, IdKind::kDisc);
-  if (const auto l = o.optional("load_disc")) op.load_disc = ids.reference(*l, IdKind::kDisc);
+  if (const auto r = o.optional("reference_disc"))
+    op.reference_disc = ids.reference(*r, IdKind::kDisc);
+  if (const auto l = o.optional("load_disc"))
+    op.load_disc = ids.reference(*l, IdKind::kDisc);
   const double lo = o.number("speed_min_rpm", json::positive());
   const Value hi_v = o.required("speed_max_rpm");
   const double hi = hi_v.number(Bound{lo, true});
@@ -410,12 +449,13 @@ OperatingSpec read_operating(const Value& v, const IdTable& ids) {
 }
 
 LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
-  const Object o(v);
+  const Object o(v, {"shafts", "couplings", "gears", "discs"});
   LimitsSpec lim;
   // Map-like objects: each key is an element id.
   auto each = [&](const char* key, IdKind kind, auto&& read) {
     const auto m = o.optional(key);
-    if (!m) return;
+    if (!m)
+      return;
     const Object mo(*m);
     for (const auto& item : m->json().items()) {
       const Value entry = mo.required(item.key());
@@ -428,25 +468,33 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
     }
   };
   each("shafts", IdKind::kShaft, [&](const std::string& id, const Value& e) {
-    const Object so(e);
+    const Object so(e, {"rule", "tensile_strength_mpa", "ck", "diameter_mm", "inner_diameter_mm",
+                        "allowable_stress_mpa", "allowable_torque_nm"});
     ShaftLimit l;
-    const ShaftSpec& shaft =
-        *std::find_if(sc.shafts.begin(), sc.shafts.end(), [&](const ShaftSpec& s) { return s.id == id; });
+    const ShaftSpec& shaft = *std::find_if(sc.shafts.begin(), sc.shafts.end(),
+                                           [&](const ShaftSpec& s) { return s.id == id; });
     const int kinds = int(so.has("rule")) + int(so.has("allowable_stress_mpa")) +
                       int(so.has("allowable_torque_nm"));
     if (kinds != 1) {
-      throw InputError(e.file(), e.path(),
-                       "exactly one of \"rule\", \"allowable_stress_mpa\" or \"allowable_torque_nm\"",
-                       kinds == 0 ? std::string("none of them") : fmt::format("{} of them", kinds));
+      throw InputError(
+          e.file(), e.path(),
+          "exactly one of \"rule\", \"allowable_stress_mpa\" or \"allowable_torque_nm\"",
+          kinds == 0 ? std::string("none of them") : fmt::format("{} of them", kinds));
     }
     if (so.has("rule")) {
-      if (so.string("rule") != "iacs-m68") so.fail_key("rule", "\"iacs-m68\"");
+      if (so.string("rule") != "iacs-m68")
+        so.fail_key("rule", "\"iacs-m68\"");
       l.rule = ShaftRule::kIacsM68;
       l.tensile_strength = so.number("tensile_strength_mpa", json::positive()) * units::kMpaToPa;
       l.ck = so.number_or("ck", 1.0, Bound{0.0, true, 1.0, false});
     }
+    for (const char* key : {"tensile_strength_mpa", "ck"}) {
+      if (l.rule == ShaftRule::kNone && so.has(key))
+        so.fail_key(key, fmt::format("no {} without \"rule\"", key));
+    }
     l.allowable_stress = so.optional_number("allowable_stress_mpa", json::positive());
-    if (l.allowable_stress) *l.allowable_stress *= units::kMpaToPa;
+    if (l.allowable_stress)
+      *l.allowable_stress *= units::kMpaToPa;
     l.allowable_torque = so.optional_number("allowable_torque_nm", json::positive());
     // Diameter for the nominal stress: given here, or the smallest section of the shaft.
     if (const auto d = so.optional("diameter_mm")) {
@@ -456,9 +504,10 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
     } else if (so.has("inner_diameter_mm")) {
       so.fail_key("inner_diameter_mm", "no inner_diameter_mm without diameter_mm");
     } else if (!shaft.sections.empty()) {
-      const auto smallest = std::min_element(
-          shaft.sections.begin(), shaft.sections.end(),
-          [](const ShaftSection& a, const ShaftSection& b) { return a.outer_diameter < b.outer_diameter; });
+      const auto smallest = std::min_element(shaft.sections.begin(), shaft.sections.end(),
+                                             [](const ShaftSection& a, const ShaftSection& b) {
+                                               return a.outer_diameter < b.outer_diameter;
+                                             });
       l.diameter = smallest->outer_diameter;
       l.inner_diameter = smallest->inner_diameter;
     } else if (!l.allowable_torque) {
@@ -469,29 +518,32 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
     lim.shafts.emplace(id, l);
   });
   each("couplings", IdKind::kShaft, [&](const std::string& id, const Value& e) {
-    const Object co(e);
+    const Object co(e, {"tkw_nm", "pkw_w", "tkmax_nm"});
     CouplingLimit l;
     l.tkw = co.optional_number("tkw_nm", json::positive());
     l.pkw = co.optional_number("pkw_w", json::positive());
     l.tkmax = co.optional_number("tkmax_nm", json::positive());
-    if (!l.tkw && !l.pkw && !l.tkmax) e.fail("at least one of tkw_nm, pkw_w, tkmax_nm");
+    if (!l.tkw && !l.pkw && !l.tkmax)
+      e.fail("at least one of tkw_nm, pkw_w, tkmax_nm");
     co.finish();
     lim.couplings.emplace(id, l);
   });
   each("gears", IdKind::kGear, [&](const std::string& id, const Value& e) {
-    const Object go(e);
+    const Object go(e, {"hammering"});
     GearLimit l;
     l.hammering = go.boolean_or("hammering", false);
     go.finish();
     lim.gears.emplace(id, l);
   });
   each("discs", IdKind::kDisc, [&](const std::string& id, const Value& e) {
-    const Object dob(e);
+    const Object dob(e, {"max_cyclic_irregularity", "pole_pairs", "max_electrical_deg"});
     DiscLimit l;
     l.max_cyclic_irregularity = dob.optional_number("max_cyclic_irregularity", json::positive());
-    if (const auto p = dob.optional("pole_pairs")) l.pole_pairs = p->integer(1, 1000);
+    if (const auto p = dob.optional("pole_pairs"))
+      l.pole_pairs = p->integer(1, 1000);
     if (const auto a = dob.optional("max_electrical_deg")) {
-      if (!l.pole_pairs) a->fail("no max_electrical_deg without pole_pairs");
+      if (!l.pole_pairs)
+        a->fail("no max_electrical_deg without pole_pairs");
       l.max_electrical_angle = a->number(json::positive()) * units::kDegToRad;
     }
     if (!l.max_cyclic_irregularity && !l.max_electrical_angle) {
@@ -505,14 +557,15 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
 }
 
 AnalysesSpec read_analyses(const Value& v) {
-  const Object o(v);
+  const Object o(v, {"mode_count"});
   AnalysesSpec a;
   a.mode_count = o.integer_or("mode_count", 0, 0, 1000000);
   o.finish();
   return a;
 }
 
-std::string resolve_end(const Value& shaft, const char* key, const IdTable& ids, bool allow_ground) {
+std::string resolve_end(const Value& shaft, const char* key, const IdTable& ids,
+                        bool allow_ground) {
   const Object o(shaft);
   return ids.reference(o.required(key), IdKind::kDisc, allow_ground);
 }
@@ -522,25 +575,33 @@ std::string resolve_end(const Value& shaft, const char* key, const IdTable& ids,
 Scenario parse_scenario(const std::string& text, const std::string& file) {
   const json::Json doc = json::parse_strict(text, file);
   const Value root(doc, "", file);
-  const Object o(root);
+  const Object o(
+      root, {"torsim", "name", "description", "discs", "shafts", "gears", "modal_damping_ratio",
+             "engine", "excitations", "operating", "limits", "analyses"});
   Scenario sc;
   sc.source_file = file;
 
-  o.required("torsim").integer(1, 1);
+  const Value version = o.required("torsim");
+  if (!version.json().is_number() || version.json().get<double>() != 1.0) {
+    version.fail("1 (the scenario format version this torsim reads)");
+  }
   sc.name = o.string("name");
   sc.description = o.string_or("description", "");
 
   IdTable ids;
-  for (const Value& d : o.required("discs").array(1)) sc.discs.push_back(read_disc(d, ids));
+  for (const Value& d : o.required("discs").array(1))
+    sc.discs.push_back(read_disc(d, ids));
   std::vector<Value> shaft_values;
   if (const auto shafts = o.optional("shafts")) {
     shaft_values = shafts->array();
-    for (const Value& s : shaft_values) sc.shafts.push_back(read_shaft(s, ids));
+    for (const Value& s : shaft_values)
+      sc.shafts.push_back(read_shaft(s, ids));
   }
   std::vector<Value> gear_values;
   if (const auto gears = o.optional("gears")) {
     gear_values = gears->array();
-    for (const Value& g : gear_values) sc.gears.push_back(read_gear(g, ids));
+    for (const Value& g : gear_values)
+      sc.gears.push_back(read_gear(g, ids));
   }
   // References between elements, now that all ids are known.
   for (std::size_t i = 0; i < sc.shafts.size(); ++i) {
@@ -554,18 +615,20 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     const Object go(gear_values[i]);
     sc.gears[i].from = ids.reference(go.required("from"), IdKind::kDisc);
     sc.gears[i].to = ids.reference(go.required("to"), IdKind::kDisc);
-    if (sc.gears[i].from == sc.gears[i].to) go.fail_key("to", "a disc other than \"from\"");
+    if (sc.gears[i].from == sc.gears[i].to)
+      go.fail_key("to", "a disc other than \"from\"");
   }
 
   sc.modal_damping_ratio = o.number_or("modal_damping_ratio", 0.0, json::half_open(0.0, 1.0));
 
-  if (const auto e = o.optional("engine")) sc.engine = read_engine(*e, ids);
+  if (const auto e = o.optional("engine"))
+    sc.engine = read_engine(*e, ids);
   // Throw inertias: either every disc gives "inertia", or engine.crank_inertia derives the throws'.
   for (std::size_t i = 0; i < sc.discs.size(); ++i) {
     const DiscSpec& d = sc.discs[i];
-    const bool derived =
-        sc.engine && sc.engine->crank_inertia &&
-        std::find(sc.engine->throws.begin(), sc.engine->throws.end(), d.id) != sc.engine->throws.end();
+    const bool derived = sc.engine && sc.engine->crank_inertia &&
+                         std::find(sc.engine->throws.begin(), sc.engine->throws.end(), d.id) !=
+                             sc.engine->throws.end();
     const std::string path = json::child_path(json::child_path("/discs", i), "inertia");
     if (derived && d.inertia) {
       throw InputError(file, path, "no inertia on a throw disc when engine.crank_inertia is given",
@@ -573,36 +636,44 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
                        "its inertia is crank_inertia + m_rot·r² + ½·m_rec·r²");
     }
     if (!derived && !d.inertia) {
-      throw InputError(file, path, "the required key \"inertia\"", "nothing",
-                       sc.engine ? "only throw discs may omit it, when engine.crank_inertia is given"
-                                 : "");
+      throw InputError(
+          file, path, "the required key \"inertia\"", "nothing",
+          sc.engine ? "only throw discs may omit it, when engine.crank_inertia is given" : "");
     }
   }
 
   if (const auto x = o.optional("excitations")) {
-    for (const Value& item : x->array()) sc.excitations.push_back(read_excitation(item, ids));
+    for (const Value& item : x->array())
+      sc.excitations.push_back(read_excitation(item, ids));
   }
-  if (const auto op = o.optional("operating")) sc.operating = read_operating(*op, ids);
-  if (const auto lim = o.optional("limits")) sc.limits = read_limits(*lim, sc, ids);
-  if (const auto an = o.optional("analyses")) sc.analyses = read_analyses(*an);
+  if (const auto op = o.optional("operating"))
+    sc.operating = read_operating(*op, ids);
+  if (const auto lim = o.optional("limits"))
+    sc.limits = read_limits(*lim, sc, ids);
+  if (const auto an = o.optional("analyses"))
+    sc.analyses = read_analyses(*an);
   o.finish();
   return sc;
 }
 
 Scenario load_scenario(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "/", "a readable scenario file", "none (cannot open it)");
+  if (!in)
+    throw InputError(path, "/", "a readable scenario file", "none (cannot open it)");
   in.seekg(0, std::ios::end);
   const auto size = static_cast<std::streamoff>(in.tellg());
-  if (size < 0) throw InputError(path, "/", "a readable scenario file", "an unreadable file");
+  if (size < 0)
+    throw InputError(path, "/", "a readable scenario file", "an unreadable file");
   if (static_cast<std::size_t>(size) > kMaxScenarioBytes) {
-    throw InputError(path, "/", fmt::format("a scenario file of at most {} MiB", kMaxScenarioBytes >> 20),
+    throw InputError(path, "/",
+                     fmt::format("a scenario file of at most {} MiB", kMaxScenarioBytes >> 20),
                      fmt::format("{} bytes", size));
   }
   in.seekg(0, std::ios::beg);
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), size);
-  if (!in) throw InputError(path, "/", "a readable scenario file", "a read error");
+  if (!in)
+    throw InputError(path, "/", "a readable scenario file", "a read error");
   return parse_scenario(text, path);
 }
 

@@ -7,7 +7,9 @@
 namespace torsim::models {
 
 namespace {
-double pow4(double x) { return (x * x) * (x * x); }
+double pow4(double x) {
+  return (x * x) * (x * x);
+}
 }  // namespace
 
 double polar_moment(double outer_diameter, double inner_diameter) {
@@ -20,7 +22,8 @@ double section_stiffness(const ShaftSection& s, double shear_modulus) {
 
 double series_stiffness(const std::vector<ShaftSection>& sections, double shear_modulus) {
   double compliance = 0.0;
-  for (const ShaftSection& s : sections) compliance += 1.0 / section_stiffness(s, shear_modulus);
+  for (const ShaftSection& s : sections)
+    compliance += 1.0 / section_stiffness(s, shear_modulus);
   return 1.0 / compliance;
 }
 
@@ -38,8 +41,8 @@ double crank_throw_equivalent_length(const CrankThrowGeometry& g) {
   const double pin = pow4(g.pin_diameter) - pow4(g.pin_bore);
   const double web = g.web_thickness * g.web_width * g.web_width * g.web_width;
   if (g.formula == CrankThrowFormula::kCarter) {
-    return dj4 * ((g.journal_length + 0.8 * g.web_thickness) / journal +
-                  0.75 * g.pin_length / pin + 1.5 * g.crank_radius / web);
+    return dj4 * ((g.journal_length + 0.8 * g.web_thickness) / journal + 0.75 * g.pin_length / pin +
+                  1.5 * g.crank_radius / web);
   }
   return dj4 * ((g.journal_length + 0.4 * g.journal_diameter) / journal +
                 (g.pin_length + 0.4 * g.pin_diameter) / pin +

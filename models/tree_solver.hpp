@@ -10,8 +10,9 @@
 /// inertia; Wittrick-Williams). Used by the Holzer modes, the forced response (complex
 /// dynamic stiffness) and the integrator's Newton matrix.
 
-#include <complex>
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,9 +28,14 @@ struct Model;
 /// damping only). Built once per model.
 class TreeStructure {
  public:
+  /// Which couplings define the pattern: the undamped problem needs K and M only; the
+  /// damped (forced, time-domain) problems also C and H.
+  enum class Pattern { kUndamped, kDamped };
+
   /// Returns nullopt, with `loop_shaft` set to a shaft closing a loop, when the coupling
-  /// pattern of M, K, C and H is not a forest.
-  static std::optional<TreeStructure> build(const Model& model, int* loop_shaft = nullptr);
+  /// pattern is not a forest.
+  static std::optional<TreeStructure> build(const Model& model, Pattern pattern,
+                                            int* loop_shaft = nullptr);
 
   int size() const { return static_cast<int>(parent_.size()); }
   /// Coordinates in elimination order: every child before its parent.
@@ -52,23 +58,33 @@ class TreeStructure {
 template <class Scalar>
 class TreeLdl {
  public:
-  explicit TreeLdl(const TreeStructure& tree) : tree_(&tree), pivot_(tree.size()), coupling_(tree.size()) {}
+  explicit TreeLdl(const TreeStructure& tree)
+      : tree_(&tree), pivot_(tree.size()), coupling_(tree.size()) {}
 
-  /// Factorizes; a pivot that is exactly zero is replaced by `tiny` times the scale of its
-  /// row (a perturbation that leaves the inertia count consistent). Returns the number of
-  /// negative pivots (real part), which for K − λM is the count of eigenvalues below λ.
+  /// Factorizes; a pivot that is exactly zero is replaced by kTiny times the size of the
+  /// matrix (largest |entry|), a perturbation that leaves the inertia count consistent.
+  /// Returns the number of negative pivots (real part), which for K − λM is the count of
+  /// eigenvalues below λ.
   int factor(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& diagonal,
              const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_parent) {
     const TreeStructure& t = *tree_;
     pivot_ = diagonal;
     coupling_ = to_parent;
+    double size = 0.0;
+    for (int v = 0; v < t.size(); ++v) {
+      size = std::max({size, std::abs(diagonal[v]), std::abs(to_parent[v])});
+    }
+    const Scalar tiny(kTiny * (size > 0 ? size : 1.0));
     int negative = 0;
     for (int v : t.order()) {
       Scalar& d = pivot_[v];
-      if (d == Scalar(0)) d = Scalar(kTiny * (std::abs(diagonal[v]) + 1e-300));
-      if (std::real(d) < 0) ++negative;
+      if (d == Scalar(0))
+        d = tiny;
+      if (std::real(d) < 0)
+        ++negative;
       const int p = t.parent(v);
-      if (p >= 0) pivot_[p] -= coupling_[v] * coupling_[v] / d;
+      if (p >= 0)
+        pivot_[p] -= coupling_[v] * coupling_[v] / d;
     }
     return negative;
   }
@@ -79,7 +95,8 @@ class TreeLdl {
     const std::vector<int>& order = t.order();
     for (int v : order) {
       const int p = t.parent(v);
-      if (p >= 0) b[p] -= coupling_[v] / pivot_[v] * b[v];
+      if (p >= 0)
+        b[p] -= coupling_[v] / pivot_[v] * b[v];
     }
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
       const int v = *it;

@@ -14,8 +14,14 @@ inline constexpr double kBarToPa = 1e5;
 inline constexpr double kMpaToPa = 1e6;
 inline constexpr double kKwToW = 1e3;
 
-inline constexpr double rpm_to_rad_per_s(double rpm) { return rpm * kRpmToRadPerS; }
-inline constexpr double rad_per_s_to_rpm(double w) { return w / kRpmToRadPerS; }
-inline constexpr double rad_per_s_to_hz(double w) { return w / (2.0 * kPi); }
+inline constexpr double rpm_to_rad_per_s(double rpm) {
+  return rpm * kRpmToRadPerS;
+}
+inline constexpr double rad_per_s_to_rpm(double w) {
+  return w / kRpmToRadPerS;
+}
+inline constexpr double rad_per_s_to_hz(double w) {
+  return w / (2.0 * kPi);
+}
 
 }  // namespace torsim::units

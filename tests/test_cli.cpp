@@ -22,23 +22,26 @@ struct CommandResult {
   std::string err;
 };
 
-
 CommandResult run(const std::string& args) {
   const std::string err_file = ::testing::TempDir() + "torsim_cli_stderr.txt";
   const std::string cmd = testing::torsim_exe() + " " + args + " 2>" + err_file;
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
+  if (!p)
+    return r;
   char buf[4096];
   std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0)
+    r.out.append(buf, n);
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = testing::read_file(err_file);
   return r;
 }
 
-std::string bench(const char* name) { return testing::source_dir() + "/../shared/bench/" + name; }
+std::string bench(const char* name) {
+  return testing::source_dir() + "/../shared/bench/" + name;
+}
 
 TEST(Cli, CheckJsonHasContractKeys) {
   const CommandResult r = run("check " + bench("genset6.json") + " --json");
@@ -53,7 +56,8 @@ TEST(Cli, CheckJsonHasContractKeys) {
 
 TEST(Cli, ModesJsonEigenAndHolzerAgree) {
   const CommandResult e = run("modes " + bench("shaftline80.json") + " --json --count 8");
-  const CommandResult h = run("modes " + bench("shaftline80.json") + " --json --count 8 --method holzer");
+  const CommandResult h =
+      run("modes " + bench("shaftline80.json") + " --json --count 8 --method holzer");
   ASSERT_EQ(e.exit_code, 0) << e.err;
   ASSERT_EQ(h.exit_code, 0) << h.err;
   const auto je = nlohmann::json::parse(e.out);
@@ -65,7 +69,8 @@ TEST(Cli, ModesJsonEigenAndHolzerAgree) {
     const double fh = jh["modes"][i]["frequency_hz"].get<double>();
     EXPECT_NEAR(fe / fh, 1.0, 1e-6) << "mode " << i + 1;  // issue 2: agree to 1e-6
     double largest = 0;
-    for (const auto& [id, a] : je["modes"][i]["shape"].items()) largest = std::max(largest, std::abs(a.get<double>()));
+    for (const auto& [id, a] : je["modes"][i]["shape"].items())
+      largest = std::max(largest, std::abs(a.get<double>()));
     EXPECT_LE(largest, 1.0 + 1e-12);  // max |a| = 1 over all stations (discs and shaft nodes)
   }
 }
@@ -76,13 +81,16 @@ TEST(Cli, BadInputExitsTwoWithPath) {
   const CommandResult r = run("modes " + file + " --json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty()) << "nothing on stdout when input is rejected";
-  EXPECT_NE(r.err.find(file + ": /discs/0/inertia: expected a number >= 0, found -1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(file + ": /discs/0/inertia: expected a number >= 0, found -1"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Cli, UsageErrorsExitTwo) {
-  EXPECT_EQ(run("modes").exit_code, 2);                                    // no scenario
-  EXPECT_EQ(run("modes " + bench("genset6.json") + " --method x").exit_code, 2);  // bad option value
-  EXPECT_EQ(run("frobnicate x.json").exit_code, 2);                        // unknown command
+  EXPECT_EQ(run("modes").exit_code, 2);  // no scenario
+  EXPECT_EQ(run("modes " + bench("genset6.json") + " --method x").exit_code,
+            2);                                      // bad option value
+  EXPECT_EQ(run("frobnicate x.json").exit_code, 2);  // unknown command
   EXPECT_EQ(run("check /nonexistent/file.json").exit_code, 2);
   EXPECT_EQ(run("--help").exit_code, 0);
 }

@@ -17,6 +17,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -44,14 +45,15 @@ constexpr double kMethodsAgree = 1e-6;
 /// for the discrete model, so only rounding separates them; the dense solver on these
 /// tridiagonal problems (ω²_max/ω²_min ≈ 2e4 at n = 64) is good to ~1e-12.
 constexpr double kDiscreteClosedForm = 1e-9;
-/// Values quoted to 9 significant digits in /tmp/examples_analysis.md: good to 5e-9 relative.
+/// Values quoted to 9 significant digits in docs/validation-tiwari-examples.md: good to 5e-9
+/// relative.
 constexpr double kQuoted9Digits = 1e-8;
 /// Observed order of convergence log2(e_h/e_{h/2}) of the frequency error, expected 2
 /// (ω_h/ω − 1 = θ²/24 + O(θ⁴)); the O(θ⁴) term shifts the observed order by < 0.01 for
-/// θ ≤ 5π/16 (n ≥ 8 for mode 3), so [1.8, 2.2] is a generous window that still rejects order 1
-/// (lumped mass at the nodes would also converge at order 2 but from below, see kUpperBound) or
-/// order 4. At n = 4 mode 3 is not yet asymptotic (θ = 5π/8 fixed-free, 3π/4 free-free, observed
-/// orders 1.92 and 1.74), so the order is asserted from n = 8 on.
+/// θ ≤ 3π/8 (n ≥ 8 for the first 3 modes), so [1.8, 2.2] is a generous window that still rejects a
+/// first-order or a fourth-order scheme. At n = 4 mode 3 is not yet asymptotic (θ = 5π/8
+/// fixed-free, 3π/4 free-free, observed orders 1.92 and 1.74), so the order is asserted from n = 8
+/// on.
 constexpr double kOrderMin = 1.8;
 constexpr double kOrderMax = 2.2;
 constexpr int kAsymptoticFrom = 8;
@@ -61,11 +63,14 @@ constexpr double kRounding = 1e-12;
 const double kWaveSpeed = std::sqrt(kShear / kDensity);  // c [m/s]
 
 constexpr ModesMethod kBothMethods[] = {ModesMethod::kEigen, ModesMethod::kHolzer};
-const char* name(ModesMethod m) { return m == ModesMethod::kEigen ? "eigen" : "holzer"; }
+const char* name(ModesMethod m) {
+  return m == ModesMethod::kEigen ? "eigen" : "holzer";
+}
 
-ModesResult modes(const Model& m, ModesMethod method) {
+ModesResult modes(const Model& m, ModesMethod method, int count = 0) {
   ModesOptions o;
   o.method = method;
+  o.count = count;
   return compute_modes(m, o);
 }
 
@@ -105,7 +110,14 @@ double discrete_omega(Ends ends, int n, int r) {
 /// Eigen and Holzer agree on every mode of the model (frequency, rigid flag and shape).
 void expect_methods_agree(const Model& m, const std::string& what) {
   const ModesResult e = modes(m, ModesMethod::kEigen);
-  const ModesResult h = modes(m, ModesMethod::kHolzer);
+  // A throw is reported per model, so that one failing mesh does not hide the others.
+  ModesResult h;
+  try {
+    h = modes(m, ModesMethod::kHolzer);
+  } catch (const std::exception& ex) {
+    ADD_FAILURE() << what << ": holzer threw: " << ex.what();
+    return;
+  }
   ASSERT_EQ(e.modes.size(), h.modes.size()) << what;
   for (std::size_t i = 0; i < e.modes.size(); ++i) {
     EXPECT_EQ(e.modes[i].rigid_body, h.modes[i].rigid_body) << what << ", mode " << i + 1;
@@ -119,7 +131,9 @@ void expect_methods_agree(const Model& m, const std::string& what) {
 }
 
 /// Index of the first elastic mode.
-std::size_t first_elastic(Ends ends) { return ends == Ends::kFixedFree ? 0u : 1u; }
+std::size_t first_elastic(Ends ends) {
+  return ends == Ends::kFixedFree ? 0u : 1u;
+}
 
 TEST(FeConvergence, FreeEndDiscsOfZeroInertiaAreHeldByTheConsistentMass) {
   for (Ends ends : {Ends::kFixedFree, Ends::kFreeFree}) {
@@ -133,10 +147,10 @@ TEST(FeConvergence, FreeEndDiscsOfZeroInertiaAreHeldByTheConsistentMass) {
   }
 }
 
-// Tiwari, FE part, eqs. (122)-(125) (transcript lines ≈3440-3600, pp. 69-70): a fixed-free
+// Tiwari, FE part, eqs. (122)-(125) (transcript lines 3454-3604, pp. 69-70): a fixed-free
 // uniform shaft of two consistent-mass elements, l = L/2, a = GJ/l, b = ρJl/6, gives
 // 7b²ω⁴ − 10abω² + a² = 0, so ω² = (a/b)(5 ± 3√2)/7, i.e. ωL/c = 1.61141568 and 5.62930313
-// (/tmp/examples_analysis.md; exact continuum π/2 and 3π/2). Both roots are positive and
+// (docs/validation-tiwari-examples.md; exact continuum π/2 and 3π/2). Both roots are positive and
 // physical: the notes' remark that "only the positive sign" is valid is wrong. One element:
 // ωL/c = √3 = 1.73205081.
 TEST(FeConvergence, TwoAndOneElementFixedFreeValues) {
@@ -174,8 +188,9 @@ TEST(FeConvergence, UniformShaftConvergesAtOrderTwoFromAbove) {
       std::vector<std::vector<double>> error;
       for (int n : meshes) {
         const Model m = testing::model_from_json(uniform_shaft(ends, n));
-        const ModesResult res = modes(m, method);
         const std::size_t e0 = first_elastic(ends);
+        // Only the modes needed (EigenAndHolzerAgreeOnEveryMesh covers all of them).
+        const ModesResult res = modes(m, method, static_cast<int>(e0) + kModes);
         ASSERT_GE(res.modes.size(), e0 + kModes);
         if (ends == Ends::kFreeFree) {
           EXPECT_TRUE(res.modes[0].rigid_body);
@@ -197,7 +212,8 @@ TEST(FeConvergence, UniformShaftConvergesAtOrderTwoFromAbove) {
         for (std::size_t r = 0; r < kModes; ++r) {
           EXPECT_LT(error[i + 1][r], error[i][r])
               << "mode " << r + 1 << ": n = " << meshes[i] << " → " << meshes[i + 1];
-          if (meshes[i] < kAsymptoticFrom) continue;
+          if (meshes[i] < kAsymptoticFrom)
+            continue;
           const double order = std::log2(error[i][r] / error[i + 1][r]);
           EXPECT_GE(order, kOrderMin) << "mode " << r + 1 << ", n = " << meshes[i];
           EXPECT_LE(order, kOrderMax) << "mode " << r + 1 << ", n = " << meshes[i];
@@ -207,12 +223,16 @@ TEST(FeConvergence, UniformShaftConvergesAtOrderTwoFromAbove) {
   }
 }
 
+// Every mode of every mesh, the highest included. Meshes with a mode at θ = π/2 (n odd
+// fixed-free, n divisible by 4 free-free: here n = 1, 3 and 4, 8, 16, 32, 64) are a hard case for
+// the Holzer shape stage: at ω² = 3(c/h)² every diagonal entry of K − ω²M vanishes
+// (k_e = ω²·2m_e), so an LDLᵀ without pivoting at that shift meets zero pivots.
 TEST(FeConvergence, EigenAndHolzerAgreeOnEveryMesh) {
   for (Ends ends : {Ends::kFixedFree, Ends::kFreeFree}) {
-    for (int n : {1, 2, 4, 8, 16, 32, 64}) {
-      expect_methods_agree(testing::model_from_json(uniform_shaft(ends, n)),
-                           fmt::format("{} elements, {}", n,
-                                       ends == Ends::kFixedFree ? "fixed-free" : "free-free"));
+    for (int n : {1, 2, 3, 4, 8, 16, 32, 64}) {
+      expect_methods_agree(
+          testing::model_from_json(uniform_shaft(ends, n)),
+          fmt::format("{} elements, {}", n, ends == Ends::kFixedFree ? "fixed-free" : "free-free"));
     }
   }
 }
@@ -237,10 +257,9 @@ std::string stepped_shaft(double j1, double j2, int elements) {
                     s.length * 1e3, s.outer * 1e3, s.inner * 1e3));
   }
   const std::string fe =
-      elements > 0
-          ? fmt::format(R"(, "distributed_inertia": true, "density": {}, "elements": {})",
-                        kDensity, elements)
-          : "";
+      elements > 0 ? fmt::format(R"(, "distributed_inertia": true, "density": {}, "elements": {})",
+                                 kDensity, elements)
+                   : "";
   return fmt::format(R"({{"torsim": 1, "name": "stepped hollow shaft",
     "discs": [{{"id": "a", "inertia": {}}}, {{"id": "b", "inertia": {}}}],
     "shafts": [{{"id": "s", "from": "a", "to": "b", "shear_modulus": {}, "sections": [{}]{}}}]}})",
@@ -277,8 +296,8 @@ TEST(FeConvergence, SteppedHollowShaftStiffnessAndHeavyDiscLimit) {
   // approaches the massless-shaft answer ω = sqrt(k(J1 + J2)/(J1 J2)) (Tiwari eq. 13). Adding
   // the shaft's mass can only lower the frequency (Rayleigh), and at first order the relative
   // drop is ½·φᵀM_sφ/φᵀM_dφ ≤ ½·J_s/min(J1, J2) (|φ| ≤ max|φ_disc| along the shaft), falling
-  // as 1/s. The second-order term is O((J_s/min J)²) ≈ 1e-3 of the first at s = 1, so the
-  // ratio of drops for s → 10s must lie within 10 % of 1/10 (observed 0.1015 and 0.1002).
+  // as 1/s. The second-order term is O(J_s/min J) ≈ 3 % of the first at s = 1, so the ratio
+  // of drops for s → 10s must lie within 10 % of 1/10 (observed 0.1015 and 0.1002).
   constexpr double kFirstOrderScaling = 0.01;  // |drop(10s)/drop(s) − 0.1| ≤ 0.01
   std::vector<double> drops;
   for (double s : {1.0, 10.0, 100.0}) {
@@ -294,7 +313,8 @@ TEST(FeConvergence, SteppedHollowShaftStiffnessAndHeavyDiscLimit) {
       const double drop = 1.0 - r.modes[1].omega / w_lumped;
       EXPECT_GT(drop, 0.0);
       EXPECT_LE(drop, 0.5 * shaft_inertia / std::min(j1, j2));
-      if (method == ModesMethod::kEigen) drops.push_back(drop);
+      if (method == ModesMethod::kEigen)
+        drops.push_back(drop);
     }
   }
   ASSERT_EQ(drops.size(), 3u);

@@ -105,6 +105,23 @@ TEST(ModelAssembly, FeShaftElementsFollowSectionLengths) {
   EXPECT_NEAR(m.elements[3].flex_b, 0.5, 1e-12);  // 4 of 8 equal elements
 }
 
+TEST(ModelAssembly, FeShaftDefaultsToOneElementPerSection) {
+  // distributed_inertia without "elements": one element per section, joined end to end
+  // from "from" to "to" (regression: the default of 1 once ignored the section count).
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "fe3",
+    "discs": [{"id": "a", "inertia": 1}, {"id": "b", "inertia": 1}],
+    "shafts": [{"id": "s", "from": "a", "to": "b", "distributed_inertia": true,
+                "sections": [{"length_mm": 1000, "outer_diameter_mm": 100}, {"length_mm": 500, "outer_diameter_mm": 120},
+                             {"length_mm": 800, "outer_diameter_mm": 90}]}]})");
+  ASSERT_EQ(m.elements.size(), 3u);
+  EXPECT_EQ(m.shafts[0].element_count, 3);
+  EXPECT_EQ(m.elements[0].a, 0);
+  EXPECT_EQ(m.elements[1].a, m.elements[0].b);
+  EXPECT_EQ(m.elements[2].a, m.elements[1].b);
+  EXPECT_EQ(m.elements[2].b, 1);
+  EXPECT_NEAR(m.elements[2].flex_b, 1.0, kRoundoff);
+}
+
 TEST(ModelAssembly, RigidBodyModesFromTopology) {
   // Free-free: one; grounded: none; two halves joined only by a viscous coupling: two.
   EXPECT_EQ(testing::model_from_json(testing::uniform_chain(3, 1, 1e5, false)).rigid_body_modes, 1);

@@ -37,12 +37,15 @@ void expect_methods_agree(const Model& m) {
   const double top = e.modes.back().omega;
   for (std::size_t i = 0; i < e.modes.size(); ++i) {
     EXPECT_EQ(e.modes[i].rigid_body, h.modes[i].rigid_body) << "mode " << i + 1;
-    EXPECT_LE(std::abs(e.modes[i].omega - h.modes[i].omega), kMethodsAgree * std::max(e.modes[i].omega, 1e-9 * top))
+    EXPECT_LE(std::abs(e.modes[i].omega - h.modes[i].omega),
+              kMethodsAgree * std::max(e.modes[i].omega, 1e-9 * top))
         << "mode " << i + 1 << ": eigen " << e.modes[i].omega << ", holzer " << h.modes[i].omega;
-    const bool repeated = (i > 0 && std::abs(e.modes[i].omega - e.modes[i - 1].omega) < 1e-6 * top) ||
-                          (i + 1 < e.modes.size() && std::abs(e.modes[i].omega - e.modes[i + 1].omega) < 1e-6 * top);
+    const bool repeated =
+        (i > 0 && std::abs(e.modes[i].omega - e.modes[i - 1].omega) < 1e-6 * top) ||
+        (i + 1 < e.modes.size() && std::abs(e.modes[i].omega - e.modes[i + 1].omega) < 1e-6 * top);
     if (!repeated && !e.modes[i].rigid_body) {
-      EXPECT_LE((e.modes[i].shape - h.modes[i].shape).cwiseAbs().maxCoeff(), kMethodsAgree) << "mode " << i + 1;
+      EXPECT_LE((e.modes[i].shape - h.modes[i].shape).cwiseAbs().maxCoeff(), kMethodsAgree)
+          << "mode " << i + 1;
     }
   }
 }
@@ -72,7 +75,8 @@ TEST(ModesClosedForm, UniformFreeFreeChain) {
     ASSERT_EQ(r.modes.size(), static_cast<std::size_t>(n));
     for (int k = 1; k < n; ++k) {
       const double exact = 2.0 * std::sqrt(2e6 / 0.5) * std::sin(k * kPi / (2.0 * n));
-      EXPECT_NEAR(r.modes[static_cast<std::size_t>(k)].omega / exact, 1.0, kClosedForm) << "mode " << k;
+      EXPECT_NEAR(r.modes[static_cast<std::size_t>(k)].omega / exact, 1.0, kClosedForm)
+          << "mode " << k;
       // Mode r has r nodes (Sturm oscillation property of the chain).
       EXPECT_EQ(r.modes[static_cast<std::size_t>(k)].nodes.size(), static_cast<std::size_t>(k));
     }
@@ -89,8 +93,10 @@ TEST(ModesClosedForm, UniformFixedFreeChain) {
     ASSERT_EQ(r.modes.size(), static_cast<std::size_t>(n));
     EXPECT_FALSE(r.modes[0].rigid_body);
     for (int k = 1; k <= n; ++k) {
-      const double exact = 2.0 * std::sqrt(1e6 / 2.0) * std::sin((2 * k - 1) * kPi / (2.0 * (2 * n + 1)));
-      EXPECT_NEAR(r.modes[static_cast<std::size_t>(k - 1)].omega / exact, 1.0, kClosedForm) << "mode " << k;
+      const double exact =
+          2.0 * std::sqrt(1e6 / 2.0) * std::sin((2 * k - 1) * kPi / (2.0 * (2 * n + 1)));
+      EXPECT_NEAR(r.modes[static_cast<std::size_t>(k - 1)].omega / exact, 1.0, kClosedForm)
+          << "mode " << k;
     }
   }
   expect_methods_agree(m);
@@ -110,7 +116,8 @@ TEST(ModesClosedForm, RepeatedFrequenciesOfASymmetricStar) {
   // (reversed sense) forms a fourth, heavier arm (J = 3), which moves only in the other modes.
   const ModesResult h = modes(m, ModesMethod::kHolzer);
   int at_double = 0;
-  for (const Mode& mode : h.modes) at_double += std::abs(mode.omega / 1000.0 - 1.0) < 1e-9 ? 1 : 0;
+  for (const Mode& mode : h.modes)
+    at_double += std::abs(mode.omega / 1000.0 - 1.0) < 1e-9 ? 1 : 0;
   EXPECT_EQ(at_double, 2) << "sqrt(k/J) = 1000 rad/s must appear twice";
   expect_methods_agree(m);
 }
@@ -127,7 +134,8 @@ TEST(ModesClosedForm, StiffSmallEndMass) {
   const ModesResult h = modes(m, ModesMethod::kHolzer);
   ASSERT_EQ(h.modes.size(), 3u);
   EXPECT_NEAR(h.modes[2].omega / 1e6, 1.0, 1e-4);
-  EXPECT_NEAR(h.modes[1].omega / std::sqrt(1e6 * 2.0 / 10.0), 1.0, 1e-4);  // two-disc a-b, c negligible
+  EXPECT_NEAR(h.modes[1].omega / std::sqrt(1e6 * 2.0 / 10.0), 1.0,
+              1e-4);  // two-disc a-b, c negligible
 }
 
 TEST(ModesClosedForm, CloseModes) {
@@ -174,6 +182,36 @@ TEST(ModesClosedForm, HolzerRejectsLoopedShaftLines) {
   const ModesResult e = modes(m, ModesMethod::kEigen);
   EXPECT_NEAR(e.modes[1].omega / std::sqrt(3e5), 1.0, kClosedForm);
   EXPECT_NEAR(e.modes[2].omega / std::sqrt(3e5), 1.0, kClosedForm);
+}
+
+TEST(ModesClosedForm, HolzerAcceptsLoopsClosedByDampingOnly) {
+  // A viscous damper in parallel with a shaft line (c between a and c, no stiffness) does
+  // not enter the undamped problem, so it closes no loop for Holzer.
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "damped loop",
+    "discs": [{"id": "a", "inertia": 1}, {"id": "b", "inertia": 1}, {"id": "c", "inertia": 1}],
+    "shafts": [{"id": "ab", "from": "a", "to": "b", "stiffness": 1e5}, {"id": "bc", "from": "b", "to": "c", "stiffness": 1e5},
+               {"id": "ca", "from": "c", "to": "a", "stiffness": 0, "damping": 40}]})");
+  expect_methods_agree(m);
+  // Free-free uniform chain of three: ω² = (k/J)·{0, 1, 3}.
+  EXPECT_NEAR(modes(m, ModesMethod::kHolzer).modes[2].omega / std::sqrt(3e5), 1.0, kClosedForm);
+}
+
+TEST(ModesClosedForm, NodeAtAGearMesh) {
+  // Two equal discs (J = 1) each on an equal shaft (k = 1e5) to a gear pair of ratio 1 with
+  // massless wheels: the elastic mode is symmetric about the mesh, which stands still (a
+  // node at the gearbox), ω² = k/J. The node is reported once, at the end of a shaft.
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "gear node",
+    "discs": [{"id": "a", "inertia": 1}, {"id": "p", "inertia": 0}, {"id": "w", "inertia": 0}, {"id": "b", "inertia": 1}],
+    "shafts": [{"id": "s1", "from": "a", "to": "p", "stiffness": 1e5}, {"id": "s2", "from": "w", "to": "b", "stiffness": 1e5}],
+    "gears": [{"id": "g", "from": "p", "to": "w", "speed_ratio": 1}]})");
+  for (ModesMethod method : {ModesMethod::kEigen, ModesMethod::kHolzer}) {
+    const ModesResult r = modes(m, method);
+    ASSERT_EQ(r.modes.size(), 2u);
+    EXPECT_NEAR(r.modes[1].omega / std::sqrt(1e5), 1.0, kClosedForm);
+    ASSERT_EQ(r.modes[1].nodes.size(), 1u);
+    EXPECT_EQ(r.modes[1].nodes[0].shaft, 0);
+    EXPECT_NEAR(r.modes[1].nodes[0].flexibility_fraction, 1.0, kClosedForm);
+  }
 }
 
 TEST(ModesClosedForm, BenchModelsAgree) {

@@ -35,7 +35,8 @@ TEST(ScenarioLoader, ReadsBenchGenset) {
   // Firing order 1-5-3-6-2-4, even 120° intervals: cylinder 5 fires 120° after 1, 3 at 240°,
   // 6 at 360°, 2 at 480°, 4 at 600° (CONTRACT.md's firing_angles_deg example).
   const double expected_deg[] = {0, 480, 240, 600, 120, 360};
-  for (int c = 0; c < 6; ++c) EXPECT_NEAR(e.firing_angles[static_cast<std::size_t>(c)], expected_deg[c] * kPi / 180, 1e-12);
+  for (int c = 0; c < 6; ++c)
+    EXPECT_NEAR(e.firing_angles[static_cast<std::size_t>(c)], expected_deg[c] * kPi / 180, 1e-12);
   ASSERT_TRUE(sc.operating);
   EXPECT_NEAR(sc.operating->rated_speed, 1500 * kPi / 30, 1e-9);  // rpm -> rad/s
   EXPECT_EQ(sc.operating->load_disc, "generator_rotor");
@@ -80,12 +81,14 @@ TEST(ScenarioLoader, ConvertsGasTraceLimitsAndExcitations) {
     angles += std::to_string(i * 10);
     pressures += i == 36 ? "101" : "1";
   }
-  const Scenario sc = testing::scenario_from_json(R"({"torsim": 1, "name": "trace",
+  const Scenario sc =
+      testing::scenario_from_json(R"({"torsim": 1, "name": "trace",
     "discs": [{"id": "c1"}, {"id": "gen", "inertia": 10}],
     "shafts": [{"id": "s", "from": "c1", "to": "gen", "sections": [{"length_mm": 500, "outer_diameter_mm": 100}]}],
     "engine": {"throws": ["c1"], "firing_order": [1], "bore_mm": 100, "stroke_mm": 120,
                "conrod_length_mm": 240, "crank_inertia": 0.2, "rotating_mass": 2, "reciprocating_mass": 1.5,
-               "gas_pressure": {"crank_angle_deg": [)" + angles + R"(], "pressure_bar": [)" + pressures + R"(],
+               "gas_pressure": {"crank_angle_deg": [)" +
+                                  angles + R"(], "pressure_bar": [)" + pressures + R"(],
                                 "peak_pressure_bar_vs_speed": {"speed_rpm": [1000, 2000], "peak_pressure_bar": [90, 100]}}},
     "excitations": [{"disc": "gen", "order": 2, "amplitude": 100, "scaling": "speed_squared", "reference_speed_rpm": 1500}],
     "operating": {"speed_min_rpm": 600, "speed_max_rpm": 1800, "rated_speed_rpm": 1500},
@@ -94,12 +97,12 @@ TEST(ScenarioLoader, ConvertsGasTraceLimitsAndExcitations) {
     "analyses": {"mode_count": 3}})");
   const GasPressureTrace& g = *sc.engine->gas_pressure;
   EXPECT_EQ(g.crank_angle.size(), 72u);
-  EXPECT_NEAR(g.pressure[36], 101e5, 1e-6);                  // bar -> Pa
-  EXPECT_NEAR(g.firing_tdc, 2 * kPi, 1e-12);                 // default 360°
+  EXPECT_NEAR(g.pressure[36], 101e5, 1e-6);   // bar -> Pa
+  EXPECT_NEAR(g.firing_tdc, 2 * kPi, 1e-12);  // default 360°
   EXPECT_NEAR(g.peak_pressure_vs_speed->speed[1], 2000 * kPi / 30, 1e-9);
   EXPECT_NEAR(sc.excitations[0].reference_speed, 1500 * kPi / 30, 1e-9);
   EXPECT_NEAR(*sc.limits.shafts.at("s").allowable_stress, 30e6, 1e-6);  // MPa -> Pa
-  EXPECT_NEAR(sc.limits.shafts.at("s").diameter, 0.1, kRoundoff);      // from the section
+  EXPECT_NEAR(sc.limits.shafts.at("s").diameter, 0.1, kRoundoff);       // from the section
   EXPECT_NEAR(*sc.limits.discs.at("gen").max_electrical_angle, 3.5 * kPi / 180, 1e-12);
   EXPECT_EQ(sc.analyses.mode_count, 3);
   EXPECT_FALSE(sc.discs[0].inertia.has_value());  // derived from crank_inertia

@@ -34,8 +34,9 @@ TEST(ShaftGeometry, SeriesStiffnessOfSteppedShaft) {
   const double k2 = 23561944.901923449;
   EXPECT_NEAR(series_stiffness(sections, 80e9) / (1.0 / (1.0 / k1 + 1.0 / k2)), 1.0, kRoundoff);
   // ρ·I_p·L summed: 7850·(π·1e-4/32·1 + π·15e-4/32·0.5).
-  EXPECT_NEAR(shaft_inertia(sections, 7850.0) / (7850.0 * std::numbers::pi * (1e-4 + 7.5e-4) / 32.0),
-              1.0, kRoundoff);
+  EXPECT_NEAR(
+      shaft_inertia(sections, 7850.0) / (7850.0 * std::numbers::pi * (1e-4 + 7.5e-4) / 32.0), 1.0,
+      kRoundoff);
 }
 
 /// The crank throw of the CONTRACT.md example: D_j 150, L_j 90, D_p 130, L_p 80, h 40, B 220,

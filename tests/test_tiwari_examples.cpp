@@ -1,14 +1,17 @@
 /// Validation against the worked Examples 1-6 of R. Tiwari, "Torsional Vibrations of Rotor
-/// Systems", QIP short-course notes, IIT Guwahati 2008 (../shared/reference/000_9a8e933789e1cffa.txt;
-/// "line N" below is the line of that transcript, "p. N" the slide number printed in its
-/// footer; slides before 29 carry no number in the transcript).
+/// Systems", QIP short-course notes, IIT Guwahati 2008
+/// (../shared/reference/000_9a8e933789e1cffa.txt; "line N" below is the line of that transcript,
+/// "p. N" the slide number printed in its footer; slides before 29 carry no number in the
+/// transcript).
 ///
 /// Every example is modelled through scenario JSON, with geometry (d, l, G = 0.8e11 Pa) where the
 /// notes give geometry, so the stiffness derivation k = G·π·d⁴/(32·l) is exercised too. The
-/// expected numbers are the careful recomputation of the examples in /tmp/examples_analysis.md
-/// (plain-python Jacobi eigen solver plus an independent transfer-matrix root search, agreeing to
-/// 9 digits; scripts /tmp/ex/*.py), quoted here with the digits given there. Where the notes
-/// print something else, the test says which printed number is wrong and why.
+/// expected numbers are the careful recomputation of the examples in
+/// docs/validation-tiwari-examples.md (plain-python Jacobi eigen solver plus an independent
+/// transfer-matrix root search, agreeing to 9 digits; hand-written solver, not part of the
+/// repository), quoted here with the digits given there; the formula behind each number is stated
+/// at its assertion. Where the notes print something else, the test says which printed number is
+/// wrong and why.
 ///
 /// Sign convention: torsim's mode shapes are physical angles of every station in its own
 /// coordinates, and a gear mesh reverses the sense of rotation (GearSpec::speed_ratio =
@@ -34,7 +37,7 @@ namespace {
 
 using models::Model;
 
-/// The recomputed values of /tmp/examples_analysis.md are quoted to 9 significant digits
+/// The recomputed values of docs/validation-tiwari-examples.md are quoted to 9 significant digits
 /// (shape ratios to 7), so they are good to 5e-7 relative at worst; the solvers are good to
 /// ~1e-12. 1e-6 relative separates "right" from "any modelling or derivation error".
 constexpr double kRecomputed = 1e-6;
@@ -53,7 +56,9 @@ constexpr double kPi = std::numbers::pi;
 
 /// Stiffness G·π·d⁴/(32·l) of a solid round shaft (Tiwari eq. 1), computed independently of
 /// models/shaft_geometry so that the loader's derivation is checked.
-double solid_shaft_stiffness(double d, double l) { return kG * kPi * std::pow(d, 4) / 32.0 / l; }
+double solid_shaft_stiffness(double d, double l) {
+  return kG * kPi * std::pow(d, 4) / 32.0 / l;
+}
 
 /// A shaft from geometry: one solid section of length l_mm and diameter d_mm, G = 0.8e11 Pa.
 std::string geometric_shaft(const std::string& id, const std::string& from, const std::string& to,
@@ -78,8 +83,8 @@ std::string scenario(const std::string& name, const std::vector<std::string>& di
 
 std::string gear(const std::string& id, const std::string& from, const std::string& to,
                  double speed_ratio) {
-  return fmt::format(R"({{"id": "{}", "from": "{}", "to": "{}", "speed_ratio": {}}})", id, from,
-                     to, speed_ratio);
+  return fmt::format(R"({{"id": "{}", "from": "{}", "to": "{}", "speed_ratio": {}}})", id, from, to,
+                     speed_ratio);
 }
 
 ModesResult modes(const Model& m, ModesMethod method) {
@@ -90,7 +95,9 @@ ModesResult modes(const Model& m, ModesMethod method) {
 
 constexpr ModesMethod kBothMethods[] = {ModesMethod::kEigen, ModesMethod::kHolzer};
 
-const char* name(ModesMethod m) { return m == ModesMethod::kEigen ? "eigen" : "holzer"; }
+const char* name(ModesMethod m) {
+  return m == ModesMethod::kEigen ? "eigen" : "holzer";
+}
 
 /// Station index of a disc id (station i is disc i).
 int st(const Model& m, const std::string& id) {
@@ -148,9 +155,9 @@ void expect_methods_agree(const Model& m) {
 // (which gives 537.9715); the exact k = 1308996.94 gives 537.765527 (the TMM and the later line
 // print 537.77, correct to rounding). The ratio "−4.0" is −I1/I2 = −3.99293286 rounded.
 TEST(TiwariExamples, Example1TwoDiscFreeFree) {
-  const Model m = testing::model_from_json(scenario(
-      "Tiwari Ex 1", {disc("D1", 22.6), disc("D2", 5.66)},
-      {geometric_shaft("s", "D1", "D2", 600, 100)}));
+  const Model m =
+      testing::model_from_json(scenario("Tiwari Ex 1", {disc("D1", 22.6), disc("D2", 5.66)},
+                                        {geometric_shaft("s", "D1", "D2", 600, 100)}));
 
   // Stiffness from geometry: J = π·0.1⁴/32 = 9.81747704e-6 m⁴, k = GJ/l = 1308996.94 N·m/rad.
   expect_rel(m.shafts[0].stiffness, 1308996.94, kRecomputed, "k");
@@ -199,10 +206,10 @@ TEST(TiwariExamples, Example1TwoDiscFreeFree) {
 // ratio −0.2336 has the wrong sign: θ1/θ2 = (k2 − I2ω²)/k2 = +0.2336, and the first mode of a
 // fixed-free chain is in phase. This test takes the printed stiffnesses as input.
 TEST(TiwariExamples, Example2PrintedStiffnesses) {
-  const Model m = testing::model_from_json(scenario(
-      "Tiwari Ex 2, printed k", {disc("D1", 0.08), disc("D2", 0.2)},
-      {R"({"id": "s1", "from": "D1", "to": "ground", "stiffness": 1878})",
-       R"({"id": "s2", "from": "D1", "to": "D2", "stiffness": 523.598})"}));
+  const Model m = testing::model_from_json(
+      scenario("Tiwari Ex 2, printed k", {disc("D1", 0.08), disc("D2", 0.2)},
+               {R"({"id": "s1", "from": "D1", "to": "ground", "stiffness": 1878})",
+                R"({"id": "s2", "from": "D1", "to": "D2", "stiffness": 523.598})"}));
   EXPECT_EQ(m.rigid_body_modes, 0);
 
   for (ModesMethod method : kBothMethods) {
@@ -262,7 +269,7 @@ TEST(TiwariExamples, Example2FromGeometry) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Example 3 (line 1046, Fig. 16, pp. 28-36): geared two-disc system. Shaft A: d = 0.05 m,
+// Example 3 (line 1046, Fig. 16, pp. ≈28-36): geared two-disc system. Shaft A: d = 0.05 m,
 // l = 0.75 m, disc I_A = 24/9.81 kg·m² (given as weight × radius² in "N·m²"); shaft B: d = 0.04 m,
 // l = 1.0 m, I_B = 10/9.81 kg·m²; massless gears, the 20 cm wheel on shaft A, the 10 cm wheel on
 // shaft B, so n = ω_B/ω_A = 2: B is the reference and runs twice as fast as A. In torsim the
@@ -286,7 +293,7 @@ TEST(TiwariExamples, Example3GearedTwoDisc) {
   };
   const Model m = make(0.5);
   // K_A = 65449.8469 and K_B = 20106.193 N·m/rad from geometry.
-  expect_rel(m.shafts[st(m, "B")].stiffness, 20106.193, kRecomputed, "K_B");
+  expect_rel(m.shafts[0].stiffness, 20106.193, kRecomputed, "K_B");
   expect_rel(m.shafts[1].stiffness, 65449.8469, kRecomputed, "K_A");
   EXPECT_EQ(m.reference_disc, st(m, "B"));
   EXPECT_EQ(m.rigid_body_modes, 1);
@@ -415,9 +422,9 @@ TEST(TiwariExamples, Example4BranchedMasslessGears) {
 // A second part gives the same element its consistent mass (eq. 106, M_e = ρJl/6·[2 1; 1 2]),
 // for which the 2×2 problem still has a closed form.
 TEST(TiwariExamples, Example5SingleElementFE) {
-  const Model m = testing::model_from_json(scenario(
-      "Tiwari Ex 5", {disc("D1", 22.6), disc("D2", 5.66)},
-      {geometric_shaft("s", "D1", "D2", 600, 100)}));
+  const Model m =
+      testing::model_from_json(scenario("Tiwari Ex 5", {disc("D1", 22.6), disc("D2", 5.66)},
+                                        {geometric_shaft("s", "D1", "D2", 600, 100)}));
   ASSERT_EQ(m.elements.size(), 1u);
   ASSERT_EQ(m.dof_count, 2);
   const double k = solid_shaft_stiffness(0.1, 0.6);
@@ -442,9 +449,9 @@ TEST(TiwariExamples, Example5SingleElementFE) {
 
   // One consistent-mass element (ρ = 7850 kg/m³): M = diag(I1, I2) + m·[2 1; 1 2] with
   // m = ρJl/6, and det(K − ω²M) = 0 gives ω² = k(I1 + I2 + 6m)/((I1 + 2m)(I2 + 2m) − m²).
-  const Model fe = testing::model_from_json(scenario(
-      "Tiwari Ex 5, consistent mass", {disc("D1", 22.6), disc("D2", 5.66)},
-      {R"({"id": "s", "from": "D1", "to": "D2", "shear_modulus": 0.8e11,
+  const Model fe = testing::model_from_json(
+      scenario("Tiwari Ex 5, consistent mass", {disc("D1", 22.6), disc("D2", 5.66)},
+               {R"({"id": "s", "from": "D1", "to": "D2", "shear_modulus": 0.8e11,
            "sections": [{"length_mm": 600, "outer_diameter_mm": 100}],
            "distributed_inertia": true, "density": 7850, "elements": 1})"}));
   const double me = 7850.0 * kPi * std::pow(0.1, 4) / 32.0 * 0.6 / 6.0;
@@ -461,7 +468,7 @@ TEST(TiwariExamples, Example5SingleElementFE) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Example 6 (line 4112, Fig. 8 of the FE part, pp. 91-95): the Example 4 system by FE with geared
+// Example 6 (line 4112, Fig. 8 of the FE part, pp. 90-95): the Example 4 system by FE with geared
 // elements (eqs. 132-137). The text repeats I_B = I_C = I_D = 0, but Figure 8 labels the gear
 // wheels I_PB = 0.005, I_PC = 0.006, I_PD = 0.006 kg·m², and the printed mass matrix has
 // M22 = 0.0007167, which matches neither.

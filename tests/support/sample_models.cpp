@@ -46,14 +46,19 @@ std::string uniform_chain(int n, double j, double k, bool grounded) {
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read " + path);
+  if (!in)
+    throw std::runtime_error("cannot read " + path);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
 }
 
-std::string source_dir() { return TORSIM_SOURCE_DIR; }
+std::string source_dir() {
+  return TORSIM_SOURCE_DIR;
+}
 
-std::string torsim_exe() { return TORSIM_EXE; }
+std::string torsim_exe() {
+  return TORSIM_EXE;
+}
 
 }  // namespace torsim::testing
