@@ -1,6 +1,8 @@
 add_library(torsim_engine
   modes.cpp
   holzer.cpp
+  synthesis.cpp
+  forced.cpp
   results_json.cpp)
 add_library(torsim::engine ALIAS torsim_engine)
 target_link_libraries(torsim_engine

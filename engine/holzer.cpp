@@ -46,12 +46,10 @@ class Holzer {
   double upper_bound() {
     double lambda = 1.0;
     for (int v = 0; v < tree_.size(); ++v) {
-      if (md_[v] > 0)
-        lambda = std::max(lambda, 2.0 * std::abs(kd_[v]) / md_[v]);
+      if (md_[v] > 0) lambda = std::max(lambda, 2.0 * std::abs(kd_[v]) / md_[v]);
     }
     const auto finite = static_cast<int>(model_.dynamic_dofs.size());
-    for (int i = 0; i < 2000 && count(lambda) < finite; ++i)
-      lambda *= 2.0;
+    for (int i = 0; i < 2000 && count(lambda) < finite; ++i) lambda *= 2.0;
     if (count(lambda) < finite) {
       throw NumericalError("modes (holzer): no upper bound found for the natural frequencies");
     }
@@ -61,8 +59,7 @@ class Holzer {
   /// Solves (K − σM) x = M x_prev repeatedly; returns the reduced-coordinate vector.
   Eigen::VectorXd inverse_iteration(double sigma, const std::vector<Eigen::VectorXd>& cluster) {
     Eigen::VectorXd x(tree_.size());
-    for (int v = 0; v < tree_.size(); ++v)
-      x[v] = 1.0 + 0.5 * std::sin(1.7 * v + 0.3);
+    for (int v = 0; v < tree_.size(); ++v) x[v] = 1.0 + 0.5 * std::sin(1.7 * v + 0.3);
     ldl_.factor(kd_ - sigma * md_, ke_ - sigma * me_);
     for (int it = 0; it < kInverseIterations; ++it) {
       Eigen::VectorXd b = model_.mass * x;
@@ -99,8 +96,7 @@ class Holzer {
   }
   int negatives() const {
     int n = 0;
-    for (int v = 0; v < tree_.size(); ++v)
-      n += ldl_.pivots()[v] < 0 ? 1 : 0;
+    for (int v = 0; v < tree_.size(); ++v) n += ldl_.pivots()[v] < 0 ? 1 : 0;
     return n;
   }
 
@@ -130,8 +126,7 @@ ModesResult compute_modes_holzer(const Model& model, const ModesOptions& options
     double hi = top;
     for (int it = 0; it < kMaxBisections && hi - lo > kHolzerRelativeTolerance * hi; ++it) {
       const double mid = (lo > 0 && hi > 4.0 * lo) ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
-      if (mid <= lo || mid >= hi)
-        break;
+      if (mid <= lo || mid >= hi) break;
       (h.count(mid) >= k ? hi : lo) = mid;
     }
     lambdas.push_back(0.5 * (lo + hi));
@@ -143,8 +138,7 @@ ModesResult compute_modes_holzer(const Model& model, const ModesOptions& options
   std::vector<double> shifts;
   for (int i = 0; i < std::min(model.rigid_body_modes, wanted); ++i)
     shifts.push_back(-1e-6 * first);
-  for (double l : lambdas)
-    shifts.push_back(l);
+  for (double l : lambdas) shifts.push_back(l);
   for (std::size_t i = 0; i < shifts.size(); ++i) {
     std::vector<Eigen::VectorXd> cluster;
     for (std::size_t j = 0; j < i; ++j) {

@@ -52,8 +52,7 @@ void print_modes(const models::Model& m, const engine::ModesResult& r) {
     const engine::Mode& mode = r.modes[i];
     std::string nodes = mode.rigid_body ? "rigid body" : "";
     for (const engine::ModeNode& n : mode.nodes) {
-      if (!nodes.empty())
-        nodes += ", ";
+      if (!nodes.empty()) nodes += ", ";
       nodes += m.shafts[static_cast<std::size_t>(n.shaft)].id;
       nodes += n.position >= 0 ? fmt::format(" @ {:.4g} m", n.position)
                                : fmt::format(" @ {:.3f}", n.flexibility_fraction);
@@ -63,8 +62,7 @@ void print_modes(const models::Model& m, const engine::ModesResult& r) {
                units::rad_per_s_to_hz(mode.omega) * 60.0, nodes);
   }
   fmt::print("\n  mode shapes (own coordinates, max |a| = 1):\n  {:<24}", "disc");
-  for (std::size_t i = 0; i < r.modes.size(); ++i)
-    fmt::print(" {:>9}", i + 1);
+  for (std::size_t i = 0; i < r.modes.size(); ++i) fmt::print(" {:>9}", i + 1);
   fmt::print("\n");
   for (std::size_t d = 0; d < m.discs.size(); ++d) {
     fmt::print("  {:<24}", m.discs[d].id);

@@ -49,12 +49,10 @@ Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::V
         fmt::format("modes: mode shape at {:.6g} rad/s is zero or not finite", omega));
   }
   Eigen::Index pick = 0;
-  while (std::abs(mode.shape[pick]) < (1.0 - kLargestTie) * largest)
-    ++pick;
+  while (std::abs(mode.shape[pick]) < (1.0 - kLargestTie) * largest) ++pick;
   mode.shape /= (mode.shape[pick] > 0 ? largest : -largest);
 
-  if (rigid_body)
-    return mode;
+  if (rigid_body) return mode;
   // Nodes: where the (linear, within an element) twist distribution crosses zero
   // between two stations of opposite sign (Tiwari eqs. 16-19: l1/l2 = |θ1/θ2|). Signs are
   // compared in referred coordinates θ_s/s_s, so that a node at a gear mesh (the whole
@@ -68,11 +66,9 @@ Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::V
   std::vector<int> sign_seen(static_cast<std::size_t>(model.dof_count),
                              0);  // +1, -1, or 2 for both
   for (const models::Element& e : model.elements) {
-    if (e.b == models::kGround)
-      continue;
+    if (e.b == models::kGround) continue;
     for (const auto& [at, other] : {std::pair{e.a, e.b}, std::pair{e.b, e.a}}) {
-      if (!zero(at) || zero(other))
-        continue;
+      if (!zero(at) || zero(other)) continue;
       int& seen = sign_seen[static_cast<std::size_t>(dof_of(at))];
       const int sign = referred_sign(other);
       seen = seen == 0 ? sign : (seen == sign ? seen : 2);
@@ -80,8 +76,7 @@ Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::V
   }
   std::vector<bool> reported(static_cast<std::size_t>(model.dof_count), false);
   for (const models::Element& e : model.elements) {
-    if (e.b == models::kGround)
-      continue;
+    if (e.b == models::kGround) continue;
     const double a = mode.shape[e.a];
     const double b = mode.shape[e.b];
     double t = -1.0;
@@ -96,8 +91,7 @@ Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::V
         }
       }
     }
-    if (t < 0)
-      continue;
+    if (t < 0) continue;
     ModeNode node;
     node.shaft = e.shaft;
     node.flexibility_fraction = e.flex_a + t * (e.flex_b - e.flex_a);
@@ -153,8 +147,7 @@ ModalBasis compute_modal_basis(const Model& model) {
 }
 
 ModesResult compute_modes(const Model& model, const ModesOptions& options) {
-  if (options.method == ModesMethod::kHolzer)
-    return compute_modes_holzer(model, options);
+  if (options.method == ModesMethod::kHolzer) return compute_modes_holzer(model, options);
   ModesResult result;
   result.method = ModesMethod::kEigen;
   const ModalBasis basis = compute_modal_basis(model);

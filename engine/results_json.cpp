@@ -29,8 +29,7 @@ Json check_to_json(const Model& model) {
       e["inertia"] = s.inertia;
       e["elements"] = s.element_count;
     }
-    if (s.has_geometry())
-      e["length_m"] = s.length();
+    if (s.has_geometry()) e["length_m"] = s.length();
     shafts[s.id] = e;
   }
   j["shafts"] = shafts;
@@ -73,14 +72,12 @@ Json modes_to_json(const Model& model, const ModesResult& result) {
       inner[model.shafts[static_cast<std::size_t>(st.shaft)].id].push_back(
           m.shape[static_cast<Eigen::Index>(s)]);
     }
-    if (!inner.empty())
-      e["shaft_inner_shape"] = inner;
+    if (!inner.empty()) e["shaft_inner_shape"] = inner;
     Json nodes = Json::array();
     for (const ModeNode& n : m.nodes) {
       Json node = {{"shaft", model.shafts[static_cast<std::size_t>(n.shaft)].id},
                    {"flexibility_fraction", n.flexibility_fraction}};
-      if (n.position >= 0)
-        node["position_m"] = n.position;
+      if (n.position >= 0) node["position_m"] = n.position;
       nodes.push_back(node);
     }
     e["nodes"] = nodes;

@@ -19,8 +19,7 @@ namespace torsim::models {
 
 double ShaftData::length() const {
   double l = 0.0;
-  for (const ShaftSection& s : sections)
-    l += s.length;
+  for (const ShaftSection& s : sections) l += s.length;
   return l;
 }
 
@@ -59,15 +58,13 @@ double Model::total_inertia() const {
 
 std::string Model::station_label(int station) const {
   const Station& s = stations[static_cast<std::size_t>(station)];
-  if (s.disc >= 0)
-    return discs[static_cast<std::size_t>(s.disc)].id;
+  if (s.disc >= 0) return discs[static_cast<std::size_t>(s.disc)].id;
   return fmt::format("{}#{}", shafts[static_cast<std::size_t>(s.shaft)].id, s.node);
 }
 
 int Model::disc_index(const std::string& id) const {
   for (std::size_t i = 0; i < discs.size(); ++i) {
-    if (discs[i].id == id)
-      return static_cast<int>(i);
+    if (discs[i].id == id) return static_cast<int>(i);
   }
   return -1;
 }
@@ -92,10 +89,8 @@ class DisjointSets {
   bool unite(int a, int b) {
     a = find(a);
     b = find(b);
-    if (a == b)
-      return false;
-    if (b < a)
-      std::swap(a, b);
+    if (a == b) return false;
+    if (b < a) std::swap(a, b);
     parent_[static_cast<std::size_t>(b)] = a;  // the smaller index stays the root
     return true;
   }
@@ -119,8 +114,7 @@ std::string disc_path(std::size_t i) {
 std::vector<int> elements_per_section(const std::vector<ShaftSection>& sections, int count) {
   const std::size_t n = sections.size();
   double total = 0.0;
-  for (const ShaftSection& s : sections)
-    total += s.length;
+  for (const ShaftSection& s : sections) total += s.length;
   std::vector<double> share(n);
   std::vector<int> out(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -132,11 +126,9 @@ std::vector<int> elements_per_section(const std::vector<ShaftSection>& sections,
     // Give to the section furthest below its share, or take from the one furthest above.
     std::size_t pick = n;
     for (std::size_t i = 0; i < n; ++i) {
-      if (left < 0 && out[i] <= 1)
-        continue;
+      if (left < 0 && out[i] <= 1) continue;
       const double gap = (share[i] - out[i]) * (left > 0 ? 1.0 : -1.0);
-      if (pick == n || gap > (share[pick] - out[pick]) * (left > 0 ? 1.0 : -1.0))
-        pick = i;
+      if (pick == n || gap > (share[pick] - out[pick]) * (left > 0 ? 1.0 : -1.0)) pick = i;
     }
     out[pick] += left > 0 ? 1 : -1;
     left += left > 0 ? -1 : 1;
@@ -153,8 +145,7 @@ Model build_model(const Scenario& sc) {
   const std::string& file = sc.source_file;
 
   std::map<std::string, int> disc_of;
-  for (std::size_t i = 0; i < sc.discs.size(); ++i)
-    disc_of[sc.discs[i].id] = static_cast<int>(i);
+  for (std::size_t i = 0; i < sc.discs.size(); ++i) disc_of[sc.discs[i].id] = static_cast<int>(i);
   auto disc = [&](const std::string& id) { return disc_of.at(id); };
 
   // Discs; throw inertia from engine data: J = J_crank + m_rot·r² + ½·m_rec·r²
@@ -209,7 +200,7 @@ Model build_model(const Scenario& sc) {
     shaft.first_element = static_cast<int>(m.elements.size());
     if (!spec.distributed_inertia) {
       m.elements.push_back(Element{static_cast<int>(si), shaft.from, shaft.to, shaft.stiffness, 0.0,
-                                   shaft.damping, shaft.loss_factor, 0.0, 1.0});
+                                   shaft.damping, shaft.loss_factor, -1, 0.0, 1.0});
       continue;
     }
     // Consistent-mass FE elements (Tiwari eqs. 105-108); the shaft's relative damping is
@@ -235,8 +226,8 @@ Model build_model(const Scenario& sc) {
         }
         const double flex_next = last ? 1.0 : flex + (1.0 / ke) / total_compliance;
         m.elements.push_back(Element{static_cast<int>(si), previous, next, ke, me,
-                                     shaft.damping * ke / shaft.stiffness, shaft.loss_factor, flex,
-                                     flex_next});
+                                     shaft.damping * ke / shaft.stiffness, shaft.loss_factor,
+                                     static_cast<int>(k), flex, flex_next});
         flex = flex_next;
         previous = next;
       }
@@ -262,8 +253,7 @@ Model build_model(const Scenario& sc) {
     std::vector<std::vector<Link>> links(nd);
     for (std::size_t i = 0; i < m.shafts.size(); ++i) {
       const ShaftData& s = m.shafts[i];
-      if (s.to == kGround)
-        continue;
+      if (s.to == kGround) continue;
       links[static_cast<std::size_t>(s.from)].push_back({s.to, 1.0, false, i});
       links[static_cast<std::size_t>(s.to)].push_back({s.from, 1.0, false, i});
     }
@@ -352,8 +342,7 @@ Model build_model(const Scenario& sc) {
     for (std::size_t i = 0; i < m.stations.size(); ++i) {
       const int root = groups.find(static_cast<int>(i));
       int& d = dof_of_root[static_cast<std::size_t>(root)];
-      if (d < 0)
-        d = m.dof_count++;
+      if (d < 0) d = m.dof_count++;
       Station& st = m.stations[i];
       st.dof = d;
       st.dof_factor = st.speed_factor / m.stations[static_cast<std::size_t>(root)].speed_factor;
@@ -367,21 +356,17 @@ Model build_model(const Scenario& sc) {
   for (std::size_t i = 0; i < m.discs.size(); ++i) {
     const Station& st = m.stations[i];
     const double f2 = st.dof_factor * st.dof_factor;
-    if (m.discs[i].inertia > 0)
-      tm.emplace_back(st.dof, st.dof, f2 * m.discs[i].inertia);
-    if (m.discs[i].damping > 0)
-      tc.emplace_back(st.dof, st.dof, f2 * m.discs[i].damping);
+    if (m.discs[i].inertia > 0) tm.emplace_back(st.dof, st.dof, f2 * m.discs[i].inertia);
+    if (m.discs[i].damping > 0) tc.emplace_back(st.dof, st.dof, f2 * m.discs[i].damping);
   }
   for (const Element& e : m.elements) {
     const Station& sa = m.stations[static_cast<std::size_t>(e.a)];
     const int da = sa.dof;
     const double fa = sa.dof_factor;
     auto add = [&](std::vector<Triplet>& t, double diag, double off) {
-      if (diag == 0.0 && off == 0.0)
-        return;
+      if (diag == 0.0 && off == 0.0) return;
       t.emplace_back(da, da, fa * fa * diag);
-      if (e.b == kGround)
-        return;
+      if (e.b == kGround) return;
       const Station& sb = m.stations[static_cast<std::size_t>(e.b)];
       t.emplace_back(sb.dof, sb.dof, sb.dof_factor * sb.dof_factor * diag);
       t.emplace_back(da, sb.dof, fa * sb.dof_factor * off);
@@ -393,8 +378,7 @@ Model build_model(const Scenario& sc) {
     add(th, e.eta * e.k, -e.eta * e.k);
   }
   const auto n = static_cast<Eigen::Index>(m.dof_count);
-  for (auto* p : {&m.mass, &m.stiffness, &m.damping, &m.hysteretic})
-    p->resize(n, n);
+  for (auto* p : {&m.mass, &m.stiffness, &m.damping, &m.hysteretic}) p->resize(n, n);
   m.mass.setFromTriplets(tm.begin(), tm.end());
   m.stiffness.setFromTriplets(tk.begin(), tk.end());
   m.damping.setFromTriplets(tc.begin(), tc.end());
@@ -424,8 +408,7 @@ Model build_model(const Scenario& sc) {
     }
     std::vector<bool> held(static_cast<std::size_t>(m.dof_count), false);
     for (const Element& e : m.elements) {
-      if (e.k <= 0)
-        continue;
+      if (e.k <= 0) continue;
       const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
       const int db = e.b == kGround ? -1 : m.stations[static_cast<std::size_t>(e.b)].dof;
       if (massless[static_cast<std::size_t>(da)] &&
@@ -458,8 +441,7 @@ Model build_model(const Scenario& sc) {
     DisjointSets elastic(static_cast<std::size_t>(m.dof_count));
     std::vector<bool> grounded(static_cast<std::size_t>(m.dof_count), false);
     for (const Element& e : m.elements) {
-      if (e.k <= 0)
-        continue;
+      if (e.k <= 0) continue;
       const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
       if (e.b == kGround) {
         grounded[static_cast<std::size_t>(da)] = true;
@@ -473,8 +455,7 @@ Model build_model(const Scenario& sc) {
         root_grounded[static_cast<std::size_t>(elastic.find(d))] = true;
     }
     for (int d = 0; d < m.dof_count; ++d) {
-      if (elastic.find(d) == d && !root_grounded[static_cast<std::size_t>(d)])
-        ++m.rigid_body_modes;
+      if (elastic.find(d) == d && !root_grounded[static_cast<std::size_t>(d)]) ++m.rigid_body_modes;
     }
   }
 
@@ -493,8 +474,7 @@ Model build_model(const Scenario& sc) {
     }
     std::vector<std::vector<int>> adj(nd);
     for (const ShaftData& s : m.shafts) {
-      if (s.to == kGround)
-        continue;
+      if (s.to == kGround) continue;
       adj[static_cast<std::size_t>(s.from)].push_back(s.to);
       adj[static_cast<std::size_t>(s.to)].push_back(s.from);
     }

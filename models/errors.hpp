@@ -35,10 +35,9 @@ class NumericalError : public std::runtime_error {
 
 /// Programmer-error check, active in debug builds only (STYLE.md 7).
 #ifndef NDEBUG
-#define TORSIM_ASSERT(cond)                                     \
-  do {                                                          \
-    if (!(cond))                                                \
-      ::torsim::detail::assert_fail(#cond, __FILE__, __LINE__); \
+#define TORSIM_ASSERT(cond)                                                \
+  do {                                                                     \
+    if (!(cond)) ::torsim::detail::assert_fail(#cond, __FILE__, __LINE__); \
   } while (false)
 #else
 #define TORSIM_ASSERT(cond) \

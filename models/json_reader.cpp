@@ -13,20 +13,15 @@ std::string Bound::describe(const char* what) const {
   std::string s = what;
   const bool has_lo = std::isfinite(lo);
   const bool has_hi = std::isfinite(hi);
-  if (has_lo)
-    s += fmt::format(" {} {:g}", lo_open ? ">" : ">=", lo);
-  if (has_lo && has_hi)
-    s += " and";
-  if (has_hi)
-    s += fmt::format(" {} {:g}", hi_open ? "<" : "<=", hi);
+  if (has_lo) s += fmt::format(" {} {:g}", lo_open ? ">" : ">=", lo);
+  if (has_lo && has_hi) s += " and";
+  if (has_hi) s += fmt::format(" {} {:g}", hi_open ? "<" : "<=", hi);
   return s;
 }
 
 bool Bound::contains(double v) const {
-  if (lo_open ? !(v > lo) : !(v >= lo))
-    return false;
-  if (hi_open ? !(v < hi) : !(v <= hi))
-    return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
   return true;
 }
 
@@ -62,8 +57,7 @@ std::string describe(const Json& value) {
       std::string s = value.get<std::string>();
       if (s.size() > 40) {
         std::size_t cut = 37;  // back up to the start of a UTF-8 character
-        while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80)
-          --cut;
+        while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
         s = s.substr(0, cut) + "...";
       }
       std::string out = "\"";
@@ -150,8 +144,7 @@ class PathTracker {
     std::string p;
     for (const Frame& f : frames_) {
       if (f.is_array) {
-        if (f.count > 0)
-          p = child_path(p, f.count - 1);
+        if (f.count > 0) p = child_path(p, f.count - 1);
       } else if (!f.keys.empty()) {
         p = child_path(p, f.key);
       }
@@ -168,8 +161,7 @@ class PathTracker {
   };
 
   void enter_value() {
-    if (!frames_.empty() && frames_.back().is_array)
-      ++frames_.back().count;
+    if (!frames_.empty() && frames_.back().is_array) ++frames_.back().count;
   }
   void check_depth(int depth) const {
     if (depth >= kMaxDepth) {
@@ -196,15 +188,13 @@ Json parse_strict(const std::string& text, const std::string& file) {
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line L, column C: ...".
     std::string what = e.what();
     const auto pos = what.find("] ");
-    if (pos != std::string::npos)
-      what = what.substr(pos + 2);
+    if (pos != std::string::npos) what = what.substr(pos + 2);
     throw InputError(file, tracker.path(), "valid JSON (RFC 8259, UTF-8)", what);
   } catch (const Json::out_of_range& e) {
     // A number beyond the range of a double ("1e999"): nlohmann refuses to store it.
     std::string what = e.what();
     const auto pos = what.find("] ");
-    if (pos != std::string::npos)
-      what = what.substr(pos + 2);
+    if (pos != std::string::npos) what = what.substr(pos + 2);
     throw InputError(file, tracker.path(), "a finite number", what);
   }
 }
@@ -214,35 +204,28 @@ void Value::fail(const std::string& expected, const std::string& hint) const {
 }
 
 double Value::number(const Bound& bound) const {
-  if (!j_->is_number())
-    fail(bound.describe());
+  if (!j_->is_number()) fail(bound.describe());
   const double v = j_->get<double>();
-  if (!std::isfinite(v))
-    fail(bound.describe("a finite number"));
-  if (!bound.contains(v))
-    fail(bound.describe());
+  if (!std::isfinite(v)) fail(bound.describe("a finite number"));
+  if (!bound.contains(v)) fail(bound.describe());
   return v;
 }
 
 int Value::integer(int lo, int hi) const {
   const std::string expected = fmt::format("a whole number from {} to {}", lo, hi);
-  if (!j_->is_number())
-    fail(expected);
+  if (!j_->is_number()) fail(expected);
   const double v = j_->get<double>();
-  if (!std::isfinite(v) || v != std::floor(v) || v < lo || v > hi)
-    fail(expected);
+  if (!std::isfinite(v) || v != std::floor(v) || v < lo || v > hi) fail(expected);
   return static_cast<int>(v);
 }
 
 std::string Value::string() const {
-  if (!j_->is_string() || j_->get_ref<const std::string&>().empty())
-    fail("a non-empty string");
+  if (!j_->is_string() || j_->get_ref<const std::string&>().empty()) fail("a non-empty string");
   return j_->get<std::string>();
 }
 
 bool Value::boolean() const {
-  if (!j_->is_boolean())
-    fail("true or false");
+  if (!j_->is_boolean()) fail("true or false");
   return j_->get<bool>();
 }
 
@@ -261,19 +244,16 @@ std::vector<Value> Value::array(std::size_t min_size) const {
 
 std::vector<double> Value::number_array(const Bound& bound, std::size_t min_size) const {
   std::vector<double> out;
-  for (const Value& v : array(min_size))
-    out.push_back(v.number(bound));
+  for (const Value& v : array(min_size)) out.push_back(v.number(bound));
   return out;
 }
 
 Object::Object(const Value& v) : self_(v) {
-  if (!v.json().is_object())
-    v.fail("an object");
+  if (!v.json().is_object()) v.fail("an object");
 }
 
 Object::Object(const Value& v, std::initializer_list<const char*> allowed) : Object(v) {
-  for (const char* k : allowed)
-    known_.insert(k);
+  for (const char* k : allowed) known_.insert(k);
   finish();
 }
 
@@ -292,8 +272,7 @@ Value Object::required(const std::string& key) const {
 
 std::optional<Value> Object::optional(const std::string& key) const {
   known_.insert(key);
-  if (!has(key))
-    return std::nullopt;
+  if (!has(key)) return std::nullopt;
   return Value(self_.json().at(key), child_path(self_.path(), key), self_.file());
 }
 
@@ -308,8 +287,7 @@ double Object::number_or(const std::string& key, double fallback, const Bound& b
 
 std::optional<double> Object::optional_number(const std::string& key, const Bound& bound) const {
   const auto v = optional(key);
-  if (!v)
-    return std::nullopt;
+  if (!v) return std::nullopt;
   return v->number(bound);
 }
 
@@ -319,10 +297,8 @@ std::string Object::string(const std::string& key) const {
 
 std::string Object::string_or(const std::string& key, const std::string& fallback) const {
   const auto v = optional(key);
-  if (!v)
-    return fallback;
-  if (!v->json().is_string())
-    v->fail("a string");
+  if (!v) return fallback;
+  if (!v->json().is_string()) v->fail("a string");
   return v->json().get<std::string>();
 }
 
@@ -340,8 +316,7 @@ void Object::finish() const {
   for (const auto& item : self_.json().items()) {
     if (known_.count(item.key()) == 0) {
       std::string list;
-      for (const std::string& k : known_)
-        list += (list.empty() ? "" : ", ") + k;
+      for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
       throw InputError(self_.file(), child_path(self_.path(), item.key()),
                        fmt::format("one of the keys {}", list),
                        fmt::format("unknown key \"{}\"", item.key()));

@@ -82,6 +82,7 @@ struct Element {
   double m = 0;       ///< consistent-mass coefficient ρ·I_p·l/6 [kg·m²]
   double c = 0;       ///< [N·m·s/rad]
   double eta = 0;     ///< [-]
+  int section = -1;   ///< FE element: index of its section in the shaft; -1: the whole shaft.
   double flex_a = 0;  ///< cumulative flexibility fraction of the shaft at end a, in [0, 1].
   double flex_b = 1;  ///< ... at end b.
 };

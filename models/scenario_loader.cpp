@@ -30,8 +30,7 @@ struct IdTable {
   std::map<std::string, std::pair<IdKind, std::string>> ids;  // id -> kind, path of definition
 
   void add(const Value& v, const std::string& id, IdKind kind) {
-    if (id == kGroundId)
-      v.fail("an id other than \"ground\" (reserved for the fixed end)");
+    if (id == kGroundId) v.fail("an id other than \"ground\" (reserved for the fixed end)");
     const auto [it, inserted] = ids.emplace(id, std::make_pair(kind, v.path()));
     if (!inserted) {
       v.fail("an id unique across discs, shafts and gears",
@@ -44,13 +43,10 @@ struct IdTable {
   }
   /// Reads a string that must name an existing id of the given kind.
   std::string reference(const Value& v, IdKind kind, bool allow_ground = false) const {
-    if (!v.json().is_string())
-      v.fail(expected(kind, allow_ground));
+    if (!v.json().is_string()) v.fail(expected(kind, allow_ground));
     const std::string id = v.json().get<std::string>();
-    if (allow_ground && id == kGroundId)
-      return id;
-    if (!is(id, kind))
-      v.fail(expected(kind, allow_ground), hint_for(id, kind));
+    if (allow_ground && id == kGroundId) return id;
+    if (!is(id, kind)) v.fail(expected(kind, allow_ground), hint_for(id, kind));
     return id;
   }
   static std::string expected(IdKind kind, bool allow_ground) {
@@ -61,8 +57,7 @@ struct IdTable {
   }
   std::string hint_for(const std::string& id, IdKind kind) const {
     const auto it = ids.find(id);
-    if (it == ids.end())
-      return "no disc, shaft or gear has this id";
+    if (it == ids.end()) return "no disc, shaft or gear has this id";
     (void)kind;
     const char* actual = it->second.first == IdKind::kDisc    ? "disc"
                          : it->second.first == IdKind::kShaft ? "shaft"
@@ -154,11 +149,9 @@ ShaftSpec read_shaft(const Value& v, IdTable& ids) {
   }
   s.stiffness = o.optional_number("stiffness", json::non_negative());
   if (const auto sections = o.optional("sections")) {
-    for (const Value& sv : sections->array(1))
-      s.sections.push_back(read_section(sv));
+    for (const Value& sv : sections->array(1)) s.sections.push_back(read_section(sv));
   }
-  if (const auto ct = o.optional("crank_throw"))
-    s.crank_throw = read_crank_throw(*ct);
+  if (const auto ct = o.optional("crank_throw")) s.crank_throw = read_crank_throw(*ct);
 
   s.damping = o.number_or("damping", 0.0, json::non_negative());
   s.loss_factor = o.number_or("loss_factor", 0.0, json::non_negative());
@@ -169,8 +162,7 @@ ShaftSpec read_shaft(const Value& v, IdTable& ids) {
   }
   const bool geometric = !s.sections.empty() || s.crank_throw.has_value();
   if (const auto g = o.optional("shear_modulus")) {
-    if (!geometric)
-      g->fail("no shear_modulus (it is used only with sections or crank_throw)");
+    if (!geometric) g->fail("no shear_modulus (it is used only with sections or crank_throw)");
     s.shear_modulus = g->number(json::positive());
   }
   s.distributed_inertia = o.boolean_or("distributed_inertia", false);
@@ -179,15 +171,13 @@ ShaftSpec read_shaft(const Value& v, IdTable& ids) {
                "distributed inertia is computed from the sections and the density");
   }
   if (const auto d = o.optional("density")) {
-    if (!s.distributed_inertia)
-      d->fail("no density (it is used only with distributed_inertia)");
+    if (!s.distributed_inertia) d->fail("no density (it is used only with distributed_inertia)");
     s.density = d->number(json::positive());
   }
   if (s.distributed_inertia)
     s.elements = static_cast<int>(s.sections.size());  // default: one per section
   if (const auto e = o.optional("elements")) {
-    if (!s.distributed_inertia)
-      e->fail("no elements (used only with distributed_inertia)");
+    if (!s.distributed_inertia) e->fail("no elements (used only with distributed_inertia)");
     s.elements = e->integer(1, 100000);
     if (s.elements < static_cast<int>(s.sections.size())) {
       e->fail(fmt::format("at least one element per section ({})", s.sections.size()));
@@ -231,10 +221,8 @@ PeakPressureTable read_peak_table(const Value& v) {
           .fail(fmt::format("a speed > {:g} (speeds strictly ascending)", t.speed[i - 1]));
     }
   }
-  for (double& s : t.speed)
-    s = units::rpm_to_rad_per_s(s);
-  for (double& p : t.peak_pressure)
-    p *= units::kBarToPa;
+  for (double& s : t.speed) s = units::rpm_to_rad_per_s(s);
+  for (double& p : t.peak_pressure) p *= units::kBarToPa;
   o.finish();
   return t;
 }
@@ -264,10 +252,8 @@ GasPressureTrace read_gas_pressure(const Value& v, double cycle_deg) {
   }
   g.firing_tdc =
       o.number_or("firing_tdc_deg", 360.0, json::closed(0.0, cycle_deg)) * units::kDegToRad;
-  for (double x : a)
-    g.crank_angle.push_back(x * units::kDegToRad);
-  for (double x : p)
-    g.pressure.push_back(x * units::kBarToPa);
+  for (double x : a) g.crank_angle.push_back(x * units::kDegToRad);
+  for (double x : p) g.pressure.push_back(x * units::kBarToPa);
   if (const auto t = o.optional("peak_pressure_bar_vs_speed")) {
     g.peak_pressure_vs_speed = read_peak_table(*t);
   }
@@ -294,8 +280,7 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
   std::set<std::string> seen;
   for (const Value& t : throws.array(1)) {
     const std::string id = ids.reference(t, IdKind::kDisc);
-    if (!seen.insert(id).second)
-      t.fail("a disc not already listed as a throw");
+    if (!seen.insert(id).second) t.fail("a disc not already listed as a throw");
     e.throws.push_back(id);
   }
   const std::size_t z = e.throws.size();
@@ -314,8 +299,7 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
     std::set<int> used;
     for (const Value& item : items) {
       const int c = item.integer(1, static_cast<int>(z));
-      if (!used.insert(c).second)
-        item.fail("a cylinder number not already in the firing order");
+      if (!used.insert(c).second) item.fail("a cylinder number not already in the firing order");
       e.firing_order.push_back(c);
     }
     if (e.firing_order.front() != 1) {
@@ -335,8 +319,7 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
     for (const Value& item : items) {
       e.firing_angles.push_back(item.number(json::half_open(0.0, cycle_deg)) * units::kDegToRad);
     }
-    if (e.firing_angles.front() != 0.0)
-      items.front().fail("0 (angles are after cylinder 1)");
+    if (e.firing_angles.front() != 0.0) items.front().fail("0 (angles are after cylinder 1)");
   }
 
   e.bore = o.number("bore_mm", json::positive()) * kMm;
@@ -349,8 +332,7 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
   e.reciprocating_mass = o.number_or("reciprocating_mass", 0.0, json::non_negative());
   e.crank_inertia = o.optional_number("crank_inertia", json::non_negative());
   if (const auto rm = o.optional("rotating_mass")) {
-    if (!e.crank_inertia)
-      rm->fail("no rotating_mass (it is used only with crank_inertia)");
+    if (!e.crank_inertia) rm->fail("no rotating_mass (it is used only with crank_inertia)");
     e.rotating_mass = rm->number(json::non_negative());
   }
   e.crankcase_pressure =
@@ -363,8 +345,7 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
                      "exactly one of \"gas_pressure\" or \"tangential_harmonics\"",
                      has_trace ? std::string("both") : std::string("neither"));
   }
-  if (has_trace)
-    e.gas_pressure = read_gas_pressure(o.required("gas_pressure"), cycle_deg);
+  if (has_trace) e.gas_pressure = read_gas_pressure(o.required("gas_pressure"), cycle_deg);
   if (has_harmonics) {
     std::set<double> orders;
     for (const Value& h : o.required("tangential_harmonics").array(1)) {
@@ -379,10 +360,8 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
                        : "a whole order (two-stroke)");
       }
       th.order = std::round(th.order / step) * step;
-      if (th.order <= 0.0)
-        order.fail(fmt::format("an order >= {:g}", step));
-      if (!orders.insert(th.order).second)
-        order.fail("an order not already listed");
+      if (th.order <= 0.0) order.fail(fmt::format("an order >= {:g}", step));
+      if (!orders.insert(th.order).second) order.fail("an order not already listed");
       th.amplitude = ho.number("amplitude_bar", json::non_negative()) * units::kBarToPa;
       th.phase = ho.number_or("phase_deg", 0.0, json::any_number()) * units::kDegToRad;
       ho.finish();
@@ -393,8 +372,7 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
     std::set<int> used;
     for (const Value& item : mf->array()) {
       const int c = item.integer(1, static_cast<int>(z));
-      if (!used.insert(c).second)
-        item.fail("a cylinder number not already listed");
+      if (!used.insert(c).second) item.fail("a cylinder number not already listed");
       e.misfire.push_back(c);
     }
   }
@@ -435,8 +413,7 @@ OperatingSpec read_operating(const Value& v, const IdTable& ids) {
   OperatingSpec op;
   if (const auto r = o.optional("reference_disc"))
     op.reference_disc = ids.reference(*r, IdKind::kDisc);
-  if (const auto l = o.optional("load_disc"))
-    op.load_disc = ids.reference(*l, IdKind::kDisc);
+  if (const auto l = o.optional("load_disc")) op.load_disc = ids.reference(*l, IdKind::kDisc);
   const double lo = o.number("speed_min_rpm", json::positive());
   const Value hi_v = o.required("speed_max_rpm");
   const double hi = hi_v.number(Bound{lo, true});
@@ -454,8 +431,7 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
   // Map-like objects: each key is an element id.
   auto each = [&](const char* key, IdKind kind, auto&& read) {
     const auto m = o.optional(key);
-    if (!m)
-      return;
+    if (!m) return;
     const Object mo(*m);
     for (const auto& item : m->json().items()) {
       const Value entry = mo.required(item.key());
@@ -482,8 +458,7 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
           kinds == 0 ? std::string("none of them") : fmt::format("{} of them", kinds));
     }
     if (so.has("rule")) {
-      if (so.string("rule") != "iacs-m68")
-        so.fail_key("rule", "\"iacs-m68\"");
+      if (so.string("rule") != "iacs-m68") so.fail_key("rule", "\"iacs-m68\"");
       l.rule = ShaftRule::kIacsM68;
       l.tensile_strength = so.number("tensile_strength_mpa", json::positive()) * units::kMpaToPa;
       l.ck = so.number_or("ck", 1.0, Bound{0.0, true, 1.0, false});
@@ -493,8 +468,7 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
         so.fail_key(key, fmt::format("no {} without \"rule\"", key));
     }
     l.allowable_stress = so.optional_number("allowable_stress_mpa", json::positive());
-    if (l.allowable_stress)
-      *l.allowable_stress *= units::kMpaToPa;
+    if (l.allowable_stress) *l.allowable_stress *= units::kMpaToPa;
     l.allowable_torque = so.optional_number("allowable_torque_nm", json::positive());
     // Diameter for the nominal stress: given here, or the smallest section of the shaft.
     if (const auto d = so.optional("diameter_mm")) {
@@ -523,8 +497,7 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
     l.tkw = co.optional_number("tkw_nm", json::positive());
     l.pkw = co.optional_number("pkw_w", json::positive());
     l.tkmax = co.optional_number("tkmax_nm", json::positive());
-    if (!l.tkw && !l.pkw && !l.tkmax)
-      e.fail("at least one of tkw_nm, pkw_w, tkmax_nm");
+    if (!l.tkw && !l.pkw && !l.tkmax) e.fail("at least one of tkw_nm, pkw_w, tkmax_nm");
     co.finish();
     lim.couplings.emplace(id, l);
   });
@@ -539,11 +512,9 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
     const Object dob(e, {"max_cyclic_irregularity", "pole_pairs", "max_electrical_deg"});
     DiscLimit l;
     l.max_cyclic_irregularity = dob.optional_number("max_cyclic_irregularity", json::positive());
-    if (const auto p = dob.optional("pole_pairs"))
-      l.pole_pairs = p->integer(1, 1000);
+    if (const auto p = dob.optional("pole_pairs")) l.pole_pairs = p->integer(1, 1000);
     if (const auto a = dob.optional("max_electrical_deg")) {
-      if (!l.pole_pairs)
-        a->fail("no max_electrical_deg without pole_pairs");
+      if (!l.pole_pairs) a->fail("no max_electrical_deg without pole_pairs");
       l.max_electrical_angle = a->number(json::positive()) * units::kDegToRad;
     }
     if (!l.max_cyclic_irregularity && !l.max_electrical_angle) {
@@ -589,19 +560,16 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   sc.description = o.string_or("description", "");
 
   IdTable ids;
-  for (const Value& d : o.required("discs").array(1))
-    sc.discs.push_back(read_disc(d, ids));
+  for (const Value& d : o.required("discs").array(1)) sc.discs.push_back(read_disc(d, ids));
   std::vector<Value> shaft_values;
   if (const auto shafts = o.optional("shafts")) {
     shaft_values = shafts->array();
-    for (const Value& s : shaft_values)
-      sc.shafts.push_back(read_shaft(s, ids));
+    for (const Value& s : shaft_values) sc.shafts.push_back(read_shaft(s, ids));
   }
   std::vector<Value> gear_values;
   if (const auto gears = o.optional("gears")) {
     gear_values = gears->array();
-    for (const Value& g : gear_values)
-      sc.gears.push_back(read_gear(g, ids));
+    for (const Value& g : gear_values) sc.gears.push_back(read_gear(g, ids));
   }
   // References between elements, now that all ids are known.
   for (std::size_t i = 0; i < sc.shafts.size(); ++i) {
@@ -615,14 +583,12 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     const Object go(gear_values[i]);
     sc.gears[i].from = ids.reference(go.required("from"), IdKind::kDisc);
     sc.gears[i].to = ids.reference(go.required("to"), IdKind::kDisc);
-    if (sc.gears[i].from == sc.gears[i].to)
-      go.fail_key("to", "a disc other than \"from\"");
+    if (sc.gears[i].from == sc.gears[i].to) go.fail_key("to", "a disc other than \"from\"");
   }
 
   sc.modal_damping_ratio = o.number_or("modal_damping_ratio", 0.0, json::half_open(0.0, 1.0));
 
-  if (const auto e = o.optional("engine"))
-    sc.engine = read_engine(*e, ids);
+  if (const auto e = o.optional("engine")) sc.engine = read_engine(*e, ids);
   // Throw inertias: either every disc gives "inertia", or engine.crank_inertia derives the throws'.
   for (std::size_t i = 0; i < sc.discs.size(); ++i) {
     const DiscSpec& d = sc.discs[i];
@@ -643,27 +609,21 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   }
 
   if (const auto x = o.optional("excitations")) {
-    for (const Value& item : x->array())
-      sc.excitations.push_back(read_excitation(item, ids));
+    for (const Value& item : x->array()) sc.excitations.push_back(read_excitation(item, ids));
   }
-  if (const auto op = o.optional("operating"))
-    sc.operating = read_operating(*op, ids);
-  if (const auto lim = o.optional("limits"))
-    sc.limits = read_limits(*lim, sc, ids);
-  if (const auto an = o.optional("analyses"))
-    sc.analyses = read_analyses(*an);
+  if (const auto op = o.optional("operating")) sc.operating = read_operating(*op, ids);
+  if (const auto lim = o.optional("limits")) sc.limits = read_limits(*lim, sc, ids);
+  if (const auto an = o.optional("analyses")) sc.analyses = read_analyses(*an);
   o.finish();
   return sc;
 }
 
 Scenario load_scenario(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw InputError(path, "/", "a readable scenario file", "none (cannot open it)");
+  if (!in) throw InputError(path, "/", "a readable scenario file", "none (cannot open it)");
   in.seekg(0, std::ios::end);
   const auto size = static_cast<std::streamoff>(in.tellg());
-  if (size < 0)
-    throw InputError(path, "/", "a readable scenario file", "an unreadable file");
+  if (size < 0) throw InputError(path, "/", "a readable scenario file", "an unreadable file");
   if (static_cast<std::size_t>(size) > kMaxScenarioBytes) {
     throw InputError(path, "/",
                      fmt::format("a scenario file of at most {} MiB", kMaxScenarioBytes >> 20),
@@ -672,8 +632,7 @@ Scenario load_scenario(const std::string& path) {
   in.seekg(0, std::ios::beg);
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), size);
-  if (!in)
-    throw InputError(path, "/", "a readable scenario file", "a read error");
+  if (!in) throw InputError(path, "/", "a readable scenario file", "a read error");
   return parse_scenario(text, path);
 }
 

@@ -22,8 +22,7 @@ double section_stiffness(const ShaftSection& s, double shear_modulus) {
 
 double series_stiffness(const std::vector<ShaftSection>& sections, double shear_modulus) {
   double compliance = 0.0;
-  for (const ShaftSection& s : sections)
-    compliance += 1.0 / section_stiffness(s, shear_modulus);
+  for (const ShaftSection& s : sections) compliance += 1.0 / section_stiffness(s, shear_modulus);
   return 1.0 / compliance;
 }
 

@@ -21,8 +21,7 @@ std::optional<TreeStructure> TreeStructure::build(const Model& model, Pattern pa
     for (int col = 0; col < a->outerSize(); ++col) {
       for (Eigen::SparseMatrix<double>::InnerIterator it(*a, col); it; ++it) {
         const auto row = static_cast<int>(it.row());
-        if (row != col)
-          adj[static_cast<std::size_t>(row)].insert(col);
+        if (row != col) adj[static_cast<std::size_t>(row)].insert(col);
       }
     }
   }
@@ -39,18 +38,15 @@ std::optional<TreeStructure> TreeStructure::build(const Model& model, Pattern pa
       queue.pop_front();
       bfs.push_back(v);
       for (int w : adj[static_cast<std::size_t>(v)]) {
-        if (w == t.parent_[static_cast<std::size_t>(v)])
-          continue;
+        if (w == t.parent_[static_cast<std::size_t>(v)]) continue;
         if (seen[static_cast<std::size_t>(w)]) {
           if (loop_shaft) {
             *loop_shaft = -1;
             for (const Element& e : model.elements) {
-              if (e.b == kGround || *loop_shaft >= 0)
-                continue;
+              if (e.b == kGround || *loop_shaft >= 0) continue;
               const int da = model.stations[static_cast<std::size_t>(e.a)].dof;
               const int db = model.stations[static_cast<std::size_t>(e.b)].dof;
-              if ((da == v && db == w) || (da == w && db == v))
-                *loop_shaft = e.shaft;
+              if ((da == v && db == w) || (da == w && db == v)) *loop_shaft = e.shaft;
             }
           }
           return false;
@@ -63,11 +59,9 @@ std::optional<TreeStructure> TreeStructure::build(const Model& model, Pattern pa
     return true;
   };
   const int first = model.stations[static_cast<std::size_t>(model.reference_disc)].dof;
-  if (!start(first))
-    return std::nullopt;
+  if (!start(first)) return std::nullopt;
   for (std::size_t v = 0; v < n; ++v) {
-    if (!seen[v] && !start(static_cast<int>(v)))
-      return std::nullopt;
+    if (!seen[v] && !start(static_cast<int>(v))) return std::nullopt;
   }
   t.order_.assign(bfs.rbegin(), bfs.rend());
   return t;
@@ -75,8 +69,7 @@ std::optional<TreeStructure> TreeStructure::build(const Model& model, Pattern pa
 
 Eigen::VectorXd TreeStructure::diagonal(const Eigen::SparseMatrix<double>& a) const {
   Eigen::VectorXd d(size());
-  for (int v = 0; v < size(); ++v)
-    d[v] = a.coeff(v, v);
+  for (int v = 0; v < size(); ++v) d[v] = a.coeff(v, v);
   return d;
 }
 
@@ -84,8 +77,7 @@ Eigen::VectorXd TreeStructure::to_parent(const Eigen::SparseMatrix<double>& a) c
   Eigen::VectorXd e = Eigen::VectorXd::Zero(size());
   for (int v = 0; v < size(); ++v) {
     const int p = parent(v);
-    if (p >= 0)
-      e[v] = a.coeff(v, p);
+    if (p >= 0) e[v] = a.coeff(v, p);
   }
   return e;
 }

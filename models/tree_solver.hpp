@@ -75,16 +75,17 @@ class TreeLdl {
       size = std::max({size, std::abs(diagonal[v]), std::abs(to_parent[v])});
     }
     const Scalar tiny(kTiny * (size > 0 ? size : 1.0));
+    replaced_ = false;
     int negative = 0;
     for (int v : t.order()) {
       Scalar& d = pivot_[v];
-      if (d == Scalar(0))
+      if (d == Scalar(0)) {
         d = tiny;
-      if (std::real(d) < 0)
-        ++negative;
+        replaced_ = true;
+      }
+      if (std::real(d) < 0) ++negative;
       const int p = t.parent(v);
-      if (p >= 0)
-        pivot_[p] -= coupling_[v] * coupling_[v] / d;
+      if (p >= 0) pivot_[p] -= coupling_[v] * coupling_[v] / d;
     }
     return negative;
   }
@@ -95,8 +96,7 @@ class TreeLdl {
     const std::vector<int>& order = t.order();
     for (int v : order) {
       const int p = t.parent(v);
-      if (p >= 0)
-        b[p] -= coupling_[v] / pivot_[v] * b[v];
+      if (p >= 0) b[p] -= coupling_[v] / pivot_[v] * b[v];
     }
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
       const int v = *it;
@@ -106,10 +106,13 @@ class TreeLdl {
   }
 
   const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& pivots() const { return pivot_; }
+  /// True when the last factor() met an exactly singular pivot (the matrix is singular).
+  bool replaced_zero_pivot() const { return replaced_; }
 
  private:
   static constexpr double kTiny = 1e-14;
   const TreeStructure* tree_;
+  bool replaced_ = false;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> pivot_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> coupling_;
 };

@@ -27,12 +27,10 @@ CommandResult run(const std::string& args) {
   const std::string cmd = testing::torsim_exe() + " " + args + " 2>" + err_file;
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");
-  if (!p)
-    return r;
+  if (!p) return r;
   char buf[4096];
   std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0)
-    r.out.append(buf, n);
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = testing::read_file(err_file);

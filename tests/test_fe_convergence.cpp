@@ -212,8 +212,7 @@ TEST(FeConvergence, UniformShaftConvergesAtOrderTwoFromAbove) {
         for (std::size_t r = 0; r < kModes; ++r) {
           EXPECT_LT(error[i + 1][r], error[i][r])
               << "mode " << r + 1 << ": n = " << meshes[i] << " → " << meshes[i + 1];
-          if (meshes[i] < kAsymptoticFrom)
-            continue;
+          if (meshes[i] < kAsymptoticFrom) continue;
           const double order = std::log2(error[i][r] / error[i + 1][r]);
           EXPECT_GE(order, kOrderMin) << "mode " << r + 1 << ", n = " << meshes[i];
           EXPECT_LE(order, kOrderMax) << "mode " << r + 1 << ", n = " << meshes[i];
@@ -313,8 +312,7 @@ TEST(FeConvergence, SteppedHollowShaftStiffnessAndHeavyDiscLimit) {
       const double drop = 1.0 - r.modes[1].omega / w_lumped;
       EXPECT_GT(drop, 0.0);
       EXPECT_LE(drop, 0.5 * shaft_inertia / std::min(j1, j2));
-      if (method == ModesMethod::kEigen)
-        drops.push_back(drop);
+      if (method == ModesMethod::kEigen) drops.push_back(drop);
     }
   }
   ASSERT_EQ(drops.size(), 3u);

@@ -116,8 +116,7 @@ TEST(ModesClosedForm, RepeatedFrequenciesOfASymmetricStar) {
   // (reversed sense) forms a fourth, heavier arm (J = 3), which moves only in the other modes.
   const ModesResult h = modes(m, ModesMethod::kHolzer);
   int at_double = 0;
-  for (const Mode& mode : h.modes)
-    at_double += std::abs(mode.omega / 1000.0 - 1.0) < 1e-9 ? 1 : 0;
+  for (const Mode& mode : h.modes) at_double += std::abs(mode.omega / 1000.0 - 1.0) < 1e-9 ? 1 : 0;
   EXPECT_EQ(at_double, 2) << "sqrt(k/J) = 1000 rad/s must appear twice";
   expect_methods_agree(m);
 }

@@ -91,8 +91,7 @@ std::string edited(const std::string& text, const std::function<void(Json&)>& ch
 // Checks.
 
 ::testing::AssertionResult contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos)
-    return ::testing::AssertionSuccess();
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
   return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
 }
 
@@ -258,8 +257,7 @@ TEST(BadInputJson, NestingDeeperThan64Levels) {
   // Root object + 64 arrays = 65 levels; json_reader.hpp kMaxDepth = 64. The path is that of
   // the 65th level: /description followed by 63 array indices 0.
   std::string path = "/description";
-  for (int i = 0; i < 63; ++i)
-    path += "/0";
+  for (int i = 0; i < 63; ++i) path += "/0";
   expect_rejected(nested_description(64), path, "at most 64 levels of nesting", "deeper nesting");
 }
 
@@ -1198,8 +1196,7 @@ TEST(BadInputEngine, NonThrowWithoutInertiaWithCrankInertia) {
   expect_rejected(edited(kEngine,
                          [](Json& j) {
                            j["engine"]["crank_inertia"] = 0.6;
-                           for (int i = 0; i < 4; ++i)
-                             j["discs"][i].erase("inertia");
+                           for (int i = 0; i < 4; ++i) j["discs"][i].erase("inertia");
                          }),
                   "/discs/3/inertia", R"(the required key "inertia")", "nothing");
 }
@@ -1286,8 +1283,7 @@ TEST(BadInputFile, FoundTextIsValidUtf8) {
   // A shaft end naming a long id of "é" (2 bytes each) that does not exist: the found part
   // quotes it shortened, and must still be text (valid UTF-8, so nlohmann can dump it).
   std::string id;
-  for (int i = 0; i < 30; ++i)
-    id += "\xC3\xA9";
+  for (int i = 0; i < 30; ++i) id += "\xC3\xA9";
   try {
     ts::scenario_from_json(edited(two_disc(), [&](Json& j) { j["shafts"][0]["to"] = id; }));
     ADD_FAILURE() << "no InputError was thrown";

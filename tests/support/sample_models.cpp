@@ -46,8 +46,7 @@ std::string uniform_chain(int n, double j, double k, bool grounded) {
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in)
-    throw std::runtime_error("cannot read " + path);
+  if (!in) throw std::runtime_error("cannot read " + path);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();

@@ -1,0 +1,281 @@
+#include "engine/forced.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include <fmt/format.h>
+#include <Eigen/LU>
+#include <Eigen/SparseLU>
+
+#include "engine/modes.hpp"
+#include "engine/synthesis.hpp"
+#include "models/errors.hpp"
+#include "models/tree_solver.hpp"
+#include "models/units.hpp"
+
+namespace torsim::engine {
+
+using models::Model;
+using Complex = std::complex<double>;
+
+double section_modulus(const models::ShaftSection& s) {
+  const double d4 = std::pow(s.outer_diameter, 4) - std::pow(s.inner_diameter, 4);
+  return units::kPi * d4 / (16.0 * s.outer_diameter);
+}
+
+namespace {
+
+/// Solves Z(ω) Θ = F for the reduced model, with the fastest method the structure allows.
+class DynamicSolver {
+ public:
+  explicit DynamicSolver(const Model& model) : model_(model) {
+    if (model.modal_damping_ratio > 0) {
+      // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes, Φ mass-normalised (CONTRACT.md).
+      const ModalBasis basis = compute_modal_basis(model);
+      const Eigen::MatrixXd m = Eigen::MatrixXd(model.mass);
+      Eigen::MatrixXd mphi = m * basis.vectors;
+      Eigen::VectorXd weights = Eigen::VectorXd::Zero(basis.omega_squared.size());
+      for (Eigen::Index i = model.rigid_body_modes; i < weights.size(); ++i) {
+        weights[i] =
+            2.0 * model.modal_damping_ratio * std::sqrt(std::max(0.0, basis.omega_squared[i]));
+      }
+      modal_ = mphi * weights.asDiagonal() * mphi.transpose();
+      k_ = Eigen::MatrixXd(model.stiffness);
+      h_ = Eigen::MatrixXd(model.hysteretic);
+      c_ = Eigen::MatrixXd(model.damping) + *modal_;
+      m_ = m;
+      return;
+    }
+    tree_ = models::TreeStructure::build(model, models::TreeStructure::Pattern::kDamped);
+    if (tree_) {
+      ldl_ = std::make_unique<models::TreeLdl<Complex>>(*tree_);
+      kd_ = tree_->diagonal(model.stiffness);
+      hd_ = tree_->diagonal(model.hysteretic);
+      cd_ = tree_->diagonal(model.damping);
+      md_ = tree_->diagonal(model.mass);
+      ke_ = tree_->to_parent(model.stiffness);
+      he_ = tree_->to_parent(model.hysteretic);
+      ce_ = tree_->to_parent(model.damping);
+      me_ = tree_->to_parent(model.mass);
+      diag_.resize(model.dof_count);
+      off_.resize(model.dof_count);
+    } else {
+      pattern_ = Eigen::SparseMatrix<Complex>(
+          model.stiffness.cast<Complex>() + model.mass.cast<Complex>() +
+          model.damping.cast<Complex>() + model.hysteretic.cast<Complex>());
+      sparse_.analyzePattern(pattern_);
+    }
+  }
+
+  /// Solves in place; returns false when Z(ω) is singular.
+  bool solve(double omega, Eigen::VectorXcd& rhs) {
+    const Complex i(0.0, 1.0);
+    if (modal_) {
+      const Eigen::MatrixXcd z = k_.cast<Complex>() + i * h_.cast<Complex>() +
+                                 (i * omega) * c_.cast<Complex>() -
+                                 Complex(omega * omega) * m_.cast<Complex>();
+      const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(z);
+      rhs = lu.solve(rhs).eval();
+      return rhs.allFinite();
+    }
+    if (tree_) {
+      const double w2 = omega * omega;
+      for (Eigen::Index v = 0; v < diag_.size(); ++v) {
+        diag_[v] = Complex(kd_[v] - w2 * md_[v], hd_[v] + omega * cd_[v]);
+        off_[v] = Complex(ke_[v] - w2 * me_[v], he_[v] + omega * ce_[v]);
+      }
+      ldl_->factor(diag_, off_);
+      if (ldl_->replaced_zero_pivot()) return false;
+      ldl_->solve(rhs);
+      return rhs.allFinite();
+    }
+    Eigen::SparseMatrix<Complex> z = model_.stiffness.cast<Complex>() +
+                                     i * model_.hysteretic.cast<Complex>() +
+                                     (i * omega) * model_.damping.cast<Complex>() -
+                                     Complex(omega * omega) * model_.mass.cast<Complex>();
+    z.makeCompressed();
+    sparse_.factorize(z);
+    if (sparse_.info() != Eigen::Success) return false;
+    rhs = sparse_.solve(rhs).eval();
+    return rhs.allFinite();
+  }
+
+  /// ½·ω²·Θᴴ C_modal Θ: power dissipated by the modal damping [W].
+  double modal_power(double omega, const Eigen::VectorXcd& theta) const {
+    if (!modal_) return 0.0;
+    return 0.5 * omega * omega * (theta.adjoint() * (*modal_) * theta)(0, 0).real();
+  }
+
+ private:
+  const Model& model_;
+  std::optional<Eigen::MatrixXd> modal_;
+  Eigen::MatrixXd k_, h_, c_, m_;
+  std::optional<models::TreeStructure> tree_;
+  std::unique_ptr<models::TreeLdl<Complex>> ldl_;
+  Eigen::VectorXd kd_, hd_, cd_, md_, ke_, he_, ce_, me_;
+  Eigen::VectorXcd diag_, off_;
+  Eigen::SparseMatrix<Complex> pattern_;
+  Eigen::SparseLU<Eigen::SparseMatrix<Complex>> sparse_;
+};
+
+}  // namespace
+
+ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
+                            const LoadFunction& loads) {
+  TORSIM_ASSERT(!options.orders.empty());
+  const auto ns = static_cast<Eigen::Index>(model.stations.size());
+  const auto ne = static_cast<Eigen::Index>(model.elements.size());
+  const auto nd = static_cast<Eigen::Index>(model.discs.size());
+  const auto no = static_cast<Eigen::Index>(options.orders.size());
+  const auto nv = static_cast<Eigen::Index>(options.speeds.size());
+
+  ForcedResult r;
+  r.speeds = options.speeds;
+  r.orders = options.orders;
+  r.revolutions_per_cycle = options.revolutions_per_cycle;
+  const Synthesis synthesis(options.orders, options.revolutions_per_cycle);
+  r.periodic = synthesis.is_periodic();
+
+  // Stress factor 1/W_p per element: its own section (FE), or the weakest section.
+  std::vector<double> inverse_modulus(static_cast<std::size_t>(ne), 0.0);
+  for (Eigen::Index e = 0; e < ne; ++e) {
+    const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+    const models::ShaftData& shaft = model.shafts[static_cast<std::size_t>(el.shaft)];
+    if (!shaft.has_geometry()) continue;
+    if (el.section >= 0) {
+      inverse_modulus[static_cast<std::size_t>(e)] =
+          1.0 / section_modulus(shaft.sections[static_cast<std::size_t>(el.section)]);
+    } else {
+      for (const models::ShaftSection& s : shaft.sections) {
+        inverse_modulus[static_cast<std::size_t>(e)] =
+            std::max(inverse_modulus[static_cast<std::size_t>(e)], 1.0 / section_modulus(s));
+      }
+    }
+  }
+
+  r.shafts.resize(model.shafts.size());
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    ShaftResponse& s = r.shafts[i];
+    s.vibratory_torque.setZero(nv);
+    s.amplitude_sum.setZero(nv);
+    if (model.shafts[i].has_geometry()) s.stress.setZero(nv);
+    s.dissipated_power.setZero(nv);
+    if (options.keep_orders) {
+      s.order_torque.setZero(nv, no);
+      s.order_power.setZero(nv, no);
+    }
+  }
+  r.discs.resize(model.discs.size());
+  for (DiscResponse& d : r.discs) {
+    d.amplitude.setZero(nv);
+    d.cyclic_irregularity.setZero(nv);
+    d.dissipated_power.setZero(nv);
+    if (options.keep_orders) d.order_amplitude.setZero(nv, no);
+  }
+  r.input_power.setZero(nv, no);
+  r.dissipated_power.setZero(nv, no);
+
+  DynamicSolver solver(model);
+  Eigen::MatrixXcd torque(ns, no);
+  Eigen::MatrixXcd theta(ns, no);  // station angle amplitudes
+  Eigen::VectorXcd rhs(model.dof_count);
+  // Signals for synthesis: element torques, disc angles, disc angular velocities.
+  const Eigen::Index n_signals = ne + 2 * nd;
+  Eigen::MatrixXcd amplitudes(no, n_signals);
+  Eigen::VectorXd half_range;
+  Eigen::MatrixXd work;
+
+  for (Eigen::Index v = 0; v < nv; ++v) {
+    const double speed = options.speeds[static_cast<std::size_t>(v)];
+    torque.setZero();
+    loads(speed, torque);
+    for (Eigen::Index k = 0; k < no; ++k) {
+      const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+      rhs.setZero();
+      for (Eigen::Index s = 0; s < ns; ++s) {
+        const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+        rhs[st.dof] += st.dof_factor * torque(s, k);  // generalized force: virtual work f_s·T_s
+      }
+      Eigen::VectorXcd& dofs = rhs;
+      if (!solver.solve(omega, dofs)) {
+        throw NumericalError(fmt::format(
+            "forced: the dynamic stiffness is singular at {:.6g} rpm, order {:g} ({:.6g} Hz): an "
+            "undamped natural frequency lies exactly on this scan point; add damping or shift "
+            "the speed grid",
+            units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
+            units::rad_per_s_to_hz(omega)));
+      }
+      double input = 0.0;
+      for (Eigen::Index s = 0; s < ns; ++s) {
+        const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+        theta(s, k) = st.dof_factor * dofs[st.dof];
+        // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)).
+        input += 0.5 * (torque(s, k) * std::conj(Complex(0.0, omega) * theta(s, k))).real();
+      }
+      r.input_power(v, k) = input;
+      r.dissipated_power(v, k) = solver.modal_power(omega, dofs);
+    }
+
+    // Element torques k·(θ̂_a − θ̂_b) and their dissipation ½ω(cω + ηk)|Δθ̂|².
+    for (Eigen::Index e = 0; e < ne; ++e) {
+      const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+      ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
+      double power = 0.0;
+      for (Eigen::Index k = 0; k < no; ++k) {
+        const Complex twist =
+            theta(el.a, k) - (el.b == models::kGround ? Complex(0.0) : theta(el.b, k));
+        amplitudes(k, e) = el.k * twist;
+        const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+        const double p = 0.5 * omega * (el.c * omega + el.eta * el.k) * std::norm(twist);
+        power += p;
+        r.dissipated_power(v, k) += p;
+        if (options.keep_orders) shaft.order_power(v, k) += p;
+      }
+      shaft.dissipated_power[v] += power;
+    }
+    for (Eigen::Index d = 0; d < nd; ++d) {
+      const double c = model.discs[static_cast<std::size_t>(d)].damping;
+      for (Eigen::Index k = 0; k < no; ++k) {
+        const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+        amplitudes(k, ne + d) = theta(d, k);
+        amplitudes(k, ne + nd + d) = Complex(0.0, omega) * theta(d, k);
+        const double p = 0.5 * c * omega * omega * std::norm(theta(d, k));
+        r.discs[static_cast<std::size_t>(d)].dissipated_power[v] += p;
+        r.dissipated_power(v, k) += p;
+        if (options.keep_orders)
+          r.discs[static_cast<std::size_t>(d)].order_amplitude(v, k) = std::abs(theta(d, k));
+      }
+    }
+
+    synthesis.half_ranges(amplitudes, half_range, work);
+
+    for (Eigen::Index e = 0; e < ne; ++e) {
+      const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+      ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
+      const double sum = amplitudes.col(e).cwiseAbs().sum();
+      if (half_range[e] >= shaft.vibratory_torque[v]) {
+        shaft.vibratory_torque[v] = half_range[e];
+        if (options.keep_orders)
+          shaft.order_torque.row(v) = amplitudes.col(e).cwiseAbs().transpose();
+      }
+      shaft.amplitude_sum[v] = std::max(shaft.amplitude_sum[v], sum);
+      if (shaft.stress.size() > 0) {
+        shaft.stress[v] =
+            std::max(shaft.stress[v], half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+      }
+    }
+    for (Eigen::Index d = 0; d < nd; ++d) {
+      DiscResponse& disc = r.discs[static_cast<std::size_t>(d)];
+      disc.amplitude[v] = half_range[ne + d];
+      // δ = (ω_max − ω_min)/ω_mean with ω = |s|Ω + θ̇ in the disc's own sense.
+      const double mean =
+          std::abs(model.stations[static_cast<std::size_t>(d)].speed_factor) * speed;
+      disc.cyclic_irregularity[v] = 2.0 * half_range[ne + nd + d] / mean;
+    }
+  }
+  return r;
+}
+
+}  // namespace torsim::engine

@@ -1,0 +1,73 @@
+#pragma once
+/// \file
+/// Frequency-domain steady state: for every speed Ω of the reference disc and every order q
+///
+///   (K + i·H + i·qΩ·C − (qΩ)²·M) Θ̂_q = F̂_q                          (Tiwari §damping; eq. 58-66)
+///
+/// on the reduced model, solved by the O(n) tree factorization (chains and branched gear
+/// trees; sparse LU for looped lines, dense LU with modal damping). Physical angles of
+/// every station follow from θ̂_s = f_s·Θ̂_dof, elastic shaft torque T̂ = k·(θ̂_from − θ̂_to)
+/// per element; the orders are then synthesised phase-correctly over one working cycle
+/// (engine/synthesis.hpp).
+
+#include <complex>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+/// Writes the complex torque amplitudes at one speed: `torque(station, k)` [N·m] of order
+/// orders[k], meaning T_s(t) = Re(T̂ e^{i q θ_ref(t)}). Must only assign entries.
+using LoadFunction = std::function<void(double speed, Eigen::MatrixXcd& torque)>;
+
+struct ForcedOptions {
+  std::vector<double> speeds;        ///< reference-disc speeds [rad/s], > 0.
+  std::vector<double> orders;        ///< per reference revolution, > 0.
+  double revolutions_per_cycle = 1;  ///< P: 2 for four-stroke engines (synthesis window).
+  bool keep_orders = true;           ///< keep per-order amplitudes (for Campbell-like plots, CSV).
+};
+
+/// Results per shaft, over speeds. Torques [N·m], stresses [Pa], powers [W].
+struct ShaftResponse {
+  Eigen::VectorXd
+      vibratory_torque;           ///< half-range of the synthesis (max over the shaft's elements)
+  Eigen::VectorXd amplitude_sum;  ///< Σ_q |T̂_q|, an upper bound of the half-range
+  Eigen::VectorXd stress;  ///< nominal τ = 16·T·d/(π(d⁴ − dᵢ⁴)), empty without geometry
+  Eigen::VectorXd dissipated_power;  ///< Σ_q ½·ω·(c·ω + η·k)·|Δθ̂|² over its elements
+  Eigen::MatrixXd order_torque;  ///< |T̂_q| (speeds × orders) at the element of largest torque
+  Eigen::MatrixXd order_power;   ///< dissipated power per order (speeds × orders)
+};
+
+struct DiscResponse {
+  Eigen::VectorXd amplitude;            ///< half-range of the angle [rad], own coordinates
+  Eigen::VectorXd cyclic_irregularity;  ///< (ω_max − ω_min)/ω_mean [-]
+  Eigen::VectorXd dissipated_power;     ///< by its absolute damper [W]
+  Eigen::MatrixXd order_amplitude;      ///< |θ̂_q| (speeds × orders) [rad]
+};
+
+struct ForcedResult {
+  std::vector<double> speeds;
+  std::vector<double> orders;
+  double revolutions_per_cycle = 1;
+  bool periodic = true;  ///< every order whole in the synthesis window
+  std::vector<ShaftResponse> shafts;
+  std::vector<DiscResponse> discs;
+  Eigen::MatrixXd input_power;       ///< ½·Re(Σ T̂·conj(iωθ̂)) (speeds × orders) [W]
+  Eigen::MatrixXd dissipated_power;  ///< all dampers, modal damping included (speeds × orders) [W]
+};
+
+/// The steady state at every speed and order.
+/// \throws NumericalError when the dynamic stiffness is singular (an undamped resonance
+///         exactly on a scan point) or the solution is not finite.
+ForcedResult compute_forced(const models::Model& model, const ForcedOptions& options,
+                            const LoadFunction& loads);
+
+/// Polar section modulus W_p = π(d⁴ − dᵢ⁴)/(16·d) [m³]; τ = T/W_p.
+double section_modulus(const models::ShaftSection& s);
+
+}  // namespace torsim::engine

@@ -1,0 +1,243 @@
+/// Verification of the frequency-domain steady state (engine/forced.hpp) and of the
+/// phase-correct synthesis (engine/synthesis.hpp) against closed forms, brute force, modal
+/// superposition and energy balance.
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "engine/forced.hpp"
+#include "engine/modes.hpp"
+#include "engine/synthesis.hpp"
+#include "models/errors.hpp"
+#include "tests/support/sample_models.hpp"
+
+namespace torsim::engine {
+namespace {
+
+using Complex = std::complex<double>;
+using models::Model;
+
+/// Closed forms and exact linear algebra on small, well-conditioned systems: rounding only.
+constexpr double kExact = 1e-10;
+constexpr double kPi = std::numbers::pi;
+
+/// One harmonic torque at a station for each listed order.
+struct Load {
+  int station;
+  int order_index;
+  Complex amplitude;
+};
+
+LoadFunction fixed_loads(std::vector<Load> loads) {
+  return [loads](double, Eigen::MatrixXcd& torque) {
+    for (const Load& l : loads) torque(l.station, l.order_index) += l.amplitude;
+  };
+}
+
+ForcedOptions options(std::vector<double> speeds, std::vector<double> orders, double cycle = 1.0) {
+  ForcedOptions o;
+  o.speeds = std::move(speeds);
+  o.orders = std::move(orders);
+  o.revolutions_per_cycle = cycle;
+  return o;
+}
+
+TEST(Forced, SingleDiscOnSpringViscous) {
+  // J θ̈ + c θ̇ + k θ = T₀ cos ωt: |θ̂| = T₀/sqrt((k − Jω²)² + (cω)²) (SDOF steady state).
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "sdof",
+    "discs": [{"id": "d", "inertia": 2.0, "damping": 30}],
+    "shafts": [{"id": "s", "from": "d", "to": "ground", "stiffness": 8e5}]})");
+  const double wn = std::sqrt(8e5 / 2.0);  // 632.5 rad/s
+  for (double ratio : {0.3, 0.95, 1.0, 1.7}) {
+    const double w = ratio * wn;
+    const ForcedResult r = compute_forced(m, options({w}, {1.0}), fixed_loads({{0, 0, 1000.0}}));
+    const double expected = 1000.0 / std::hypot(8e5 - 2.0 * w * w, 30.0 * w);
+    EXPECT_NEAR(r.discs[0].amplitude[0] / expected, 1.0, kExact) << "ω/ωn = " << ratio;
+    EXPECT_NEAR(r.shafts[0].vibratory_torque[0] / (8e5 * expected), 1.0, kExact);
+    // Single order: the half-range equals the amplitude, and equals Σ|T̂|.
+    EXPECT_NEAR(r.shafts[0].amplitude_sum[0] / r.shafts[0].vibratory_torque[0], 1.0, kExact);
+    // Cyclic irregularity: 2·ω·|θ̂|/Ω with Ω = ω for order 1.
+    EXPECT_NEAR(r.discs[0].cyclic_irregularity[0] / (2.0 * expected), 1.0, kExact);
+  }
+}
+
+TEST(Forced, SingleDiscOnSpringHysteretic) {
+  // Complex stiffness k(1 + iη): |θ̂| = T₀/|k(1 + iη) − Jω²|; at resonance the dynamic
+  // magnifier is 1/η (standards.md §7).
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "sdof-eta",
+    "discs": [{"id": "d", "inertia": 2.0}],
+    "shafts": [{"id": "s", "from": "d", "to": "ground", "stiffness": 8e5, "loss_factor": 0.05}]})");
+  const double wn = std::sqrt(8e5 / 2.0);
+  const ForcedResult r = compute_forced(m, options({wn}, {1.0}), fixed_loads({{0, 0, 1000.0}}));
+  EXPECT_NEAR(r.discs[0].amplitude[0] / (1000.0 / 8e5 / 0.05), 1.0, kExact);
+}
+
+TEST(Forced, TwoDiscsAgainstDirectComplexSolve) {
+  // Two discs on a damped spring, torque at disc a: solve the 2×2 complex system by hand,
+  // θ̂ = Z⁻¹ F with Z = [k + iωc − J₁ω², −k − iωc; −k − iωc, k + iωc − J₂ω²].
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "two",
+    "discs": [{"id": "a", "inertia": 3}, {"id": "b", "inertia": 1}],
+    "shafts": [{"id": "s", "from": "a", "to": "b", "stiffness": 4e5, "damping": 20}]})");
+  const double w = 500.0;
+  const ForcedResult r = compute_forced(m, options({w}, {1.0}), fixed_loads({{0, 0, 250.0}}));
+  const Complex kc(4e5, 20 * w);
+  const Complex z11 = kc - 3.0 * w * w, z22 = kc - 1.0 * w * w, z12 = -kc;
+  const Complex det = z11 * z22 - z12 * z12;
+  const Complex ta = z22 * 250.0 / det, tb = -z12 * 250.0 / det;
+  EXPECT_NEAR(r.discs[0].amplitude[0] / std::abs(ta), 1.0, kExact);
+  EXPECT_NEAR(r.discs[1].amplitude[0] / std::abs(tb), 1.0, kExact);
+  EXPECT_NEAR(r.shafts[0].vibratory_torque[0] / std::abs(4e5 * (ta - tb)), 1.0, kExact);
+}
+
+TEST(Forced, SingularUndampedResonanceIsReported) {
+  // Undamped SDOF exactly at ω_n: Z = 0. Reported as a numerical failure, never inf/NaN.
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "undamped",
+    "discs": [{"id": "d", "inertia": 1}], "shafts": [{"id": "s", "from": "d", "to": "ground", "stiffness": 4}]})");
+  EXPECT_THROW(compute_forced(m, options({2.0}, {1.0}), fixed_loads({{0, 0, 1.0}})),
+               NumericalError);
+}
+
+TEST(Forced, EnergyBalanceOnTheBenchGenset) {
+  // Steady state: mean input power of every order equals the power dissipated by all
+  // dampers (viscous absolute and relative), at resonance and away from it. Loads at the
+  // throws with phases; the balance is exact up to rounding.
+  const Model m = testing::model_from_json(
+      testing::read_file(testing::source_dir() + "/../shared/bench/genset6.json"));
+  std::vector<Load> loads;
+  for (int c = 0; c < 6; ++c) {
+    loads.push_back({m.throw_discs[static_cast<std::size_t>(c)], 0, std::polar(900.0, 0.7 * c)});
+    loads.push_back({m.throw_discs[static_cast<std::size_t>(c)], 1, std::polar(400.0, -1.3 * c)});
+  }
+  const ModesResult modes = compute_modes(m, {});
+  const double w2 = modes.modes[1].omega;  // one-node mode: resonance for order 4.5 at w2/4.5
+  const ForcedResult r =
+      compute_forced(m, options({w2 / 4.5, 100.0, 157.0}, {4.5, 6.0}, 2.0), fixed_loads(loads));
+  for (Eigen::Index v = 0; v < 3; ++v) {
+    for (Eigen::Index k = 0; k < 2; ++k) {
+      EXPECT_GT(r.input_power(v, k), 0.0);
+      EXPECT_NEAR(r.dissipated_power(v, k) / r.input_power(v, k), 1.0, 1e-9) << v << "," << k;
+    }
+  }
+}
+
+TEST(Forced, ModalSuperpositionWithModalDamping) {
+  // With only modal damping, Θ̂ = Σ_i φ_i φ_iᵀ F/(ω_i² − ω² + 2iζω_iω), the rigid-body mode
+  // contributing φ₀φ₀ᵀF/(−ω²) (mass-normalised modes: classical modal superposition).
+  const std::string text = R"({"torsim": 1, "name": "modal", "modal_damping_ratio": 0.02,
+    "discs": [{"id": "a", "inertia": 2}, {"id": "b", "inertia": 1}, {"id": "c", "inertia": 0.5}, {"id": "d", "inertia": 4}],
+    "shafts": [{"id": "ab", "from": "a", "to": "b", "stiffness": 3e5}, {"id": "bc", "from": "b", "to": "c", "stiffness": 2e5},
+               {"id": "cd", "from": "c", "to": "d", "stiffness": 5e5}]})";
+  const Model m = testing::model_from_json(text);
+  const ModalBasis basis = compute_modal_basis(m);
+  Eigen::VectorXcd f = Eigen::VectorXcd::Zero(4);
+  f[1] = Complex(300.0, 100.0);
+  f[3] = Complex(-50.0, 20.0);
+  for (double w : {150.0, 420.0, 777.0}) {
+    Eigen::VectorXcd expected = Eigen::VectorXcd::Zero(4);
+    for (Eigen::Index i = 0; i < 4; ++i) {
+      const Eigen::VectorXd phi = basis.vectors.col(i);
+      const double wi = std::sqrt(std::max(0.0, basis.omega_squared[i]));
+      const double zeta = i < m.rigid_body_modes ? 0.0 : 0.02;
+      expected += phi * (phi.dot(f.real()) + Complex(0, 1) * phi.dot(f.imag())) /
+                  Complex(wi * wi - w * w, 2.0 * zeta * wi * w);
+    }
+    const ForcedResult r =
+        compute_forced(m, options({w}, {1.0}), fixed_loads({{1, 0, f[1]}, {3, 0, f[3]}}));
+    for (int d = 0; d < 4; ++d)
+      EXPECT_NEAR(r.discs[static_cast<std::size_t>(d)].amplitude[0] / std::abs(expected[d]), 1.0,
+                  1e-9);
+    // Modal damping dissipates what is put in.
+    EXPECT_NEAR(r.dissipated_power(0, 0) / r.input_power(0, 0), 1.0, 1e-9);
+  }
+}
+
+TEST(Forced, ZeroInertiaDiscEqualsSeriesSpring) {
+  // A massless disc between springs k1, k2 is exactly one spring k1k2/(k1 + k2) (static
+  // condensation): the responses of the discs with inertia are identical, and both springs
+  // carry the same torque.
+  const Model with = testing::model_from_json(R"({"torsim": 1, "name": "z",
+    "discs": [{"id": "a", "inertia": 2, "damping": 5}, {"id": "mid", "inertia": 0}, {"id": "b", "inertia": 3}],
+    "shafts": [{"id": "s1", "from": "a", "to": "mid", "stiffness": 1e6}, {"id": "s2", "from": "mid", "to": "b", "stiffness": 4e6}]})");
+  const Model without = testing::model_from_json(R"({"torsim": 1, "name": "s",
+    "discs": [{"id": "a", "inertia": 2, "damping": 5}, {"id": "b", "inertia": 3}],
+    "shafts": [{"id": "s", "from": "a", "to": "b", "stiffness": 8e5}]})");
+  const ForcedResult r1 =
+      compute_forced(with, options({300.0, 900.0}, {1.0}), fixed_loads({{0, 0, 100.0}}));
+  const ForcedResult r2 =
+      compute_forced(without, options({300.0, 900.0}, {1.0}), fixed_loads({{0, 0, 100.0}}));
+  for (Eigen::Index v = 0; v < 2; ++v) {
+    EXPECT_NEAR(r1.discs[2].amplitude[v] / r2.discs[1].amplitude[v], 1.0, kExact);
+    EXPECT_NEAR(r1.shafts[0].vibratory_torque[v] / r2.shafts[0].vibratory_torque[v], 1.0, kExact);
+    EXPECT_NEAR(r1.shafts[1].vibratory_torque[v] / r2.shafts[0].vibratory_torque[v], 1.0, kExact);
+  }
+}
+
+TEST(Forced, GearedBranchEqualsReferredSystem) {
+  // Engine disc e drives a propeller p through a 1/4 reduction (p turns 4× slower, reversed):
+  // the referred system has k' = k/16, J' = J/16 (Tiwari eq. 39, 41). The real propeller
+  // angle is −¼ of the referred one, the real shaft torque 4× the referred one; a torque T
+  // at the real propeller appears as −T/4 referred (virtual work).
+  const Model geared = testing::model_from_json(R"({"torsim": 1, "name": "g",
+    "discs": [{"id": "e", "inertia": 5, "damping": 10}, {"id": "pin", "inertia": 0.2}, {"id": "wheel", "inertia": 3.2}, {"id": "p", "inertia": 160}],
+    "shafts": [{"id": "s1", "from": "e", "to": "pin", "stiffness": 2e6}, {"id": "s2", "from": "wheel", "to": "p", "stiffness": 3.2e7, "damping": 800}],
+    "gears": [{"id": "g", "from": "pin", "to": "wheel", "speed_ratio": 0.25}]})");
+  const Model referred = testing::model_from_json(R"({"torsim": 1, "name": "r",
+    "discs": [{"id": "e", "inertia": 5, "damping": 10}, {"id": "pin", "inertia": 0.4}, {"id": "p", "inertia": 10}],
+    "shafts": [{"id": "s1", "from": "e", "to": "pin", "stiffness": 2e6}, {"id": "s2", "from": "pin", "to": "p", "stiffness": 2e6, "damping": 50}]})");
+  const ForcedResult rg = compute_forced(geared, options({200.0, 450.0}, {1.0}),
+                                         fixed_loads({{0, 0, 500.0}, {3, 0, 4000.0}}));
+  const ForcedResult rr = compute_forced(referred, options({200.0, 450.0}, {1.0}),
+                                         fixed_loads({{0, 0, 500.0}, {2, 0, -1000.0}}));
+  for (Eigen::Index v = 0; v < 2; ++v) {
+    EXPECT_NEAR(rg.discs[0].amplitude[v] / rr.discs[0].amplitude[v], 1.0, kExact);
+    EXPECT_NEAR(rg.discs[3].amplitude[v] / (0.25 * rr.discs[2].amplitude[v]), 1.0, kExact);
+    EXPECT_NEAR(rg.shafts[1].vibratory_torque[v] / (4.0 * rr.shafts[1].vibratory_torque[v]), 1.0,
+                kExact);
+  }
+}
+
+TEST(Synthesis, HalfRangeAgainstBruteForceSampling) {
+  // 24 half orders over a 720° cycle with scattered amplitudes and phases (a deterministic
+  // sequence): the polished extremes agree with 2²⁰ samples, whose own error is at most
+  // Σ q²|X̂|·(Δθ)²/8 ≈ 2e-8 relative here.
+  std::vector<double> orders;
+  Eigen::VectorXcd x(24);
+  for (int k = 0; k < 24; ++k) {
+    orders.push_back(0.5 * (k + 1));
+    x[k] = std::polar(1.0 / (1.0 + 0.3 * k) * (1.0 + 0.5 * std::sin(3.1 * k)), 2.3 * k * k + 0.4);
+  }
+  const Synthesis s(orders, 2.0);
+  EXPECT_TRUE(s.is_periodic());
+  const auto [lo, hi] = s.extremes(x);
+  double blo = 1e300, bhi = -1e300;
+  const int n = 1 << 20;
+  for (int j = 0; j < n; ++j) {
+    const double v = s.value(x, 4.0 * kPi * j / n);
+    blo = std::min(blo, v);
+    bhi = std::max(bhi, v);
+  }
+  EXPECT_NEAR(hi, bhi, 1e-7 * (bhi - blo));
+  EXPECT_NEAR(lo, blo, 1e-7 * (bhi - blo));
+  EXPECT_GE(hi, bhi - 1e-15);  // polished extremes are never inside the sampled range
+  EXPECT_LE(lo, blo + 1e-15);
+  // The synthesis is well below the sum of amplitudes (standards.md §4.6).
+  EXPECT_LT(0.5 * (hi - lo), x.cwiseAbs().sum());
+  Eigen::VectorXd half;
+  Eigen::MatrixXd work;
+  s.half_ranges(Eigen::MatrixXcd(x), half, work);
+  EXPECT_NEAR(half[0], 0.5 * (hi - lo), 1e-12 * (hi - lo));
+}
+
+TEST(Synthesis, CommonPeriod) {
+  // Half orders repeat in 2 revolutions; a 5th order of a disc geared 1/3 (q_ref = 5/3)
+  // needs 6 revolutions for both.
+  EXPECT_DOUBLE_EQ(common_period({0.5, 1.0, 1.5}, 2.0, 64.0), 2.0);
+  EXPECT_DOUBLE_EQ(common_period({0.5, 5.0 / 3.0}, 2.0, 64.0), 6.0);
+  EXPECT_DOUBLE_EQ(common_period({std::sqrt(2.0)}, 1.0, 16.0), 16.0);
+}
+
+}  // namespace
+}  // namespace torsim::engine
