@@ -3,6 +3,7 @@ add_library(torsim_engine
   holzer.cpp
   synthesis.cpp
   forced.cpp
+  campbell.cpp
   results_json.cpp)
 add_library(torsim::engine ALIAS torsim_engine)
 target_link_libraries(torsim_engine
