@@ -1,5 +1,7 @@
 #include "engine/results_json.hpp"
 
+#include <cmath>
+
 #include "models/units.hpp"
 
 namespace torsim::engine {
@@ -84,6 +86,101 @@ Json modes_to_json(const Model& model, const ModesResult& result) {
     modes.push_back(e);
   }
   j["modes"] = modes;
+  return j;
+}
+
+namespace {
+std::vector<double> to_vector(const Eigen::VectorXd& v, double scale = 1.0) {
+  std::vector<double> out(static_cast<std::size_t>(v.size()));
+  for (Eigen::Index i = 0; i < v.size(); ++i) out[static_cast<std::size_t>(i)] = v[i] * scale;
+  return out;
+}
+std::vector<double> rpm(const std::vector<double>& speeds) {
+  std::vector<double> out;
+  for (double w : speeds) out.push_back(units::rad_per_s_to_rpm(w));
+  return out;
+}
+}  // namespace
+
+Json forced_to_json(const Model& model, const ForcedResult& r) {
+  Json j;
+  j["name"] = model.name;
+  j["speeds_rpm"] = rpm(r.speeds);
+  j["orders"] = r.orders;
+  j["revolutions_per_cycle"] = r.revolutions_per_cycle;
+  j["periodic"] = r.periodic;
+  Json shafts = Json::object();
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const ShaftResponse& s = r.shafts[i];
+    Json e;
+    e["vibratory_torque_nm"] = to_vector(s.vibratory_torque);
+    e["amplitude_sum_nm"] = to_vector(s.amplitude_sum);
+    if (s.stress.size() > 0) e["stress_mpa"] = to_vector(s.stress, 1e-6);
+    e["dissipated_power_w"] = to_vector(s.dissipated_power);
+    shafts[model.shafts[i].id] = e;
+  }
+  j["shafts"] = shafts;
+  Json discs = Json::object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    const DiscResponse& d = r.discs[i];
+    discs[model.discs[i].id] = {{"amplitude_rad", to_vector(d.amplitude)},
+                                {"cyclic_irregularity", to_vector(d.cyclic_irregularity)}};
+  }
+  j["discs"] = discs;
+  return j;
+}
+
+Json campbell_to_json(const Model& model, const CampbellResult& r) {
+  Json j;
+  j["name"] = model.name;
+  Json list = Json::array();
+  for (const CriticalSpeed& c : r.critical_speeds) {
+    list.push_back({{"mode", c.mode},
+                    {"frequency_hz", units::rad_per_s_to_hz(c.omega)},
+                    {"order", c.order},
+                    {"speed_rpm", units::rad_per_s_to_rpm(c.speed)},
+                    {"relative_excitation", c.relative_excitation},
+                    {"major", c.major},
+                    {"source", c.source}});
+  }
+  j["critical_speeds"] = list;
+  Json diagram;
+  diagram["speed_range_rpm"] = {units::rad_per_s_to_rpm(r.speed_min),
+                                units::rad_per_s_to_rpm(r.speed_max)};
+  std::vector<double> hz;
+  for (double w : r.natural_frequencies) hz.push_back(units::rad_per_s_to_hz(w));
+  diagram["natural_frequencies_hz"] = hz;
+  diagram["orders"] = r.orders;
+  diagram["order_sources"] = r.order_sources;
+  j["diagram"] = diagram;
+  return j;
+}
+
+Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engine_torque) {
+  Json j;
+  j["speed_rpm"] = units::rad_per_s_to_rpm(h.reference_speed);
+  j["crank_speed_rpm"] = units::rad_per_s_to_rpm(h.crank_speed);
+  j["orders"] = h.orders;
+  auto amplitudes = [](const std::vector<std::complex<double>>& v) {
+    std::vector<double> out;
+    for (const auto& z : v) out.push_back(std::abs(z));
+    return out;
+  };
+  auto phases = [](const std::vector<std::complex<double>>& v) {
+    std::vector<double> out;
+    for (const auto& z : v) out.push_back(std::arg(z) / units::kDegToRad);
+    return out;
+  };
+  j["gas_nm"] = amplitudes(h.gas);
+  j["inertia_nm"] = amplitudes(h.inertia);
+  j["total_nm"] = amplitudes(h.total);
+  j["gas_phase_deg"] = phases(h.gas);
+  j["inertia_phase_deg"] = phases(h.inertia);
+  j["total_phase_deg"] = phases(h.total);
+  j["mean_torque_nm"] = h.mean_torque;
+  j["mean_engine_torque_nm"] = mean_engine_torque;
+  j["gas_scale"] = h.gas_scale;
+  j["misfire"] = h.misfire;
   return j;
 }
 

@@ -4,7 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/campbell.hpp"
+#include "engine/forced.hpp"
 #include "engine/modes.hpp"
+#include "excitation/engine_excitation.hpp"
 #include "models/model.hpp"
 
 namespace torsim::engine {
@@ -16,5 +19,14 @@ Json check_to_json(const models::Model& model);
 
 /// `torsim modes`.
 Json modes_to_json(const models::Model& model, const ModesResult& result);
+
+/// `torsim forced`: curves over speed (rpm), torques N·m, stresses MPa, powers W.
+Json forced_to_json(const models::Model& model, const ForcedResult& result);
+
+/// `torsim campbell`: critical speeds and the diagram's lines.
+Json campbell_to_json(const models::Model& model, const CampbellResult& result);
+
+/// `torsim excitation`: one cylinder's harmonics (amplitudes per cylinder) at one speed.
+Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engine_torque);
 
 }  // namespace torsim::engine

@@ -16,6 +16,8 @@ constexpr double kWhole = 1e-9;
 /// Newton steps when polishing an extreme; quadratic convergence from within a quarter
 /// period of the highest harmonic needs 3-5.
 constexpr int kNewtonSteps = 8;
+/// Newton step [rad] below which an extreme is converged.
+constexpr double kConverged = 1e-9;
 /// Sampled drop of a harmonic of relative order ρ = q/q_max at most this fraction of its
 /// amplitude: 1 − cos(π ρ/kSamplesPerPeriod) ≤ (π ρ/8)²/2 < 0.0772 ρ².
 constexpr double kSampleDrop = 0.0772;
@@ -45,6 +47,15 @@ Synthesis::Synthesis(std::vector<double> orders, double revolutions_per_cycle)
     const double n = q * cycle_;
     if (std::abs(n - std::round(n)) > kWhole * std::max(1.0, n)) periodic_ = false;
   }
+  if (periodic_) {
+    int largest = 0;
+    for (double q : orders_) {
+      multiple_.push_back(static_cast<int>(std::lround(q * cycle_)));
+      largest = std::max(largest, multiple_.back());
+    }
+    powers_.resize(static_cast<std::size_t>(largest) + 1);
+  }
+  phasors_.resize(orders_.size());
   const auto n = static_cast<int>(std::ceil(q_max * cycle_ - 1e-9)) * kSamplesPerPeriod;
   const auto m = static_cast<Eigen::Index>(orders_.size());
   theta_.resize(static_cast<std::size_t>(n));
@@ -60,11 +71,26 @@ Synthesis::Synthesis(std::vector<double> orders, double revolutions_per_cycle)
   }
 }
 
-double Synthesis::value(const Eigen::VectorXcd& x, double theta) const {
-  double v = 0.0;
-  for (std::size_t k = 0; k < orders_.size(); ++k) {
-    v += (x[static_cast<Eigen::Index>(k)] * std::polar(1.0, orders_[k] * theta)).real();
+void Synthesis::phasors(double theta) const {
+  if (!periodic_) {
+    for (std::size_t k = 0; k < orders_.size(); ++k)
+      phasors_[k] = std::polar(1.0, orders_[k] * theta);
+    return;
   }
+  // Powers of e^{iθ/P}: one sincos instead of one per order; the rounding grows with the
+  // power (≤ 100 here), staying near 1e-14.
+  const std::complex<double> base = std::polar(1.0, theta / cycle_);
+  powers_[0] = 1.0;
+  for (std::size_t m = 1; m < powers_.size(); ++m) powers_[m] = powers_[m - 1] * base;
+  for (std::size_t k = 0; k < orders_.size(); ++k)
+    phasors_[k] = powers_[static_cast<std::size_t>(multiple_[k])];
+}
+
+double Synthesis::value(const Eigen::VectorXcd& x, double theta) const {
+  phasors(theta);
+  double v = 0.0;
+  for (std::size_t k = 0; k < orders_.size(); ++k)
+    v += (x[static_cast<Eigen::Index>(k)] * phasors_[k]).real();
   return v;
 }
 
@@ -75,16 +101,17 @@ double Synthesis::polish(const Eigen::VectorXcd& x, double theta) const {
   for (int it = 0; it < kNewtonSteps; ++it) {
     double d1 = 0.0;
     double d2 = 0.0;
+    phasors(theta);
     for (std::size_t k = 0; k < orders_.size(); ++k) {
-      const std::complex<double> z =
-          x[static_cast<Eigen::Index>(k)] * std::polar(1.0, orders_[k] * theta);
+      const std::complex<double> z = x[static_cast<Eigen::Index>(k)] * phasors_[k];
       d1 -= orders_[k] * z.imag();
       d2 -= orders_[k] * orders_[k] * z.real();
     }
     if (d2 == 0.0) break;
     const double step = std::clamp(-d1 / d2, -spacing, spacing);
     theta += step;
-    if (std::abs(step) < 1e-13) break;
+    // |step| < 1e-9 rad: the value is then within x''·1e-18, far below rounding.
+    if (std::abs(step) < kConverged) break;
   }
   return theta;
 }

@@ -14,6 +14,7 @@
 /// sampling error, Σ|X̂_q|·(1 − cos(π q/(8 q_max)))) is polished by Newton's method on
 /// x'(θ) = 0. The polished extremes are the true ones to rounding.
 
+#include <complex>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,6 +52,8 @@ class Synthesis {
 
  private:
   double polish(const Eigen::VectorXcd& amplitudes, double theta) const;
+  /// e^{i q_k θ} for every order into phasors_ (by powers of e^{iθ/P} when periodic).
+  void phasors(double theta) const;
   std::pair<double, double> refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
                                    const Eigen::VectorXcd& amplitudes) const;
 
@@ -59,6 +62,8 @@ class Synthesis {
   bool periodic_ = true;
   std::vector<double> theta_;
   Eigen::MatrixXd cos_, sin_;  // samples × orders
+  std::vector<int> multiple_;  // periodic: q_k·P, so e^{i q_k θ} = (e^{iθ/P})^{q_k·P}
+  mutable std::vector<std::complex<double>> powers_, phasors_;
 };
 
 /// Smallest number of reference revolutions P ≤ max_revolutions in which every order

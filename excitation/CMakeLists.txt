@@ -1,4 +1,10 @@
-# Torque sources (gas, inertia, generic harmonics): issue 3. Depends on models only.
-add_library(torsim_excitation INTERFACE)
+# Torque sources (gas, inertia, generic harmonics). Depends on models only (STYLE.md 3).
+add_library(torsim_excitation STATIC
+  slider_crank.cpp
+  fourier.cpp
+  cylinder.cpp
+  engine_excitation.cpp)
 add_library(torsim::excitation ALIAS torsim_excitation)
-target_link_libraries(torsim_excitation INTERFACE torsim::models)
+target_link_libraries(torsim_excitation
+  PUBLIC torsim::models
+  PRIVATE torsim_warnings)

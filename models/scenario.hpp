@@ -167,7 +167,9 @@ struct LimitsSpec {
 
 /// Options of the analyses (the scenario key "analyses", torsim's own, docs/scenario-format.md).
 struct AnalysesSpec {
-  int mode_count = 0;  ///< modes to report; 0: all.
+  int mode_count = 0;      ///< modes to report; 0: all.
+  double speed_step = 0;   ///< forced-scan step [rad/s]; 0: 400 speeds over the operating range.
+  double max_order = 12;   ///< highest engine order per crank revolution; > 0.
 };
 
 struct Scenario {

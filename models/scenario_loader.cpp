@@ -528,9 +528,11 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
 }
 
 AnalysesSpec read_analyses(const Value& v) {
-  const Object o(v, {"mode_count"});
+  const Object o(v, {"mode_count", "speed_step_rpm", "max_order"});
   AnalysesSpec a;
   a.mode_count = o.integer_or("mode_count", 0, 0, 1000000);
+  a.speed_step = units::rpm_to_rad_per_s(o.number_or("speed_step_rpm", 0.0, json::positive()));
+  a.max_order = o.number_or("max_order", 12.0, json::closed(0.5, 100.0));
   o.finish();
   return a;
 }

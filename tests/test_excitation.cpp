@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/sample_models.hpp"
+
 #include "excitation/cylinder.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "excitation/fourier.hpp"
@@ -84,7 +86,7 @@ models::Model engine_model(const models::EngineSpec& engine) {
 /// The MWM trace (shared/reference/data/mwm6_pressure.csv: "crank angle deg; pressure MPa",
 /// firing TDC at 360°), converted to SI.
 models::GasPressureTrace mwm6_trace() {
-  const std::filesystem::path path = std::filesystem::path(__FILE__).parent_path() / ".." / ".." /
+  const std::filesystem::path path = std::filesystem::path(testing::source_dir()) / ".." /
                                      "shared" / "reference" / "data" / "mwm6_pressure.csv";
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path.string());
@@ -427,7 +429,7 @@ TEST(GasTorque, Mwm6PeakPressureTableScalesTheTrace) {
   // 1 bar) is in (0, 1) throughout and > 0.92 up to 2200 rpm; the mean torque follows s exactly
   // (cylinder.hpp).
   constexpr double kRelative = 1e-12;
-  const std::filesystem::path path = std::filesystem::path(__FILE__).parent_path() / ".." / ".." /
+  const std::filesystem::path path = std::filesystem::path(testing::source_dir()) / ".." /
                                      "shared" / "reference" / "data" / "mwm6_peak_pressure.csv";
   std::ifstream in(path);
   ASSERT_TRUE(in) << path;

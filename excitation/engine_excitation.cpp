@@ -1,0 +1,269 @@
+#include "excitation/engine_excitation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "models/errors.hpp"
+
+namespace torsim::excitation {
+namespace {
+
+double sign(double x) {
+  return x < 0 ? -1.0 : 1.0;
+}
+
+/// Adds T̂ at (reference order, disc) to the loads, merging equal orders.
+void add_load(std::vector<OrderLoad>& loads, std::size_t disc_count, double order, int disc,
+              std::complex<double> torque) {
+  auto it = std::find_if(loads.begin(), loads.end(), [&](const OrderLoad& l) {
+    return std::abs(l.order - order) <= kOrderMergeTolerance * std::max(1.0, order);
+  });
+  if (it == loads.end()) {
+    loads.push_back(OrderLoad{order, std::vector<std::complex<double>>(disc_count)});
+    it = loads.end() - 1;
+  }
+  it->disc_torque[static_cast<std::size_t>(disc)] += torque;
+}
+
+void sort_loads(std::vector<OrderLoad>& loads) {
+  std::sort(loads.begin(), loads.end(),
+            [](const OrderLoad& a, const OrderLoad& b) { return a.order < b.order; });
+}
+
+const models::EngineSpec& require_engine(const models::Model& model) {
+  if (!model.engine) {
+    throw InputError(model.source_file, "/engine", "an engine section", "none",
+                     "engine excitation (gas and inertia torques) needs engine data");
+  }
+  return *model.engine;
+}
+
+}  // namespace
+
+EngineExcitation::EngineExcitation(const models::Model& model)
+    : file_(model.source_file),
+      cylinder_(require_engine(model), model.source_file),
+      disc_count_(model.discs.size()),
+      throw_discs_(model.throw_discs),
+      firing_angles_(model.engine->firing_angles),
+      scenario_misfire_(model.engine->misfire) {
+  TORSIM_ASSERT(throw_discs_.size() == firing_angles_.size());
+  for (int d : throw_discs_) {
+    speed_factors_.push_back(model.stations[static_cast<std::size_t>(d)].speed_factor);
+  }
+  check_misfire(scenario_misfire_);
+}
+
+bool EngineExcitation::contains(std::span<const int> cylinders, int cylinder) {
+  return std::find(cylinders.begin(), cylinders.end(), cylinder) != cylinders.end();
+}
+
+void EngineExcitation::check_misfire(std::span<const int> misfiring) const {
+  for (int c : misfiring) {
+    if (c < 1 || c > cylinder_count()) {
+      throw InputError(file_, "/engine/misfire",
+                       fmt::format("cylinder numbers 1..{}", cylinder_count()),
+                       fmt::format("{}", c));
+    }
+  }
+  if (misfiring.empty() || !cylinder_.has_trace()) return;
+  const auto& fit = cylinder_.motoring_polytrope();
+  if (!fit || !fit->plausible()) {
+    throw InputError(
+        file_, "/engine/misfire",
+        fmt::format("a gas_pressure trace that is a compression curve from {:g}° to {:g}° before "
+                    "firing TDC (fitted polytropic exponent in [{:g}, {:g}])",
+                    -kCompressionWindowStart / units::kDegToRad,
+                    -kCompressionWindowEnd / units::kDegToRad, kMinPolytropicExponent,
+                    kMaxPolytropicExponent),
+        fit ? fmt::format("exponent {:.4g}", fit->exponent) : std::string("pressure <= 0 there"),
+        "the misfiring cylinder's motoring curve is the polytrope fitted to that window");
+  }
+}
+
+double EngineExcitation::crank_speed(double reference_speed) const {
+  return std::abs(speed_factors_.front()) * reference_speed;
+}
+
+std::vector<double> EngineExcitation::orders(double max_order) const {
+  if (!(max_order > 0 && max_order <= cylinder_.max_order())) {
+    throw InputError(file_, "max_order",
+                     fmt::format("a highest order in (0, {:g}]", cylinder_.max_order()),
+                     fmt::format("{:g}", max_order));
+  }
+  const double step = 1.0 / cylinder_.revolutions_per_cycle();
+  std::vector<double> q;
+  for (int k = 1; k * step <= max_order * (1.0 + kOrderMergeTolerance); ++k) q.push_back(k * step);
+  return q;
+}
+
+CylinderHarmonics EngineExcitation::cylinder_harmonics(double reference_speed, bool misfire,
+                                                       double max_order) const {
+  if (misfire) check_misfire(std::vector<int>{1});
+  CylinderHarmonics h;
+  h.reference_speed = reference_speed;
+  h.crank_speed = crank_speed(reference_speed);
+  h.gas_scale = cylinder_.gas_scale(reference_speed);
+  h.misfire = misfire;
+  h.orders = orders(max_order);
+  for (double q : h.orders) {
+    h.gas.push_back(cylinder_.gas_amplitude(q, h.gas_scale, misfire));
+    h.inertia.push_back(cylinder_.inertia_amplitude(q, h.crank_speed));
+    h.total.push_back(h.gas.back() + h.inertia.back());
+  }
+  h.mean_torque = cylinder_.mean_gas_torque(h.gas_scale, misfire);
+  return h;
+}
+
+double EngineExcitation::mean_torque(double reference_speed) const {
+  return mean_torque(reference_speed, scenario_misfire_);
+}
+
+double EngineExcitation::mean_torque(double reference_speed, std::span<const int> misfiring) const {
+  check_misfire(misfiring);
+  const double s = cylinder_.gas_scale(reference_speed);
+  double total = 0;
+  for (int j = 1; j <= cylinder_count(); ++j) {
+    total += cylinder_.mean_gas_torque(s, contains(misfiring, j));
+  }
+  return total;
+}
+
+std::vector<OrderLoad> EngineExcitation::harmonic_loads(double reference_speed,
+                                                        double max_order) const {
+  return harmonic_loads(reference_speed, scenario_misfire_, max_order);
+}
+
+std::vector<OrderLoad> EngineExcitation::harmonic_loads(double reference_speed,
+                                                        std::span<const int> misfiring,
+                                                        double max_order) const {
+  check_misfire(misfiring);
+  const std::vector<double> q = orders(max_order);
+  const double s = cylinder_.gas_scale(reference_speed);
+  std::vector<OrderLoad> loads;
+  for (std::size_t j = 0; j < throw_discs_.size(); ++j) {
+    const bool misfire = contains(misfiring, static_cast<int>(j) + 1);
+    const double factor = speed_factors_[j];
+    const double omega = std::abs(factor) * reference_speed;
+    for (double order : q) {
+      const std::complex<double> t =
+          cylinder_.gas_amplitude(order, s, misfire) + cylinder_.inertia_amplitude(order, omega);
+      // standards §4.6: cylinder j's order-q torque is T̂_q e^{−i q δ_j}
+      add_load(loads, disc_count_, order * std::abs(factor), throw_discs_[j],
+               sign(factor) * t * std::polar(1.0, -order * firing_angles_[j]));
+    }
+  }
+  sort_loads(loads);
+  return loads;
+}
+
+void EngineExcitation::evaluate_cylinders(double crank_angle, double crank_speed,
+                                          std::span<const int> misfiring,
+                                          std::span<double> torque) const {
+  TORSIM_ASSERT(torque.size() == throw_discs_.size());
+  const double s = cylinder_.gas_scale(crank_speed / std::abs(speed_factors_.front()));
+  for (std::size_t j = 0; j < throw_discs_.size(); ++j) {
+    const double theta = crank_angle - firing_angles_[j];  // angle from cylinder j's firing TDC
+    torque[j] = cylinder_.gas_torque(theta, s, contains(misfiring, static_cast<int>(j) + 1)) +
+                cylinder_.inertia_torque(theta, crank_speed);
+  }
+}
+
+void EngineExcitation::evaluate(double reference_angle, double reference_speed,
+                                std::span<const int> misfiring,
+                                std::span<double> disc_torque) const {
+  TORSIM_ASSERT(disc_torque.size() == disc_count_);
+  std::fill(disc_torque.begin(), disc_torque.end(), 0.0);
+  const double s = cylinder_.gas_scale(reference_speed);
+  for (std::size_t j = 0; j < throw_discs_.size(); ++j) {
+    const double factor = std::abs(speed_factors_[j]);
+    const double theta = factor * reference_angle - firing_angles_[j];
+    const double t = cylinder_.gas_torque(theta, s, contains(misfiring, static_cast<int>(j) + 1)) +
+                     cylinder_.inertia_torque(theta, factor * reference_speed);
+    disc_torque[static_cast<std::size_t>(throw_discs_[j])] += sign(speed_factors_[j]) * t;
+  }
+}
+
+double GenericExcitation::amplitude_at(double speed) const {
+  if (!speed_squared) return amplitude;
+  const double ratio = speed / reference_speed;
+  return amplitude * ratio * ratio;  // CONTRACT: "speed_squared": A·(n/reference_speed)²
+}
+
+std::complex<double> GenericExcitation::complex_amplitude(double speed) const {
+  return std::polar(amplitude_at(speed), sign(speed_factor) * phase);
+}
+
+LineExcitation::LineExcitation(const models::Model& model)
+    : file_(model.source_file), disc_count_(model.discs.size()) {
+  if (model.engine) engine_.emplace(model);
+  for (std::size_t i = 0; i < model.excitations.size(); ++i) {
+    const models::ExcitationSpec& x = model.excitations[i];
+    GenericExcitation g;
+    g.disc = model.disc_index(x.disc);
+    if (g.disc < 0) {
+      throw InputError(model.source_file, fmt::format("/excitations/{}/disc", i),
+                       "the id of a disc", fmt::format("\"{}\"", x.disc));
+    }
+    g.speed_factor = model.stations[static_cast<std::size_t>(g.disc)].speed_factor;
+    g.order = x.order;
+    g.reference_order = x.order * std::abs(g.speed_factor);
+    g.amplitude = x.amplitude;
+    g.phase = x.phase;
+    g.speed_squared = x.scaling == models::ExcitationScaling::kSpeedSquared;
+    g.reference_speed = x.reference_speed;
+    generic_.push_back(g);
+  }
+}
+
+std::vector<OrderLoad> LineExcitation::harmonic_loads(double reference_speed,
+                                                      double max_order) const {
+  return harmonic_loads(
+      reference_speed,
+      engine_ ? std::span<const int>(engine_->scenario_misfire()) : std::span<const int>(),
+      max_order);
+}
+
+std::vector<OrderLoad> LineExcitation::harmonic_loads(double reference_speed,
+                                                      std::span<const int> misfiring,
+                                                      double max_order) const {
+  std::vector<OrderLoad> loads;
+  if (engine_) {
+    loads = engine_->harmonic_loads(reference_speed, misfiring, max_order);
+  } else if (!misfiring.empty()) {
+    throw InputError(file_, "/engine/misfire", "no misfiring cylinders (the model has no engine)",
+                     fmt::format("{} cylinders", misfiring.size()));
+  }
+  for (const GenericExcitation& g : generic_) {
+    add_load(loads, disc_count_, g.reference_order, g.disc, g.complex_amplitude(reference_speed));
+  }
+  sort_loads(loads);
+  return loads;
+}
+
+void LineExcitation::evaluate(double reference_angle, double reference_speed,
+                              std::span<double> disc_torque) const {
+  evaluate(reference_angle, reference_speed,
+           engine_ ? std::span<const int>(engine_->scenario_misfire()) : std::span<const int>(),
+           disc_torque);
+}
+
+void LineExcitation::evaluate(double reference_angle, double reference_speed,
+                              std::span<const int> misfiring, std::span<double> disc_torque) const {
+  TORSIM_ASSERT(disc_torque.size() == disc_count_);
+  if (engine_) {
+    engine_->evaluate(reference_angle, reference_speed, misfiring, disc_torque);
+  } else {
+    std::fill(disc_torque.begin(), disc_torque.end(), 0.0);
+  }
+  for (const GenericExcitation& g : generic_) {
+    // T = A·cos(q·φ_disc + phase), φ_disc = s_d·φ_ref (file doc)
+    disc_torque[static_cast<std::size_t>(g.disc)] +=
+        g.amplitude_at(reference_speed) *
+        std::cos(g.order * g.speed_factor * reference_angle + g.phase);
+  }
+}
+
+}  // namespace torsim::excitation

@@ -1,0 +1,196 @@
+#pragma once
+/// \file
+/// Excitation of the whole shaft line: the engine's cylinders with their firing phases and
+/// misfires (EngineExcitation), plus the generic harmonic torques of `excitations[]`
+/// (LineExcitation). Built once from the model, then queried (STYLE.md 1).
+///
+/// Phase convention. All complex amplitudes are referred to the reference disc's angle φ_ref,
+/// with φ_ref = 0 at firing TDC of cylinder 1 (docs/notation.md): a load of reference order q
+/// with amplitude T̂ is the torque Re(T̂ e^{i q φ_ref}) = Re(T̂ e^{i q Ω t}), signed in the line's
+/// common positive sense. q is per revolution of the reference disc.
+///
+/// Engine. Throw j (cylinder j, 1-based in `engine.throws`) has speed factor s_j; its crank
+/// rotation angle is φ = |s_j|·φ_ref and its crank speed |s_j|·Ω (s_j = 1 in the usual set-up
+/// where the reference disc is a throw). Cylinder j fires δ_j after cylinder 1
+/// (EngineSpec::firing_angles), so its angle from its own firing TDC is φ − δ_j and
+///
+///   T̂_{q,j} = sign(s_j) · T̂_q · e^{−i q δ_j}          (standards §4.6; engine order q per crank
+///                                                    revolution, reference order q·|s_j|)
+///
+/// The factor sign(s_j) turns the torque "in the sense of rotation" into the common sense for a
+/// crankshaft that turns backwards relative to the reference disc.
+///
+/// Generic excitations. `T = A·cos(q·φ_disc + phase)` with φ_disc = s_d·φ_ref the disc's own
+/// angle in the common sense (docs/notation.md), s_d its speed factor, T in the common sense:
+///
+///   reference order q·|s_d|,   T̂ = A_n · e^{i·sign(s_d)·phase}
+///
+/// (for s_d < 0, cos(−q|s_d|φ_ref + phase) = cos(q|s_d|φ_ref − phase)), with A_n = A for
+/// "constant" and A·(Ω/Ω_ref)² for "speed_squared", Ω the reference-disc speed.
+
+#include <complex>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "excitation/cylinder.hpp"
+#include "models/model.hpp"
+
+namespace torsim::excitation {
+
+/// Default highest engine order (per crank revolution): 12, i.e. 24 orders 0.5 … 12 for a
+/// four-stroke engine. Classification rules ask for the orders that give resonances in the
+/// operating range; 12 covers the major orders of engines up to 12 cylinders (z/2·k) twice.
+inline constexpr double kDefaultMaxOrder = 12.0;
+
+/// Orders closer than this (relative) are the same order when loads are merged.
+inline constexpr double kOrderMergeTolerance = 1e-9;
+
+/// Harmonic torques of one cylinder at one speed, in that cylinder's own phase (θ from its
+/// firing TDC): T(θ) = mean_torque + Σ Re(total[i]·e^{i·orders[i]·θ}).
+struct CylinderHarmonics {
+  double reference_speed = 0;  ///< Ω [rad/s].
+  double crank_speed = 0;      ///< |s_1|·Ω [rad/s].
+  double gas_scale = 1;        ///< peak-pressure scale factor s [-] (cylinder.hpp).
+  bool misfire = false;
+  std::vector<double> orders;                 ///< engine orders q per crank revolution, ascending.
+  std::vector<std::complex<double>> gas;      ///< T̂_q of the gas torque [N·m].
+  std::vector<std::complex<double>> inertia;  ///< T̂_q of the inertia torque [N·m].
+  std::vector<std::complex<double>> total;    ///< gas + inertia [N·m].
+  double mean_torque = 0;                     ///< mean torque of the cylinder [N·m].
+};
+
+/// One order of the line's harmonic excitation at one speed.
+struct OrderLoad {
+  double order = 0;  ///< q per revolution of the reference disc.
+  /// T̂ per disc [N·m], size = model.discs.size(); disc d carries Re(T̂_d e^{i q φ_ref}).
+  std::vector<std::complex<double>> disc_torque;
+};
+
+/// The reciprocating engine: z equal cylinders on the throw discs.
+class EngineExcitation {
+ public:
+  /// \throws InputError when the model has no engine, when the peak-pressure table cannot scale
+  ///   the trace, or when engine.misfire is not possible (misfire_cylinders()).
+  explicit EngineExcitation(const models::Model& model);
+
+  const Cylinder& cylinder() const { return cylinder_; }
+  int cylinder_count() const { return static_cast<int>(throw_discs_.size()); }
+  /// Throw disc of each cylinder, cylinder 1 first.
+  const std::vector<int>& throw_discs() const { return throw_discs_; }
+  /// δ_j [rad] after cylinder 1, per cylinder.
+  const std::vector<double>& firing_angles() const { return firing_angles_; }
+  /// Signed speed factor s_j of each throw.
+  const std::vector<double>& speed_factors() const { return speed_factors_; }
+  /// Cylinders (1-based) that misfire according to the scenario (engine.misfire).
+  const std::vector<int>& scenario_misfire() const { return scenario_misfire_; }
+  /// Crank speed of cylinder 1 at reference speed Ω [rad/s].
+  double crank_speed(double reference_speed) const;
+
+  /// Engine orders 0.5, 1, … (four-stroke) or 1, 2, … (two-stroke) up to max_order.
+  /// \throws InputError when max_order is not in (0, cylinder().max_order()].
+  std::vector<double> orders(double max_order = kDefaultMaxOrder) const;
+
+  /// Gas, inertia and total harmonics of one cylinder at reference speed Ω [rad/s]
+  /// (for `torsim excitation`), firing or misfiring.
+  CylinderHarmonics cylinder_harmonics(double reference_speed, bool misfire = false,
+                                       double max_order = kDefaultMaxOrder) const;
+
+  /// Mean engine torque Σ_j T_mean,j [N·m], in the crankshaft's sense of rotation, with the
+  /// scenario's misfires / with the given misfiring cylinders (1-based).
+  double mean_torque(double reference_speed) const;
+  double mean_torque(double reference_speed, std::span<const int> misfiring) const;
+
+  /// Harmonic torques at every throw disc, orders up to max_order (engine orders), with the
+  /// firing phase applied (file doc) and the scenario's / the given misfires.
+  /// \throws InputError for a misfiring cylinder number outside 1..z or when misfire is not
+  ///   possible.
+  std::vector<OrderLoad> harmonic_loads(double reference_speed,
+                                        double max_order = kDefaultMaxOrder) const;
+  std::vector<OrderLoad> harmonic_loads(double reference_speed, std::span<const int> misfiring,
+                                        double max_order = kDefaultMaxOrder) const;
+
+  /// Instantaneous torque of each cylinder [N·m], in the crankshaft's sense of rotation, at
+  /// crank angle φ [rad] of cylinder 1 (from its firing TDC) and crank speed ω [rad/s].
+  /// Full curves (trace interpolation, all tangential harmonics), not truncated series.
+  /// Does not allocate. \param misfiring cylinders (1-based), assumed valid.
+  /// \param torque output, size z.
+  void evaluate_cylinders(double crank_angle, double crank_speed, std::span<const int> misfiring,
+                          std::span<double> torque) const;
+
+  /// Instantaneous engine torque on every disc [N·m], common sense, at reference angle φ_ref
+  /// [rad] and reference speed Ω [rad/s]; non-throw discs get 0. Does not allocate.
+  /// \param disc_torque output, size model.discs.size(); overwritten.
+  void evaluate(double reference_angle, double reference_speed, std::span<const int> misfiring,
+                std::span<double> disc_torque) const;
+  void evaluate(double reference_angle, double reference_speed,
+                std::span<double> disc_torque) const {
+    evaluate(reference_angle, reference_speed, scenario_misfire_, disc_torque);
+  }
+
+  /// Checks misfiring cylinder numbers (1..z) and that misfire is possible with the input (a
+  /// trace whose compression window fits a plausible polytrope, or tangential harmonics).
+  /// \throws InputError otherwise.
+  void check_misfire(std::span<const int> misfiring) const;
+
+ private:
+  static bool contains(std::span<const int> cylinders, int cylinder);
+
+  std::string file_;
+  Cylinder cylinder_;
+  std::size_t disc_count_ = 0;
+  std::vector<int> throw_discs_;
+  std::vector<double> firing_angles_;
+  std::vector<double> speed_factors_;
+  std::vector<int> scenario_misfire_;
+};
+
+/// One generic harmonic torque (ExcitationSpec) resolved onto the reference disc.
+struct GenericExcitation {
+  int disc = 0;                ///< disc index.
+  double speed_factor = 1;     ///< s_d of that disc.
+  double order = 0;            ///< q per revolution of the disc.
+  double reference_order = 0;  ///< q·|s_d| per revolution of the reference disc.
+  double amplitude = 0;        ///< A [N·m] (at reference_speed for speed_squared).
+  double phase = 0;            ///< [rad].
+  bool speed_squared = false;
+  double reference_speed = 0;  ///< Ω_ref [rad/s] (speed_squared).
+
+  /// A_n at reference speed Ω [rad/s].
+  double amplitude_at(double speed) const;
+  /// T̂ referred to φ_ref (file doc).
+  std::complex<double> complex_amplitude(double speed) const;
+};
+
+/// Every torque source of the line: the engine (if any) and the generic excitations.
+class LineExcitation {
+ public:
+  /// \throws InputError as EngineExcitation, or for an excitation on an unknown disc.
+  explicit LineExcitation(const models::Model& model);
+
+  const std::optional<EngineExcitation>& engine() const { return engine_; }
+  const std::vector<GenericExcitation>& generic() const { return generic_; }
+
+  /// All harmonic loads at reference speed Ω [rad/s], merged by reference order, ascending:
+  /// engine orders up to max_order (engine orders), every generic excitation.
+  std::vector<OrderLoad> harmonic_loads(double reference_speed,
+                                        double max_order = kDefaultMaxOrder) const;
+  std::vector<OrderLoad> harmonic_loads(double reference_speed, std::span<const int> misfiring,
+                                        double max_order = kDefaultMaxOrder) const;
+
+  /// Total instantaneous torque on every disc [N·m] at reference angle φ_ref [rad] and speed
+  /// Ω [rad/s] (engine with the scenario's misfires + generic excitations). Does not allocate.
+  /// \param disc_torque output, size model.discs.size(); overwritten.
+  void evaluate(double reference_angle, double reference_speed,
+                std::span<double> disc_torque) const;
+  void evaluate(double reference_angle, double reference_speed, std::span<const int> misfiring,
+                std::span<double> disc_torque) const;
+
+ private:
+  std::string file_;
+  std::size_t disc_count_ = 0;
+  std::optional<EngineExcitation> engine_;
+  std::vector<GenericExcitation> generic_;
+};
+
+}  // namespace torsim::excitation
