@@ -245,7 +245,7 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         r.discs[static_cast<std::size_t>(d)].dissipated_power[v] += p;
         r.dissipated_power(v, k) += p;
         if (options.keep_orders)
-          r.discs[static_cast<std::size_t>(d)].order_amplitude(v, k) = std::abs(theta(d, k));
+          r.discs[static_cast<std::size_t>(d)].order_amplitude(v, k) = std::sqrt(std::norm(theta(d, k)));
       }
     }
 
@@ -254,7 +254,7 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     for (Eigen::Index e = 0; e < ne; ++e) {
       const models::Element& el = model.elements[static_cast<std::size_t>(e)];
       ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
-      const double sum = amplitudes.col(e).cwiseAbs().sum();
+      const double sum = amplitudes.col(e).cwiseAbs2().cwiseSqrt().sum();
       if (half_range[e] >= shaft.vibratory_torque[v]) {
         shaft.vibratory_torque[v] = half_range[e];
         if (options.keep_orders)

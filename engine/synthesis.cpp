@@ -41,9 +41,8 @@ double common_period(const std::vector<double>& orders, double minimum, double m
 Synthesis::Synthesis(std::vector<double> orders, double revolutions_per_cycle)
     : orders_(std::move(orders)), cycle_(revolutions_per_cycle) {
   TORSIM_ASSERT(!orders_.empty() && cycle_ > 0);
-  double q_max = 0.0;
   for (double q : orders_) {
-    q_max = std::max(q_max, q);
+    q_max_ = std::max(q_max_, q);
     const double n = q * cycle_;
     if (std::abs(n - std::round(n)) > kWhole * std::max(1.0, n)) periodic_ = false;
   }
@@ -56,7 +55,7 @@ Synthesis::Synthesis(std::vector<double> orders, double revolutions_per_cycle)
     powers_.resize(static_cast<std::size_t>(largest) + 1);
   }
   phasors_.resize(orders_.size());
-  const auto n = static_cast<int>(std::ceil(q_max * cycle_ - 1e-9)) * kSamplesPerPeriod;
+  const auto n = static_cast<int>(std::ceil(q_max_ * cycle_ - 1e-9)) * kSamplesPerPeriod;
   const auto m = static_cast<Eigen::Index>(orders_.size());
   theta_.resize(static_cast<std::size_t>(n));
   cos_.resize(n, m);
@@ -119,33 +118,33 @@ double Synthesis::polish(const Eigen::VectorXcd& x, double theta) const {
 std::pair<double, double> Synthesis::refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
                                             const Eigen::VectorXcd& x) const {
   const auto n = static_cast<Eigen::Index>(theta_.size());
-  const double q_max = *std::max_element(orders_.begin(), orders_.end());
   double margin = 0.0;
   for (std::size_t k = 0; k < orders_.size(); ++k) {
-    const double rho = orders_[k] / q_max;
-    margin += kSampleDrop * rho * rho * std::abs(x[static_cast<Eigen::Index>(k)]);
+    const double rho = orders_[k] / q_max_;
+    margin += kSampleDrop * rho * rho * std::sqrt(std::norm(x[static_cast<Eigen::Index>(k)]));
   }
-  const double top = samples.maxCoeff();
-  const double bottom = samples.minCoeff();
-  double best_max = top;
-  double best_min = bottom;
-  // The true extreme lies within `margin` of its nearest sample, so every sampled local
-  // extreme within `margin` of the sampled extreme is polished.
-  for (Eigen::Index j = 0; j < n; ++j) {
-    const double v = samples[j];
-    const bool near_max = v >= top - margin;
-    const bool near_min = v <= bottom + margin;
-    if (!near_max && !near_min) continue;
-    const double prev = samples[(j + n - 1) % n];
-    const double next = samples[(j + 1) % n];
-    if (near_max && v >= prev && v >= next) {
-      best_max = std::max(best_max, value(x, polish(x, theta_[static_cast<std::size_t>(j)])));
+  // The true extreme lies within `margin` of its nearest sample. Candidates are the sampled
+  // local extremes within `margin` of the sampled extreme, polished best first until no
+  // remaining candidate (sample value ± margin) can beat the best polished value.
+  auto best = [&](double sign) {
+    candidates_.clear();
+    const double top = sign * (sign > 0 ? samples.maxCoeff() : samples.minCoeff());
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const double v = sign * samples[j];
+      if (v < top - margin) continue;
+      if (v >= sign * samples[(j + n - 1) % n] && v >= sign * samples[(j + 1) % n]) candidates_.emplace_back(v, j);
     }
-    if (near_min && v <= prev && v <= next) {
-      best_min = std::min(best_min, value(x, polish(x, theta_[static_cast<std::size_t>(j)])));
+    std::sort(candidates_.begin(), candidates_.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    double result = top;
+    for (const auto& [v, j] : candidates_) {
+      if (v + margin <= result) break;
+      result = std::max(result, sign * value(x, polish(x, theta_[static_cast<std::size_t>(j)])));
     }
-  }
-  return {best_min, best_max};
+    return sign * result;
+  };
+  const double hi = best(1.0);
+  const double lo = best(-1.0);
+  return {lo, hi};
 }
 
 std::pair<double, double> Synthesis::extremes(const Eigen::VectorXcd& x) const {

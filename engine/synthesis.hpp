@@ -45,7 +45,7 @@ class Synthesis {
   void half_ranges(const Eigen::MatrixXcd& amplitudes, Eigen::VectorXd& half_range,
                    Eigen::MatrixXd& work) const;
 
-  /// One signal's synthesis at θ.
+  /// One signal's synthesis at θ. Not thread-safe (scratch buffers): one Synthesis per thread.
   double value(const Eigen::VectorXcd& amplitudes, double theta) const;
   /// Extremes of one signal: {min, max}.
   std::pair<double, double> extremes(const Eigen::VectorXcd& amplitudes) const;
@@ -63,7 +63,9 @@ class Synthesis {
   std::vector<double> theta_;
   Eigen::MatrixXd cos_, sin_;  // samples × orders
   std::vector<int> multiple_;  // periodic: q_k·P, so e^{i q_k θ} = (e^{iθ/P})^{q_k·P}
+  double q_max_ = 0.0;
   mutable std::vector<std::complex<double>> powers_, phasors_;
+  mutable std::vector<std::pair<double, Eigen::Index>> candidates_;
 };
 
 /// Smallest number of reference revolutions P ≤ max_revolutions in which every order
