@@ -1,12 +1,7 @@
-add_library(torsim_engine
-  modes.cpp
-  holzer.cpp
-  synthesis.cpp
-  forced.cpp
-  campbell.cpp
-  analyses.cpp
-  cli.cpp
-  results_json.cpp)
+# Every engine/*.cpp except main.cpp (globbed: no per-file edits here, one writer per file).
+file(GLOB torsim_engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(REMOVE_ITEM torsim_engine_sources ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+add_library(torsim_engine ${torsim_engine_sources})
 add_library(torsim::engine ALIAS torsim_engine)
 target_link_libraries(torsim_engine
   PUBLIC torsim::models torsim::excitation torsim::integrators

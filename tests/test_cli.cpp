@@ -1,5 +1,6 @@
 /// Regression tests of the torsim command: exit codes, --json output, error messages
 /// (CONTRACT.md "Command line"; docs/cli.md).
+// ctest-label: regression
 
 #include <sys/wait.h>
 

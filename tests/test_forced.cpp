@@ -1,6 +1,7 @@
 /// Verification of the frequency-domain steady state (engine/forced.hpp) and of the
 /// phase-correct synthesis (engine/synthesis.hpp) against closed forms, brute force, modal
 /// superposition and energy balance.
+// ctest-label: verification
 
 #include <cmath>
 #include <complex>
