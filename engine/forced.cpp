@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include <fmt/format.h>
 #include <Eigen/LU>
@@ -26,6 +28,9 @@ double section_modulus(const models::ShaftSection& s) {
 }
 
 namespace {
+
+/// Below this many speeds per thread, starting a thread costs more than it saves.
+constexpr Eigen::Index kMinSpeedsPerThread = 32;
 
 /// Solves Z(ω) Θ = F for the reduced model, with the fastest method the structure allows.
 class DynamicSolver {
@@ -177,104 +182,134 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
   r.input_power.setZero(nv, no);
   r.dissipated_power.setZero(nv, no);
 
-  DynamicSolver solver(model);
-  Eigen::MatrixXcd torque(ns, no);
-  Eigen::MatrixXcd theta(ns, no);  // station angle amplitudes
-  Eigen::VectorXcd rhs(model.dof_count);
-  // Signals for synthesis: element torques, disc angles, disc angular velocities.
-  const Eigen::Index n_signals = ne + 2 * nd;
-  Eigen::MatrixXcd amplitudes(no, n_signals);
-  Eigen::VectorXd half_range;
-  Eigen::MatrixXd work;
-
-  for (Eigen::Index v = 0; v < nv; ++v) {
-    const double speed = options.speeds[static_cast<std::size_t>(v)];
-    torque.setZero();
-    loads(speed, torque);
-    for (Eigen::Index k = 0; k < no; ++k) {
-      const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
-      rhs.setZero();
-      for (Eigen::Index s = 0; s < ns; ++s) {
-        const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-        rhs[st.dof] += st.dof_factor * torque(s, k);  // generalized force: virtual work f_s·T_s
-      }
-      Eigen::VectorXcd& dofs = rhs;
-      if (!solver.solve(omega, dofs)) {
-        throw NumericalError(fmt::format(
-            "forced: the dynamic stiffness is singular at {:.6g} rpm, order {:g} ({:.6g} Hz): an "
-            "undamped natural frequency lies exactly on this scan point; add damping or shift "
-            "the speed grid",
-            units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
-            units::rad_per_s_to_hz(omega)));
-      }
-      double input = 0.0;
-      for (Eigen::Index s = 0; s < ns; ++s) {
-        const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-        theta(s, k) = st.dof_factor * dofs[st.dof];
-        // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)).
-        input += 0.5 * (torque(s, k) * std::conj(Complex(0.0, omega) * theta(s, k))).real();
-      }
-      r.input_power(v, k) = input;
-      r.dissipated_power(v, k) = solver.modal_power(omega, dofs);
-    }
-
-    // Element torques k·(θ̂_a − θ̂_b) and their dissipation ½ω(cω + ηk)|Δθ̂|².
-    for (Eigen::Index e = 0; e < ne; ++e) {
-      const models::Element& el = model.elements[static_cast<std::size_t>(e)];
-      ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
-      double power = 0.0;
-      for (Eigen::Index k = 0; k < no; ++k) {
-        const Complex twist =
-            theta(el.a, k) - (el.b == models::kGround ? Complex(0.0) : theta(el.b, k));
-        amplitudes(k, e) = el.k * twist;
-        const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
-        const double p = 0.5 * omega * (el.c * omega + el.eta * el.k) * std::norm(twist);
-        power += p;
-        r.dissipated_power(v, k) += p;
-        if (options.keep_orders) shaft.order_power(v, k) += p;
-      }
-      shaft.dissipated_power[v] += power;
-    }
-    for (Eigen::Index d = 0; d < nd; ++d) {
-      const double c = model.discs[static_cast<std::size_t>(d)].damping;
+  // Speeds are independent: contiguous blocks of them run on `threads` threads, each with its
+  // own solver and synthesis scratch, writing only its own speeds' entries of r. The result
+  // does not depend on the number of threads; an error is the one at the lowest speed.
+  auto scan = [&](Eigen::Index first, Eigen::Index last) {
+    const Synthesis local_synthesis = synthesis;  // its scratch buffers are per thread
+    DynamicSolver solver(model);
+    Eigen::MatrixXcd torque(ns, no);
+    Eigen::MatrixXcd theta(ns, no);  // station angle amplitudes
+    Eigen::VectorXcd rhs(model.dof_count);
+    // Signals for synthesis: element torques, disc angles, disc angular velocities.
+    const Eigen::Index n_signals = ne + 2 * nd;
+    Eigen::MatrixXcd amplitudes(no, n_signals);
+    Eigen::VectorXd half_range;
+    Eigen::MatrixXd work;
+    for (Eigen::Index v = first; v < last; ++v) {
+      const double speed = options.speeds[static_cast<std::size_t>(v)];
+      torque.setZero();
+      loads(speed, torque);
       for (Eigen::Index k = 0; k < no; ++k) {
         const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
-        amplitudes(k, ne + d) = theta(d, k);
-        amplitudes(k, ne + nd + d) = Complex(0.0, omega) * theta(d, k);
-        const double p = 0.5 * c * omega * omega * std::norm(theta(d, k));
-        r.discs[static_cast<std::size_t>(d)].dissipated_power[v] += p;
-        r.dissipated_power(v, k) += p;
-        if (options.keep_orders)
-          r.discs[static_cast<std::size_t>(d)].order_amplitude(v, k) = std::sqrt(std::norm(theta(d, k)));
+        rhs.setZero();
+        for (Eigen::Index s = 0; s < ns; ++s) {
+          const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+          rhs[st.dof] += st.dof_factor * torque(s, k);  // generalized force: virtual work f_s·T_s
+        }
+        Eigen::VectorXcd& dofs = rhs;
+        if (!solver.solve(omega, dofs)) {
+          throw NumericalError(fmt::format(
+              "forced: the dynamic stiffness is singular at {:.6g} rpm, order {:g} ({:.6g} Hz): an "
+              "undamped natural frequency lies exactly on this scan point; add damping or shift "
+              "the speed grid",
+              units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
+              units::rad_per_s_to_hz(omega)));
+        }
+        double input = 0.0;
+        for (Eigen::Index s = 0; s < ns; ++s) {
+          const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+          theta(s, k) = st.dof_factor * dofs[st.dof];
+          // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)).
+          input += 0.5 * (torque(s, k) * std::conj(Complex(0.0, omega) * theta(s, k))).real();
+        }
+        r.input_power(v, k) = input;
+        r.dissipated_power(v, k) = solver.modal_power(omega, dofs);
+      }
+
+      // Element torques k·(θ̂_a − θ̂_b) and their dissipation ½ω(cω + ηk)|Δθ̂|².
+      for (Eigen::Index e = 0; e < ne; ++e) {
+        const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+        ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
+        double power = 0.0;
+        for (Eigen::Index k = 0; k < no; ++k) {
+          const Complex twist =
+              theta(el.a, k) - (el.b == models::kGround ? Complex(0.0) : theta(el.b, k));
+          amplitudes(k, e) = el.k * twist;
+          const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+          const double p = 0.5 * omega * (el.c * omega + el.eta * el.k) * std::norm(twist);
+          power += p;
+          r.dissipated_power(v, k) += p;
+          if (options.keep_orders) shaft.order_power(v, k) += p;
+        }
+        shaft.dissipated_power[v] += power;
+      }
+      for (Eigen::Index d = 0; d < nd; ++d) {
+        const double c = model.discs[static_cast<std::size_t>(d)].damping;
+        for (Eigen::Index k = 0; k < no; ++k) {
+          const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+          amplitudes(k, ne + d) = theta(d, k);
+          amplitudes(k, ne + nd + d) = Complex(0.0, omega) * theta(d, k);
+          const double p = 0.5 * c * omega * omega * std::norm(theta(d, k));
+          r.discs[static_cast<std::size_t>(d)].dissipated_power[v] += p;
+          r.dissipated_power(v, k) += p;
+          if (options.keep_orders)
+            r.discs[static_cast<std::size_t>(d)].order_amplitude(v, k) =
+                std::sqrt(std::norm(theta(d, k)));
+        }
+      }
+
+      local_synthesis.half_ranges(amplitudes, half_range, work);
+
+      for (Eigen::Index e = 0; e < ne; ++e) {
+        const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+        ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
+        const double sum = amplitudes.col(e).cwiseAbs2().cwiseSqrt().sum();
+        if (half_range[e] >= shaft.vibratory_torque[v]) {
+          shaft.vibratory_torque[v] = half_range[e];
+          if (options.keep_orders)
+            shaft.order_torque.row(v) = amplitudes.col(e).cwiseAbs().transpose();
+        }
+        shaft.amplitude_sum[v] = std::max(shaft.amplitude_sum[v], sum);
+        if (shaft.stress.size() > 0) {
+          shaft.stress[v] = std::max(shaft.stress[v],
+                                     half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+        }
+      }
+      for (Eigen::Index d = 0; d < nd; ++d) {
+        DiscResponse& disc = r.discs[static_cast<std::size_t>(d)];
+        disc.amplitude[v] = half_range[ne + d];
+        // δ = (ω_max − ω_min)/ω_mean with ω = |s|Ω + θ̇ in the disc's own sense.
+        const double mean =
+            std::abs(model.stations[static_cast<std::size_t>(d)].speed_factor) * speed;
+        disc.cyclic_irregularity[v] = 2.0 * half_range[ne + nd + d] / mean;
       }
     }
-
-    synthesis.half_ranges(amplitudes, half_range, work);
-
-    for (Eigen::Index e = 0; e < ne; ++e) {
-      const models::Element& el = model.elements[static_cast<std::size_t>(e)];
-      ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
-      const double sum = amplitudes.col(e).cwiseAbs2().cwiseSqrt().sum();
-      if (half_range[e] >= shaft.vibratory_torque[v]) {
-        shaft.vibratory_torque[v] = half_range[e];
-        if (options.keep_orders)
-          shaft.order_torque.row(v) = amplitudes.col(e).cwiseAbs().transpose();
-      }
-      shaft.amplitude_sum[v] = std::max(shaft.amplitude_sum[v], sum);
-      if (shaft.stress.size() > 0) {
-        shaft.stress[v] =
-            std::max(shaft.stress[v], half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
-      }
-    }
-    for (Eigen::Index d = 0; d < nd; ++d) {
-      DiscResponse& disc = r.discs[static_cast<std::size_t>(d)];
-      disc.amplitude[v] = half_range[ne + d];
-      // δ = (ω_max − ω_min)/ω_mean with ω = |s|Ω + θ̇ in the disc's own sense.
-      const double mean =
-          std::abs(model.stations[static_cast<std::size_t>(d)].speed_factor) * speed;
-      disc.cyclic_irregularity[v] = 2.0 * half_range[ne + nd + d] / mean;
+  };
+  const int threads = static_cast<int>(std::clamp<Eigen::Index>(
+      options.threads > 0 ? options.threads : std::thread::hardware_concurrency(), 1,
+      std::max<Eigen::Index>(1, nv / kMinSpeedsPerThread)));
+  if (threads == 1) {
+    scan(0, nv);
+    return r;
+  }
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  {
+    std::vector<std::jthread> pool;
+    for (int t = 0; t < threads; ++t) {
+      const Eigen::Index first = nv * t / threads;
+      const Eigen::Index last = nv * (t + 1) / threads;
+      pool.emplace_back([&, t, first, last] {
+        try {
+          scan(first, last);
+        } catch (...) {
+          errors[static_cast<std::size_t>(t)] = std::current_exception();
+        }
+      });
     }
   }
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   return r;
 }
 

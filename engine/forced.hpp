@@ -30,6 +30,7 @@ struct ForcedOptions {
   std::vector<double> orders;        ///< per reference revolution, > 0.
   double revolutions_per_cycle = 1;  ///< P: 2 for four-stroke engines (synthesis window).
   bool keep_orders = true;           ///< keep per-order amplitudes (for Campbell-like plots, CSV).
+  int threads = 0;                   ///< speeds in parallel; 0: all cores. Results are identical.
 };
 
 /// Results per shaft, over speeds. Torques [N·m], stresses [Pa], powers [W].

@@ -8,11 +8,18 @@
 /// cycle (2 for four-stroke engines, whose half orders repeat every 720°). This is what the
 /// rules assess; Σ|X̂_q| is only an upper bound.
 ///
-/// The extremes are found without a dense scan: the signal is sampled at kSamplesPerPeriod
-/// points per period of its highest harmonic (a batched matrix product over many signals),
-/// then every sampled local extreme that could hide the true one (within a bound of the
-/// sampling error, Σ|X̂_q|·(1 − cos(π q/(8 q_max)))) is polished by Newton's method on
-/// x'(θ) = 0. The polished extremes are the true ones to rounding.
+/// The extremes are found without a dense scan. The signal is sampled at kSamplesPerPeriod
+/// points per period of its highest harmonic (one matrix product over many signals). The
+/// extreme lies within half a sample spacing h/2 of some sample j, and there x* − x_j ≤
+/// max|x''|·(h/2)²/2 ≤ Σ q²|X̂_q|·(h/2)²/2 (Taylor about the extreme, where x' = 0), so only
+/// samples within that margin of the sampled extreme can hold it. About each such sample the
+/// signal is expanded exactly to degree kTaylorDegree,
+///
+///   x(θ_j + u·h/2) = Σ_n a_n uⁿ + R,  a_n = Re(iⁿ Σ_q X̂_q e^{iqθ_j} (q·h/2)ⁿ/n!),
+///   |R| ≤ Σ_q |X̂_q| (q·h/2)^{K+1}/(K+1)!  (≤ 1.1e-10·Σ|X̂_q| for q·h/2 ≤ π/4),
+///
+/// and the polynomial is maximised on u ∈ [−1, 1] by Newton's method. The extremes are thus
+/// the true ones within R plus rounding; no sample-based estimate is ever returned.
 
 #include <complex>
 #include <vector>
@@ -21,9 +28,10 @@
 
 namespace torsim::engine {
 
-/// Sample points per period of the highest order; 8 keeps every local extremum
-/// separated by at least two samples, so Newton starts in its basin.
-inline constexpr int kSamplesPerPeriod = 8;
+/// Sample points per period of the highest order (q·h/2 ≤ π/4 for every order).
+inline constexpr int kSamplesPerPeriod = 4;
+/// Degree K of the local Taylor expansion; (π/4)^{K+1}/(K+1)! = 1.1e-10 for K = 11.
+inline constexpr int kTaylorDegree = 11;
 
 /// Samples and basis for a fixed set of orders; built once, reused for every speed.
 class Synthesis {
@@ -51,11 +59,14 @@ class Synthesis {
   std::pair<double, double> extremes(const Eigen::VectorXcd& amplitudes) const;
 
  private:
-  double polish(const Eigen::VectorXcd& amplitudes, double theta) const;
+  /// Largest value of sign·x over the cell |θ − θ_j| ≤ h/2 (to within the Taylor remainder),
+  /// or −∞ when a bound shows it is below `threshold`; `margin` bounds the second-order term.
+  double cell_extreme(const Eigen::Ref<const Eigen::VectorXcd>& amplitudes, Eigen::Index j,
+                      double sign, double margin, double threshold) const;
   /// e^{i q_k θ} for every order into phasors_ (by powers of e^{iθ/P} when periodic).
   void phasors(double theta) const;
   std::pair<double, double> refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
-                                   const Eigen::VectorXcd& amplitudes) const;
+                                   const Eigen::Ref<const Eigen::VectorXcd>& amplitudes) const;
 
   std::vector<double> orders_;
   double cycle_;
@@ -64,6 +75,11 @@ class Synthesis {
   Eigen::MatrixXd cos_, sin_;  // samples × orders
   std::vector<int> multiple_;  // periodic: q_k·P, so e^{i q_k θ} = (e^{iθ/P})^{q_k·P}
   double q_max_ = 0.0;
+  double half_spacing_ = 0.0;  // h/2 [rad of the reference disc]
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
+      taylor_;                       // (q_k·h/2)ⁿ/n!, orders × (K + 2)
+  Eigen::VectorXd curvature_;        // q_k²·(h/2)²/2: the margin weight per order
+  mutable Eigen::VectorXd re_, im_;  // Re, Im of X̂_q e^{iqθ_j}
   mutable std::vector<std::complex<double>> powers_, phasors_;
   mutable std::vector<std::pair<double, Eigen::Index>> candidates_;
 };

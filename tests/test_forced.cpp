@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -230,6 +231,59 @@ TEST(Synthesis, HalfRangeAgainstBruteForceSampling) {
   Eigen::MatrixXd work;
   s.half_ranges(Eigen::MatrixXcd(x), half, work);
   EXPECT_NEAR(half[0], 0.5 * (hi - lo), 1e-12 * (hi - lo));
+}
+
+TEST(Synthesis, ManySignalsAgainstPolishedBruteForce) {
+  // 400 pseudo-random signals of 24 half orders (a fixed LCG, so the test is repeatable):
+  // flat spectra, spectra dominated by the highest order, and pairs of nearly equal peaks
+  // (a 1st and a 12th order with the 12th tuned so two maxima differ by ~1e-6). Reference:
+  // the best of 8192 samples, each neighbourhood ±1 sample polished by 200 golden-section
+  // steps on the exact synthesis (value()), which resolves the extreme to ~1e-15 relative.
+  // Bound under test: the Taylor remainder Σ|X̂|(π/4)¹²/12! ≈ 1.1e-10 relative to Σ|X̂|.
+  std::vector<double> orders;
+  for (int k = 0; k < 24; ++k) orders.push_back(0.5 * (k + 1));
+  const Synthesis s(orders, 2.0);
+  std::uint64_t state = 12345;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  auto reference = [&s](const Eigen::VectorXcd& x, double sign) {
+    const int n = 8192;
+    const double h = 4.0 * kPi / n;
+    int best = 0;
+    for (int j = 1; j < n; ++j)
+      if (sign * s.value(x, h * j) > sign * s.value(x, h * best)) best = j;
+    double lo = h * (best - 1);
+    double hi = h * (best + 1);
+    for (int i = 0; i < 200; ++i) {
+      const double m1 = lo + 0.381966 * (hi - lo);
+      const double m2 = hi - 0.381966 * (hi - lo);
+      if (sign * s.value(x, m1) < sign * s.value(x, m2)) {
+        lo = m1;
+      } else {
+        hi = m2;
+      }
+    }
+    return std::max(sign * s.value(x, 0.5 * (lo + hi)), sign * s.value(x, h * best)) * sign;
+  };
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::VectorXcd x = Eigen::VectorXcd::Zero(24);
+    const int kind = trial % 3;
+    for (int k = 0; k < 24; ++k) {
+      const double amplitude = kind == 1 ? (k == 23 ? 1.0 : 0.05 * uniform()) : uniform();
+      x[k] = std::polar(amplitude, 2.0 * kPi * uniform());
+    }
+    if (kind == 2) {  // cos φ/2... two near-equal maxima: 1st order plus a small 12th order
+      x.setZero();
+      x[1] = 1.0;
+      x[23] = std::polar(0.02, 1e-6 * uniform());
+    }
+    const auto [lo, hi] = s.extremes(x);
+    const double scale = x.cwiseAbs().sum();
+    EXPECT_NEAR(hi, reference(x, 1.0), 2e-10 * scale) << "trial " << trial;
+    EXPECT_NEAR(lo, reference(x, -1.0), 2e-10 * scale) << "trial " << trial;
+  }
 }
 
 TEST(Synthesis, CommonPeriod) {
