@@ -4,9 +4,12 @@
 
 #include "engine/cli.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <string>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -14,6 +17,7 @@
 #include "engine/analyses.hpp"
 #include "engine/modes.hpp"
 #include "engine/results_json.hpp"
+#include "engine/time_domain.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/errors.hpp"
 #include "models/model.hpp"
@@ -134,6 +138,91 @@ void print_campbell(const models::Model& m, const engine::CampbellResult& r) {
   }
 }
 
+void print_solver(const engine::SolverStatistics& s) {
+  const integrators::IntegratorStatistics& c = s.counts;
+  fmt::print(
+      "\n  CVODE BDF, {} linear solver, rtol {:g}: {} steps, {} RHS evaluations, {} Jacobian "
+      "evaluations, {} Newton iterations ({} convergence failures), {} error-test failures\n",
+      s.linear_solver, s.relative_tolerance, c.steps, c.rhs_evaluations, c.jacobian_evaluations,
+      c.nonlinear_iterations, c.nonlinear_convergence_failures, c.error_test_failures);
+  if (s.hysteretic_frequency > 0) {
+    fmt::print("  loss factors as equivalent viscous damping η·k/ω_eq at {:.6g} Hz\n",
+               units::rad_per_s_to_hz(s.hysteretic_frequency));
+  }
+}
+
+void print_simulate(const models::Model& m, const engine::SimulateResult& r) {
+  fmt::print(
+      "model: {} — time domain at {:.1f} rpm, {} working cycles ({:.6g} s), last cycle{}\n\n",
+      m.name, units::rad_per_s_to_rpm(r.speed), r.cycles, r.duration,
+      r.converged ? "" : fmt::format(" (NOT converged: change {:.3g})", r.cycle_change));
+  fmt::print("  {:<28} {:>16} {:>16} {:>12}\n", "shaft", "vib. torque N·m", "mean torque N·m",
+             "stress MPa");
+  for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+    const engine::ShaftSteady& s = r.shafts[i];
+    fmt::print("  {:<28} {:>16.6g} {:>16.6g} {:>12}\n", m.shafts[i].id, s.vibratory_torque,
+               s.mean_torque, s.stress >= 0 ? fmt::format("{:.4g}", s.stress * 1e-6) : "-");
+  }
+  fmt::print("\n  {:<28} {:>16} {:>18}\n", "disc", "ampl. mrad", "cyclic irregularity");
+  for (std::size_t i = 0; i < m.discs.size(); ++i) {
+    fmt::print("  {:<28} {:>16.5g} {:>18.5g}\n", m.discs[i].id, r.discs[i].amplitude * 1e3,
+               r.discs[i].cyclic_irregularity);
+  }
+  print_solver(r.solver);
+}
+
+void print_runup(const models::Model& m, const engine::RunupResult& r) {
+  fmt::print("model: {} — run {} {:.0f} → {:.0f} rpm in {:.6g} s, {} working cycles\n\n", m.name,
+             r.speeds.back() > r.speeds.front() ? "up" : "down",
+             units::rad_per_s_to_rpm(r.speeds.front()), units::rad_per_s_to_rpm(r.speeds.back()),
+             r.duration, r.speeds.size());
+  fmt::print("  {:<28} {:>18} {:>10}\n", "shaft", "peak vib. N·m", "at rpm");
+  for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+    fmt::print("  {:<28} {:>18.6g} {:>10.1f}\n", m.shafts[i].id, r.shafts[i].peak,
+               units::rad_per_s_to_rpm(r.shafts[i].peak_speed));
+  }
+  print_solver(r.solver);
+}
+
+/// Time-domain options shared by simulate and runup.
+struct TimeDomainCli {
+  double rtol = 1e-6;
+  std::string solver = "auto";
+  std::string angle = "actual";
+  double hysteretic_hz = 0;
+  bool from_rest = false;
+
+  void add(CLI::App* sub) {
+    sub->add_option("--rtol", rtol, "CVODE relative tolerance (default 1e-6)")
+        ->check(CLI::Range(1e-12, 1e-2));
+    sub->add_option("--linear-solver", solver,
+                    "auto (default), structured (tree LDLᵀ of M + γC + γ²K), dense or band")
+        ->check(CLI::IsMember({"auto", "structured", "dense", "band"}));
+    sub->add_option("--excitation-angle", angle,
+                    "actual (default: instantaneous crank angles and speeds) or prescribed (the "
+                    "mean rotation, as the frequency domain)")
+        ->check(CLI::IsMember({"actual", "prescribed"}));
+    sub->add_option("--hysteretic-frequency-hz", hysteretic_hz,
+                    "frequency of the equivalent viscous damping of loss factors (default: the "
+                    "lowest elastic natural frequency)")
+        ->check(CLI::PositiveNumber);
+    sub->add_flag("--from-rest", from_rest,
+                  "start from q = q̇ = 0 instead of the frequency-domain steady state");
+  }
+  engine::TimeDomainOptions options() const {
+    engine::TimeDomainOptions o;
+    o.relative_tolerance = rtol;
+    o.solver = solver == "structured" ? engine::TimeSolver::kStructured
+               : solver == "dense"    ? engine::TimeSolver::kDense
+               : solver == "band"     ? engine::TimeSolver::kBand
+                                      : engine::TimeSolver::kAuto;
+    o.excitation_angle = angle == "prescribed" ? engine::ExcitationAngle::kPrescribed
+                                               : engine::ExcitationAngle::kActual;
+    o.hysteretic_frequency = 2.0 * units::kPi * hysteretic_hz;
+    return o;
+  }
+};
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -182,6 +271,48 @@ int run_cli(int argc, char** argv) {
 
   CLI::App* campbell = app.add_subcommand("campbell", "critical speeds in the operating range");
   add_common(campbell);
+
+  CLI::App* simulate = app.add_subcommand(
+      "simulate", "time domain (CVODE) at constant speed until steady state or for --duration");
+  add_common(simulate);
+  TimeDomainCli simulate_td;
+  simulate_td.add(simulate);
+  double duration = 0;
+  double cycle_tolerance = 1e-4;
+  int max_cycles = 2000;
+  simulate->add_option("--speed-rpm", speed_rpm, "reference-disc speed (default: rated speed)")
+      ->check(CLI::PositiveNumber);
+  simulate->add_option("--duration", duration, "integrate exactly this long [s]")
+      ->check(CLI::PositiveNumber);
+  simulate
+      ->add_option("--cycle-tolerance", cycle_tolerance,
+                   "steady when the half-ranges of consecutive working cycles agree to this "
+                   "(relative, default 1e-4)")
+      ->check(CLI::Range(1e-12, 1.0));
+  simulate->add_option("--max-cycles", max_cycles, "give up after this many cycles (default 2000)")
+      ->check(CLI::Range(2, 100000000));
+
+  CLI::App* runup = app.add_subcommand("runup", "time domain (CVODE) speed ramp FROM → TO");
+  add_common(runup);
+  TimeDomainCli runup_td;
+  runup_td.add(runup);
+  double from_rpm = 0, to_rpm = 0, rate_rpm = 0;
+  std::string csv_path;
+  int samples_per_cycle = 720;
+  runup->add_option("--from", from_rpm, "start speed [rpm]")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  runup->add_option("--to", to_rpm, "end speed [rpm] (below --from: run-down)")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  runup->add_option("--rate", rate_rpm, "speed change [rpm/s]")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  runup->add_option("--csv", csv_path, "write the time history (shaft torques, disc speeds) here");
+  runup
+      ->add_option("--samples-per-cycle", samples_per_cycle,
+                   "samples per working cycle for the half-ranges (default 720)")
+      ->check(CLI::Range(16, 100000));
 
   try {
     app.parse(argc, argv);
@@ -233,6 +364,56 @@ int run_cli(int argc, char** argv) {
       std::cout << engine::forced_to_json(model, result).dump(2) << '\n';
     } else {
       print_forced(model, result);
+    }
+  } else if (simulate->parsed()) {
+    engine::SimulateOptions options;
+    options.speed = speed_rpm > 0 ? units::rpm_to_rad_per_s(speed_rpm)
+                                  : engine::rated_speed(model, "simulate without --speed-rpm");
+    options.duration = duration;
+    options.cycle_tolerance = cycle_tolerance;
+    options.max_cycles = max_cycles;
+    options.initial =
+        simulate_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
+    options.time_domain = simulate_td.options();
+    const engine::SimulateResult result = engine::run_simulate(model, options);
+    if (json) {
+      std::cout << engine::simulate_to_json(model, result).dump(2) << '\n';
+    } else {
+      print_simulate(model, result);
+    }
+  } else if (runup->parsed()) {
+    engine::RunupOptions options;
+    options.from = units::rpm_to_rad_per_s(from_rpm);
+    options.to = units::rpm_to_rad_per_s(to_rpm);
+    options.rate = units::rpm_to_rad_per_s(rate_rpm);
+    options.initial =
+        runup_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
+    options.time_domain = runup_td.options();
+    options.samples_per_cycle = samples_per_cycle;
+    options.csv_path = csv_path;
+    // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).
+    constexpr auto kProgressAfter = std::chrono::seconds(2);
+    constexpr auto kProgressEvery = std::chrono::milliseconds(250);
+    const auto started = std::chrono::steady_clock::now();
+    auto last = started;
+    bool shown = false;
+    if (isatty(fileno(stderr)) != 0) {
+      options.progress = [&](double fraction, double speed) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - started < kProgressAfter || now - last < kProgressEvery) return;
+        last = now;
+        shown = true;
+        std::fprintf(stderr, "\rrunup: %6.1f rpm, %3.0f %%", units::rad_per_s_to_rpm(speed),
+                     100.0 * fraction);
+        std::fflush(stderr);
+      };
+    }
+    const engine::RunupResult result = engine::run_runup(model, options);
+    if (shown) std::fprintf(stderr, "\n");
+    if (json) {
+      std::cout << engine::runup_to_json(model, result).dump(2) << '\n';
+    } else {
+      print_runup(model, result);
     }
   } else if (campbell->parsed()) {
     const engine::CampbellResult result = engine::run_campbell(model);

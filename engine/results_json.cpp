@@ -184,4 +184,82 @@ Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engi
   return j;
 }
 
+namespace {
+
+Json solver_to_json(const SolverStatistics& s) {
+  const integrators::IntegratorStatistics& c = s.counts;
+  Json j = {{"steps", c.steps},
+            {"rhs_evaluations", c.rhs_evaluations},
+            {"jacobian_evaluations", c.jacobian_evaluations},
+            {"linear_solver", s.linear_solver},
+            {"linear_solver_setups", c.linear_solver_setups},
+            {"linear_solves", c.linear_solves},
+            {"nonlinear_iterations", c.nonlinear_iterations},
+            {"nonlinear_convergence_failures", c.nonlinear_convergence_failures},
+            {"error_test_failures", c.error_test_failures},
+            {"relative_tolerance", s.relative_tolerance}};
+  if (s.hysteretic_frequency > 0) {
+    j["hysteretic_equivalent_frequency_hz"] = units::rad_per_s_to_hz(s.hysteretic_frequency);
+  }
+  return j;
+}
+
+}  // namespace
+
+Json simulate_to_json(const Model& model, const SimulateResult& r) {
+  Json j;
+  j["speed_rpm"] = units::rad_per_s_to_rpm(r.speed);
+  j["duration_s"] = r.duration;
+  j["cycles"] = r.cycles;
+  j["revolutions_per_cycle"] = r.revolutions_per_cycle;
+  j["converged"] = r.converged;
+  j["cycle_change"] = r.cycle_change;
+  Json shafts = Json::object();
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const ShaftSteady& s = r.shafts[i];
+    Json e = {{"vibratory_torque_nm", s.vibratory_torque}, {"mean_torque_nm", s.mean_torque}};
+    if (s.stress >= 0) e["stress_mpa"] = s.stress * 1e-6;
+    shafts[model.shafts[i].id] = e;
+  }
+  j["shafts"] = shafts;
+  Json discs = Json::object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    discs[model.discs[i].id] = {{"cyclic_irregularity", r.discs[i].cyclic_irregularity},
+                                {"amplitude_rad", r.discs[i].amplitude}};
+  }
+  j["discs"] = discs;
+  j["solver"] = solver_to_json(r.solver);
+  return j;
+}
+
+Json runup_to_json(const Model& model, const RunupResult& r) {
+  Json j;
+  Json speeds = Json::array();
+  for (double s : r.speeds) speeds.push_back(units::rad_per_s_to_rpm(s));
+  j["speeds_rpm"] = speeds;
+  j["duration_s"] = r.duration;
+  j["revolutions_per_cycle"] = r.revolutions_per_cycle;
+  Json shafts = Json::object();
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const RunupResult::Shaft& s = r.shafts[i];
+    Json e = {{"vibratory_torque_nm", s.vibratory_torque},
+              {"peak_vibratory_torque_nm", s.peak},
+              {"peak_at_rpm", units::rad_per_s_to_rpm(s.peak_speed)}};
+    if (!s.stress.empty()) {
+      Json stress = Json::array();
+      for (double x : s.stress) stress.push_back(x * 1e-6);
+      e["stress_mpa"] = stress;
+    }
+    shafts[model.shafts[i].id] = e;
+  }
+  j["shafts"] = shafts;
+  Json discs = Json::object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    discs[model.discs[i].id] = {{"cyclic_irregularity", r.cyclic_irregularity[i]}};
+  }
+  j["discs"] = discs;
+  j["solver"] = solver_to_json(r.solver);
+  return j;
+}
+
 }  // namespace torsim::engine

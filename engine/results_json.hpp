@@ -7,6 +7,7 @@
 #include "engine/campbell.hpp"
 #include "engine/forced.hpp"
 #include "engine/modes.hpp"
+#include "engine/time_domain.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/model.hpp"
 
@@ -28,5 +29,11 @@ Json campbell_to_json(const models::Model& model, const CampbellResult& result);
 
 /// `torsim excitation`: one cylinder's harmonics (amplitudes per cylinder) at one speed.
 Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engine_torque);
+
+/// `torsim simulate`: the last working cycle of the time-domain steady state (CONTRACT.md).
+Json simulate_to_json(const models::Model& model, const SimulateResult& result);
+
+/// `torsim runup`: per working cycle vs its mean speed, peaks per shaft (CONTRACT.md).
+Json runup_to_json(const models::Model& model, const RunupResult& result);
 
 }  // namespace torsim::engine

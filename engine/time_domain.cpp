@@ -1,0 +1,927 @@
+/// \file
+/// The shaft line as a CVODE system (time_domain.hpp, docs/time-domain.md) and the two analyses
+/// that integrate it: steady state at constant speed and speed ramps.
+
+#include "engine/time_domain.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <fstream>
+
+#include <fmt/format.h>
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "engine/forced.hpp"
+#include "engine/modes.hpp"
+#include "engine/synthesis.hpp"
+#include "models/errors.hpp"
+#include "models/tree_solver.hpp"
+#include "models/units.hpp"
+
+namespace torsim::engine {
+
+using Complex = std::complex<double>;
+using models::Model;
+
+namespace {
+
+/// Samples per working cycle for the mean gas torque of a trace (trapezoidal rule on the
+/// periodic curve; the interpolated trace is piecewise smooth, so the error is O(h²) ≈ 1e-8).
+constexpr int kMeanSamples = 8192;
+/// Floor of the absolute-tolerance scale, relative to the largest scale of the same kind
+/// (angles or speeds), so that states with no steady-state motion still get a tolerance.
+constexpr double kScaleFloor = 1e-3;
+/// Samples per working cycle of the steady-state analysis (orders up to N/(2P) resolved;
+/// the synthesis then finds the extremes of the resolved signal exactly).
+constexpr int kSteadySamples = 256;
+/// Shift μ of K + μM for the static twist of free-free lines, relative to the largest K_dd/M_dd:
+/// it only moves the (unloaded) rigid-body component; the elastic part is off by μ/ω_r².
+constexpr double kStaticShift = 1e-12;
+/// Every kCsvDecimation-th run-up sample goes to the CSV time history.
+constexpr int kCsvDecimation = 8;
+
+double sign_of(double x) {
+  return x < 0 ? -1.0 : 1.0;
+}
+
+/// y = A x for a symmetric matrix with tree pattern (diagonal d, couplings e to the parent).
+void tree_multiply(const std::vector<int>& parent, const Eigen::VectorXd& d,
+                   const Eigen::VectorXd& e, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const Eigen::Index n = d.size();
+  for (Eigen::Index v = 0; v < n; ++v) y[v] = d[v] * x[v];
+  for (Eigen::Index v = 0; v < n; ++v) {
+    const int p = parent[static_cast<std::size_t>(v)];
+    if (p < 0) continue;
+    y[v] += e[v] * x[p];
+    y[p] += e[v] * x[v];
+  }
+}
+
+}  // namespace
+
+double SpeedProfile::time_at_angle(double angle) const {
+  if (acceleration == 0) return angle / initial_speed;
+  // ½αt² + Ω₀t − φ = 0, in the form without cancellation for either sign of α.
+  const double disc = initial_speed * initial_speed + 2.0 * acceleration * angle;
+  return 2.0 * angle / (initial_speed + std::sqrt(std::max(0.0, disc)));
+}
+
+struct ShaftLineSystem::Impl {
+  const Model& model;
+  TimeDomainOptions options;
+  SpeedProfile profile;
+  int n = 0;
+
+  // Matrices: tree form (diagonal + coupling to the parent) or dense.
+  std::optional<models::TreeStructure> tree;
+  std::vector<int> parent;
+  Eigen::VectorXd md, me, cd, ce, kd, ke;
+  Eigen::MatrixXd m_dense, c_dense, k_dense;
+  Eigen::LLT<Eigen::MatrixXd> mass_llt;
+  bool lumped = true;  // M diagonal
+  std::unique_ptr<models::TreeLdl<double>> mass_ldl, newton_ldl;
+  double omega_eq = 0;
+  double gamma = 0;
+
+  // Rigid-body mode u (dof speed factors) and M·u.
+  Eigen::VectorXd u, mu;
+  double total_inertia = 0;
+
+  // Excitation.
+  std::optional<excitation::LineExcitation> line;
+  const excitation::Cylinder* cylinder = nullptr;
+  struct Throw {
+    int dof = 0;
+    double factor = 1;  // dof factor f_s
+    double speed = 1;   // |s_j|
+    double sense = 1;   // sign(s_j)
+    double firing = 0;  // δ_j
+    bool misfire = false;
+  };
+  std::vector<Throw> throws;
+  bool has_trace = false;
+  bool has_inertia_torque = false;
+  double cycle_revolutions = 2;              // of the engine's working cycle
+  std::vector<Complex> gas_harmonics;        // index m: order m/P (tangential harmonics)
+  double mean_unit = 0;                      // Σ_j |s_j|·T̄_j at gas scale 1
+  double mean_firing = 0, mean_misfire = 0;  // T̄ of one cylinder at gas scale 1
+  struct Generic {
+    int dof = 0;
+    double factor = 1;
+    excitation::GenericExcitation g;
+  };
+  std::vector<Generic> generic;
+  int load_dof = 0;
+  double load_factor = 1;
+  double load_speed = 1;
+
+  // Scratch (no allocation in rhs).
+  Eigen::VectorXd q, v, f, w, r;
+
+  Impl(const Model& m, const TimeDomainOptions& o, const SpeedProfile& p, double max_frequency)
+      : model(m), options(o), profile(p), n(m.dof_count) {
+    q.setZero(n);
+    v.setZero(n);
+    f.setZero(n);
+    w.setZero(n);
+    r.setZero(n);
+    // Hysteretic loss factors → equivalent viscous damping (2).
+    bool hysteretic = false;
+    for (const models::Element& e : m.elements) hysteretic = hysteretic || e.eta > 0;
+    if (hysteretic) {
+      omega_eq = o.hysteretic_frequency;
+      if (omega_eq <= 0) {
+        const ModalBasis basis = compute_modal_basis(m);
+        for (Eigen::Index i = 0; i < basis.omega_squared.size(); ++i) {
+          if (i >= m.rigid_body_modes && basis.omega_squared[i] > 0) {
+            omega_eq = std::sqrt(basis.omega_squared[i]);
+            break;
+          }
+        }
+      }
+      if (!(omega_eq > 0)) {
+        throw NumericalError(
+            "time domain: no elastic natural frequency for the equivalent viscous damping of the "
+            "loss factors; give --hysteretic-frequency-hz");
+      }
+    }
+    Eigen::SparseMatrix<double> mass = m.mass;
+    Eigen::SparseMatrix<double> damping = m.damping;
+    if (hysteretic) damping += m.hysteretic * (1.0 / omega_eq);  // c_eq = η·k/ω_eq (2)
+    // Zero-inertia coordinates: regularising inertia ε_d = K_dd/Ω_reg² (file doc of the header).
+    const double omega_reg = kRegularisationRatio * max_frequency;
+    for (int d : m.massless_dofs) {
+      const double k = m.stiffness.coeff(d, d);
+      mass.coeffRef(d, d) = k / (omega_reg * omega_reg);
+    }
+    for (int d = 0; d < n; ++d) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(mass, d); it; ++it) {
+        if (it.row() != d && it.value() != 0) lumped = false;
+      }
+    }
+    const bool dense = m.modal_damping_ratio > 0;
+    if (!dense) {
+      tree = models::TreeStructure::build(m, models::TreeStructure::Pattern::kDamped);
+    }
+    if (tree) {
+      parent.resize(static_cast<std::size_t>(n));
+      for (int d = 0; d < n; ++d) parent[static_cast<std::size_t>(d)] = tree->parent(d);
+      md = tree->diagonal(mass);
+      me = tree->to_parent(mass);
+      cd = tree->diagonal(damping);
+      ce = tree->to_parent(damping);
+      kd = tree->diagonal(m.stiffness);
+      ke = tree->to_parent(m.stiffness);
+      mass_ldl = std::make_unique<models::TreeLdl<double>>(*tree);
+      newton_ldl = std::make_unique<models::TreeLdl<double>>(*tree);
+      mass_ldl->factor(md, me);
+    } else {
+      m_dense = Eigen::MatrixXd(mass);
+      c_dense = Eigen::MatrixXd(damping);
+      k_dense = Eigen::MatrixXd(m.stiffness);
+      if (m.modal_damping_ratio > 0) {
+        // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes (CONTRACT.md), as forced.cpp.
+        const ModalBasis basis = compute_modal_basis(m);
+        const Eigen::MatrixXd mphi = Eigen::MatrixXd(m.mass) * basis.vectors;
+        Eigen::VectorXd weights = Eigen::VectorXd::Zero(basis.omega_squared.size());
+        for (Eigen::Index i = m.rigid_body_modes; i < weights.size(); ++i) {
+          weights[i] =
+              2.0 * m.modal_damping_ratio * std::sqrt(std::max(0.0, basis.omega_squared[i]));
+        }
+        c_dense += mphi * weights.asDiagonal() * mphi.transpose();
+      }
+      mass_llt.compute(m_dense);
+      if (mass_llt.info() != Eigen::Success) {
+        throw NumericalError("time domain: the mass matrix is not positive definite");
+      }
+    }
+
+    // Rigid-body mode: u_d = s_s/f_s for a station s on coordinate d.
+    u.setZero(n);
+    for (const models::Station& st : m.stations) u[st.dof] = st.speed_factor / st.dof_factor;
+    mu.setZero(n);
+    multiply_mass(u, mu);
+    total_inertia = u.dot(mu);
+
+    // Excitation sources.
+    line.emplace(m);
+    if (line->engine()) {
+      const excitation::EngineExcitation& e = *line->engine();
+      cylinder = &e.cylinder();
+      has_trace = cylinder->has_trace();
+      has_inertia_torque = m.engine->reciprocating_mass > 0;
+      cycle_revolutions = cylinder->revolutions_per_cycle();
+      for (int j = 0; j < e.cylinder_count(); ++j) {
+        const auto js = static_cast<std::size_t>(j);
+        const models::Station& st = m.stations[static_cast<std::size_t>(e.throw_discs()[js])];
+        Throw t;
+        t.dof = st.dof;
+        t.factor = st.dof_factor;
+        t.speed = std::abs(e.speed_factors()[js]);
+        t.sense = sign_of(e.speed_factors()[js]);
+        t.firing = e.firing_angles()[js];
+        t.misfire = std::find(e.scenario_misfire().begin(), e.scenario_misfire().end(), j + 1) !=
+                    e.scenario_misfire().end();
+        throws.push_back(t);
+      }
+      if (!has_trace) {
+        // Tangential harmonics: T_g(θ) = Σ Re(T̂_q e^{iqθ}), q = m/P, evaluated by powers of
+        // e^{iθ/P} (one sin/cos per cylinder instead of one per order).
+        int top = 0;
+        for (const models::TangentialHarmonic& h : m.engine->tangential_harmonics) {
+          top = std::max(top, static_cast<int>(std::lround(h.order * cycle_revolutions)));
+        }
+        gas_harmonics.assign(static_cast<std::size_t>(top) + 1, Complex{});
+        for (const models::TangentialHarmonic& h : m.engine->tangential_harmonics) {
+          const auto k = static_cast<std::size_t>(std::lround(h.order * cycle_revolutions));
+          gas_harmonics[k] = cylinder->gas_amplitude(h.order, 1.0, false);
+        }
+      } else {
+        // Mean torque (3) of the interpolated trace, exactly as integrated (kMeanSamples).
+        for (int misfire = 0; misfire < 2; ++misfire) {
+          double sum = 0;
+          for (int i = 0; i < kMeanSamples; ++i) {
+            sum +=
+                cylinder->gas_torque(cylinder->cycle_angle() * i / kMeanSamples, 1.0, misfire == 1);
+          }
+          (misfire == 1 ? mean_misfire : mean_firing) = sum / kMeanSamples;
+        }
+        for (const Throw& t : throws)
+          mean_unit += t.speed * (t.misfire ? mean_misfire : mean_firing);
+      }
+    }
+    for (const excitation::GenericExcitation& g : line->generic()) {
+      const models::Station& st = m.stations[static_cast<std::size_t>(g.disc)];
+      generic.push_back(Generic{st.dof, st.dof_factor, g});
+    }
+    const models::Station& load = m.stations[static_cast<std::size_t>(m.load_disc)];
+    load_dof = load.dof;
+    load_factor = load.dof_factor;
+    load_speed = load.speed_factor;
+  }
+
+  void multiply_mass(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+    if (tree) {
+      tree_multiply(parent, md, me, x, y);
+    } else {
+      y.noalias() = m_dense * x;
+    }
+  }
+
+  double gas_scale(double omega) const { return has_trace ? cylinder->gas_scale(omega) : 1.0; }
+
+  /// Load torque T_L of (3) at speed Ω [N·m].
+  double load_torque(double omega) const {
+    return (total_inertia * profile.acceleration - gas_scale(omega) * mean_unit) / load_speed;
+  }
+
+  /// Generalized forces of (1) (right-hand side without −Kq − Cq̇) into f.
+  void forces(double t, const Eigen::VectorXd& qv, const Eigen::VectorXd& vv,
+              Eigen::VectorXd& out) {
+    const double phi = profile.angle(t);
+    const double omega = profile.speed(t);
+    const bool actual = options.excitation_angle == ExcitationAngle::kActual;
+    out = -profile.acceleration * mu;  // −M u α
+    if (cylinder != nullptr) {
+      const double scale = gas_scale(omega);
+      for (const Throw& th : throws) {
+        // Crank angle from this cylinder's firing TDC and crank speed, in its sense of rotation.
+        const double dq = actual ? th.sense * th.factor * qv[th.dof] : 0.0;
+        const double dv = actual ? th.sense * th.factor * vv[th.dof] : 0.0;
+        const double theta = th.speed * phi + dq - th.firing;
+        const double crank_speed = th.speed * omega + dv;
+        double torque = 0;
+        if (has_trace) {
+          torque = cylinder->gas_torque(theta, scale, th.misfire);
+        } else if (!th.misfire) {
+          const Complex z = std::polar(1.0, theta / cycle_revolutions);
+          Complex power(1.0, 0.0);
+          for (std::size_t k = 1; k < gas_harmonics.size(); ++k) {
+            power *= z;
+            torque += (gas_harmonics[k] * power).real();  // CONTRACT: p_q·A_p·r·cos(qθ + φ_q)
+          }
+        }
+        if (has_inertia_torque) torque += cylinder->inertia_torque(theta, crank_speed);
+        out[th.dof] += th.factor * th.sense * torque;  // virtual work f_s·T_s, common sense
+      }
+    }
+    for (const Generic& g : generic) {
+      // T = A·cos(q·φ_disc + phase), φ_disc = s_d·φ_ref + θ_d (engine_excitation.hpp)
+      const double angle = g.g.speed_factor * phi + (actual ? g.factor * qv[g.dof] : 0.0);
+      out[g.dof] += g.factor * g.g.amplitude_at(omega) * std::cos(g.g.order * angle + g.g.phase);
+    }
+    out[load_dof] += load_factor * load_torque(omega);
+  }
+
+  void unpack(const double* y) {
+    for (int i = 0; i < n; ++i) {
+      q[i] = y[2 * i];
+      v[i] = y[2 * i + 1];
+    }
+  }
+
+  void rhs(double t, const double* y, double* ydot) {
+    unpack(y);
+    forces(t, q, v, f);
+    // f − K q − C q̇
+    if (tree) {
+      tree_multiply(parent, kd, ke, q, w);
+      f -= w;
+      tree_multiply(parent, cd, ce, v, w);
+      f -= w;
+    } else {
+      f.noalias() -= k_dense * q;
+      f.noalias() -= c_dense * v;
+    }
+    // q̈ = M⁻¹(…): diagonal, tree LDLᵀ or Cholesky solves (never an inverse).
+    if (lumped && tree) {
+      f.array() /= md.array();
+    } else if (tree) {
+      mass_ldl->solve(f);
+    } else {
+      mass_llt.matrixL().solveInPlace(f);
+      mass_llt.matrixU().solveInPlace(f);
+    }
+    for (int i = 0; i < n; ++i) {
+      ydot[2 * i] = v[i];
+      ydot[2 * i + 1] = f[i];
+    }
+  }
+
+  /// Column j of M⁻¹A for A given by its action (for the dense/band Jacobian).
+  void jacobian(const integrators::JacobianWriter& set) {
+    for (int i = 0; i < n; ++i) set(2 * i, 2 * i + 1, 1.0);  // d q/dt = q̇
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int j = 0; j < n; ++j) {
+        w.setZero();
+        w[j] = 1.0;
+        if (tree) {
+          tree_multiply(parent, pass == 0 ? kd : cd, pass == 0 ? ke : ce, w, r);
+        } else {
+          r.noalias() = (pass == 0 ? k_dense : c_dense) * w;
+        }
+        if (lumped && tree) {
+          r.array() /= md.array();
+        } else if (tree) {
+          mass_ldl->solve(r);
+        } else {
+          mass_llt.matrixL().solveInPlace(r);
+          mass_llt.matrixU().solveInPlace(r);
+        }
+        // ∂q̈/∂q = −M⁻¹K, ∂q̈/∂q̇ = −M⁻¹C
+        for (int i = 0; i < n; ++i) {
+          if (r[i] != 0) set(2 * i + 1, 2 * j + pass, -r[i]);
+        }
+      }
+    }
+  }
+
+  void newton_factor(double g) {
+    // I − γJ reduces to M + γC + γ²K (docs/time-domain.md, "Newton matrix").
+    gamma = g;
+    w = md + g * cd + (g * g) * kd;
+    r = me + g * ce + (g * g) * ke;
+    newton_ldl->factor(w, r);
+    if (newton_ldl->replaced_zero_pivot()) {
+      throw NumericalError(fmt::format(
+          "time domain: the Newton matrix M + γC + γ²K is singular at γ = {:.6g} s", g));
+    }
+  }
+
+  void newton_solve(double* b) {
+    // x_q − γ x_v = b_q;  (M + γC + γ²K) x_v = M b_v − γ K b_q;  x_q = b_q + γ x_v.
+    unpack(b);
+    tree_multiply(parent, md, me, v, f);
+    tree_multiply(parent, kd, ke, q, w);
+    f -= gamma * w;
+    newton_ldl->solve(f);
+    for (int i = 0; i < n; ++i) {
+      b[2 * i] = q[i] + gamma * f[i];
+      b[2 * i + 1] = f[i];
+    }
+  }
+};
+
+ShaftLineSystem::ShaftLineSystem(const Model& model, const TimeDomainOptions& options,
+                                 const SpeedProfile& profile, double max_excitation_frequency)
+    : impl_(std::make_unique<Impl>(model, options, profile, max_excitation_frequency)) {}
+
+ShaftLineSystem::~ShaftLineSystem() = default;
+
+int ShaftLineSystem::size() const {
+  return 2 * impl_->n;
+}
+
+void ShaftLineSystem::rhs(double t, const double* y, double* ydot) {
+  impl_->rhs(t, y, ydot);
+}
+
+void ShaftLineSystem::jacobian(double, const double*, const integrators::JacobianWriter& set) {
+  impl_->jacobian(set);
+}
+
+std::pair<int, int> ShaftLineSystem::bandwidths() const {
+  // Interleaved states: coordinate coupling b gives lower 2b + 1, upper 2b (and ≥ 1 for q̇).
+  int b = 0;
+  for (const Eigen::SparseMatrix<double>* a :
+       {&impl_->model.stiffness, &impl_->model.damping, &impl_->model.hysteretic}) {
+    for (int col = 0; col < a->outerSize(); ++col) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(*a, col); it; ++it) {
+        b = std::max(b, std::abs(static_cast<int>(it.row()) - col));
+      }
+    }
+  }
+  return {2 * b + 1, std::max(1, 2 * b)};
+}
+
+bool ShaftLineSystem::has_newton_solver() const {
+  return impl_->tree.has_value();
+}
+
+void ShaftLineSystem::newton_factor(double, const double*, double gamma) {
+  impl_->newton_factor(gamma);
+}
+
+void ShaftLineSystem::newton_solve(double* b) {
+  impl_->newton_solve(b);
+}
+
+double ShaftLineSystem::hysteretic_frequency() const {
+  return impl_->omega_eq;
+}
+
+integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested) const {
+  using K = integrators::LinearSolverKind;
+  switch (requested) {
+    case TimeSolver::kAuto:
+      return impl_->tree ? K::kStructured : K::kDense;
+    case TimeSolver::kStructured:
+      if (!impl_->tree) {
+        throw InputError(
+            impl_->model.source_file, "--linear-solver",
+            "a model whose couplings form a tree, without modal damping (structured)",
+            impl_->model.modal_damping_ratio > 0 ? "modal_damping_ratio > 0" : "a loop of shafts",
+            "use --linear-solver dense");
+      }
+      return K::kStructured;
+    case TimeSolver::kDense:
+      return K::kDense;
+    case TimeSolver::kBand:
+      if (!impl_->lumped || !impl_->tree) {
+        throw InputError(impl_->model.source_file, "--linear-solver",
+                         "lumped (diagonal) masses and a tree for the band solver",
+                         "consistent-mass FE shafts or a dense damping matrix",
+                         "use --linear-solver structured or dense");
+      }
+      return K::kBand;
+  }
+  return K::kDense;
+}
+
+void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>& scale) const {
+  const Impl& s = *impl_;
+  const int n = s.n;
+  const double omega = s.profile.initial_speed;
+  y0.assign(static_cast<std::size_t>(2 * n), 0.0);
+  std::vector<double> amp_q(static_cast<std::size_t>(n), 0.0),
+      amp_v(static_cast<std::size_t>(n), 0.0);
+
+  // Harmonic part: (K − ω²M + iωC) Θ̂ = F̂ per order; q(0) = Re ΣΘ̂, q̇(0) = Re Σ iωΘ̂.
+  const std::vector<excitation::OrderLoad> loads =
+      s.line->harmonic_loads(omega, s.model.analyses.max_order);
+  Eigen::VectorXcd rhs(n), diag(n), off(n);
+  std::optional<models::TreeLdl<Complex>> ldl;
+  if (s.tree) ldl.emplace(*s.tree);
+  for (const excitation::OrderLoad& load : loads) {
+    const double w = load.order * omega;
+    rhs.setZero();
+    for (std::size_t d = 0; d < load.disc_torque.size(); ++d) {
+      const models::Station& st = s.model.stations[d];
+      rhs[st.dof] += st.dof_factor * load.disc_torque[d];
+    }
+    if (s.tree) {
+      for (int i = 0; i < n; ++i) {
+        diag[i] = Complex(s.kd[i] - w * w * s.md[i], w * s.cd[i]);
+        off[i] = Complex(s.ke[i] - w * w * s.me[i], w * s.ce[i]);
+      }
+      ldl->factor(diag, off);
+      ldl->solve(rhs);
+    } else {
+      const Eigen::MatrixXcd z = s.k_dense.cast<Complex>() -
+                                 Complex(w * w) * s.m_dense.cast<Complex>() +
+                                 Complex(0.0, w) * s.c_dense.cast<Complex>();
+      rhs = Eigen::PartialPivLU<Eigen::MatrixXcd>(z).solve(rhs).eval();
+    }
+    if (!rhs.allFinite()) {
+      throw NumericalError(fmt::format(
+          "time domain: the steady state at {:.6g} rpm is singular at order {:g} (an undamped "
+          "resonance); start from rest (--from-rest) or add damping",
+          units::rad_per_s_to_rpm(omega), load.order));
+    }
+    for (int i = 0; i < n; ++i) {
+      y0[static_cast<std::size_t>(2 * i)] += rhs[i].real();
+      y0[static_cast<std::size_t>(2 * i + 1)] += (Complex(0.0, w) * rhs[i]).real();
+      amp_q[static_cast<std::size_t>(i)] += std::abs(rhs[i]);
+      amp_v[static_cast<std::size_t>(i)] += w * std::abs(rhs[i]);
+    }
+  }
+
+  // Static part: K q = T̄ + e_L T_L − M u α (mean torques and acceleration), with the shift μ on
+  // free lines (the load balances the rigid-body mode, (3)).
+  Eigen::VectorXd f = -s.profile.acceleration * s.mu;
+  for (const Impl::Throw& t : s.throws) {
+    f[t.dof] +=
+        t.factor * t.sense * s.gas_scale(omega) * (t.misfire ? s.mean_misfire : s.mean_firing);
+  }
+  f[s.load_dof] += s.load_factor * s.load_torque(omega);
+  double shift = 0;
+  if (s.model.rigid_body_modes > 0) {
+    double top = 0;
+    for (int i = 0; i < n; ++i) {
+      const double mi = s.tree ? s.md[i] : s.m_dense(i, i);
+      const double ki = s.tree ? s.kd[i] : s.k_dense(i, i);
+      if (mi > 0) top = std::max(top, ki / mi);
+    }
+    shift = kStaticShift * top;
+  }
+  Eigen::VectorXd qs = f;
+  if (s.tree) {
+    models::TreeLdl<double> st(*s.tree);
+    st.factor(s.kd + shift * s.md, s.ke + shift * s.me);
+    st.solve(qs);
+  } else {
+    qs = Eigen::PartialPivLU<Eigen::MatrixXd>(s.k_dense + shift * s.m_dense).solve(f).eval();
+  }
+  if (!qs.allFinite()) throw NumericalError("time domain: the static twist is singular");
+  // Remove the rigid-body part (it carries no twist): q ← q − u·(uᵀMq)/J.
+  if (s.model.rigid_body_modes > 0) {
+    Eigen::VectorXd mq(n);
+    const_cast<Impl&>(s).multiply_mass(qs, mq);
+    qs -= s.u * (s.u.dot(mq) / s.total_inertia);
+  }
+  double top_q = 0, top_v = 0;
+  for (int i = 0; i < n; ++i) {
+    y0[static_cast<std::size_t>(2 * i)] += qs[i];
+    amp_q[static_cast<std::size_t>(i)] += std::abs(qs[i]);
+    top_q = std::max(top_q, amp_q[static_cast<std::size_t>(i)]);
+    top_v = std::max(top_v, amp_v[static_cast<std::size_t>(i)]);
+  }
+  if (top_q == 0) top_q = 1e-3;  // nothing excited: 1 mrad
+  if (top_v == 0) top_v = top_q * std::max(omega, 1.0);
+  scale.assign(static_cast<std::size_t>(2 * n), 0.0);
+  for (int i = 0; i < n; ++i) {
+    scale[static_cast<std::size_t>(2 * i)] =
+        std::max(amp_q[static_cast<std::size_t>(i)], kScaleFloor * top_q);
+    scale[static_cast<std::size_t>(2 * i + 1)] =
+        std::max(amp_v[static_cast<std::size_t>(i)], kScaleFloor * top_v);
+  }
+}
+
+void ShaftLineSystem::outputs(const double* y, std::span<double> element_torque,
+                              std::span<double> disc_velocity) const {
+  const Model& m = impl_->model;
+  for (std::size_t e = 0; e < m.elements.size(); ++e) {
+    const models::Element& el = m.elements[e];
+    const models::Station& a = m.stations[static_cast<std::size_t>(el.a)];
+    double twist = a.dof_factor * y[2 * a.dof];
+    if (el.b != models::kGround) {
+      const models::Station& b = m.stations[static_cast<std::size_t>(el.b)];
+      twist -= b.dof_factor * y[2 * b.dof];
+    }
+    element_torque[e] = el.k * twist;
+  }
+  for (std::size_t d = 0; d < m.discs.size(); ++d) {
+    const models::Station& st = m.stations[d];
+    disc_velocity[d] = st.dof_factor * y[2 * st.dof + 1];
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Analyses
+
+namespace {
+
+/// What both analyses need: excitation orders, working cycle, the highest frequency.
+struct RunSetup {
+  double revolutions = 1;
+  double max_order = 1;  // highest reference order excited
+};
+
+RunSetup run_setup(const Model& model, double speed, const char* command) {
+  const excitation::LineExcitation line(model);
+  if (!line.engine() && line.generic().empty()) {
+    throw InputError(model.source_file, "/",
+                     fmt::format("an \"engine\" or \"excitations\" to drive {}", command),
+                     "neither");
+  }
+  RunSetup r;
+  std::vector<double> orders;
+  for (const excitation::OrderLoad& l : line.harmonic_loads(speed, model.analyses.max_order)) {
+    orders.push_back(l.order);
+  }
+  const double minimum = line.engine() ? line.engine()->cylinder().revolutions_per_cycle() : 1.0;
+  r.revolutions = orders.empty() ? minimum : common_period(orders, minimum, 64.0);
+  r.max_order = orders.empty() ? 1.0 : *std::max_element(orders.begin(), orders.end());
+  if (line.engine() && line.engine()->cylinder().has_trace()) {
+    r.max_order = std::max(r.max_order, line.engine()->cylinder().max_order());
+  }
+  return r;
+}
+
+std::vector<double> inverse_moduli(const Model& model) {
+  std::vector<double> out(model.elements.size(), 0.0);
+  for (std::size_t e = 0; e < model.elements.size(); ++e) {
+    const models::Element& el = model.elements[e];
+    const models::ShaftData& shaft = model.shafts[static_cast<std::size_t>(el.shaft)];
+    if (!shaft.has_geometry()) continue;
+    if (el.section >= 0) {
+      out[e] = 1.0 / section_modulus(shaft.sections[static_cast<std::size_t>(el.section)]);
+    } else {
+      for (const models::ShaftSection& s : shaft.sections)
+        out[e] = std::max(out[e], 1.0 / section_modulus(s));
+    }
+  }
+  return out;
+}
+
+integrators::IntegratorOptions integrator_options(const ShaftLineSystem& system,
+                                                  const TimeDomainOptions& td,
+                                                  const std::vector<double>& scale) {
+  integrators::IntegratorOptions o;
+  o.relative_tolerance = td.relative_tolerance;
+  o.linear_solver = system.solver_kind(td.solver);
+  o.max_order = td.max_order;
+  o.absolute_tolerance.resize(scale.size());
+  // Vector absolute tolerances: rtol × the steady-state amplitude of each state (angles in rad,
+  // speeds in rad/s), STYLE.md 10.
+  for (std::size_t i = 0; i < scale.size(); ++i)
+    o.absolute_tolerance[i] = td.relative_tolerance * scale[i];
+  return o;
+}
+
+SolverStatistics statistics(const integrators::Integrator& integrator,
+                            const ShaftLineSystem& system, const TimeDomainOptions& td) {
+  SolverStatistics s;
+  s.linear_solver = integrators::linear_solver_name(integrator.options().linear_solver);
+  s.counts = integrator.statistics();
+  s.relative_tolerance = td.relative_tolerance;
+  s.hysteretic_frequency = system.hysteretic_frequency();
+  return s;
+}
+
+/// Max and min of equally spaced samples, each refined by the parabola through the extreme
+/// sample and its neighbours (error O(h⁴) for a smooth signal).
+std::pair<double, double> refined_extremes(const double* x, int count, int stride) {
+  int imax = 0, imin = 0;
+  for (int i = 1; i < count; ++i) {
+    if (x[i * stride] > x[imax * stride]) imax = i;
+    if (x[i * stride] < x[imin * stride]) imin = i;
+  }
+  auto refine = [&](int i) {
+    const double y0 = x[i * stride];
+    if (i == 0 || i == count - 1) return y0;
+    const double ym = x[(i - 1) * stride], yp = x[(i + 1) * stride];
+    const double den = ym - 2.0 * y0 + yp;
+    if (den == 0) return y0;
+    const double d = 0.5 * (ym - yp) / den;  // vertex offset in samples, |d| ≤ ½
+    return y0 - 0.25 * (ym - yp) * d;
+  };
+  return {refine(imax), refine(imin)};
+}
+
+}  // namespace
+
+SimulateResult run_simulate(const Model& model, const SimulateOptions& options) {
+  const double speed = options.speed;
+  const RunSetup setup = run_setup(model, speed, "simulate");
+  const double cycle_time = 2.0 * units::kPi * setup.revolutions / speed;
+  if (options.duration > 0 && options.duration < cycle_time) {
+    throw InputError("command line", "--duration",
+                     fmt::format("at least one working cycle ({:.6g} s at {:.6g} rpm)", cycle_time,
+                                 units::rad_per_s_to_rpm(speed)),
+                     fmt::format("{:g} s", options.duration));
+  }
+  const SpeedProfile profile{speed, 0.0};
+  ShaftLineSystem system(model, options.time_domain, profile, setup.max_order * speed);
+  std::vector<double> y0, scale;
+  system.steady_state(y0, scale);
+  if (options.initial == InitialState::kRest) std::fill(y0.begin(), y0.end(), 0.0);
+  integrators::Integrator integrator(system, 0.0, y0,
+                                     integrator_options(system, options.time_domain, scale));
+
+  const std::size_t ne = model.elements.size(), nd = model.discs.size();
+  const int ns = kSteadySamples;
+  const std::size_t nsig = ne + 2 * nd;  // element torques, disc angles, disc speeds
+  Eigen::MatrixXd samples(ns, static_cast<Eigen::Index>(nsig));
+  std::vector<double> y(y0.size()), torque(ne), velocity(nd);
+  std::vector<double> previous(ne, -1.0), current(ne);
+
+  SimulateResult result;
+  result.speed = speed;
+  result.revolutions_per_cycle = setup.revolutions;
+  const bool fixed = options.duration > 0;
+  const int total_cycles =
+      fixed ? static_cast<int>(std::floor(options.duration / cycle_time)) : options.max_cycles;
+  const double end_time = fixed ? options.duration : options.max_cycles * cycle_time;
+  // Cycles end at end_time − k·T (so that the last one ends exactly at the duration).
+  const double first_start = end_time - total_cycles * cycle_time;
+  if (first_start > 0) integrator.advance_to(first_start);
+  double cycle_start = first_start;
+  for (int c = 0; c < total_cycles; ++c) {
+    const bool sample_this = !fixed || c == total_cycles - 1;
+    if (!sample_this) {
+      integrator.advance_to(cycle_start + cycle_time);
+      cycle_start += cycle_time;
+      continue;
+    }
+    int k = 0;
+    const double stop = cycle_start + cycle_time;
+    while (k < ns) {
+      const double tk = cycle_start + cycle_time * k / ns;
+      if (integrator.time() < tk) {
+        integrator.step(stop);
+        continue;
+      }
+      integrator.state_at(tk, y);
+      system.outputs(y.data(), torque, velocity);
+      for (std::size_t e = 0; e < ne; ++e) samples(k, static_cast<Eigen::Index>(e)) = torque[e];
+      for (std::size_t d = 0; d < nd; ++d) {
+        const models::Station& st = model.stations[d];
+        samples(k, static_cast<Eigen::Index>(ne + d)) =
+            st.dof_factor * y[2 * static_cast<std::size_t>(st.dof)];
+        samples(k, static_cast<Eigen::Index>(ne + nd + d)) = velocity[d];
+      }
+      ++k;
+    }
+    if (integrator.time() < stop) integrator.advance_to(stop);
+    cycle_start = stop;
+    result.cycles = c + 1;
+    if (fixed) break;
+    // Convergence: half-ranges of the element torques, relative to the largest.
+    double top = 0, change = 0;
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto col = samples.col(static_cast<Eigen::Index>(e));
+      current[e] = 0.5 * (col.maxCoeff() - col.minCoeff());
+      top = std::max(top, current[e]);
+    }
+    for (std::size_t e = 0; e < ne; ++e) {
+      change = std::max(change, previous[e] < 0 ? 1.0 : std::abs(current[e] - previous[e]));
+    }
+    result.cycle_change = top > 0 ? change / top : 0.0;
+    if (c > 0 && result.cycle_change < options.cycle_tolerance) break;
+    previous = current;
+    if (c == total_cycles - 1) result.converged = false;
+  }
+  result.duration = fixed ? options.duration : cycle_start;
+
+  // Harmonics of the last cycle (DFT), then the phase-correct synthesis of their extremes.
+  const int top_harmonic = ns / 2 - 1;
+  std::vector<double> orders;
+  for (int h = 1; h <= top_harmonic; ++h) orders.push_back(h / setup.revolutions);
+  Eigen::MatrixXcd amplitudes(top_harmonic, static_cast<Eigen::Index>(nsig));
+  Eigen::MatrixXcd basis(top_harmonic, ns);
+  for (int h = 1; h <= top_harmonic; ++h) {
+    for (int k = 0; k < ns; ++k) {
+      basis(h - 1, k) = std::polar(2.0 / ns, -2.0 * units::kPi * h * k / ns);
+    }
+  }
+  amplitudes.noalias() = basis * samples.cast<Complex>();
+  const Eigen::VectorXd means = samples.colwise().mean();
+  const Synthesis synthesis(orders, setup.revolutions);
+  Eigen::VectorXd half_range;
+  Eigen::MatrixXd work;
+  synthesis.half_ranges(amplitudes, half_range, work);
+
+  const std::vector<double> inverse_modulus = inverse_moduli(model);
+  result.shafts.resize(model.shafts.size());
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    if (model.shafts[i].has_geometry()) result.shafts[i].stress = 0;
+  }
+  std::vector<double> best(model.shafts.size(), -1.0);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const models::Element& el = model.elements[e];
+    ShaftSteady& s = result.shafts[static_cast<std::size_t>(el.shaft)];
+    const double hr = half_range[static_cast<Eigen::Index>(e)];
+    if (hr > best[static_cast<std::size_t>(el.shaft)]) {
+      best[static_cast<std::size_t>(el.shaft)] = hr;
+      s.vibratory_torque = hr;
+      s.mean_torque = means[static_cast<Eigen::Index>(e)];
+    }
+    if (s.stress >= 0) s.stress = std::max(s.stress, hr * inverse_modulus[e]);
+  }
+  result.discs.resize(nd);
+  for (std::size_t d = 0; d < nd; ++d) {
+    const double mean_speed = std::abs(model.stations[d].speed_factor) * speed;
+    result.discs[d].amplitude = half_range[static_cast<Eigen::Index>(ne + d)];
+    result.discs[d].cyclic_irregularity =
+        2.0 * half_range[static_cast<Eigen::Index>(ne + nd + d)] / mean_speed;
+  }
+  result.solver = statistics(integrator, system, options.time_domain);
+  return result;
+}
+
+RunupResult run_runup(const Model& model, const RunupOptions& options) {
+  const std::string cli = "command line";
+  if (!(options.from > 0))
+    throw InputError(cli, "--from", "a speed > 0 rpm",
+                     fmt::format("{:g}", units::rad_per_s_to_rpm(options.from)));
+  if (!(options.to > 0) || options.to == options.from) {
+    throw InputError(cli, "--to", "a speed > 0 rpm other than --from",
+                     fmt::format("{:g}", units::rad_per_s_to_rpm(options.to)));
+  }
+  if (!(options.rate > 0))
+    throw InputError(cli, "--rate", "a rate > 0 rpm/s",
+                     fmt::format("{:g}", units::rad_per_s_to_rpm(options.rate)));
+  const double top_speed = std::max(options.from, options.to);
+  const RunSetup setup = run_setup(model, top_speed, "runup");
+  const double alpha = options.to > options.from ? options.rate : -options.rate;
+  const SpeedProfile profile{options.from, alpha};
+  const double end_time = (options.to - options.from) / alpha;
+  ShaftLineSystem system(model, options.time_domain, profile, setup.max_order * top_speed);
+  std::vector<double> y0, scale;
+  system.steady_state(y0, scale);
+  if (options.initial == InitialState::kRest) std::fill(y0.begin(), y0.end(), 0.0);
+  integrators::Integrator integrator(system, 0.0, y0,
+                                     integrator_options(system, options.time_domain, scale));
+
+  const std::size_t ne = model.elements.size(), nd = model.discs.size();
+  const int ns = options.samples_per_cycle;
+  const double cycle_angle = 2.0 * units::kPi * setup.revolutions;
+  const double total_angle = profile.angle(end_time);
+  const auto cycles = static_cast<int>(std::floor(total_angle / cycle_angle * (1.0 + 1e-12)));
+  const std::vector<double> inverse_modulus = inverse_moduli(model);
+
+  RunupResult result;
+  result.revolutions_per_cycle = setup.revolutions;
+  result.duration = end_time;
+  result.shafts.resize(model.shafts.size());
+  result.cyclic_irregularity.assign(nd, {});
+  std::vector<double> buffer(static_cast<std::size_t>(ns) * (ne + nd));
+  std::vector<double> y(y0.size()), torque(ne), velocity(nd);
+  std::ofstream csv;
+  if (!options.csv_path.empty()) {
+    csv.open(options.csv_path);
+    if (!csv) throw InputError(cli, "--csv", "a writable file", options.csv_path);
+    csv << "time_s,speed_rpm";
+    for (const models::ShaftData& s : model.shafts) csv << ",torque_" << s.id << "_nm";
+    for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
+    csv << '\n';
+  }
+  for (int c = 0; c < cycles; ++c) {
+    const double t0 = profile.time_at_angle(c * cycle_angle);
+    const double t1 = profile.time_at_angle((c + 1) * cycle_angle);
+    for (int k = 0; k < ns; ++k) {
+      const double tk = profile.time_at_angle((c + static_cast<double>(k) / ns) * cycle_angle);
+      while (integrator.time() < tk) integrator.step(end_time);
+      integrator.state_at(tk, y);
+      system.outputs(y.data(), torque, velocity);
+      double* row = buffer.data() + static_cast<std::size_t>(k) * (ne + nd);
+      std::copy(torque.begin(), torque.end(), row);
+      std::copy(velocity.begin(), velocity.end(), row + ne);
+      if (csv.is_open() && k % kCsvDecimation == 0) {
+        csv << fmt::format("{:.9g},{:.6g}", tk, units::rad_per_s_to_rpm(profile.speed(tk)));
+        for (const models::ShaftData& s : model.shafts) {
+          csv << fmt::format(",{:.6g}", torque[static_cast<std::size_t>(s.first_element)]);
+        }
+        for (std::size_t d = 0; d < nd; ++d) {
+          const double own = std::abs(model.stations[d].speed_factor) * profile.speed(tk) +
+                             sign_of(model.stations[d].speed_factor) * velocity[d];
+          csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
+        }
+        csv << '\n';
+      }
+    }
+    const double mean_speed = cycle_angle / (t1 - t0);
+    result.speeds.push_back(mean_speed);
+    const auto stride = static_cast<int>(ne + nd);
+    std::vector<double> shaft_hr(model.shafts.size(), 0.0), shaft_stress(model.shafts.size(), 0.0);
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto [hi, lo] = refined_extremes(buffer.data() + e, ns, stride);
+      const double hr = 0.5 * (hi - lo);
+      const auto s = static_cast<std::size_t>(model.elements[e].shaft);
+      shaft_hr[s] = std::max(shaft_hr[s], hr);
+      shaft_stress[s] = std::max(shaft_stress[s], hr * inverse_modulus[e]);
+    }
+    for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+      RunupResult::Shaft& sh = result.shafts[s];
+      sh.vibratory_torque.push_back(shaft_hr[s]);
+      if (model.shafts[s].has_geometry()) sh.stress.push_back(shaft_stress[s]);
+      if (shaft_hr[s] > sh.peak) {
+        sh.peak = shaft_hr[s];
+        sh.peak_speed = mean_speed;
+      }
+    }
+    for (std::size_t d = 0; d < nd; ++d) {
+      const auto [hi, lo] = refined_extremes(buffer.data() + ne + d, ns, stride);
+      result.cyclic_irregularity[d].push_back(
+          (hi - lo) / (std::abs(model.stations[d].speed_factor) * mean_speed));
+    }
+    if (options.progress) options.progress(static_cast<double>(c + 1) / cycles, mean_speed);
+  }
+  result.solver = statistics(integrator, system, options.time_domain);
+  return result;
+}
+
+}  // namespace torsim::engine

@@ -1,0 +1,200 @@
+#pragma once
+/// \file
+/// Time-domain simulation (CVODE, integrators/cvode_integrator.hpp): steady state at constant
+/// speed (`torsim simulate`) and speed ramps (`torsim runup`). Formulation (docs/time-domain.md):
+///
+/// The reference disc turns at the prescribed mean rotation φ(t), φ̇ = Ω(t) = Ω₀ + α·t, and every
+/// reduced coordinate d with it at its gear ratio: Q_d(t) = u_d·φ(t) + q_d(t), u_d the signed
+/// speed factor of the coordinate. The state is the vibratory motion (q, q̇) about that rotation:
+///
+///   M q̈ + C q̇ + K q = T_exc(t, q, q̇) + e_L·T_L(t) − M u α                               (1)
+///
+/// with M, C, K the model's reduced matrices (models/model.hpp), C including the equivalent
+/// viscous form η·k/ω_eq of each hysteretic loss factor (2), T_exc the engine's cylinder torques
+/// at each throw's instantaneous crank angle and speed plus the generic excitations, and T_L the
+/// torque of the load disc that balances the mean torque on the rigid-body mode u:
+///
+///   uᵀ(T̄_exc + e_L T_L − M u α) = 0  ⇔  T_L = (J_tot·α − Σ_j |s_j|·T̄_j(Ω))/s_L               (3)
+///
+/// (T̄_j the mean torque of cylinder j, J_tot = uᵀMu the line's inertia referred to the reference
+/// disc). The rigid-body oscillation is kept: it is the cyclic irregularity. (1) is written as
+/// the first-order system y = (q₀, q̇₀, q₁, q̇₁, …) (interleaved, so that chains are banded).
+///
+/// Hysteretic damping (2): k(1 + iη) has no causal time-domain form at all frequencies; the
+/// element gets c_eq = η·k/ω_eq, exact at ω = ω_eq (default: the lowest elastic natural
+/// frequency, where passage through resonance matters) and with dissipation ω/ω_eq times the
+/// hysteretic one at other frequencies.
+///
+/// Zero-inertia coordinates (gear wheels, coupling halves) have no time-domain dynamics; each
+/// gets the small regularising inertia ε_d = K_dd/Ω_reg² with Ω_reg = kRegularisationRatio × the
+/// highest excitation frequency, which puts its local natural frequency far above everything
+/// excited (its dynamic stiffness is off by (ω/Ω_reg)² ≤ 1e-6 relative); BDF integrates that
+/// stiff local mode implicitly at no cost in step size.
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "excitation/engine_excitation.hpp"
+#include "integrators/cvode_integrator.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+/// Local natural frequency of a regularised zero-inertia coordinate / highest excitation
+/// frequency: 1000 keeps the error of its dynamic stiffness at (1/1000)² = 1e-6.
+inline constexpr double kRegularisationRatio = 1000.0;
+
+/// Where the engine and generic excitations are evaluated.
+enum class ExcitationAngle {
+  kActual,      ///< each throw's instantaneous crank angle φ_j + θ_j and speed (default).
+  kPrescribed,  ///< the prescribed rotation only (the linear model of the frequency domain).
+};
+
+/// Linear solver for the Newton matrix; kAuto: structured (tree LDLᵀ) when the coupling pattern
+/// is a tree and there is no modal damping, dense otherwise.
+enum class TimeSolver { kAuto, kStructured, kDense, kBand };
+
+struct TimeDomainOptions {
+  double relative_tolerance = 1e-6;  ///< CVODE rtol [-]; absolute tolerances are rtol × the
+                                     ///< steady-state amplitude scale of each state.
+  TimeSolver solver = TimeSolver::kAuto;
+  ExcitationAngle excitation_angle = ExcitationAngle::kActual;
+  double hysteretic_frequency = 0;  ///< ω_eq [rad/s] of (2); 0: lowest elastic natural frequency.
+  int max_order = 5;                ///< BDF order.
+};
+
+/// Prescribed mean rotation of the reference disc: Ω(t) = Ω₀ + α·t, φ(t) = Ω₀·t + ½·α·t².
+struct SpeedProfile {
+  double initial_speed = 0;  ///< Ω₀ [rad/s]; > 0.
+  double acceleration = 0;   ///< α [rad/s²].
+  double speed(double t) const { return initial_speed + acceleration * t; }
+  double angle(double t) const { return initial_speed * t + 0.5 * acceleration * t * t; }
+  /// Time at which φ reaches `angle` (≥ 0) [s].
+  double time_at_angle(double angle) const;
+};
+
+/// Solver statistics of a run, as reported in results.
+struct SolverStatistics {
+  std::string linear_solver;
+  integrators::IntegratorStatistics counts;
+  double relative_tolerance = 0;
+  double hysteretic_frequency = 0;  ///< ω_eq used [rad/s] (0 when no loss factors).
+};
+
+enum class InitialState {
+  kSteadyState,  ///< frequency-domain steady state of (1) at Ω₀ (harmonics + static twist).
+  kRest,         ///< q = q̇ = 0.
+};
+
+struct SimulateOptions {
+  double speed = 0;               ///< reference-disc speed [rad/s]; > 0.
+  double duration = 0;            ///< exact duration [s]; 0: until consecutive cycles agree.
+  double cycle_tolerance = 1e-4;  ///< relative change of the half-ranges between cycles.
+  int max_cycles = 2000;  ///< without duration: stop (not converged) after this many cycles.
+  InitialState initial = InitialState::kSteadyState;
+  TimeDomainOptions time_domain;
+};
+
+struct ShaftSteady {
+  double vibratory_torque = 0;  ///< half-range of k·Δθ over the last cycle [N·m] (max over FE
+                                ///< elements), by phase-correct synthesis of its harmonics.
+  double mean_torque = 0;       ///< mean of k·Δθ [N·m].
+  double stress = -1;           ///< vibratory nominal stress [Pa]; < 0 without geometry.
+};
+
+struct DiscSteady {
+  double amplitude = 0;            ///< half-range of the vibratory angle [rad], own coordinates.
+  double cyclic_irregularity = 0;  ///< (ω_max − ω_min)/ω_mean [-].
+};
+
+struct SimulateResult {
+  double speed = 0;                  ///< [rad/s]
+  double revolutions_per_cycle = 1;  ///< P of the working cycle.
+  int cycles = 0;                    ///< working cycles integrated.
+  double duration = 0;               ///< [s]
+  bool converged = true;             ///< consecutive cycles agreed (always true with duration).
+  double cycle_change = 0;           ///< relative change in the last cycle comparison.
+  std::vector<ShaftSteady> shafts;
+  std::vector<DiscSteady> discs;
+  SolverStatistics solver;
+};
+
+/// Time-domain steady state at constant speed.
+/// \throws InputError without any excitation or for a duration shorter than one cycle;
+///   NumericalError when CVODE fails (time and reason).
+SimulateResult run_simulate(const models::Model& model, const SimulateOptions& options);
+
+struct RunupOptions {
+  double from = 0;  ///< [rad/s]; > 0.
+  double to = 0;    ///< [rad/s]; > 0, != from.
+  double rate = 0;  ///< |α| [rad/s²]; > 0 (sign from from → to).
+  InitialState initial = InitialState::kSteadyState;
+  TimeDomainOptions time_domain;
+  int samples_per_cycle = 720;  ///< per working cycle, uniform in φ.
+  std::string csv_path;         ///< time history (every kCsvDecimation-th sample); empty: none.
+  /// Called after every cycle with the fraction done and the cycle's mean speed [rad/s].
+  std::function<void(double fraction, double speed)> progress;
+};
+
+struct RunupResult {
+  std::vector<double> speeds;  ///< mean speed of each working cycle [rad/s]
+  double revolutions_per_cycle = 1;
+  double duration = 0;  ///< [s]
+  struct Shaft {
+    std::vector<double> vibratory_torque;  ///< half-range per cycle [N·m]
+    std::vector<double> stress;            ///< per cycle [Pa]; empty without geometry
+    double peak = 0;                       ///< [N·m]
+    double peak_speed = 0;                 ///< [rad/s]
+  };
+  std::vector<Shaft> shafts;
+  std::vector<std::vector<double>> cyclic_irregularity;  ///< per disc, per cycle [-]
+  SolverStatistics solver;
+};
+
+/// Time-domain speed ramp from → to at constant rate.
+/// \throws InputError for bad speeds or rate; NumericalError when CVODE fails.
+RunupResult run_runup(const models::Model& model, const RunupOptions& options);
+
+/// The shaft line (1) as a first-order CVODE system. Exposed for tests (Jacobian check) and the
+/// benchmark; the analyses above build it.
+class ShaftLineSystem : public integrators::OdeSystem {
+ public:
+  /// \param max_excitation_frequency highest excitation frequency of the run [rad/s] (sets the
+  ///        regularising inertia of zero-inertia coordinates).
+  ShaftLineSystem(const models::Model& model, const TimeDomainOptions& options,
+                  const SpeedProfile& profile, double max_excitation_frequency);
+  ~ShaftLineSystem() override;
+
+  int size() const override;
+  void rhs(double t, const double* y, double* ydot) override;
+  void jacobian(double t, const double* y, const integrators::JacobianWriter& set) override;
+  std::pair<int, int> bandwidths() const override;
+  bool has_newton_solver() const override;
+  void newton_factor(double t, const double* y, double gamma) override;
+  void newton_solve(double* b) override;
+
+  /// The linear solver to use for the requested option (kAuto resolved).
+  /// \throws InputError when band is requested for a model it cannot serve.
+  integrators::LinearSolverKind solver_kind(TimeSolver requested) const;
+  /// ω_eq of (2) used [rad/s] (0 without loss factors).
+  double hysteretic_frequency() const;
+  /// Frequency-domain steady state of (1) at the profile's initial speed (linear, prescribed
+  /// angles, harmonic orders up to analyses.max_order, plus the static twist of the mean
+  /// torques); also returns per-state amplitude scales for the absolute tolerances.
+  void steady_state(std::vector<double>& y0, std::vector<double>& scale) const;
+  /// Elastic torque k·Δθ of every element [N·m] and vibratory velocity of every disc [rad/s]
+  /// (own coordinates) from a state.
+  void outputs(const double* y, std::span<double> element_torque,
+               std::span<double> disc_velocity) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace torsim::engine

@@ -1,0 +1,320 @@
+#include "integrators/cvode_integrator.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_band.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "models/errors.hpp"
+
+namespace torsim::integrators {
+
+const char* linear_solver_name(LinearSolverKind kind) {
+  switch (kind) {
+    case LinearSolverKind::kDense:
+      return "dense";
+    case LinearSolverKind::kBand:
+      return "band";
+    case LinearSolverKind::kStructured:
+      return "structured";
+  }
+  return "?";
+}
+
+namespace {
+
+struct ContextDeleter {
+  void operator()(SUNContext c) const { SUNContext_Free(&c); }
+};
+struct VectorDeleter {
+  void operator()(N_Vector v) const { N_VDestroy(v); }
+};
+struct MatrixDeleter {
+  void operator()(SUNMatrix m) const { SUNMatDestroy(m); }
+};
+struct SolverDeleter {
+  void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); }
+};
+struct CvodeDeleter {
+  void operator()(void* mem) const { CVodeFree(&mem); }
+};
+
+using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
+using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using SolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, SolverDeleter>;
+using CvodePtr = std::unique_ptr<void, CvodeDeleter>;
+
+// The structured ("matrix-embedded") linear solver: content is the Integrator.
+SUNLinearSolver_Type structured_type(SUNLinearSolver) {
+  return SUNLINEARSOLVER_MATRIX_EMBEDDED;
+}
+SUNLinearSolver_ID structured_id(SUNLinearSolver) {
+  return SUNLINEARSOLVER_CUSTOM;
+}
+int structured_free(SUNLinearSolver s) {
+  if (s == nullptr) return SUNLS_SUCCESS;
+  s->content = nullptr;  // owned by the Integrator
+  SUNLinSolFreeEmpty(s);
+  return SUNLS_SUCCESS;
+}
+
+}  // namespace
+
+struct Integrator::Handles {
+  ContextPtr context;
+  VectorPtr y, tolerances, dky;
+  MatrixPtr matrix;
+  SolverPtr solver;
+  CvodePtr cvode;
+  std::string last_message;  // from CVODE's error handler
+};
+
+/// The C callbacks: no exception leaves them (STYLE.md 9).
+struct CallbackAccess {
+  static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user_data) {
+    auto* self = static_cast<Integrator*>(user_data);
+    try {
+      self->system_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+      return 0;
+    } catch (...) {
+      self->stored_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int jacobian(realtype t, N_Vector y, N_Vector, SUNMatrix jac, void* user_data, N_Vector,
+                      N_Vector, N_Vector) {
+    auto* self = static_cast<Integrator*>(user_data);
+    try {
+      const bool band = SUNMatGetID(jac) == SUNMATRIX_BAND;
+      const sunindextype lower = band ? SUNBandMatrix_LowerBandwidth(jac) : 0;
+      const sunindextype upper = band ? SUNBandMatrix_UpperBandwidth(jac) : 0;
+      const JacobianWriter set = [jac, band, lower, upper](int row, int col, double value) {
+        if (band) {
+          const sunindextype d = static_cast<sunindextype>(col) - row;
+          if (d > upper || -d > lower) {
+            throw NumericalError(fmt::format(
+                "time domain: Jacobian entry ({}, {}) outside the band (lower {}, upper {})", row,
+                col, lower, upper));
+          }
+          SM_ELEMENT_B(jac, row, col) += value;
+        } else {
+          SM_ELEMENT_D(jac, row, col) += value;
+        }
+      };
+      self->system_.jacobian(t, N_VGetArrayPointer(y), set);
+      return 0;
+    } catch (...) {
+      self->stored_ = std::current_exception();
+      return -1;
+    }
+  }
+
+  static int structured_solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    auto* self = static_cast<Integrator*>(s->content);
+    try {
+      void* mem = self->handles_->cvode.get();
+      realtype gamma = 0;
+      self->check(CVodeGetCurrentGamma(mem, &gamma), "CVodeGetCurrentGamma");
+      // The factorization is O(N): redo it whenever γ changes (or the state, when J depends on
+      // it), so that the Newton matrix is always I − γJ exactly.
+      if (!self->factored_ || gamma != self->factored_gamma_ ||
+          self->system_.jacobian_depends_on_state()) {
+        N_Vector y = nullptr;
+        realtype t = 0;
+        self->check(CVodeGetCurrentState(mem, &y), "CVodeGetCurrentState");
+        self->check(CVodeGetCurrentTime(mem, &t), "CVodeGetCurrentTime");
+        self->system_.newton_factor(t, N_VGetArrayPointer(y), gamma);
+        self->factored_gamma_ = gamma;
+        self->factored_ = true;
+        ++self->factorizations_;
+      }
+      const sunindextype n = N_VGetLength(b);
+      std::memcpy(N_VGetArrayPointer(x), N_VGetArrayPointer(b),
+                  static_cast<std::size_t>(n) * sizeof(double));
+      self->system_.newton_solve(N_VGetArrayPointer(x));
+      ++self->structured_solves_;
+      return SUNLS_SUCCESS;
+    } catch (...) {
+      self->stored_ = std::current_exception();
+      return SUNLS_PACKAGE_FAIL_UNREC;
+    }
+  }
+
+  static void error_handler(int, const char* module, const char* function, char* message,
+                            void* user_data) {
+    auto* handles = static_cast<Integrator::Handles*>(user_data);
+    handles->last_message = fmt::format("{} {}: {}", module, function, message);
+  }
+};
+
+void Integrator::check(int flag, const char* function) const {
+  if (flag >= 0) return;
+  // CVLS functions (linear-solver interface) have their own flag names.
+  const bool linear =
+      std::strstr(function, "Lin") != nullptr || std::strstr(function, "Jac") != nullptr;
+  const char* name = linear ? CVodeGetLinReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
+  std::string why = name != nullptr ? name : "unknown flag";
+  if (handles_ && !handles_->last_message.empty()) why += " (" + handles_->last_message + ")";
+  throw NumericalError(
+      fmt::format("time domain: {} failed at t = {:.9g} s with {} ({})", function, t_, why, flag));
+}
+
+void Integrator::rethrow_stored() {
+  if (stored_) {
+    std::exception_ptr e = stored_;
+    stored_ = nullptr;
+    std::rethrow_exception(e);
+  }
+}
+
+Integrator::Integrator(OdeSystem& system, double t0, std::span<const double> y0,
+                       const IntegratorOptions& options)
+    : system_(system), options_(options), handles_(std::make_unique<Handles>()), t_(t0) {
+  const int n = system.size();
+  TORSIM_ASSERT(static_cast<int>(y0.size()) == n);
+  TORSIM_ASSERT(static_cast<int>(options.absolute_tolerance.size()) == n);
+  Handles& h = *handles_;
+  SUNContext context = nullptr;
+  check(SUNContext_Create(nullptr, &context), "SUNContext_Create");
+  h.context.reset(context);
+  auto vector = [&](const char* what) {
+    N_Vector v = N_VNew_Serial(n, context);
+    if (v == nullptr)
+      throw NumericalError(fmt::format("time domain: N_VNew_Serial ({}) failed", what));
+    return VectorPtr(v);
+  };
+  h.y = vector("state");
+  h.tolerances = vector("tolerances");
+  h.dky = vector("interpolation");
+  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(h.y.get()));
+  std::copy(options.absolute_tolerance.begin(), options.absolute_tolerance.end(),
+            N_VGetArrayPointer(h.tolerances.get()));
+
+  h.cvode.reset(CVodeCreate(CV_BDF, context));
+  if (!h.cvode) throw NumericalError("time domain: CVodeCreate failed");
+  void* mem = h.cvode.get();
+  check(CVodeSetErrHandlerFn(mem, &CallbackAccess::error_handler, &h), "CVodeSetErrHandlerFn");
+  check(CVodeInit(mem, &CallbackAccess::rhs, t0, h.y.get()), "CVodeInit");
+  check(CVodeSetUserData(mem, this), "CVodeSetUserData");
+  check(CVodeSVtolerances(mem, options.relative_tolerance, h.tolerances.get()),
+        "CVodeSVtolerances");
+  check(CVodeSetMaxOrd(mem, options.max_order), "CVodeSetMaxOrd");
+  check(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps");
+  if (options.max_step > 0) check(CVodeSetMaxStep(mem, options.max_step), "CVodeSetMaxStep");
+  if (options.initial_step > 0)
+    check(CVodeSetInitStep(mem, options.initial_step), "CVodeSetInitStep");
+
+  switch (options.linear_solver) {
+    case LinearSolverKind::kDense:
+      h.matrix.reset(SUNDenseMatrix(n, n, context));
+      if (!h.matrix) throw NumericalError("time domain: SUNDenseMatrix failed");
+      h.solver.reset(SUNLinSol_Dense(h.y.get(), h.matrix.get(), context));
+      if (!h.solver) throw NumericalError("time domain: SUNLinSol_Dense failed");
+      break;
+    case LinearSolverKind::kBand: {
+      const auto [lower, upper] = system.bandwidths();
+      h.matrix.reset(SUNBandMatrix(n, upper, lower, context));
+      if (!h.matrix) throw NumericalError("time domain: SUNBandMatrix failed");
+      h.solver.reset(SUNLinSol_Band(h.y.get(), h.matrix.get(), context));
+      if (!h.solver) throw NumericalError("time domain: SUNLinSol_Band failed");
+      break;
+    }
+    case LinearSolverKind::kStructured: {
+      TORSIM_ASSERT(system.has_newton_solver());
+      SUNLinearSolver s = SUNLinSolNewEmpty(context);
+      if (s == nullptr) throw NumericalError("time domain: SUNLinSolNewEmpty failed");
+      s->content = this;
+      s->ops->gettype = &structured_type;
+      s->ops->getid = &structured_id;
+      s->ops->solve = &CallbackAccess::structured_solve;
+      s->ops->free = &structured_free;
+      h.solver.reset(s);
+      break;
+    }
+  }
+  check(CVodeSetLinearSolver(mem, h.solver.get(), h.matrix.get()), "CVodeSetLinearSolver");
+  if (options.linear_solver == LinearSolverKind::kStructured) {
+    // The solve uses the current γ exactly: no rescaling by 2/(1 + γ/γ_old). cvode_ls.c only
+    // rescales for matrix-based solvers and refuses the option (CVLS_ILL_INPUT) for the others,
+    // which is then the answer we want.
+    const int flag = CVodeSetLinearSolutionScaling(mem, SUNFALSE);
+    if (flag != CVLS_ILL_INPUT) check(flag, "CVodeSetLinearSolutionScaling");
+  } else {
+    check(CVodeSetJacFn(mem, &CallbackAccess::jacobian), "CVodeSetJacFn");
+  }
+}
+
+Integrator::~Integrator() = default;
+
+double Integrator::step(double t_stop) {
+  void* mem = handles_->cvode.get();
+  check(CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime");
+  realtype t = t_;
+  const int flag = CVode(mem, t_stop, handles_->y.get(), &t, CV_ONE_STEP);
+  rethrow_stored();
+  t_ = t;
+  check(flag, "CVode");
+  return t_;
+}
+
+void Integrator::advance_to(double t_out) {
+  void* mem = handles_->cvode.get();
+  check(CVodeSetStopTime(mem, t_out), "CVodeSetStopTime");
+  realtype t = t_;
+  const int flag = CVode(mem, t_out, handles_->y.get(), &t, CV_NORMAL);
+  rethrow_stored();
+  t_ = t;
+  check(flag, "CVode");
+}
+
+void Integrator::state_at(double t, std::span<double> y) const {
+  check(CVodeGetDky(handles_->cvode.get(), t, 0, handles_->dky.get()), "CVodeGetDky");
+  const double* d = N_VGetArrayPointer(handles_->dky.get());
+  std::copy(d, d + y.size(), y.begin());
+}
+
+std::span<const double> Integrator::state() const {
+  return {N_VGetArrayPointer(handles_->y.get()), static_cast<std::size_t>(system_.size())};
+}
+
+void Integrator::restart(double t0, std::span<const double> y0) {
+  std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(handles_->y.get()));
+  t_ = t0;
+  factored_ = false;
+  check(CVodeReInit(handles_->cvode.get(), t0, handles_->y.get()), "CVodeReInit");
+}
+
+IntegratorStatistics Integrator::statistics() const {
+  void* mem = handles_->cvode.get();
+  IntegratorStatistics s;
+  check(CVodeGetNumSteps(mem, &s.steps), "CVodeGetNumSteps");
+  check(CVodeGetNumRhsEvals(mem, &s.rhs_evaluations), "CVodeGetNumRhsEvals");
+  check(CVodeGetNumNonlinSolvIters(mem, &s.nonlinear_iterations), "CVodeGetNumNonlinSolvIters");
+  check(CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_convergence_failures),
+        "CVodeGetNumNonlinSolvConvFails");
+  check(CVodeGetNumErrTestFails(mem, &s.error_test_failures), "CVodeGetNumErrTestFails");
+  check(CVodeGetLastOrder(mem, &s.last_order), "CVodeGetLastOrder");
+  check(CVodeGetLastStep(mem, &s.last_step), "CVodeGetLastStep");
+  if (options_.linear_solver == LinearSolverKind::kStructured) {
+    s.jacobian_evaluations = factorizations_;
+    s.linear_solves = structured_solves_;
+  } else {
+    check(CVodeGetNumJacEvals(mem, &s.jacobian_evaluations), "CVodeGetNumJacEvals");
+    check(CVodeGetNumLinSolvSetups(mem, &s.linear_solver_setups), "CVodeGetNumLinSolvSetups");
+  }
+  return s;
+}
+
+}  // namespace torsim::integrators

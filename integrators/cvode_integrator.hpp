@@ -1,0 +1,133 @@
+#pragma once
+/// \file
+/// A small C++ layer over SUNDIALS CVODE (BDF, Newton iteration) for first-order systems
+///
+///   y' = f(t, y),   y(t0) = y0,
+///
+/// with an analytic Jacobian J = ∂f/∂y, and one of three linear solvers for the Newton matrix
+/// I − γJ (CVODE user guide, §2.1 "IVP solution", eq. (2.6)):
+///  - kDense: SUNDIALS dense LU, J written by the system (OdeSystem::jacobian);
+///  - kBand: SUNDIALS band LU, same Jacobian, half-bandwidths from OdeSystem::bandwidths;
+///  - kStructured: the system factorizes and solves I − γJ itself (OdeSystem::newton_factor,
+///    newton_solve), as a SUNDIALS "matrix-embedded" linear solver. The shaft line reduces
+///    I − γJ to the N×N matrix M + γC + γ²K with the pattern of its tree, factorized in O(N)
+///    (models/tree_solver.hpp); that factorization is cheap enough to redo whenever γ changes,
+///    so the Newton matrix is always exact and CVODE's γ-ratio rescaling is switched off.
+///
+/// Every SUNDIALS handle is owned by an RAII member; every return code is checked and reported
+/// with the function and flag name (NumericalError). C++ exceptions never cross the C callbacks:
+/// they are stored, the callback returns −1 (unrecoverable), and the exception is rethrown when
+/// CVode() returns (STYLE.md 9).
+
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace torsim::integrators {
+
+/// Writes one Jacobian entry ∂f_row/∂y_col (entries not written are zero).
+using JacobianWriter = std::function<void(int row, int col, double value)>;
+
+/// The system the integrator advances. Implementations must not allocate in rhs(),
+/// newton_factor() and newton_solve() (they run at every step).
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  /// Number of states.
+  virtual int size() const = 0;
+  /// ydot = f(t, y); both of size(). May throw (the integrator rethrows after CVode()).
+  virtual void rhs(double t, const double* y, double* ydot) = 0;
+  /// ∂f/∂y at (t, y) through `set` (dense and band solvers).
+  virtual void jacobian(double t, const double* y, const JacobianWriter& set) = 0;
+  /// Lower and upper half-bandwidths of ∂f/∂y (band solver).
+  virtual std::pair<int, int> bandwidths() const { return {size() - 1, size() - 1}; }
+  /// Whether newton_factor()/newton_solve() are provided (kStructured).
+  virtual bool has_newton_solver() const { return false; }
+  /// Whether ∂f/∂y depends on y (nonlinear elements): kStructured then refactorizes at every
+  /// new Newton iterate, not only when γ changes.
+  virtual bool jacobian_depends_on_state() const { return false; }
+  /// Factorizes I − γ·∂f/∂y at (t, y).
+  virtual void newton_factor(double /*t*/, const double* /*y*/, double /*gamma*/) {}
+  /// Solves (I − γ·∂f/∂y) x = b in place (after newton_factor()).
+  virtual void newton_solve(double* /*b*/) {}
+};
+
+enum class LinearSolverKind { kDense, kBand, kStructured };
+
+/// Name as used on the command line and in results: "dense", "band", "structured".
+const char* linear_solver_name(LinearSolverKind kind);
+
+struct IntegratorOptions {
+  double relative_tolerance = 1e-6;        ///< [-]; > 0.
+  std::vector<double> absolute_tolerance;  ///< per state, in its unit; size() of the system, > 0.
+  LinearSolverKind linear_solver = LinearSolverKind::kStructured;
+  int max_order = 5;        ///< BDF order 1..5.
+  double max_step = 0;      ///< [s]; 0: no limit.
+  long max_steps = 100000;  ///< internal steps per call of advance(); > 0.
+  double initial_step = 0;  ///< [s]; 0: CVODE's estimate.
+};
+
+/// Counters since construction (or the last reset()).
+struct IntegratorStatistics {
+  long steps = 0;
+  long rhs_evaluations = 0;       ///< by the integrator (none are used for Jacobians).
+  long jacobian_evaluations = 0;  ///< dense/band: J evaluations; structured: factorizations.
+  long linear_solver_setups = 0;  ///< dense/band: LU factorizations of I − γJ.
+  long linear_solves = 0;         ///< structured: solves.
+  long nonlinear_iterations = 0;
+  long nonlinear_convergence_failures = 0;
+  long error_test_failures = 0;
+  int last_order = 0;
+  double last_step = 0;  ///< [s]
+};
+
+/// CVODE integrator for one OdeSystem (which must outlive it).
+class Integrator {
+ public:
+  /// \throws NumericalError when CVODE cannot be set up (message with function and flag name).
+  Integrator(OdeSystem& system, double t0, std::span<const double> y0,
+             const IntegratorOptions& options);
+  ~Integrator();
+  Integrator(const Integrator&) = delete;
+  Integrator& operator=(const Integrator&) = delete;
+
+  /// One internal step, never past t_stop; returns the time reached.
+  /// \throws NumericalError (flag name, time, why) or the exception a callback threw.
+  double step(double t_stop);
+  /// Integrates to exactly t_out (internal steps, stop time t_out).
+  void advance_to(double t_out);
+  /// State interpolated at t within the last internal step (CVodeGetDky), size of the system.
+  void state_at(double t, std::span<double> y) const;
+  /// Current time and state (after step() / advance_to()).
+  double time() const { return t_; }
+  std::span<const double> state() const;
+  /// Restarts at (t0, y0) with order 1, keeping options and counters (after a discontinuity).
+  void restart(double t0, std::span<const double> y0);
+
+  IntegratorStatistics statistics() const;
+  const IntegratorOptions& options() const { return options_; }
+
+ private:
+  struct Handles;
+  void check(int flag, const char* function) const;
+  void rethrow_stored();
+  friend struct CallbackAccess;  // the C callbacks (cvode_integrator.cpp)
+
+  OdeSystem& system_;
+  IntegratorOptions options_;
+  std::unique_ptr<Handles> handles_;
+  double t_ = 0;
+  std::exception_ptr stored_;
+  // Structured solver: the γ and the state of the current factorization.
+  double factored_gamma_ = 0;
+  bool factored_ = false;
+  long factorizations_ = 0;
+  long structured_solves_ = 0;
+};
+
+}  // namespace torsim::integrators
