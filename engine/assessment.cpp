@@ -283,6 +283,25 @@ std::vector<double> engine_mean_disc_torques(const models::Model& model,
   return t;
 }
 
+std::vector<MeanTorques> compute_mean_torques(const models::Model& model,
+                                              std::span<const double> speeds,
+                                              const std::optional<std::vector<int>>& misfiring) {
+  const MeanTorqueSolver solver(model);
+  std::vector<MeanTorques> out;
+  if (!model.engine) {
+    const MeanTorques zero = solver.solve(std::vector<double>(model.discs.size(), 0.0));
+    out.assign(speeds.size(), zero);
+    return out;
+  }
+  const excitation::EngineExcitation engine(model);
+  const std::vector<int> cylinders = misfiring ? *misfiring : engine.scenario_misfire();
+  engine.check_misfire(cylinders);
+  for (double speed : speeds) {
+    out.push_back(solver.solve(engine_mean_disc_torques(model, engine, speed, cylinders)));
+  }
+  return out;
+}
+
 // ---------------------------------------------------------------------------------------------
 
 bool Assessment::pass() const {
@@ -558,13 +577,25 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     auto& e = element_ranges[r.element];
     e.insert(e.end(), ranges.begin(), ranges.end());
   }
+  const auto lambda_max = [&](const std::string& id) {
+    return m68_elements.count(id) > 0 ? options.max_barred_lambda_m68
+                                      : options.max_barred_lambda_other;
+  };
+  // Continuous operation is excluded from the permitted barred ranges only (those below
+  // λ_max): a range that may not be barred stays part of the continuous range, so the
+  // continuous check fails there as well as the "barred_range" check.
   std::vector<SpeedRange> all;
+  std::vector<SpeedRange> permitted;
   for (auto& [id, ranges] : element_ranges) {
     ranges =
         widen_and_merge(std::move(ranges), options.barred_margin, speeds.front(), speeds.back());
     all.insert(all.end(), ranges.begin(), ranges.end());
+    for (const SpeedRange& r : ranges) {
+      if (r.to / input.rated_speed <= lambda_max(id)) permitted.push_back(r);
+    }
   }
   out.barred_ranges = merge_ranges(std::move(all));
+  permitted = merge_ranges(std::move(permitted));
 
   for (const RatioSeries& r : series) {
     Check c;
@@ -572,9 +603,15 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     c.element = r.element;
     c.note = r.note;
     bool any = false;
+    bool any_peak = false;
     for (std::size_t v = 0; v < nv; ++v) {
       if (std::isnan(r.ratio[v])) continue;
-      if (r.continuous && inside(out.barred_ranges, speeds[v])) continue;
+      if (!any_peak || r.ratio[v] > c.peak_ratio) {
+        c.peak_ratio = r.ratio[v];
+        c.peak_at_speed = speeds[v];
+        any_peak = true;
+      }
+      if (r.continuous && inside(permitted, speeds[v])) continue;
       if (!any || r.ratio[v] > c.worst_ratio) {
         c.worst_ratio = r.ratio[v];
         c.at_speed = speeds[v];
@@ -594,24 +631,25 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   for (const auto& [id, ranges] : element_ranges) {
     if (ranges.empty()) continue;
     const bool m68 = m68_elements.count(id) > 0;
-    const double lambda_max = m68 ? options.max_barred_lambda_m68 : options.max_barred_lambda_other;
     Check c;
     c.kind = "barred_range";
     c.element = id;
     for (const SpeedRange& r : ranges) {
-      const double ratio = r.to / input.rated_speed / lambda_max;
+      const double ratio = r.to / input.rated_speed / lambda_max(id);
       if (ratio > c.worst_ratio) {
         c.worst_ratio = ratio;
         c.at_speed = r.to;
       }
     }
+    c.peak_ratio = c.worst_ratio;
+    c.peak_at_speed = c.at_speed;
     c.pass = c.worst_ratio <= 1.0;
     std::string list;
     for (const SpeedRange& r : ranges) {
       list += fmt::format("{}[{:.1f}, {:.1f}] rpm", list.empty() ? "" : ", ", speed_rpm(r.from),
                           speed_rpm(r.to));
     }
-    c.note = fmt::format("barred {}; none may reach above lambda = {}{}", list, lambda_max,
+    c.note = fmt::format("barred {}; none may reach above lambda = {}{}", list, lambda_max(id),
                          m68 ? " (IACS UR M68)" : " (torsim default, as M68)");
     out.checks.push_back(std::move(c));
   }

@@ -10,7 +10,8 @@
 ///  - continuous limits (M68 τ_C, coupling T_KW(f) and P_KW, gear hammering, generator cyclic
 ///    irregularity and electrical angle, damper heat): the speeds where one is exceeded form
 ///    barred speed ranges, widened by AssessmentOptions::barred_margin and merged; the
-///    continuous check is then taken over the speeds outside every barred range;
+///    continuous check is then taken over the speeds outside every *permitted* barred range
+///    (one that stays below λ_max), so exceedances that cannot be barred fail it;
 ///  - limits that hold at every speed, barred ranges included (M68 τ_T for λ <= 0.8, coupling
 ///    T_Kmax, allowable stress or torque of a shaft: the engine maker's crankshaft limit holds
 ///    "including barred-range passage", standards.md §2.2).
@@ -18,6 +19,7 @@
 
 #include <limits>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -144,6 +146,14 @@ std::vector<double> engine_mean_disc_torques(const models::Model& model,
                                              const excitation::EngineExcitation& engine,
                                              double speed, std::span<const int> misfiring);
 
+/// Mean torques at every speed [rad/s] from the model's engine: the throws' mean torques
+/// (engine_mean_disc_torques) distributed by MeanTorqueSolver; all zero without an engine.
+/// \param misfiring cylinders (1-based); nullopt: the scenario's engine.misfire.
+/// \throws InputError as EngineExcitation; NumericalError as MeanTorqueSolver::solve.
+std::vector<MeanTorques> compute_mean_torques(
+    const models::Model& model, std::span<const double> speeds,
+    const std::optional<std::vector<int>>& misfiring = std::nullopt);
+
 // ----------------------------------------------------------------------------------------------
 // Inputs and results
 
@@ -205,6 +215,10 @@ struct Check {
   bool pass = true;                                            ///< worst_ratio <= 1.
   double worst_ratio = 0;                                      ///< actual/allowable, max.
   double at_speed = std::numeric_limits<double>::quiet_NaN();  ///< where it is worst [rad/s].
+  /// Largest ratio over every speed, barred ranges included (= worst_ratio for limits that
+  /// hold at every speed): how far a continuous limit is exceeded inside a barred range.
+  double peak_ratio = 0;
+  double peak_at_speed = std::numeric_limits<double>::quiet_NaN();  ///< [rad/s]
   std::string note;  ///< approximations or assumptions that apply to this check.
 };
 

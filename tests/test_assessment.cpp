@@ -4,15 +4,23 @@
 /// Every expected value is worked out in the comment next to it.
 // ctest-label: verification
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <limits>
 #include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "engine/analyses.hpp"
 #include "engine/assessment.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/errors.hpp"
+#include "models/units.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim::engine {
@@ -254,6 +262,9 @@ TEST(AssessmentBarred, M68ResonanceBelowPoint8IsBarredAndPasses) {
   const Check& continuous = find_check(a, "m68_continuous", "line");
   expect_rel(continuous.worst_ratio, 0.69758389, kHand);
   EXPECT_EQ(continuous.at_speed, 70.0);
+  // The peak inside the barred range is reported too: 1.5450871 at 60 rad/s.
+  expect_rel(continuous.peak_ratio, 1.5450871, kHand);
+  EXPECT_EQ(continuous.peak_at_speed, 60.0);
   EXPECT_TRUE(a.pass());
   // Limit curves are part of the result: τ_C at λ = 0.6 as above.
   expect_rel(a.limit_curves.at("line").tau_c[2], 64.721269e6, kHand);
@@ -277,6 +288,11 @@ TEST(AssessmentBarred, M68BarredRangeAbovePoint8Fails) {
   const Check& transient = find_check(a, "m68_transient", "line");
   expect_rel(transient.worst_ratio, 1.2047875, kHand);
   EXPECT_FALSE(transient.pass);
+  // A range that may not be barred stays continuous operation: τ/τ_C = 2.0481388 at 80 rad/s.
+  const Check& continuous = find_check(a, "m68_continuous", "line");
+  expect_rel(continuous.worst_ratio, 2.0481388, kHand);
+  EXPECT_EQ(continuous.at_speed, 80.0);
+  EXPECT_FALSE(continuous.pass);
   EXPECT_FALSE(a.pass());
 
   // With a 0 % margin the range ends at 85.846172 rad/s, still above λ = 0.8:
@@ -367,15 +383,22 @@ TEST(AssessmentGear, Hammering) {
   const Check& hb = find_check(b, "barred_range", "g1");
   expect_rel(hb.worst_ratio, 1.25, kExact);
   EXPECT_FALSE(hb.pass);
+  // Not permitted as a barred range, so the hammering check itself fails: 1.2 at 50 rad/s.
+  const Check& hammer_b = find_check(b, "gear_hammering", "g1");
+  expect_rel(hammer_b.worst_ratio, 1.2, kExact);
+  EXPECT_EQ(hammer_b.at_speed, 50.0);
+  EXPECT_FALSE(hammer_b.pass);
 
   // No mean torque: any vibration reverses the mesh torque (ratio +∞) at every speed, so the
-  // whole scan [10, 50] is barred (1.0/0.8 = 1.25 fails) and no continuous speed is left.
+  // whole scan [10, 50] is barred (1.0/0.8 = 1.25 fails, so not permitted: the hammering
+  // check sees every speed and fails with +∞ at the first).
   in.gears["g1"].mean_torque = {0, 0, 0, 0, 0};
   const Assessment z = assess(limits, {}, in);
   ASSERT_EQ(z.barred_ranges.size(), 1u);
   EXPECT_EQ(z.barred_ranges[0].from, 10.0);
   EXPECT_EQ(z.barred_ranges[0].to, 50.0);
   expect_rel(find_check(z, "barred_range", "g1").worst_ratio, 1.25, kExact);
+  EXPECT_TRUE(std::isinf(find_check(z, "gear_hammering", "g1").worst_ratio));
   EXPECT_FALSE(z.pass());
 }
 
@@ -410,15 +433,23 @@ TEST(AssessmentGenerator, CyclicIrregularityAndElectricalDegrees) {
   // 0.03 rad × 2 = 0.06 rad = 3.4377468° < 3.5°: ratio 0.98221336 at 100 rad/s; 0.031 rad × 2 =
   // 0.062 rad = 3.5523384° > 3.5°: 1.0149538 at 157 rad/s. Up-crossing 100 + 57·(1 −
   // 0.98221336)/(1.0149538 − 0.98221336) = 100 + 57·0.54326191 = 130.96593, widened ×0.97 =
-  // 127.03695; barred [127.03695, 157]: it contains the rated speed, λ_upper 1.0/0.8 = 1.25 fails.
-  // The continuous check keeps only 100 rad/s: 0.98221336, passes.
+  // 127.03695; barred [127.03695, 157]: it contains the rated speed, λ_upper 1.0/0.8 = 1.25
+  // fails; not permitted, so the electrical-angle check sees 157 rad/s and fails with 1.0149538.
   in.discs["generator"].amplitude = {0.03, 0.031};
   const Assessment b = assess(limits, {}, in);
   ASSERT_EQ(b.barred_ranges.size(), 1u);
   expect_rel(b.barred_ranges[0].from, 127.03695, kHand);
   const Check& el_b = find_check(b, "electrical_angle", "generator");
-  expect_rel(el_b.worst_ratio, 0.98221336, kHand);
-  EXPECT_TRUE(el_b.pass);
+  expect_rel(el_b.worst_ratio, 1.0149538, kHand);
+  EXPECT_EQ(el_b.at_speed, 157.0);
+  EXPECT_FALSE(el_b.pass);
+  // Just below the limit: 0.0305 rad × 2 = 0.061 rad = 3.4950426° → 0.99858359, passes, nothing
+  // barred.
+  in.discs["generator"].amplitude = {0.03, 0.0305};
+  const Assessment c = assess(limits, {}, in);
+  expect_rel(find_check(c, "electrical_angle", "generator").worst_ratio, 0.99858359, kHand);
+  EXPECT_TRUE(c.barred_ranges.empty());
+  EXPECT_TRUE(c.pass());
   const Check& barred = find_check(b, "barred_range", "generator");
   expect_rel(barred.worst_ratio, 1.25, kExact);
   EXPECT_FALSE(barred.pass);
@@ -505,6 +536,102 @@ TEST(AssessmentMeanTorque, EngineThrowsSumToTheEngineMeanTorque) {
     constexpr double kSum = 1e-12;  // six additions of the same numbers in another order
     expect_rel(sum, engine.mean_torque(speed, misfiring), kSum);
   }
+}
+
+/// The measured MWM 6-cylinder pressure trace, "crank angle [deg]; pressure [MPa]" per line.
+models::GasPressureTrace mwm6_trace() {
+  std::ifstream in(testing::source_dir() + "/../shared/reference/data/mwm6_pressure.csv");
+  if (!in) throw std::runtime_error("cannot read mwm6_pressure.csv");
+  models::GasPressureTrace g;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::replace(line.begin(), line.end(), ';', ' ');
+    std::istringstream fields(line);
+    double angle_deg = 0, pressure_mpa = 0;
+    if (fields >> angle_deg >> pressure_mpa) {
+      g.crank_angle.push_back(angle_deg * kPi / 180.0);
+      g.pressure.push_back(pressure_mpa * 1e6);
+    }
+  }
+  g.firing_tdc = kPi * 2.0;  // 360°
+  return g;
+}
+
+TEST(AssessmentMeanTorque, GensetChainCarriesTheEngineTorqueToTheGenerator) {
+  // scenarios/genset_6l.json is a chain damper_ring − damper_hub − cyl1..cyl6 − flywheel −
+  // coupling_hub − generator_rotor (the load disc). Everything downstream of cyl6 carries the
+  // whole engine mean torque; throw12 (cyl1 → cyl2) one cylinder's share (1/6 when all fire);
+  // crank_nose and the damper, upstream of cyl1, carry none.
+  // Its engine is given by tangential harmonics, which carry no mean torque: the measured MWM
+  // pressure trace (../shared/reference/data/mwm6_pressure.csv, as in test_excitation) replaces
+  // them.
+  models::Scenario sc = testing::scenario_from_json(
+      testing::read_file(testing::source_dir() + "/scenarios/genset_6l.json"));
+  sc.engine->tangential_harmonics.clear();
+  sc.engine->gas_pressure = mwm6_trace();
+  const models::Model m = models::build_model(sc);
+  const excitation::EngineExcitation engine(m);
+  const std::vector<double> speeds{80.0, 157.08};
+  const auto mean = compute_mean_torques(m, speeds);
+  ASSERT_EQ(mean.size(), 2u);
+  const auto shaft = [&](const std::string& id) {
+    for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+      if (m.shafts[i].id == id) return i;
+    }
+    ADD_FAILURE() << id;
+    return std::size_t{0};
+  };
+  // Static solve with stiffnesses from 2e5 to ~1e8 N·m/rad: rounding of the dense solve.
+  constexpr double kStatic = 1e-8;
+  for (std::size_t v = 0; v < speeds.size(); ++v) {
+    const double total = engine.mean_torque(speeds[v], std::vector<int>{});
+    ASSERT_GT(total, 0.0);
+    for (const char* id : {"crank_flange", "elastic_coupling", "generator_shaft"}) {
+      expect_rel(mean[v].shaft[shaft(id)], total, kStatic);
+    }
+    expect_rel(mean[v].shaft[shaft("throw12")], total / 6.0, kStatic);
+    EXPECT_NEAR(mean[v].shaft[shaft("crank_nose")], 0.0, kStatic * total);
+    EXPECT_NEAR(mean[v].shaft[shaft("damper_silicone")], 0.0, kStatic * total);
+  }
+  // Cylinder 3 misfiring: throw12 still carries cylinder 1's firing share, the generator shaft
+  // the reduced total (EngineExcitation::mean_torque with {3}).
+  const auto misfire = compute_mean_torques(m, speeds, std::vector<int>{3});
+  const double total3 = engine.mean_torque(speeds[1], std::vector<int>{3});
+  expect_rel(misfire[1].shaft[shaft("generator_shaft")], total3, kStatic);
+  expect_rel(misfire[1].shaft[shaft("throw12")], mean[1].shaft[shaft("throw12")], kStatic);
+}
+
+TEST(AssessmentInputAdapter, GensetForcedScanGivesOneCheckPerLimit) {
+  // The whole chain on the genset (MWM trace as above): forced scan, mean torques, adapter,
+  // assessment. Its limits: 6 allowable stresses (throw12..56, generator_shaft), the coupling's
+  // T_KW, P_KW, T_Kmax, the generator's δ and electrical angle: 11 checks, plus one
+  // "barred_range" per element that has a barred range.
+  models::Scenario sc = testing::scenario_from_json(
+      testing::read_file(testing::source_dir() + "/scenarios/genset_6l.json"));
+  sc.engine->tangential_harmonics.clear();
+  sc.engine->gas_pressure = mwm6_trace();
+  const models::Model m = models::build_model(sc);
+  std::vector<double> speeds;
+  for (int i = 0; i < 28; ++i) speeds.push_back(units::rpm_to_rad_per_s(300.0 + 50.0 * i));
+  const ForcedResult forced = run_forced(m, speeds);
+  const auto mean = compute_mean_torques(m, speeds);
+  const AssessmentInput in = make_assessment_input(m, forced, mean, m.operating->rated_speed);
+  const Assessment a = assess(m.limits, {}, in);
+  std::size_t barred = 0;
+  for (const Check& c : a.checks) barred += c.kind == "barred_range" ? 1u : 0u;
+  EXPECT_EQ(a.checks.size() - barred, 11u);
+  for (const char* id :
+       {"throw12", "throw23", "throw34", "throw45", "throw56", "generator_shaft"}) {
+    EXPECT_GE(find_check(a, "allowable_stress", id).worst_ratio, 0.0);
+  }
+  // T_Kmax: |mean| + vibratory >= the engine's mean torque at the worst speed, so the ratio is
+  // at least the smallest T_mean/T_Kmax of the scan (the coupling carries the whole torque).
+  const excitation::EngineExcitation engine(m);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (double n : speeds) smallest = std::min(smallest, engine.mean_torque(n) / 20000.0);
+  EXPECT_GE(find_check(a, "coupling_max_torque", "elastic_coupling").worst_ratio, smallest);
+  EXPECT_FALSE(find_check(a, "cyclic_irregularity", "generator_rotor").kind.empty());
+  EXPECT_FALSE(find_check(a, "electrical_angle", "generator_rotor").kind.empty());
 }
 
 TEST(AssessmentInputAdapter, FromForcedResult) {
