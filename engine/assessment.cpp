@@ -520,6 +520,13 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     const GearSeries& g = it->second;
     require_size(g.vibratory_torque, nv, path, "vibratory mesh torque");
     require_size(g.mean_torque, nv, path, "mean mesh torque");
+    const auto nan = [](double x) { return std::isnan(x); };
+    if (std::any_of(g.vibratory_torque.begin(), g.vibratory_torque.end(), nan) ||
+        std::any_of(g.mean_torque.begin(), g.mean_torque.end(), nan)) {
+      throw InputError("", path, "a mesh torque to check hammering against",
+                       g.note.empty() ? std::string("none") : g.note,
+                       "the mesh torque is found at a wheel with one mesh and one shaft");
+    }
     RatioSeries r{"gear_hammering", id, {}, true, g.note};
     for (std::size_t v = 0; v < nv; ++v) {
       // standards.md §2.3 [MEM]: no tooth separation while T_vib,mesh < T_mean,mesh.

@@ -399,6 +399,11 @@ TEST(AssessmentGear, Hammering) {
   EXPECT_EQ(z.barred_ranges[0].to, 50.0);
   expect_rel(find_check(z, "barred_range", "g1").worst_ratio, 1.25, kExact);
   EXPECT_TRUE(std::isinf(find_check(z, "gear_hammering", "g1").worst_ratio));
+
+  // A mesh torque that could not be found (NaN from make_assessment_input) is refused, not
+  // passed.
+  in.gears["g1"].mean_torque[2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(assess(limits, {}, in), InputError);
   EXPECT_FALSE(z.pass());
 }
 
