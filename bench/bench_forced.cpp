@@ -1,0 +1,137 @@
+/// \file
+/// Benchmark of the frequency-domain forced scan (issue 3): not a test, run by hand with
+/// `build/release/bench/bench_forced [repetitions]`.
+///
+///  1. Whole process: `torsim forced FILE --json` on ../shared/bench/genset6.json and
+///     shaftline80.json (400 speeds × 24 orders, synthesis of every shaft torque, disc angle
+///     and disc speed included), spawned `repetitions` times; the spawn of /bin/true is the
+///     process floor of this machine. Medians, because the machine is shared and noisy.
+///  2. In process: compute_forced on free-free chains of 10, 100 and 1000 discs with 24 orders
+///     of unit torque at the first disc, 400 speeds, one thread: the cost per speed should grow
+///     linearly with the number of discs (tree LDLᵀ solves, synthesis per element).
+
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "engine/forced.hpp"
+#include "models/model.hpp"
+#include "models/scenario_loader.hpp"
+#include "models/units.hpp"
+
+extern char** environ;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// Wall time [s] of one run of argv with stdout to /dev/null.
+double spawn_once(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", 01 /* O_WRONLY */, 0);
+  const auto start = Clock::now();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
+    std::fprintf(stderr, "bench_forced: cannot start %s\n", argv[0]);
+    std::exit(1);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const double t = std::chrono::duration<double>(Clock::now() - start).count();
+  posix_spawn_file_actions_destroy(&actions);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "bench_forced: %s failed\n", argv[0]);
+    std::exit(1);
+  }
+  return t;
+}
+
+std::pair<double, double> spawn_stats(const std::vector<std::string>& args, int repetitions) {
+  std::vector<double> t;
+  for (int i = 0; i < repetitions; ++i) t.push_back(spawn_once(args));
+  return {median(t), *std::min_element(t.begin(), t.end())};
+}
+
+std::string chain_json(int discs) {
+  std::string s = R"({"torsim": 1, "name": "chain", "discs": [)";
+  for (int i = 0; i < discs; ++i)
+    s += fmt::format(R"({}{{"id": "d{}", "inertia": 1.0}})", i ? "," : "", i);
+  s += R"(], "shafts": [)";
+  for (int i = 0; i + 1 < discs; ++i) {
+    s += fmt::format(
+        R"({}{{"id": "s{}", "from": "d{}", "to": "d{}", "stiffness": 1e6, "damping": 20}})",
+        i ? "," : "", i, i, i + 1);
+  }
+  return s + "]}";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int repetitions = argc > 1 ? std::max(3, std::atoi(argv[1])) : 21;
+  const std::string exe = TORSIM_EXE;
+  const std::string bench = std::string(TORSIM_SOURCE_DIR) + "/../shared/bench/";
+
+  fmt::print("torsim forced scan benchmark: medians of {} runs (2 shared cores, noisy)\n\n",
+             repetitions);
+  fmt::print("{:<44} {:>12} {:>12}\n", "whole process", "median ms", "min ms");
+  const auto floor = spawn_stats({"/bin/true"}, repetitions);
+  fmt::print("{:<44} {:>12.2f} {:>12.2f}\n", "/bin/true (process floor)", 1e3 * floor.first,
+             1e3 * floor.second);
+  for (const char* name : {"genset6", "shaftline80"}) {
+    const auto check = spawn_stats({exe, "check", bench + name + ".json", "--json"}, repetitions);
+    fmt::print("{:<44} {:>12.2f} {:>12.2f}\n", fmt::format("torsim check {} (load only)", name),
+               1e3 * check.first, 1e3 * check.second);
+    const auto forced = spawn_stats({exe, "forced", bench + name + ".json", "--json"}, repetitions);
+    fmt::print("{:<44} {:>12.2f} {:>12.2f}\n",
+               fmt::format("torsim forced {} (400 speeds x 24 orders)", name), 1e3 * forced.first,
+               1e3 * forced.second);
+  }
+
+  fmt::print("\n{:<10} {:>6} {:>16} {:>20} {:>12}\n", "chain", "dofs", "us per speed",
+             "ns per speed x disc", "ms total");
+  std::vector<double> orders;
+  for (int k = 1; k <= 24; ++k) orders.push_back(0.5 * k);
+  for (int n : {10, 100, 1000}) {
+    const torsim::models::Model model =
+        torsim::models::build_model(torsim::models::parse_scenario(chain_json(n), "chain.json"));
+    torsim::engine::ForcedOptions options;
+    for (int v = 0; v < 400; ++v) options.speeds.push_back(10.0 + 0.5 * v);
+    options.orders = orders;
+    options.revolutions_per_cycle = 2.0;
+    options.threads = 1;
+    const auto loads = [](double, Eigen::MatrixXcd& torque) { torque.row(0).setOnes(); };
+    std::vector<double> t;
+    const int reps = std::max(3, repetitions / (n >= 1000 ? 7 : 1));
+    double sink = 0.0;
+    for (int i = 0; i < reps; ++i) {
+      const auto start = Clock::now();
+      const torsim::engine::ForcedResult r = torsim::engine::compute_forced(model, options, loads);
+      t.push_back(std::chrono::duration<double>(Clock::now() - start).count());
+      sink += r.shafts[0].vibratory_torque[0];
+    }
+    const double m = median(t);
+    fmt::print("{:<10} {:>6} {:>16.1f} {:>20.1f} {:>12.2f}\n", fmt::format("{} discs", n),
+               model.dof_count, 1e6 * m / 400, 1e9 * m / 400 / n, 1e3 * m);
+    if (sink < 0) std::puts("");  // keeps the result alive
+  }
+  return 0;
+}
