@@ -705,4 +705,43 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   return out;
 }
 
+nlohmann::ordered_json assessment_to_json(const Assessment& a) {
+  using nlohmann::ordered_json;
+  const auto number = [](double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(); };
+  const auto rpm = [&](double speed) { return number(speed_rpm(speed)); };
+  ordered_json checks = ordered_json::array();
+  for (const Check& c : a.checks) {
+    ordered_json j;
+    j["kind"] = c.kind;
+    j["element"] = c.element;
+    j["pass"] = c.pass;
+    j["worst_ratio"] = number(c.worst_ratio);
+    j["at_rpm"] = rpm(c.at_speed);
+    j["peak_ratio"] = number(c.peak_ratio);
+    j["peak_at_rpm"] = rpm(c.peak_at_speed);
+    j["note"] = c.note;
+    checks.push_back(std::move(j));
+  }
+  ordered_json ranges = ordered_json::array();
+  for (const SpeedRange& r : a.barred_ranges) ranges.push_back({rpm(r.from), rpm(r.to)});
+  ordered_json curves = ordered_json::object();
+  for (const auto& [id, c] : a.limit_curves) {
+    ordered_json speeds = ordered_json::array(), tau_c = ordered_json::array(),
+                 tau_t = ordered_json::array();
+    for (std::size_t i = 0; i < c.speeds.size(); ++i) {
+      speeds.push_back(rpm(c.speeds[i]));
+      tau_c.push_back(number(c.tau_c[i] / units::kMpaToPa));
+      tau_t.push_back(number(c.tau_t[i] / units::kMpaToPa));
+    }
+    curves[id] = {{"speeds_rpm", speeds}, {"tau_c_mpa", tau_c}, {"tau_t_mpa", tau_t}};
+  }
+  ordered_json out;
+  out["checks"] = std::move(checks);
+  out["barred_speed_ranges_rpm"] = std::move(ranges);
+  out["limit_curves"] = std::move(curves);
+  out["assumptions"] = a.assumptions;
+  out["pass"] = a.pass();
+  return out;
+}
+
 }  // namespace torsim::engine

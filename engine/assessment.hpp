@@ -25,6 +25,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 
 #include "engine/forced.hpp"
 #include "excitation/engine_excitation.hpp"
@@ -250,5 +251,12 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
 ///   what its limit needs (e.g. P_KW without dissipated power).
 Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
                   const AssessmentInput& input, const AssessmentOptions& options = {});
+
+/// The contract's `assessment` object (CONTRACT.md "run"): {"checks": [{"kind", "element",
+/// "pass", "worst_ratio", "at_rpm", "peak_ratio", "peak_at_rpm", "note"}],
+/// "barred_speed_ranges_rpm": [[from, to]], "limit_curves": {"<shaft id>": {"speeds_rpm",
+/// "tau_c_mpa", "tau_t_mpa"}}, "assumptions": [...]}; speeds in rpm, stresses in MPa, every
+/// non-finite number (NaN τ_T above λ = 0.8, an infinite hammering ratio) as null.
+nlohmann::ordered_json assessment_to_json(const Assessment& assessment);
 
 }  // namespace torsim::engine

@@ -304,6 +304,29 @@ TEST(AssessmentBarred, M68BarredRangeAbovePoint8Fails) {
   expect_rel(find_check(b, "barred_range", "line").worst_ratio, 1.0730772, kHand);
 }
 
+TEST(AssessmentJson, ContractKeysUnitsAndNulls) {
+  // The passing M68 case above: barred [52.812662, 68.424632] rad/s = ×30/π rpm =
+  // [504.32377, 653.40710] rpm; τ_C at 40 rad/s (λ 0.4) = 76.075878 N/mm²; τ_T at 90 rad/s
+  // (λ 0.9) is undefined → null.
+  const Assessment a = assess(m68_limits(), {}, m68_input({10, 40, 100, 40, 10, 10, 10}));
+  const auto j = assessment_to_json(a);
+  ASSERT_EQ(j.at("barred_speed_ranges_rpm").size(), 1u);
+  expect_rel(j["barred_speed_ranges_rpm"][0][0].get<double>(), 504.32377, kHand);
+  expect_rel(j["barred_speed_ranges_rpm"][0][1].get<double>(), 653.40710, kHand);
+  const auto& curve = j.at("limit_curves").at("line");
+  expect_rel(curve.at("speeds_rpm")[0].get<double>(), 40.0 * 30.0 / kPi, kExact);
+  expect_rel(curve.at("tau_c_mpa")[0].get<double>(), 76.075878, kHand);
+  EXPECT_TRUE(curve.at("tau_t_mpa")[5].is_null());
+  const auto& first = j.at("checks")[0];
+  for (const char* key : {"kind", "element", "pass", "worst_ratio", "at_rpm"}) {
+    EXPECT_TRUE(first.contains(key)) << key;
+  }
+  // m68_continuous, worst 0.69758389 at 70 rad/s = 668.45076 rpm.
+  EXPECT_EQ(first.at("kind"), "m68_continuous");
+  expect_rel(first.at("at_rpm").get<double>(), 668.45076, kHand);
+  EXPECT_TRUE(j.at("pass").get<bool>());
+}
+
 // ---- Allowable stress / torque: pass-fail boundary ---------------------------------------------
 
 TEST(AssessmentShaft, AllowableTorqueBoundary) {
