@@ -662,14 +662,15 @@ TEST(AssessmentInputAdapter, GensetForcedScanGivesOneCheckPerLimit) {
   EXPECT_FALSE(find_check(a, "electrical_angle", "generator_rotor").kind.empty());
 }
 
-TEST(AssessmentInputAdapter, FromForcedResult) {
-  const models::Model m = testing::model_from_json(kGeared);
+/// One speed (10 rev/s), orders 0.5 and 3 with |T̂| 10 and 50 in every shaft; s1 vibratory
+/// torque s1_torque, s2 246 N·m; the kGeared layout (2 shafts, 4 discs).
+ForcedResult synthetic_forced(double s1_torque) {
   ForcedResult f;
-  f.speeds = {2 * kPi * 10};  // 10 rev/s
+  f.speeds = {2 * kPi * 10};
   f.orders = {0.5, 3.0};
   f.shafts.resize(2);
   for (ShaftResponse& s : f.shafts) {
-    s.vibratory_torque = Eigen::VectorXd::Constant(1, 123.0);
+    s.vibratory_torque = Eigen::VectorXd::Constant(1, s1_torque);
     s.dissipated_power = Eigen::VectorXd::Constant(1, 7.0);
     s.order_torque = Eigen::MatrixXd(1, 2);
     s.order_torque << 10.0, 50.0;
@@ -681,6 +682,12 @@ TEST(AssessmentInputAdapter, FromForcedResult) {
     d.cyclic_irregularity = Eigen::VectorXd::Constant(1, 0.002);
     d.dissipated_power = Eigen::VectorXd::Zero(1);
   }
+  return f;
+}
+
+TEST(AssessmentInputAdapter, FromForcedResult) {
+  const models::Model m = testing::model_from_json(kGeared);
+  ForcedResult f = synthetic_forced(123.0);
   const MeanTorques mean = MeanTorqueSolver(m).solve(std::vector<double>{1000, 0, 0, 0});
   const AssessmentInput in = make_assessment_input(m, f, std::span(&mean, 1), 94.0);
   // Dominant order 3 (|T̂| 50 > 10) at 10 rev/s: f = 3·10 = 30 Hz.
@@ -695,6 +702,28 @@ TEST(AssessmentInputAdapter, FromForcedResult) {
   // Without kept orders the adapter cannot pick the frequency.
   f.shafts[0].order_torque.resize(0, 0);
   EXPECT_THROW(make_assessment_input(m, f, std::span(&mean, 1), 94.0), NumericalError);
+}
+
+TEST(AssessmentInputAdapter, MeshTorqueWheelChoice) {
+  // s1 at 100 N·m, s2 at 246 N·m (inconsistent on purpose, to see which wheel is used).
+  const ForcedResult f = synthetic_forced(100.0);
+  // Pinion with inertia, wheel w massless: the exact side is w, referred to the pinion by the
+  // speed ratio: |M_p| = 0.5·|M_w| = 0.5·246 = 123 N·m.
+  std::string text = kGeared;
+  text.replace(text.find(R"({"id": "p", "inertia": 0})"), 25, R"({"id": "p", "inertia": 0.1})");
+  const models::Model heavy_pinion = testing::model_from_json(text);
+  const GearSeries g = make_assessment_input(heavy_pinion, f, {}, 94.0).gears.at("g");
+  EXPECT_TRUE(g.exact);
+  EXPECT_EQ(g.vibratory_torque[0], 123.0);
+  // Both wheels with inertia: the pinion's shaft s1 (100 N·m), flagged approximate.
+  text.replace(text.find(R"({"id": "w", "inertia": 0})"), 25, R"({"id": "w", "inertia": 0.4})");
+  const GearSeries h =
+      make_assessment_input(testing::model_from_json(text), f, {}, 94.0).gears.at("g");
+  EXPECT_FALSE(h.exact);
+  EXPECT_EQ(h.vibratory_torque[0], 100.0);
+  EXPECT_NE(h.note.find("approximate"), std::string::npos);
+  // No mean torques given: zero mean mesh torque.
+  EXPECT_EQ(h.mean_torque[0], 0.0);
 }
 
 }  // namespace
