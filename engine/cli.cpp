@@ -186,14 +186,22 @@ void print_runup(const models::Model& m, const engine::RunupResult& r) {
 
 /// Time-domain options shared by simulate and runup.
 struct TimeDomainCli {
-  double rtol = 1e-6;
+  double rtol = 1e-5;
   std::string solver = "auto";
   std::string angle = "actual";
   double hysteretic_hz = 0;
   bool from_rest = false;
+  int max_order = 5;
+  std::string stald = "auto";
 
   void add(CLI::App* sub) {
-    sub->add_option("--rtol", rtol, "CVODE relative tolerance (default 1e-6)")
+    sub->add_option("--stability-limit-detection", stald,
+                    "CVODE's BDF stability limit detection: on, off or auto (default: on for "
+                    "models with FE shafts)")
+        ->check(CLI::IsMember({"on", "off", "auto"}));
+    sub->add_option("--max-order", max_order, "highest BDF order (default 5)")
+        ->check(CLI::Range(1, 5));
+    sub->add_option("--rtol", rtol, "CVODE relative tolerance (default 1e-5)")
         ->check(CLI::Range(1e-12, 1e-2));
     sub->add_option("--linear-solver", solver,
                     "auto (default), structured (tree LDLᵀ of M + γC + γ²K), dense or band")
@@ -212,6 +220,8 @@ struct TimeDomainCli {
   engine::TimeDomainOptions options() const {
     engine::TimeDomainOptions o;
     o.relative_tolerance = rtol;
+    o.max_order = max_order;
+    if (stald != "auto") o.stability_limit_detection = stald == "on";
     o.solver = solver == "structured" ? engine::TimeSolver::kStructured
                : solver == "dense"    ? engine::TimeSolver::kDense
                : solver == "band"     ? engine::TimeSolver::kBand

@@ -105,6 +105,7 @@ struct ShaftLineSystem::Impl {
   bool has_inertia_torque = false;
   double cycle_revolutions = 2;              // of the engine's working cycle
   std::vector<Complex> gas_harmonics;        // index m: order m/P (tangential harmonics)
+  std::vector<double> gas_re, gas_im;        // the same, split
   double mean_unit = 0;                      // Σ_j |s_j|·T̄_j at gas scale 1
   double mean_firing = 0, mean_misfire = 0;  // T̄ of one cylinder at gas scale 1
   struct Generic {
@@ -238,6 +239,10 @@ struct ShaftLineSystem::Impl {
           const auto k = static_cast<std::size_t>(std::lround(h.order * cycle_revolutions));
           gas_harmonics[k] = cylinder->gas_amplitude(h.order, 1.0, false);
         }
+        for (const Complex& a : gas_harmonics) {
+          gas_re.push_back(a.real());
+          gas_im.push_back(a.imag());
+        }
       } else {
         // Mean torque (3) of the interpolated trace, exactly as integrated (kMeanSamples).
         for (int misfire = 0; misfire < 2; ++misfire) {
@@ -296,11 +301,16 @@ struct ShaftLineSystem::Impl {
         if (has_trace) {
           torque = cylinder->gas_torque(theta, scale, th.misfire);
         } else if (!th.misfire) {
-          const Complex z = std::polar(1.0, theta / cycle_revolutions);
-          Complex power(1.0, 0.0);
-          for (std::size_t k = 1; k < gas_harmonics.size(); ++k) {
-            power *= z;
-            torque += (gas_harmonics[k] * power).real();  // CONTRACT: p_q·A_p·r·cos(qθ + φ_q)
+          // Σ_m Re(T̂_m e^{imθ/P}) (CONTRACT: p_q·A_p·r·cos(qθ + φ_q), q = m/P), by the
+          // recurrence of e^{iθ/P} in real arithmetic: one sin/cos per throw.
+          const double x = theta / cycle_revolutions;
+          const double c1 = std::cos(x), s1 = std::sin(x);
+          double c = 1.0, sn = 0.0;
+          for (std::size_t k = 1; k < gas_re.size(); ++k) {
+            const double cn = c * c1 - sn * s1;
+            sn = sn * c1 + c * s1;
+            c = cn;
+            torque += gas_re[k] * c - gas_im[k] * sn;
           }
         }
         if (has_inertia_torque) torque += cylinder->inertia_torque(theta, crank_speed);
@@ -446,6 +456,10 @@ void ShaftLineSystem::newton_factor(double, const double*, double gamma) {
 
 void ShaftLineSystem::newton_solve(double* b) {
   impl_->newton_solve(b);
+}
+
+const Model& ShaftLineSystem::model() const {
+  return impl_->model;
 }
 
 double ShaftLineSystem::hysteretic_frequency() const {
@@ -653,6 +667,9 @@ integrators::IntegratorOptions integrator_options(const ShaftLineSystem& system,
   o.relative_tolerance = td.relative_tolerance;
   o.linear_solver = system.solver_kind(td.solver);
   o.max_order = td.max_order;
+  bool fe = false;
+  for (const models::ShaftData& sh : system.model().shafts) fe = fe || sh.inertia > 0;
+  o.stability_limit_detection = td.stability_limit_detection.value_or(fe);
   o.absolute_tolerance.resize(scale.size());
   // Vector absolute tolerances: rtol × the steady-state amplitude of each state (angles in rad,
   // speeds in rad/s), STYLE.md 10.

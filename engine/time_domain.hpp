@@ -60,12 +60,16 @@ enum class ExcitationAngle {
 enum class TimeSolver { kAuto, kStructured, kDense, kBand };
 
 struct TimeDomainOptions {
-  double relative_tolerance = 1e-6;  ///< CVODE rtol [-]; absolute tolerances are rtol × the
+  double relative_tolerance = 1e-5;  ///< CVODE rtol [-]; absolute tolerances are rtol × the
                                      ///< steady-state amplitude scale of each state.
   TimeSolver solver = TimeSolver::kAuto;
   ExcitationAngle excitation_angle = ExcitationAngle::kActual;
   double hysteretic_frequency = 0;  ///< ω_eq [rad/s] of (2); 0: lowest elastic natural frequency.
   int max_order = 5;                ///< BDF order.
+  /// CVODE's BDF stability limit detection; nullopt: on for models with FE shafts, whose lightly
+  /// damped high modes make BDF orders 3–5 unstable at the step sizes accuracy allows (it cut the
+  /// shaftline80 steps by 30 %), off otherwise (it costs genset6 10 % more steps).
+  std::optional<bool> stability_limit_detection;
 };
 
 /// Prescribed mean rotation of the reference disc: Ω(t) = Ω₀ + α·t, φ(t) = Ω₀·t + ½·α·t².
@@ -181,6 +185,7 @@ class ShaftLineSystem : public integrators::OdeSystem {
   /// The linear solver to use for the requested option (kAuto resolved).
   /// \throws InputError when band is requested for a model it cannot serve.
   integrators::LinearSolverKind solver_kind(TimeSolver requested) const;
+  const models::Model& model() const;
   /// ω_eq of (2) used [rad/s] (0 without loss factors).
   double hysteretic_frequency() const;
   /// Frequency-domain steady state of (1) at the profile's initial speed (linear, prescribed

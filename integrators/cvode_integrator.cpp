@@ -15,6 +15,7 @@
 #include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "integrators/fast_vector_ops.hpp"
 #include "models/errors.hpp"
 
 namespace torsim::integrators {
@@ -196,8 +197,14 @@ Integrator::Integrator(OdeSystem& system, double t0, std::span<const double> y0,
     return VectorPtr(v);
   };
   h.y = vector("state");
-  h.tolerances = vector("tolerances");
-  h.dky = vector("interpolation");
+  install_fast_vector_ops(h.y.get());  // before any clone (fast_vector_ops.hpp)
+  auto clone = [&](const char* what) {
+    N_Vector v = N_VClone(h.y.get());
+    if (v == nullptr) throw NumericalError(fmt::format("time domain: N_VClone ({}) failed", what));
+    return VectorPtr(v);
+  };
+  h.tolerances = clone("tolerances");
+  h.dky = clone("interpolation");
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(h.y.get()));
   std::copy(options.absolute_tolerance.begin(), options.absolute_tolerance.end(),
             N_VGetArrayPointer(h.tolerances.get()));
@@ -212,6 +219,9 @@ Integrator::Integrator(OdeSystem& system, double t0, std::span<const double> y0,
         "CVodeSVtolerances");
   check(CVodeSetMaxOrd(mem, options.max_order), "CVodeSetMaxOrd");
   check(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps");
+  if (options.stability_limit_detection) {
+    check(CVodeSetStabLimDet(mem, SUNTRUE), "CVodeSetStabLimDet");
+  }
   if (options.max_step > 0) check(CVodeSetMaxStep(mem, options.max_step), "CVodeSetMaxStep");
   if (options.initial_step > 0)
     check(CVodeSetInitStep(mem, options.initial_step), "CVodeSetInitStep");

@@ -70,6 +70,9 @@ struct IntegratorOptions {
   double max_step = 0;      ///< [s]; 0: no limit.
   long max_steps = 100000;  ///< internal steps per call of advance(); > 0.
   double initial_step = 0;  ///< [s]; 0: CVODE's estimate.
+  /// BDF stability limit detection (CVODE guide §2.3): orders 3–5 are unstable for lightly
+  /// damped modes with h·ω near the imaginary axis (FE shafts' high modes); it lowers the order.
+  bool stability_limit_detection = false;
 };
 
 /// Counters since construction (or the last reset()).

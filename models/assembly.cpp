@@ -142,6 +142,7 @@ Model build_model(const Scenario& sc) {
   Model m;
   m.name = sc.name;
   m.source_file = sc.source_file;
+  m.description = sc.description;
   const std::string& file = sc.source_file;
 
   std::map<std::string, int> disc_of;

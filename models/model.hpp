@@ -90,6 +90,7 @@ struct Element {
 struct Model {
   std::string name;
   std::string source_file;
+  std::string description;  ///< the scenario's free text (reports).
 
   std::vector<DiscData> discs;
   std::vector<ShaftData> shafts;
