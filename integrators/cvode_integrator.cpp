@@ -290,6 +290,11 @@ void Integrator::advance_to(double t_out) {
 }
 
 void Integrator::state_at(double t, std::span<double> y) const {
+  if (t == t_) {  // exact, and the only valid answer before the first step
+    const std::span<const double> now = state();
+    std::copy(now.begin(), now.end(), y.begin());
+    return;
+  }
   check(CVodeGetDky(handles_->cvode.get(), t, 0, handles_->dky.get()), "CVodeGetDky");
   const double* d = N_VGetArrayPointer(handles_->dky.get());
   std::copy(d, d + y.size(), y.begin());
@@ -300,6 +305,14 @@ std::span<const double> Integrator::state() const {
 }
 
 void Integrator::restart(double t0, std::span<const double> y0) {
+  // CVodeReInit zeroes CVODE's counters: carry them over.
+  const IntegratorStatistics now = statistics();
+  carried_ = now;
+  carried_.jacobian_evaluations = 0;  // kept by this class for the structured solver
+  carried_.linear_solves = 0;
+  if (options_.linear_solver != LinearSolverKind::kStructured) {
+    carried_.jacobian_evaluations = now.jacobian_evaluations;
+  }
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(handles_->y.get()));
   t_ = t0;
   factored_ = false;
@@ -324,6 +337,13 @@ IntegratorStatistics Integrator::statistics() const {
     check(CVodeGetNumJacEvals(mem, &s.jacobian_evaluations), "CVodeGetNumJacEvals");
     check(CVodeGetNumLinSolvSetups(mem, &s.linear_solver_setups), "CVodeGetNumLinSolvSetups");
   }
+  s.steps += carried_.steps;
+  s.rhs_evaluations += carried_.rhs_evaluations;
+  s.jacobian_evaluations += carried_.jacobian_evaluations;
+  s.linear_solver_setups += carried_.linear_solver_setups;
+  s.nonlinear_iterations += carried_.nonlinear_iterations;
+  s.nonlinear_convergence_failures += carried_.nonlinear_convergence_failures;
+  s.error_test_failures += carried_.error_test_failures;
   return s;
 }
 

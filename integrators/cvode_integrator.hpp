@@ -109,7 +109,7 @@ class Integrator {
   /// Current time and state (after step() / advance_to()).
   double time() const { return t_; }
   std::span<const double> state() const;
-  /// Restarts at (t0, y0) with order 1, keeping options and counters (after a discontinuity).
+  /// Restarts at (t0, y0) with order 1 (after a discontinuity); options kept, counters summed.
   void restart(double t0, std::span<const double> y0);
 
   IntegratorStatistics statistics() const;
@@ -131,6 +131,7 @@ class Integrator {
   bool factored_ = false;
   long factorizations_ = 0;
   long structured_solves_ = 0;
+  IntegratorStatistics carried_;  // counters from before the last restart()
 };
 
 }  // namespace torsim::integrators

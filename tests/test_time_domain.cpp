@@ -1,0 +1,258 @@
+/// Verification of the time domain (engine/time_domain.hpp): the analytic Jacobian and the
+/// structured Newton solve against finite differences and the dense matrix, the steady state
+/// against the frequency domain (engine/forced.hpp) on viscously damped lines (lumped, geared and
+/// branched, zero-inertia discs, FE shafts), the equivalent viscous form of a loss factor against
+/// its closed form, energy conservation of undamped free vibration, and the command's JSON.
+// ctest-label: verification
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/analyses.hpp"
+#include "engine/time_domain.hpp"
+#include "integrators/cvode_integrator.hpp"
+#include "models/errors.hpp"
+#include "tests/support/sample_models.hpp"
+
+namespace torsim::engine {
+namespace {
+
+using models::Model;
+
+/// Issue 4: "on a viscously damped model it must agree with torsim forced ... to 0.5 % or
+/// better". Tested at the benchmark goal, 0.1 %, with rtol 1e-6 (measured: 2e-5 on genset6).
+constexpr double kAgreement = 1e-3;
+/// Tight integration for the checks against closed forms.
+constexpr double kTightRtol = 1e-7;
+
+std::string bench(const std::string& name) {
+  return testing::source_dir() + "/../shared/bench/" + name;
+}
+
+/// A geared, branched line with a zero-inertia coupling hub, a consistent-mass FE shaft and
+/// viscous damping only: engine → FE shaft → flange → coupling → hub (J = 0) → bull gear, which
+/// drives a propeller pinion (×2.5) and a generator pinion (×4). Excited by generic torques at
+/// the engine disc and at the propeller.
+const char* kBranched = R"({"torsim": 1, "name": "branched",
+  "discs": [
+    {"id": "engine", "inertia": 3.0, "damping": 20},
+    {"id": "flange", "inertia": 0.5},
+    {"id": "hub", "inertia": 0},
+    {"id": "bull", "inertia": 1.5},
+    {"id": "pinion_p", "inertia": 0.1},
+    {"id": "pinion_g", "inertia": 0.08},
+    {"id": "propeller", "inertia": 0.6, "damping": 30},
+    {"id": "generator", "inertia": 0.4}],
+  "shafts": [
+    {"id": "line", "from": "engine", "to": "flange",
+     "sections": [{"length_mm": 1500, "outer_diameter_mm": 90}],
+     "distributed_inertia": true, "elements": 4, "damping": 60},
+    {"id": "coupling", "from": "flange", "to": "hub", "stiffness": 4e5, "damping": 150},
+    {"id": "hub_shaft", "from": "hub", "to": "bull", "stiffness": 1e6, "damping": 40},
+    {"id": "prop_shaft", "from": "pinion_p", "to": "propeller", "stiffness": 8e4, "damping": 20},
+    {"id": "gen_shaft", "from": "pinion_g", "to": "generator", "stiffness": 6e4, "damping": 15}],
+  "gears": [
+    {"id": "gp", "from": "bull", "to": "pinion_p", "speed_ratio": 2.5},
+    {"id": "gg", "from": "bull", "to": "pinion_g", "speed_ratio": 4.0}],
+  "excitations": [
+    {"disc": "engine", "order": 3, "amplitude": 800, "phase_deg": 20},
+    {"disc": "engine", "order": 6, "amplitude": 300},
+    {"disc": "propeller", "order": 4, "amplitude": 150, "phase_deg": -40}],
+  "operating": {"reference_disc": "engine", "speed_min_rpm": 300, "speed_max_rpm": 1200,
+                "rated_speed_rpm": 900, "load_disc": "generator"}})";
+
+SimulateOptions steady(double speed_rpm) {
+  SimulateOptions o;
+  o.speed = speed_rpm * M_PI / 30.0;
+  o.cycle_tolerance = 1e-5;  // cycle-to-cycle noise of rtol 1e-6 is ~1e-6
+  o.time_domain.relative_tolerance = 1e-6;
+  o.time_domain.excitation_angle = ExcitationAngle::kPrescribed;
+  return o;
+}
+
+void expect_agrees_with_forced(const Model& model, const SimulateOptions& options) {
+  const SimulateResult td = run_simulate(model, options);
+  const ForcedResult fd = run_forced(model, {options.speed});
+  ASSERT_TRUE(td.converged);
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const double expected = fd.shafts[i].vibratory_torque[0];
+    EXPECT_NEAR(td.shafts[i].vibratory_torque, expected, kAgreement * expected)
+        << model.shafts[i].id;
+  }
+  for (std::size_t d = 0; d < model.discs.size(); ++d) {
+    const double expected = fd.discs[d].cyclic_irregularity[0];
+    EXPECT_NEAR(td.discs[d].cyclic_irregularity, expected, kAgreement * expected)
+        << model.discs[d].id;
+  }
+}
+
+TEST(TimeDomainSteadyState, Genset6AgreesWithFrequencyDomain) {
+  // Reference: torsim forced at the same speed (phase-correct synthesis of 24 orders).
+  const Model model = testing::model_from_json(testing::read_file(bench("genset6.json")));
+  expect_agrees_with_forced(model, steady(1500));
+}
+
+TEST(TimeDomainSteadyState, Genset6FromRestConvergesToTheSameSteadyState) {
+  // The damped transient dies out: the cycle-to-cycle criterion ends at the forced response.
+  const Model model = testing::model_from_json(testing::read_file(bench("genset6.json")));
+  SimulateOptions o = steady(1200);
+  o.initial = InitialState::kRest;
+  expect_agrees_with_forced(model, o);
+}
+
+TEST(TimeDomainSteadyState, BranchedGearedZeroInertiaFeLineAgreesWithFrequencyDomain) {
+  const Model model = testing::model_from_json(kBranched);
+  ASSERT_EQ(model.massless_dofs.size(), 1u);  // the hub
+  expect_agrees_with_forced(model, steady(900));
+  SimulateOptions dense = steady(700);
+  dense.time_domain.solver = TimeSolver::kDense;
+  expect_agrees_with_forced(model, dense);
+}
+
+TEST(TimeDomainSteadyState, FixedDurationEndsExactlyAndCountsSteps) {
+  const Model model = testing::model_from_json(kBranched);
+  SimulateOptions o = steady(900);
+  o.duration = 0.5;
+  const SimulateResult r = run_simulate(model, o);
+  EXPECT_DOUBLE_EQ(r.duration, 0.5);
+  EXPECT_GT(r.solver.counts.steps, 0);
+  EXPECT_GT(r.solver.counts.rhs_evaluations, r.solver.counts.steps - 1);
+  EXPECT_EQ(r.solver.linear_solver, "structured");
+  o.duration = 1e-3;  // shorter than one revolution (66.7 ms at 900 rpm)
+  EXPECT_THROW(run_simulate(model, o), InputError);
+}
+
+/// Single disc J on a spring k to ground with loss factor η, driven by A·cos(φ) at the disc.
+std::string hysteretic_sdof(double eta) {
+  return fmt::format(R"({{"torsim": 1, "name": "sdof",
+    "discs": [{{"id": "d", "inertia": 1.0}}],
+    "shafts": [{{"id": "s", "from": "d", "to": "ground", "stiffness": 1e4, "loss_factor": {}}}],
+    "excitations": [{{"disc": "d", "order": 1, "amplitude": 100}}]}})",
+                     eta);
+}
+
+TEST(TimeDomainHysteretic, EquivalentViscousDampingIsExactAtItsFrequencyOnly) {
+  // ω_n = sqrt(k/J) = 100 rad/s, η = 0.1, ω_eq = ω_n (the default: the lowest natural
+  // frequency). Closed forms of the torque amplitude k·|x| with x = A/(k − Jω² + i·D):
+  //   frequency domain   D = η·k            (hysteretic)
+  //   time domain        D = (η·k/ω_eq)·ω   (equivalent viscous)
+  const double k = 1e4, eta = 0.1, a = 100.0, wn = 100.0;
+  const Model model = testing::model_from_json(hysteretic_sdof(eta));
+  for (const double ratio : {1.0, 0.5}) {
+    const double w = ratio * wn;
+    SimulateOptions o;
+    o.speed = w;
+    o.cycle_tolerance = 1e-8;
+    o.time_domain.relative_tolerance = kTightRtol;
+    o.time_domain.excitation_angle = ExcitationAngle::kPrescribed;  // the linear closed form
+    const SimulateResult r = run_simulate(model, o);
+    EXPECT_NEAR(r.solver.hysteretic_frequency, wn, 1e-9 * wn);
+    const double stiffness = k - w * w;
+    const double td = k * a / std::hypot(stiffness, eta * k * ratio);
+    const double fd = k * a / std::hypot(stiffness, eta * k);
+    // Integration error only (tight rtol): 1e-4 relative.
+    EXPECT_NEAR(r.shafts[0].vibratory_torque, td, 1e-4 * td) << "ω/ω_n = " << ratio;
+    if (ratio == 1.0) {
+      EXPECT_NEAR(td, fd, 1e-12 * fd);  // exact at ω_eq: both 1/η = 10 × static
+    } else {
+      // The stated error of the equivalent against the frequency domain at ω = ω_n/2:
+      // |0.75 + 0.1i| / |0.75 + 0.05i| − 1 = +0.66 % (less dissipation below ω_eq).
+      EXPECT_NEAR(td / fd - 1.0, 0.006613, 1e-5);
+    }
+  }
+}
+
+TEST(TimeDomainSystem, AnalyticJacobianMatchesFiniteDifferences) {
+  // Prescribed excitation: the system is affine in y, so central differences are exact up to
+  // rounding of the O(1e6) stiffness terms.
+  const Model model = testing::model_from_json(kBranched);
+  TimeDomainOptions td;
+  td.excitation_angle = ExcitationAngle::kPrescribed;
+  ShaftLineSystem system(model, td, SpeedProfile{90.0, 0.0}, 600.0);
+  const int n = system.size();
+  std::vector<double> y(static_cast<std::size_t>(n)), f1(y.size()), f2(y.size());
+  for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = 1e-3 * std::sin(1.0 + i);
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, n);
+  system.jacobian(0.01, y.data(), [&](int r, int c, double v) { jac(r, c) += v; });
+  const double h = 1e-6;
+  double worst = 0;
+  for (int j = 0; j < n; ++j) {
+    std::vector<double> yp = y, ym = y;
+    yp[static_cast<std::size_t>(j)] += h;
+    ym[static_cast<std::size_t>(j)] -= h;
+    system.rhs(0.01, yp.data(), f1.data());
+    system.rhs(0.01, ym.data(), f2.data());
+    for (int i = 0; i < n; ++i) {
+      const double fd =
+          (f1[static_cast<std::size_t>(i)] - f2[static_cast<std::size_t>(i)]) / (2 * h);
+      worst = std::max(worst, std::abs(fd - jac(i, j)));
+    }
+  }
+  // Rounding: |f| ~ 1e3, h = 1e-6 → 1e-16·1e3/1e-6 ≈ 1e-7, relative to max |J| ≈ 1e8.
+  EXPECT_LT(worst, 1e-8 * jac.cwiseAbs().maxCoeff());
+
+  // The structured Newton solve against the dense matrix I − γJ.
+  for (const double gamma : {1e-5, 3e-4}) {
+    system.newton_factor(0.0, y.data(), gamma);
+    Eigen::VectorXd b(n);
+    for (int i = 0; i < n; ++i) b[i] = std::cos(0.3 * i);
+    Eigen::VectorXd x = b;
+    system.newton_solve(x.data());
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n) - gamma * jac;
+    EXPECT_LT((a * x - b).norm(), 1e-9 * (a.norm() * x.norm()));
+  }
+}
+
+TEST(TimeDomainSystem, UndampedFreeVibrationConservesEnergy) {
+  // Two discs on a spring, no damping, no excitation: E = ½(J1 θ̇1² + J2 θ̇2²) + ½k(θ1 − θ2)²
+  // is constant. BDF dissipates O(h^q) per step; at rtol 1e-9 over 10 periods the measured
+  // loss is below 1e-5 of E (stated tolerance).
+  const double j1 = 2.0, j2 = 3.0, k = 6e4;
+  const Model model = testing::model_from_json(testing::two_disc(j1, j2, k));
+  ShaftLineSystem system(model, {}, SpeedProfile{10.0, 0.0}, 10.0);
+  const std::vector<double> y0{1e-3, 0.0, -1e-3 * j1 / j2, 0.0};  // pure twist, no momentum
+  auto energy = [&](std::span<const double> y) {
+    return 0.5 * (j1 * y[1] * y[1] + j2 * y[3] * y[3]) + 0.5 * k * std::pow(y[0] - y[2], 2);
+  };
+  integrators::IntegratorOptions o;
+  o.relative_tolerance = 1e-9;
+  o.absolute_tolerance = {1e-12, 1e-10, 1e-12, 1e-10};
+  o.linear_solver = integrators::LinearSolverKind::kStructured;
+  integrators::Integrator integrator(system, 0.0, y0, o);
+  const double omega = std::sqrt(k * (j1 + j2) / (j1 * j2));  // two-disc closed form
+  const double e0 = energy(y0);
+  integrator.advance_to(10 * 2 * M_PI / omega);
+  EXPECT_NEAR(energy(integrator.state()), e0, 1e-5 * e0);
+  // The twist is back at its start after whole periods (phase error).
+  EXPECT_NEAR(integrator.state()[0] - integrator.state()[2], y0[0] - y0[2], 1e-4 * (y0[0] - y0[2]));
+}
+
+TEST(TimeDomainCli, SimulateJsonHasTheContractKeysAndRejectsShortDurations) {
+  const std::string cmd =
+      testing::torsim_exe() + " simulate " + bench("genset6.json") + " --json --duration 0.2";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  ASSERT_EQ(pclose(p), 0);
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_DOUBLE_EQ(j["speed_rpm"].get<double>(), 1500.0);  // rated speed of genset6.json
+  EXPECT_TRUE(j["shafts"]["flexible_coupling"]["vibratory_torque_nm"].is_number());
+  EXPECT_TRUE(j["shafts"]["flexible_coupling"]["mean_torque_nm"].is_number());
+  EXPECT_TRUE(j["discs"]["generator_rotor"]["cyclic_irregularity"].is_number());
+  EXPECT_GT(j["solver"]["steps"].get<long>(), 0);
+  EXPECT_GT(j["solver"]["rhs_evaluations"].get<long>(), 0);
+  const std::string bad = testing::torsim_exe() + " simulate " + bench("genset6.json") +
+                          " --duration 0.01 > /dev/null 2>&1";
+  EXPECT_EQ(WEXITSTATUS(std::system(bad.c_str())), 2);  // < one 80 ms cycle: bad input
+}
+
+}  // namespace
+}  // namespace torsim::engine
