@@ -77,7 +77,7 @@ SpeedGrid default_speed_grid(const models::Model& model, const char* command) {
 }
 
 ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
-                        const std::optional<std::vector<int>>& misfiring) {
+                        const std::optional<std::vector<int>>& misfiring, bool keep_phasors) {
   const excitation::LineExcitation excitation(model);
   if (!excitation.engine() && excitation.generic().empty()) {
     throw InputError(model.source_file, "/",
@@ -90,6 +90,7 @@ ForcedResult run_forced(const models::Model& model, const std::vector<double>& s
   };
   ForcedOptions options;
   options.speeds = speeds;
+  options.keep_phasors = keep_phasors;
   for (const excitation::OrderLoad& l : loads_at(speeds.front())) options.orders.push_back(l.order);
   // One working cycle: 720° of the crank for four-stroke engines (half orders), one
   // revolution otherwise; longer when generic orders need it to repeat.

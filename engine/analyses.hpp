@@ -35,8 +35,10 @@ double rated_speed(const models::Model& model, const char* command);
 
 /// Forced response to the model's whole excitation (engine with its misfires, generic
 /// excitations) over the given speeds; `misfiring` overrides engine.misfire when given.
+/// `keep_phasors` keeps the complex shaft-torque harmonics (ForcedOptions::keep_phasors).
 ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
-                        const std::optional<std::vector<int>>& misfiring = std::nullopt);
+                        const std::optional<std::vector<int>>& misfiring = std::nullopt,
+                        bool keep_phasors = false);
 
 /// Campbell over the operating range, from the eigen modes.
 CampbellResult run_campbell(const models::Model& model);

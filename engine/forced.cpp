@@ -171,6 +171,7 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
       s.order_torque.setZero(nv, no);
       s.order_power.setZero(nv, no);
     }
+    if (options.keep_phasors) s.order_phasor.setZero(nv, no);
   }
   r.discs.resize(model.discs.size());
   for (DiscResponse& d : r.discs) {
@@ -269,6 +270,7 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
           shaft.vibratory_torque[v] = half_range[e];
           if (options.keep_orders)
             shaft.order_torque.row(v) = amplitudes.col(e).cwiseAbs().transpose();
+          if (options.keep_phasors) shaft.order_phasor.row(v) = amplitudes.col(e).transpose();
         }
         shaft.amplitude_sum[v] = std::max(shaft.amplitude_sum[v], sum);
         if (shaft.stress.size() > 0) {

@@ -30,6 +30,7 @@ struct ForcedOptions {
   std::vector<double> orders;        ///< per reference revolution, > 0.
   double revolutions_per_cycle = 1;  ///< P: 2 for four-stroke engines (synthesis window).
   bool keep_orders = true;           ///< keep per-order amplitudes (for Campbell-like plots, CSV).
+  bool keep_phasors = false;         ///< keep complex T̂_q per shaft (time traces; memory!).
   int threads = 0;                   ///< speeds in parallel; 0: all cores. Results are identical.
 };
 
@@ -42,6 +43,9 @@ struct ShaftResponse {
   Eigen::VectorXd dissipated_power;  ///< Σ_q ½·ω·(c·ω + η·k)·|Δθ̂|² over its elements
   Eigen::MatrixXd order_torque;  ///< |T̂_q| (speeds × orders) at the element of largest torque
   Eigen::MatrixXd order_power;   ///< dissipated power per order (speeds × orders)
+  /// T̂_q (speeds × orders) at the element of largest half-range, only with keep_phasors:
+  /// T(θ) = Σ_q Re(T̂_q e^{iqθ}), θ the reference disc's angle.
+  Eigen::MatrixXcd order_phasor;
 };
 
 struct DiscResponse {

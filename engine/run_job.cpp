@@ -1,0 +1,163 @@
+#include "engine/run_job.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/report.hpp"
+#include "engine/results_json.hpp"
+#include "excitation/engine_excitation.hpp"
+#include "models/errors.hpp"
+#include "models/units.hpp"
+
+namespace torsim::engine {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(tmp, ignored);
+      throw InputError(path, "", "a writable output file", "it cannot be written",
+                       "check the --out directory and the free disk space");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw InputError(path, "", "a writable output file", "it cannot be renamed into place");
+  }
+}
+
+namespace {
+
+/// Worst misfire case per check: the check of the base assessment, its ratio replaced by the
+/// largest over the cylinders, with the cylinder that gives it.
+Json misfire_to_json(const RunJobResults& r) {
+  Json cases = Json::array();
+  for (const Check& base : r.assessment.checks) {
+    double worst = -1.0;
+    int cylinder = 0;
+    double at = std::numeric_limits<double>::quiet_NaN();
+    bool pass = true;
+    for (const auto& [cyl, a] : r.misfire) {
+      for (const Check& c : a.checks) {
+        if (c.kind != base.kind || c.element != base.element) continue;
+        pass = pass && c.pass;
+        if (std::isfinite(c.worst_ratio) ? c.worst_ratio > worst : worst < 1e300) {
+          worst = std::isfinite(c.worst_ratio) ? c.worst_ratio : 1e301;
+          cylinder = cyl;
+          at = c.at_speed;
+        }
+      }
+    }
+    if (cylinder == 0) continue;
+    Json j;
+    j["kind"] = base.kind;
+    j["element"] = base.element;
+    j["pass"] = pass;
+    j["worst_ratio"] = worst > 1e300 ? Json(nullptr) : Json(worst);
+    j["at_rpm"] = std::isfinite(at) ? Json(units::rad_per_s_to_rpm(at)) : Json(nullptr);
+    j["misfiring_cylinder"] = cylinder;
+    cases.push_back(j);
+  }
+  return cases;
+}
+
+}  // namespace
+
+RunJobResults run_job(const models::Model& model, const RunJobOptions& options) {
+  if (!model.operating) {
+    throw InputError(model.source_file, "/operating",
+                     "an \"operating\" object (speed range and rated speed) for torsim run",
+                     "none");
+  }
+  std::error_code ec;
+  fs::create_directories(options.out_dir, ec);
+  if (ec || !fs::is_directory(options.out_dir)) {
+    throw InputError(options.out_dir, "", "a directory for the results (--out)",
+                     ec ? ec.message() : "not a directory");
+  }
+  RunJobResults r;
+  const models::OperatingSpec& op = *model.operating;
+
+  ModesOptions mo;
+  mo.count = model.analyses.mode_count;
+  r.modes = compute_modes(model, mo);
+  r.campbell = run_campbell(model);
+
+  r.grid = default_speed_grid(model, "run");
+  const std::vector<double> speeds = r.grid.speeds();
+  r.forced = run_forced(model, speeds);
+  r.rated = run_forced(model, {op.rated_speed}, std::nullopt, true);
+  r.mean = compute_mean_torques(model, speeds);
+  const AssessmentInput input = make_assessment_input(model, r.forced, r.mean, op.rated_speed);
+  r.assessment = assess(model.limits, {}, input);
+
+  if (options.misfire_cases) {
+    if (!model.engine) {
+      r.notes.push_back("misfire cases asked for, but the scenario has no engine: skipped");
+    } else {
+      for (std::size_t j = 1; j <= model.engine->throws.size(); ++j) {
+        const std::vector<int> misfiring = {static_cast<int>(j)};
+        const ForcedResult f = run_forced(model, speeds, misfiring);
+        const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
+        r.misfire.emplace_back(
+            static_cast<int>(j),
+            assess(model.limits, {}, make_assessment_input(model, f, mean, op.rated_speed)));
+      }
+    }
+  }
+
+  if (options.time_domain) {
+    SimulateOptions so;
+    so.speed = op.rated_speed;
+    r.simulate = run_simulate(model, so);
+    RunupOptions ro;
+    ro.from = op.speed_min;
+    ro.to = op.speed_max;
+    ro.rate = options.runup_rate > 0 ? options.runup_rate : (op.speed_max - op.speed_min) / 20.0;
+    r.runup = run_runup(model, ro);
+  } else {
+    r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
+  }
+
+  // Files: CSVs and the report first, results.json last.
+  const ReportFiles report = write_report(model, r, options.out_dir, options.plots);
+  r.files = report.files;
+  r.plots_drawn = report.plots_drawn;
+  for (const std::string& n : report.notes) r.notes.push_back(n);
+
+  Json j;
+  j["torsim"] = 1;
+  j["name"] = model.name;
+  j["scenario"] = model.source_file;
+  j["complete"] = true;
+  j["modes"] = modes_to_json(model, r.modes);
+  j["campbell"] = campbell_to_json(model, r.campbell);
+  j["forced"] = forced_to_json(model, r.forced);
+  if (r.simulate) j["simulate"] = simulate_to_json(model, *r.simulate);
+  if (r.runup) j["runup"] = runup_to_json(model, *r.runup);
+  j["assessment"] = assessment_to_json(r.assessment);
+  if (options.misfire_cases) j["assessment"]["misfire"] = misfire_to_json(r);
+  j["assessment"]["pass"] = r.assessment.pass();
+  j["notes"] = r.notes;
+  j["files"] = r.files;
+  write_file_atomically((fs::path(options.out_dir) / "results.json").string(), j.dump(1) + "\n");
+  r.files.push_back("results.json");
+  return r;
+}
+
+}  // namespace torsim::engine

@@ -1,0 +1,60 @@
+#pragma once
+/// \file
+/// `torsim run SCENARIO --out DIR`, the main job (CONTRACT.md "run"; docs/run.md): modes,
+/// Campbell, forced scan over the operating range (with the misfire cases when asked), steady
+/// state at rated speed in the time domain, run-up over the range, assessment against `limits`;
+/// writes results.json, a CSV file per curve and report.html (self-contained, gnuplot SVGs).
+///
+/// Every file is written under a temporary name and renamed when complete; results.json is
+/// written last, so a results.json in DIR always belongs to a finished run.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/analyses.hpp"
+#include "engine/assessment.hpp"
+#include "engine/campbell.hpp"
+#include "engine/forced.hpp"
+#include "engine/modes.hpp"
+#include "engine/time_domain.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+struct RunJobOptions {
+  std::string out_dir;
+  bool time_domain = true;  ///< simulate at rated speed and run up over the range.
+  /// Run-up rate [rad/s²]; 0: the range in 20 s ((max − min)/20 s), a typical test-bed ramp.
+  double runup_rate = 0;
+  bool misfire_cases = false;  ///< forced scan with each cylinder misfiring in turn.
+  bool plots = true;           ///< draw the report's plots with gnuplot.
+};
+
+/// Everything the job computed (kept for the report).
+struct RunJobResults {
+  ModesResult modes;
+  CampbellResult campbell;
+  SpeedGrid grid;
+  ForcedResult forced;
+  ForcedResult rated;  ///< the forced response at rated speed alone, with phasors.
+  std::vector<MeanTorques> mean;
+  Assessment assessment;
+  /// Misfire cases: cylinder (1-based) and its assessment; the worst per check is reported.
+  std::vector<std::pair<int, Assessment>> misfire;
+  std::optional<SimulateResult> simulate;
+  std::optional<RunupResult> runup;
+  std::vector<std::string> notes;  ///< what was skipped and why, assumptions of the job.
+  std::vector<std::string> files;  ///< written, relative to out_dir.
+  bool plots_drawn = false;
+};
+
+/// Runs the job and writes its files. \throws InputError (bad scenario for the job, output
+/// directory not writable), NumericalError (a solver failed).
+RunJobResults run_job(const models::Model& model, const RunJobOptions& options);
+
+/// Writes `text` to `path` through `path.tmp` and a rename (never a half-written file).
+/// \throws InputError when it cannot be written.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace torsim::engine

@@ -1,0 +1,137 @@
+/// Regression tests of the main job (engine/run_job.hpp, `torsim run`): the files it writes,
+/// the contract keys of results.json (CONTRACT.md "run"), the consistency of the CSV files with
+/// the JSON, and the report (self-contained, with the plots when gnuplot is installed).
+// ctest-label: regression
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "engine/run_job.hpp"
+#include "models/scenario_loader.hpp"
+#include "tests/support/sample_models.hpp"
+
+namespace torsim::engine {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool have_gnuplot() {
+  return std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+}
+
+class RunJob : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("torsim_run_job_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    model_ = new models::Model(models::build_model(
+        models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json")));
+    RunJobOptions o;
+    o.out_dir = dir_.string();
+    o.misfire_cases = true;
+    results_ = new RunJobResults(run_job(*model_, o));
+  }
+  static void TearDownTestSuite() {
+    delete results_;
+    delete model_;
+    if (!std::getenv("TORSIM_KEEP_TEST_OUTPUT")) fs::remove_all(dir_);
+  }
+  static fs::path dir_;
+  static models::Model* model_;
+  static RunJobResults* results_;
+};
+fs::path RunJob::dir_;
+models::Model* RunJob::model_ = nullptr;
+RunJobResults* RunJob::results_ = nullptr;
+
+TEST_F(RunJob, WritesEveryFileAndNoTemporaries) {
+  for (const std::string& f : results_->files) EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  for (const char* f : {"results.json", "report.html", "forced_shafts.csv", "forced_discs.csv",
+                        "modes.csv", "campbell_critical_speeds.csv", "runup.csv", "rated_cycle.csv",
+                        "barred_speed_ranges.csv", "plots.gp"}) {
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  }
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+}
+
+TEST_F(RunJob, ResultsJsonHasTheContractKeys) {
+  const auto j = nlohmann::json::parse(slurp(dir_ / "results.json"));
+  for (const char* k : {"modes", "campbell", "forced", "runup", "assessment"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_TRUE(j["complete"].get<bool>());
+  EXPECT_TRUE(j["modes"].contains("modes"));
+  EXPECT_TRUE(j["campbell"].contains("critical_speeds"));
+  EXPECT_TRUE(j["forced"].contains("speeds_rpm"));
+  EXPECT_TRUE(j["runup"].contains("speeds_rpm"));
+  const auto& a = j["assessment"];
+  for (const char* k : {"checks", "barred_speed_ranges_rpm", "limit_curves"})
+    EXPECT_TRUE(a.contains(k)) << k;
+  // genset_6l.json has 5 + 1 shaft limits, one coupling and one generator limit: every limit
+  // key gives at least one check.
+  EXPECT_GE(a["checks"].size(), 8u);
+  for (const auto& c : a["checks"]) {
+    for (const char* k : {"kind", "element", "pass", "worst_ratio", "at_rpm"})
+      EXPECT_TRUE(c.contains(k)) << k;
+  }
+  // Misfire cases: one worst case per check, naming a cylinder 1..6.
+  ASSERT_TRUE(a.contains("misfire"));
+  EXPECT_EQ(a["misfire"].size(), a["checks"].size());
+  for (const auto& c : a["misfire"]) {
+    EXPECT_GE(c["misfiring_cylinder"].get<int>(), 1);
+    EXPECT_LE(c["misfiring_cylinder"].get<int>(), 6);
+  }
+}
+
+TEST_F(RunJob, CsvMatchesTheJson) {
+  // forced_shafts.csv: a header and one row per speed of the forced scan, the same numbers
+  // (10 significant digits) as results.json.
+  const auto j = nlohmann::json::parse(slurp(dir_ / "results.json"));
+  const auto& speeds = j["forced"]["speeds_rpm"];
+  std::istringstream csv(slurp(dir_ / "forced_shafts.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  int rows = 0;
+  std::string first;
+  while (std::getline(csv, row)) {
+    if (rows == 0) first = row;
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<int>(speeds.size()));
+  EXPECT_EQ(header.rfind("speed_rpm,", 0), 0u);
+  const std::string shaft = model_->shafts[0].id;
+  const double json_first = j["forced"]["shafts"][shaft]["vibratory_torque_nm"][0].get<double>();
+  const double csv_first = std::stod(first.substr(first.find(',') + 1));
+  EXPECT_NEAR(csv_first, json_first, 1e-9 * std::abs(json_first));
+}
+
+TEST_F(RunJob, ReportIsSelfContained) {
+  const std::string html = slurp(dir_ / "report.html");
+  EXPECT_NE(html.find("<h2>4. Assessment</h2>"), std::string::npos);
+  // No network: nothing is loaded from elsewhere (the SVG namespace URIs are names, not loads).
+  for (const char* load : {"src=", "href=\"http", "url(http", "<link", "@import"})
+    EXPECT_EQ(html.find(load), std::string::npos) << load;
+  if (!have_gnuplot()) {
+    GTEST_SKIP() << "gnuplot not installed (Debian gnuplot-nox): plots not checked";
+  }
+  EXPECT_TRUE(results_->plots_drawn);
+  // Campbell, mode shapes, forced torque, run-up, rated cycle and irregularity plots inline.
+  std::size_t svgs = 0;
+  for (auto p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1)) ++svgs;
+  EXPECT_GE(svgs, 6u);
+}
+
+}  // namespace
+}  // namespace torsim::engine
