@@ -339,7 +339,8 @@ TEST(AssessmentShaft, AllowableTorqueBoundary) {
   in.rated_speed = 20;
   in.shafts["s3"].vibratory_torque = {4000, 5000};
   // 5000/5000 = 1 exactly: passes (> 1 fails, CONTRACT.md).
-  const Check& at = find_check(assess(limits, {}, in), "allowable_torque", "s3");
+  const Assessment exact = assess(limits, {}, in);
+  const Check& at = find_check(exact, "allowable_torque", "s3");
   EXPECT_EQ(at.worst_ratio, 1.0);
   EXPECT_TRUE(at.pass);
   // 5000.5/5000 = 1.0001: fails, and is not barred away (the limit holds at every speed).
@@ -363,7 +364,8 @@ TEST(AssessmentShaft, AllowableStress) {
   in.speeds = {10};
   in.rated_speed = 10;
   in.shafts["throw12"].vibratory_torque = {2e4};
-  const Check& c = find_check(assess(limits, {}, in), "allowable_stress", "throw12");
+  const Assessment a = assess(limits, {}, in);
+  const Check& c = find_check(a, "allowable_stress", "throw12");
   expect_rel(c.worst_ratio, 0.75451232, kHand);
   EXPECT_TRUE(c.pass);
 }
