@@ -875,7 +875,9 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   result.duration = end_time;
   result.shafts.resize(model.shafts.size());
   result.cyclic_irregularity.assign(nd, {});
-  std::vector<double> buffer(static_cast<std::size_t>(ns) * (ne + nd));
+  // ns + 1 samples per cycle: both ends included, so that an extreme at a cycle boundary (a
+  // growing envelope) is not missed.
+  std::vector<double> buffer(static_cast<std::size_t>(ns + 1) * (ne + nd));
   std::vector<double> y(y0.size()), torque(ne), velocity(nd);
   std::ofstream csv;
   if (!options.csv_path.empty()) {
@@ -889,7 +891,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   for (int c = 0; c < cycles; ++c) {
     const double t0 = profile.time_at_angle(c * cycle_angle);
     const double t1 = profile.time_at_angle((c + 1) * cycle_angle);
-    for (int k = 0; k < ns; ++k) {
+    for (int k = 0; k <= ns; ++k) {
       const double tk = profile.time_at_angle((c + static_cast<double>(k) / ns) * cycle_angle);
       while (integrator.time() < tk) integrator.step(end_time);
       integrator.state_at(tk, y);
@@ -897,7 +899,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
       double* row = buffer.data() + static_cast<std::size_t>(k) * (ne + nd);
       std::copy(torque.begin(), torque.end(), row);
       std::copy(velocity.begin(), velocity.end(), row + ne);
-      if (csv.is_open() && k % kCsvDecimation == 0) {
+      if (csv.is_open() && k % kCsvDecimation == 0 && k < ns) {
         csv << fmt::format("{:.9g},{:.6g}", tk, units::rad_per_s_to_rpm(profile.speed(tk)));
         for (const models::ShaftData& s : model.shafts) {
           csv << fmt::format(",{:.6g}", torque[static_cast<std::size_t>(s.first_element)]);
@@ -915,7 +917,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
     const auto stride = static_cast<int>(ne + nd);
     std::vector<double> shaft_hr(model.shafts.size(), 0.0), shaft_stress(model.shafts.size(), 0.0);
     for (std::size_t e = 0; e < ne; ++e) {
-      const auto [hi, lo] = refined_extremes(buffer.data() + e, ns, stride);
+      const auto [hi, lo] = refined_extremes(buffer.data() + e, ns + 1, stride);
       const double hr = 0.5 * (hi - lo);
       const auto s = static_cast<std::size_t>(model.elements[e].shaft);
       shaft_hr[s] = std::max(shaft_hr[s], hr);
@@ -931,7 +933,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
       }
     }
     for (std::size_t d = 0; d < nd; ++d) {
-      const auto [hi, lo] = refined_extremes(buffer.data() + ne + d, ns, stride);
+      const auto [hi, lo] = refined_extremes(buffer.data() + ne + d, ns + 1, stride);
       result.cyclic_irregularity[d].push_back(
           (hi - lo) / (std::abs(model.stations[d].speed_factor) * mean_speed));
     }
