@@ -156,12 +156,14 @@ void print_simulate(const models::Model& m, const engine::SimulateResult& r) {
       "model: {} — time domain at {:.1f} rpm, {} working cycles ({:.6g} s), last cycle{}\n\n",
       m.name, units::rad_per_s_to_rpm(r.speed), r.cycles, r.duration,
       r.converged ? "" : fmt::format(" (NOT converged: change {:.3g})", r.cycle_change));
-  fmt::print("  {:<28} {:>16} {:>16} {:>12}\n", "shaft", "vib. torque N·m", "mean torque N·m",
-             "stress MPa");
+  const bool peaks = !r.shafts.empty() && r.shafts.front().peak_torque >= 0;
+  fmt::print("  {:<28} {:>16} {:>16} {:>12}{}\n", "shaft", "vib. torque N·m", "mean torque N·m",
+             "stress MPa", peaks ? fmt::format(" {:>16}", "peak |T| N·m") : "");
   for (std::size_t i = 0; i < m.shafts.size(); ++i) {
     const engine::ShaftSteady& s = r.shafts[i];
-    fmt::print("  {:<28} {:>16.6g} {:>16.6g} {:>12}\n", m.shafts[i].id, s.vibratory_torque,
-               s.mean_torque, s.stress >= 0 ? fmt::format("{:.4g}", s.stress * 1e-6) : "-");
+    fmt::print("  {:<28} {:>16.6g} {:>16.6g} {:>12}{}\n", m.shafts[i].id, s.vibratory_torque,
+               s.mean_torque, s.stress >= 0 ? fmt::format("{:.4g}", s.stress * 1e-6) : "-",
+               peaks ? fmt::format(" {:>16.6g}", s.peak_torque) : "");
   }
   fmt::print("\n  {:<28} {:>16} {:>18}\n", "disc", "ampl. mrad", "cyclic irregularity");
   for (std::size_t i = 0; i < m.discs.size(); ++i) {
@@ -299,6 +301,9 @@ int run_cli(int argc, char** argv) {
                    "steady when the half-ranges of consecutive working cycles agree to this "
                    "(relative, default 1e-4)")
       ->check(CLI::Range(1e-12, 1.0));
+  std::string simulate_csv;
+  simulate->add_option("--csv", simulate_csv,
+                       "write the time history (shaft torques, disc speeds) of every cycle here");
   simulate->add_option("--max-cycles", max_cycles, "give up after this many cycles (default 2000)")
       ->check(CLI::Range(2, 100000000));
 
@@ -385,6 +390,7 @@ int run_cli(int argc, char** argv) {
     options.initial =
         simulate_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
     options.time_domain = simulate_td.options();
+    options.csv_path = simulate_csv;
     const engine::SimulateResult result = engine::run_simulate(model, options);
     if (json) {
       std::cout << engine::simulate_to_json(model, result).dump(2) << '\n';

@@ -219,6 +219,7 @@ Json simulate_to_json(const Model& model, const SimulateResult& r) {
     const ShaftSteady& s = r.shafts[i];
     Json e = {{"vibratory_torque_nm", s.vibratory_torque}, {"mean_torque_nm", s.mean_torque}};
     if (s.stress >= 0) e["stress_mpa"] = s.stress * 1e-6;
+    if (s.peak_torque >= 0) e["peak_torque_nm"] = s.peak_torque;
     shafts[model.shafts[i].id] = e;
   }
   j["shafts"] = shafts;

@@ -118,8 +118,79 @@ struct ShaftLineSystem::Impl {
   double load_factor = 1;
   double load_speed = 1;
 
+  // Nonlinear shafts (backlash, tabulated characteristic): T(Δθ) replaces k·Δθ.
+  struct Nonlinear {
+    int da = 0, db = -1;  // dofs (db −1: ground)
+    double fa = 1, fb = 1;
+    double k = 0;          // linear stiffness in K
+    double half_play = 0;  // backlash/2 [rad]
+    const models::TorqueCharacteristic* table = nullptr;
+    int off = -1;  // tree: index of the coupling in ke (the child's)
+    std::size_t element = 0;
+  };
+  std::vector<Nonlinear> nonlinear;
+  Eigen::VectorXd kd_t, ke_t;  // tangent stiffness (tree), = kd, ke for linear lines
+  Eigen::MatrixXd k_dense_t;   // tangent stiffness (dense)
+  // Events: time-defined torques at discs.
+  struct Event {
+    int dof = 0;
+    double factor = 1;
+    const models::EventSpec* spec = nullptr;
+  };
+  std::vector<Event> events;
+
   // Scratch (no allocation in rhs).
   Eigen::VectorXd q, v, f, w, r;
+
+  /// T(Δθ) and dT/dΔθ of a nonlinear shaft (ShaftSpec::backlash, ::characteristic).
+  static std::pair<double, double> nonlinear_torque(const Nonlinear& e, double twist) {
+    if (e.table == nullptr) {
+      // Dead zone of total width 2·half_play, then the linear stiffness.
+      if (twist > e.half_play) return {e.k * (twist - e.half_play), e.k};
+      if (twist < -e.half_play) return {e.k * (twist + e.half_play), e.k};
+      return {0.0, 0.0};
+    }
+    const std::vector<double>& x = e.table->twist;
+    const std::vector<double>& y = e.table->torque;
+    // Segment by binary search; outside the table the end segments extend.
+    const auto it = std::upper_bound(x.begin() + 1, x.end() - 1, twist);
+    const auto i = static_cast<std::size_t>(it - x.begin());  // 1 .. size−1
+    const double slope = (y[i] - y[i - 1]) / (x[i] - x[i - 1]);
+    return {y[i - 1] + slope * (twist - x[i - 1]), slope};
+  }
+
+  double twist(const Nonlinear& e, const Eigen::VectorXd& qv) const {
+    return e.fa * qv[e.da] - (e.db >= 0 ? e.fb * qv[e.db] : 0.0);
+  }
+
+  /// Tangent stiffness at the state y (interleaved) into kd_t/ke_t or k_dense_t.
+  void update_tangent(const double* y) {
+    if (nonlinear.empty()) return;
+    if (tree) {
+      kd_t = kd;
+      ke_t = ke;
+    } else {
+      k_dense_t = k_dense;
+    }
+    for (const Nonlinear& e : nonlinear) {
+      const double d = e.fa * y[2 * e.da] - (e.db >= 0 ? e.fb * y[2 * e.db] : 0.0);
+      const double dk = nonlinear_torque(e, d).second - e.k;
+      if (tree) {
+        kd_t[e.da] += dk * e.fa * e.fa;
+        if (e.db >= 0) {
+          kd_t[e.db] += dk * e.fb * e.fb;
+          ke_t[e.off] -= dk * e.fa * e.fb;
+        }
+      } else {
+        k_dense_t(e.da, e.da) += dk * e.fa * e.fa;
+        if (e.db >= 0) {
+          k_dense_t(e.db, e.db) += dk * e.fb * e.fb;
+          k_dense_t(e.da, e.db) -= dk * e.fa * e.fb;
+          k_dense_t(e.db, e.da) -= dk * e.fa * e.fb;
+        }
+      }
+    }
+  }
 
   Impl(const Model& m, const TimeDomainOptions& o, const SpeedProfile& p, double max_frequency)
       : model(m), options(o), profile(p), n(m.dof_count) {
@@ -261,6 +332,32 @@ struct ShaftLineSystem::Impl {
       const models::Station& st = m.stations[static_cast<std::size_t>(g.disc)];
       generic.push_back(Generic{st.dof, st.dof_factor, g});
     }
+    for (const models::ShaftData& sh : m.shafts) {
+      if (sh.backlash <= 0 && !sh.characteristic) continue;
+      const models::Element& el = m.elements[static_cast<std::size_t>(sh.first_element)];
+      const models::Station& a = m.stations[static_cast<std::size_t>(el.a)];
+      Nonlinear e;
+      e.da = a.dof;
+      e.fa = a.dof_factor;
+      if (el.b != models::kGround) {
+        const models::Station& b = m.stations[static_cast<std::size_t>(el.b)];
+        e.db = b.dof;
+        e.fb = b.dof_factor;
+      }
+      e.k = el.k;
+      e.element = static_cast<std::size_t>(sh.first_element);
+      e.half_play = 0.5 * sh.backlash;
+      e.table = sh.characteristic ? &*sh.characteristic : nullptr;
+      if (tree && e.db >= 0) e.off = parent[static_cast<std::size_t>(e.da)] == e.db ? e.da : e.db;
+      nonlinear.push_back(e);
+    }
+    kd_t = kd;
+    ke_t = ke;
+    k_dense_t = k_dense;
+    for (const models::EventSpec& ev : m.events) {
+      const models::Station& st = m.stations[static_cast<std::size_t>(m.disc_index(ev.disc))];
+      events.push_back(Event{st.dof, st.dof_factor, &ev});
+    }
     const models::Station& load = m.stations[static_cast<std::size_t>(m.load_disc)];
     load_dof = load.dof;
     load_factor = load.dof_factor;
@@ -323,6 +420,20 @@ struct ShaftLineSystem::Impl {
       out[g.dof] += g.factor * g.g.amplitude_at(omega) * std::cos(g.g.order * angle + g.g.phase);
     }
     out[load_dof] += load_factor * load_torque(omega);
+    for (const Event& ev : events) {
+      // EventSpec: piecewise linear in t − start, 0 before, the last value after.
+      const double tau = t - ev.spec->start;
+      if (tau <= 0) continue;
+      const std::vector<double>& x = ev.spec->time;
+      const std::vector<double>& y = ev.spec->torque;
+      double torque = y.back();
+      if (tau < x.back()) {
+        const auto i =
+            static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), tau) - x.begin());
+        torque = y[i - 1] + (y[i] - y[i - 1]) * (tau - x[i - 1]) / (x[i] - x[i - 1]);
+      }
+      out[ev.dof] += ev.factor * torque;
+    }
   }
 
   void unpack(const double* y) {
@@ -345,6 +456,14 @@ struct ShaftLineSystem::Impl {
       f.noalias() -= k_dense * q;
       f.noalias() -= c_dense * v;
     }
+    // Nonlinear shafts: the elastic torque T(Δθ) instead of k·Δθ (virtual work: −T·f_a on a,
+    // +T·f_b on b).
+    for (const Nonlinear& e : nonlinear) {
+      const double d = twist(e, q);
+      const double correction = nonlinear_torque(e, d).first - e.k * d;
+      f[e.da] -= e.fa * correction;
+      if (e.db >= 0) f[e.db] += e.fb * correction;
+    }
     // q̈ = M⁻¹(…): diagonal, tree LDLᵀ or Cholesky solves (never an inverse).
     if (lumped && tree) {
       f.array() /= md.array();
@@ -361,16 +480,17 @@ struct ShaftLineSystem::Impl {
   }
 
   /// Column j of M⁻¹A for A given by its action (for the dense/band Jacobian).
-  void jacobian(const integrators::JacobianWriter& set) {
+  void jacobian(const double* y, const integrators::JacobianWriter& set) {
+    update_tangent(y);
     for (int i = 0; i < n; ++i) set(2 * i, 2 * i + 1, 1.0);  // d q/dt = q̇
     for (int pass = 0; pass < 2; ++pass) {
       for (int j = 0; j < n; ++j) {
         w.setZero();
         w[j] = 1.0;
         if (tree) {
-          tree_multiply(parent, pass == 0 ? kd : cd, pass == 0 ? ke : ce, w, r);
+          tree_multiply(parent, pass == 0 ? kd_t : cd, pass == 0 ? ke_t : ce, w, r);
         } else {
-          r.noalias() = (pass == 0 ? k_dense : c_dense) * w;
+          r.noalias() = (pass == 0 ? k_dense_t : c_dense) * w;
         }
         if (lumped && tree) {
           r.array() /= md.array();
@@ -388,11 +508,13 @@ struct ShaftLineSystem::Impl {
     }
   }
 
-  void newton_factor(double g) {
-    // I − γJ reduces to M + γC + γ²K (docs/time-domain.md, "Newton matrix").
+  void newton_factor(const double* y, double g) {
+    // I − γJ reduces to M + γC + γ²K (docs/time-domain.md, "Newton matrix"), K the tangent
+    // stiffness at y for nonlinear shafts.
+    update_tangent(y);
     gamma = g;
-    w = md + g * cd + (g * g) * kd;
-    r = me + g * ce + (g * g) * ke;
+    w = md + g * cd + (g * g) * kd_t;
+    r = me + g * ce + (g * g) * ke_t;
     newton_ldl->factor(w, r);
     if (newton_ldl->replaced_zero_pivot()) {
       throw NumericalError(fmt::format(
@@ -404,7 +526,7 @@ struct ShaftLineSystem::Impl {
     // x_q − γ x_v = b_q;  (M + γC + γ²K) x_v = M b_v − γ K b_q;  x_q = b_q + γ x_v.
     unpack(b);
     tree_multiply(parent, md, me, v, f);
-    tree_multiply(parent, kd, ke, q, w);
+    tree_multiply(parent, kd_t, ke_t, q, w);
     f -= gamma * w;
     newton_ldl->solve(f);
     for (int i = 0; i < n; ++i) {
@@ -428,8 +550,12 @@ void ShaftLineSystem::rhs(double t, const double* y, double* ydot) {
   impl_->rhs(t, y, ydot);
 }
 
-void ShaftLineSystem::jacobian(double, const double*, const integrators::JacobianWriter& set) {
-  impl_->jacobian(set);
+void ShaftLineSystem::jacobian(double, const double* y, const integrators::JacobianWriter& set) {
+  impl_->jacobian(y, set);
+}
+
+bool ShaftLineSystem::jacobian_depends_on_state() const {
+  return !impl_->nonlinear.empty();
 }
 
 std::pair<int, int> ShaftLineSystem::bandwidths() const {
@@ -450,8 +576,8 @@ bool ShaftLineSystem::has_newton_solver() const {
   return impl_->tree.has_value();
 }
 
-void ShaftLineSystem::newton_factor(double, const double*, double gamma) {
-  impl_->newton_factor(gamma);
+void ShaftLineSystem::newton_factor(double, const double* y, double gamma) {
+  impl_->newton_factor(y, gamma);
 }
 
 void ShaftLineSystem::newton_solve(double* b) {
@@ -606,6 +732,10 @@ void ShaftLineSystem::outputs(const double* y, std::span<double> element_torque,
     }
     element_torque[e] = el.k * twist;
   }
+  for (const Impl::Nonlinear& nl : impl_->nonlinear) {
+    const double d = nl.fa * y[2 * nl.da] - (nl.db >= 0 ? nl.fb * y[2 * nl.db] : 0.0);
+    element_torque[nl.element] = Impl::nonlinear_torque(nl, d).first;  // T(Δθ), not k·Δθ
+  }
   for (std::size_t d = 0; d < m.discs.size(); ++d) {
     const models::Station& st = m.stations[d];
     disc_velocity[d] = st.dof_factor * y[2 * st.dof + 1];
@@ -720,6 +850,12 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
                                  units::rad_per_s_to_rpm(speed)),
                      fmt::format("{:g} s", options.duration));
   }
+  const bool history = !model.events.empty() || !options.csv_path.empty();
+  if (!model.events.empty() && options.duration <= 0) {
+    throw InputError("command line", "--duration",
+                     "a duration (the scenario has \"events\": the response is not periodic)",
+                     "none");
+  }
   const SpeedProfile profile{speed, 0.0};
   ShaftLineSystem system(model, options.time_domain, profile, setup.max_order * speed);
   std::vector<double> y0, scale;
@@ -735,6 +871,16 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   std::vector<double> y(y0.size()), torque(ne), velocity(nd);
   std::vector<double> previous(ne, -1.0), current(ne);
 
+  std::vector<double> peak(model.shafts.size(), 0.0);
+  std::ofstream csv;
+  if (!options.csv_path.empty()) {
+    csv.open(options.csv_path);
+    if (!csv) throw InputError("command line", "--csv", "a writable file", options.csv_path);
+    csv << "time_s";
+    for (const models::ShaftData& sd : model.shafts) csv << ",torque_" << sd.id << "_nm";
+    for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
+    csv << '\n';
+  }
   SimulateResult result;
   result.speed = speed;
   result.revolutions_per_cycle = setup.revolutions;
@@ -747,7 +893,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   if (first_start > 0) integrator.advance_to(first_start);
   double cycle_start = first_start;
   for (int c = 0; c < total_cycles; ++c) {
-    const bool sample_this = !fixed || c == total_cycles - 1;
+    const bool sample_this = !fixed || history || c == total_cycles - 1;
     if (!sample_this) {
       integrator.advance_to(cycle_start + cycle_time);
       cycle_start += cycle_time;
@@ -763,7 +909,23 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
       }
       integrator.state_at(tk, y);
       system.outputs(y.data(), torque, velocity);
-      for (std::size_t e = 0; e < ne; ++e) samples(k, static_cast<Eigen::Index>(e)) = torque[e];
+      for (std::size_t e = 0; e < ne; ++e) {
+        samples(k, static_cast<Eigen::Index>(e)) = torque[e];
+        const auto sh = static_cast<std::size_t>(model.elements[e].shaft);
+        peak[sh] = std::max(peak[sh], std::abs(torque[e]));
+      }
+      if (csv.is_open()) {
+        csv << fmt::format("{:.9g}", tk);
+        for (const models::ShaftData& sd : model.shafts) {
+          csv << fmt::format(",{:.6g}", torque[static_cast<std::size_t>(sd.first_element)]);
+        }
+        for (std::size_t d = 0; d < nd; ++d) {
+          const double own = std::abs(model.stations[d].speed_factor) * speed +
+                             sign_of(model.stations[d].speed_factor) * velocity[d];
+          csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
+        }
+        csv << '\n';
+      }
       for (std::size_t d = 0; d < nd; ++d) {
         const models::Station& st = model.stations[d];
         samples(k, static_cast<Eigen::Index>(ne + d)) =
@@ -834,6 +996,9 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
     result.discs[d].amplitude = half_range[static_cast<Eigen::Index>(ne + d)];
     result.discs[d].cyclic_irregularity =
         2.0 * half_range[static_cast<Eigen::Index>(ne + nd + d)] / mean_speed;
+  }
+  if (history) {
+    for (std::size_t i = 0; i < model.shafts.size(); ++i) result.shafts[i].peak_torque = peak[i];
   }
   result.solver = statistics(integrator, system, options.time_domain);
   return result;

@@ -102,6 +102,7 @@ struct SimulateOptions {
   int max_cycles = 2000;  ///< without duration: stop (not converged) after this many cycles.
   InitialState initial = InitialState::kSteadyState;
   TimeDomainOptions time_domain;
+  std::string csv_path;  ///< time history of shaft torques and disc speeds; empty: none.
 };
 
 struct ShaftSteady {
@@ -109,6 +110,8 @@ struct ShaftSteady {
                                 ///< elements), by phase-correct synthesis of its harmonics.
   double mean_torque = 0;       ///< mean of k·Δθ [N·m].
   double stress = -1;           ///< vibratory nominal stress [Pa]; < 0 without geometry.
+  double peak_torque = -1;      ///< max |k·Δθ| over the whole run [N·m] (with events or a CSV
+                                ///< history: every cycle sampled); < 0 when not tracked.
 };
 
 struct DiscSteady {
@@ -179,6 +182,7 @@ class ShaftLineSystem : public integrators::OdeSystem {
   void jacobian(double t, const double* y, const integrators::JacobianWriter& set) override;
   std::pair<int, int> bandwidths() const override;
   bool has_newton_solver() const override;
+  bool jacobian_depends_on_state() const override;
   void newton_factor(double t, const double* y, double gamma) override;
   void newton_solve(double* b) override;
 

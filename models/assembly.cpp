@@ -176,6 +176,8 @@ Model build_model(const Scenario& sc) {
     d.loss_factor = s.loss_factor + s.relative_damping / (2.0 * units::kPi);  // η = ψ/2π
     d.sections = s.sections;
     d.shear_modulus = s.shear_modulus;
+    d.backlash = s.backlash;
+    d.characteristic = s.characteristic;
     if (s.stiffness) {
       d.stiffness = *s.stiffness;
     } else if (!s.sections.empty()) {
@@ -506,6 +508,7 @@ Model build_model(const Scenario& sc) {
   m.modal_damping_ratio = sc.modal_damping_ratio;
   m.engine = sc.engine;
   m.excitations = sc.excitations;
+  m.events = sc.events;
   m.operating = sc.operating;
   m.limits = sc.limits;
   m.analyses = sc.analyses;

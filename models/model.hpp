@@ -44,6 +44,8 @@ struct ShaftData {
   std::vector<ShaftSection> sections;  ///< geometry, from "from" to "to" (empty: none).
   double shear_modulus = 0;            ///< [Pa] (with sections).
   int first_element = 0;               ///< into Model::elements.
+  double backlash = 0;                 ///< total free play [rad] (time domain), ShaftSpec.
+  std::optional<TorqueCharacteristic> characteristic;  ///< time domain, ShaftSpec.
   int element_count = 1;
 
   bool has_geometry() const { return !sections.empty(); }
@@ -113,6 +115,7 @@ struct Model {
   double modal_damping_ratio = 0;
   std::optional<EngineSpec> engine;
   std::vector<ExcitationSpec> excitations;
+  std::vector<EventSpec> events;  ///< transient torques (time domain).
   std::optional<OperatingSpec> operating;
   LimitsSpec limits;
   AnalysesSpec analyses;

@@ -45,6 +45,13 @@ struct DiscSpec {
 /// Index used for the fixed end in from/to references.
 inline constexpr const char* kGroundId = "ground";
 
+/// Tabulated nonlinear torque–twist characteristic of an elastic coupling (time domain only).
+/// T(Δθ) by linear interpolation, extrapolated with the end slopes.
+struct TorqueCharacteristic {
+  std::vector<double> twist;   ///< Δθ [rad], strictly ascending, at least 2, 0 within the range.
+  std::vector<double> torque;  ///< T [N·m], strictly ascending (a spring), T(0) = 0.
+};
+
 struct ShaftSpec {
   std::string id;
   std::string from;  ///< disc id.
@@ -60,6 +67,10 @@ struct ShaftSpec {
   bool distributed_inertia = false;    ///< consistent-mass FE elements (Tiwari eqs. 105-108).
   int elements = 1;                    ///< number of FE elements; >= 1.
   std::optional<CrankThrowGeometry> crank_throw;
+  /// Total free play [rad]; >= 0 (time domain only): dead zone ±backlash/2 around zero twist,
+  /// torque k·(|Δθ| − backlash/2) outside. Gear backlash: a shaft for the mesh compliance.
+  double backlash = 0;
+  std::optional<TorqueCharacteristic> characteristic;  ///< replaces k·Δθ in the time domain.
 };
 
 struct GearSpec {
@@ -121,6 +132,16 @@ struct ExcitationSpec {
   double reference_speed = 0;  ///< [rad/s] of the reference disc; > 0 with speed_squared.
 };
 
+/// A time-defined torque at a disc (load step, short-circuit pulse), time domain only:
+/// T(t) = torque interpolated linearly in t − start over `time`, 0 before the first point and the
+/// last value after the last point (a step that holds).
+struct EventSpec {
+  std::string disc;
+  double start = 0;            ///< [s]; >= 0.
+  std::vector<double> time;    ///< [s] after start, strictly ascending from 0, at least 2.
+  std::vector<double> torque;  ///< [N·m] in the line's common positive sense; torque[0] = 0.
+};
+
 struct OperatingSpec {
   std::string reference_disc;  ///< speeds in inputs and outputs are this disc's speed.
   double speed_min = 0;        ///< [rad/s]; > 0.
@@ -167,9 +188,9 @@ struct LimitsSpec {
 
 /// Options of the analyses (the scenario key "analyses", torsim's own, docs/scenario-format.md).
 struct AnalysesSpec {
-  int mode_count = 0;      ///< modes to report; 0: all.
-  double speed_step = 0;   ///< forced-scan step [rad/s]; 0: 400 speeds over the operating range.
-  double max_order = 12;   ///< highest engine order per crank revolution; > 0.
+  int mode_count = 0;     ///< modes to report; 0: all.
+  double speed_step = 0;  ///< forced-scan step [rad/s]; 0: 400 speeds over the operating range.
+  double max_order = 12;  ///< highest engine order per crank revolution; > 0.
 };
 
 struct Scenario {
@@ -182,6 +203,7 @@ struct Scenario {
   double modal_damping_ratio = 0;  ///< ζ [-]; >= 0, < 1.
   std::optional<EngineSpec> engine;
   std::vector<ExcitationSpec> excitations;
+  std::vector<EventSpec> events;  ///< transient torques (time domain).
   std::optional<OperatingSpec> operating;
   LimitsSpec limits;
   AnalysesSpec analyses;

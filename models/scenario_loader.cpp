@@ -130,9 +130,9 @@ DiscSpec read_disc(const Value& v, IdTable& ids) {
 }
 
 ShaftSpec read_shaft(const Value& v, IdTable& ids) {
-  const Object o(
-      v, {"id", "from", "to", "stiffness", "sections", "crank_throw", "damping", "loss_factor",
-          "relative_damping", "shear_modulus", "density", "distributed_inertia", "elements"});
+  const Object o(v, {"id", "from", "to", "stiffness", "sections", "crank_throw", "damping",
+                     "loss_factor", "relative_damping", "shear_modulus", "density",
+                     "distributed_inertia", "elements", "backlash_deg", "characteristic"});
   ShaftSpec s;
   const Value id = o.required("id");
   s.id = id.string();
@@ -187,8 +187,91 @@ ShaftSpec read_shaft(const Value& v, IdTable& ids) {
     o.fail_key("stiffness", "a stiffness > 0, or a damping > 0 for a viscous coupling",
                "a shaft with neither stiffness nor damping connects nothing");
   }
+  // Nonlinear elements (time domain): on single-element shafts with a stiffness.
+  const bool nonlinear = o.has("backlash_deg") || o.has("characteristic");
+  if (nonlinear && s.distributed_inertia) {
+    o.fail_key(o.has("backlash_deg") ? "backlash_deg" : "characteristic",
+               "no nonlinear characteristic on a shaft with distributed_inertia",
+               "model the nonlinear coupling as its own shaft between two discs");
+  }
+  if (nonlinear && !(s.stiffness && *s.stiffness > 0)) {
+    o.fail_key(o.has("backlash_deg") ? "backlash_deg" : "characteristic",
+               "a shaft with \"stiffness\" > 0 (the linear stiffness the frequency domain uses)");
+  }
+  if (o.has("backlash_deg") && o.has("characteristic")) {
+    o.fail_key("characteristic", "either backlash_deg or characteristic, not both",
+               "a characteristic can include a dead zone itself");
+  }
+  s.backlash = o.number_or("backlash_deg", 0.0, json::closed(0.0, 360.0)) * units::kDegToRad;
+  if (const auto c = o.optional("characteristic")) {
+    const Object co(*c, {"twist_deg", "torque_nm"});
+    const Value twist = co.required("twist_deg");
+    const Value torque = co.required("torque_nm");
+    TorqueCharacteristic t;
+    t.twist = twist.number_array(json::closed(-360.0, 360.0), 2);
+    t.torque = torque.number_array(json::any_number(), 2);
+    if (t.twist.size() != t.torque.size()) {
+      torque.fail(fmt::format("an array of {} torques, one per twist", t.twist.size()));
+    }
+    for (std::size_t i = 1; i < t.twist.size(); ++i) {
+      if (!(t.twist[i] > t.twist[i - 1])) {
+        Value(twist.json()[i], json::child_path(twist.path(), i), c->file())
+            .fail(fmt::format("a twist > {:g} (strictly ascending)", t.twist[i - 1]));
+      }
+      if (!(t.torque[i] > t.torque[i - 1])) {
+        Value(torque.json()[i], json::child_path(torque.path(), i), c->file())
+            .fail(fmt::format("a torque > {:g} (strictly ascending: a spring)", t.torque[i - 1]));
+      }
+    }
+    if (!(t.twist.front() <= 0.0 && t.twist.back() >= 0.0)) {
+      twist.fail("twists from <= 0 to >= 0 (the characteristic around the unloaded state)");
+    }
+    // T(0) = 0 by interpolation.
+    std::size_t i = 1;
+    while (i + 1 < t.twist.size() && t.twist[i] < 0.0) ++i;
+    const double w = (0.0 - t.twist[i - 1]) / (t.twist[i] - t.twist[i - 1]);
+    const double t0 = t.torque[i - 1] + w * (t.torque[i] - t.torque[i - 1]);
+    const double scale = std::max(std::abs(t.torque.front()), std::abs(t.torque.back()));
+    if (std::abs(t0) > 1e-9 * scale) {
+      torque.fail("torques through T = 0 at zero twist",
+                  fmt::format("the table gives {:g} N·m at 0°", t0));
+    }
+    for (double& x : t.twist) x *= units::kDegToRad;
+    co.finish();
+    s.characteristic = t;
+  }
   o.finish();
   return s;
+}
+
+EventSpec read_event(const Value& v, const IdTable& ids) {
+  const Object o(v, {"disc", "start_s", "time_s", "torque_nm"});
+  EventSpec e;
+  e.disc = ids.reference(o.required("disc"), IdKind::kDisc);
+  e.start = o.number("start_s", json::non_negative());
+  const Value time = o.required("time_s");
+  const Value torque = o.required("torque_nm");
+  e.time = time.number_array(json::non_negative(), 2);
+  e.torque = torque.number_array(json::any_number(), 2);
+  if (e.time.size() != e.torque.size()) {
+    torque.fail(fmt::format("an array of {} torques, one per time", e.time.size()));
+  }
+  if (e.time.front() != 0.0) {
+    Value(time.json()[0], json::child_path(time.path(), 0), v.file())
+        .fail("0 (times are counted from start_s)");
+  }
+  for (std::size_t i = 1; i < e.time.size(); ++i) {
+    if (!(e.time[i] > e.time[i - 1])) {
+      Value(time.json()[i], json::child_path(time.path(), i), v.file())
+          .fail(fmt::format("a time > {:g} (strictly ascending)", e.time[i - 1]));
+    }
+  }
+  if (e.torque.front() != 0.0) {
+    Value(torque.json()[0], json::child_path(torque.path(), 0), v.file())
+        .fail("0 (the torque starts from zero: ramp it up over the first interval)");
+  }
+  o.finish();
+  return e;
 }
 
 GearSpec read_gear(const Value& v, IdTable& ids) {
@@ -550,7 +633,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   const Value root(doc, "", file);
   const Object o(
       root, {"torsim", "name", "description", "discs", "shafts", "gears", "modal_damping_ratio",
-             "engine", "excitations", "operating", "limits", "analyses"});
+             "engine", "excitations", "events", "operating", "limits", "analyses"});
   Scenario sc;
   sc.source_file = file;
 
@@ -612,6 +695,9 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
 
   if (const auto x = o.optional("excitations")) {
     for (const Value& item : x->array()) sc.excitations.push_back(read_excitation(item, ids));
+  }
+  if (const auto ev = o.optional("events")) {
+    for (const Value& item : ev->array()) sc.events.push_back(read_event(item, ids));
   }
   if (const auto op = o.optional("operating")) sc.operating = read_operating(*op, ids);
   if (const auto lim = o.optional("limits")) sc.limits = read_limits(*lim, sc, ids);
