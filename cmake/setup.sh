@@ -4,6 +4,7 @@
 # all tests (`test`). Idempotent: a second call installs nothing and rebuilds only what changed.
 #
 #   bash cmake/setup.sh run     # set up, build, run the main job on scenarios/genset_6l.json
+#                               # (results and report.html in results/genset_6l/)
 #   bash cmake/setup.sh test    # set up, build, run every test (ctest)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -15,8 +16,10 @@ case "$mode" in
 esac
 
 # Everything torsim builds with, by Debian package name (see cmake/TorsimDependencies.cmake).
+# gnuplot-nox draws the report's plots; chromium renders the report in a test (test only).
 packages=(cmake make g++ libeigen3-dev libsundials-dev libfmt-dev nlohmann-json3-dev
-          libgtest-dev libcli11-dev)
+          libgtest-dev libcli11-dev gnuplot-nox)
+if [ "$mode" = test ]; then packages+=(chromium); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -33,8 +36,8 @@ cmake --preset release >/dev/null
 cmake --build --preset release
 
 if [ "$mode" = run ]; then
-  # The main job (`torsim run`) arrives with the assessment issue; until then: the modes.
-  build/release/torsim modes scenarios/genset_6l.json
+  build/release/torsim run scenarios/genset_6l.json --out results/genset_6l
+  echo "torsim set-up: report in results/genset_6l/report.html" >&2
 else
   ctest --preset release -j 2
 fi

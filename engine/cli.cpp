@@ -17,6 +17,7 @@
 #include "engine/analyses.hpp"
 #include "engine/modes.hpp"
 #include "engine/results_json.hpp"
+#include "engine/run_job.hpp"
 #include "engine/time_domain.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/errors.hpp"
@@ -329,6 +330,22 @@ int run_cli(int argc, char** argv) {
                    "samples per working cycle for the half-ranges (default 720)")
       ->check(CLI::Range(16, 100000));
 
+  CLI::App* run = app.add_subcommand(
+      "run", "the whole job: modes, Campbell, forced scan, time domain, assessment, report");
+  add_common(run);
+  std::string out_dir;
+  bool strict = false, no_time_domain = false, run_misfire = false, no_plots = false;
+  double runup_rate_rpm = 0;
+  run->add_option("--out", out_dir, "output directory (created)")->required();
+  run->add_flag("--strict", strict, "exit 1 when a check fails");
+  run->add_flag("--no-time-domain", no_time_domain,
+                "skip the steady state at rated speed and the run-up (time domain)");
+  run->add_flag("--misfire", run_misfire, "also assess each cylinder misfiring in turn");
+  run->add_flag("--no-plots", no_plots, "do not draw the report's plots (no gnuplot)");
+  run->add_option("--runup-rate", runup_rate_rpm,
+                  "run-up rate [rpm/s] (default: the operating range in 20 s)")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -431,6 +448,38 @@ int run_cli(int argc, char** argv) {
     } else {
       print_runup(model, result);
     }
+  } else if (run->parsed()) {
+    RunJobOptions o;
+    o.out_dir = out_dir;
+    o.time_domain = !no_time_domain;
+    o.misfire_cases = run_misfire;
+    o.plots = !no_plots;
+    o.runup_rate = units::rpm_to_rad_per_s(runup_rate_rpm);
+    const RunJobResults r = run_job(model, o);
+    const bool pass = r.assessment.pass();
+    if (json) {
+      nlohmann::ordered_json j;
+      j["out"] = out_dir;
+      j["pass"] = pass;
+      j["files"] = r.files;
+      j["notes"] = r.notes;
+      std::cout << j.dump(2) << '\n';
+    } else {
+      std::size_t failed = 0;
+      for (const Check& c : r.assessment.checks) failed += c.pass ? 0 : 1;
+      fmt::print("model: {} — run written to {} ({} files)\n", model.name, out_dir, r.files.size());
+      fmt::print("  assessment: {} of {} checks pass{}\n", r.assessment.checks.size() - failed,
+                 r.assessment.checks.size(), pass ? "" : " — LIMITS EXCEEDED");
+      for (const Check& c : r.assessment.checks) {
+        if (!c.pass) {
+          fmt::print("    FAIL {} {}: ratio {:.3g} at {:.1f} rpm\n", c.kind, c.element,
+                     c.worst_ratio, units::rad_per_s_to_rpm(c.at_speed));
+        }
+      }
+      for (const std::string& n : r.notes) fmt::print("  note: {}\n", n);
+      fmt::print("  report: {}/report.html\n", out_dir);
+    }
+    if (strict && !pass) return kExitLimitExceeded;
   } else if (campbell->parsed()) {
     const engine::CampbellResult result = engine::run_campbell(model);
     if (json) {

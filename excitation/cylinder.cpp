@@ -52,7 +52,8 @@ Cylinder::Cylinder(const models::EngineSpec& engine, const std::string& file)
       crankcase_pressure_(engine.crankcase_pressure),
       cycle_angle_(engine.cycle == models::EngineCycle::kFourStroke ? 4.0 * kPi : 2.0 * kPi),
       revolutions_(engine.cycle == models::EngineCycle::kFourStroke ? 2 : 1),
-      harmonics_(engine.tangential_harmonics) {
+      harmonics_(engine.tangential_harmonics),
+      mean_indicated_pressure_(engine.mean_indicated_pressure.value_or(0.0)) {
   const int n = kSamplesPerCycle;
   if (engine.gas_pressure) {
     const models::GasPressureTrace& g = *engine.gas_pressure;
@@ -305,7 +306,11 @@ std::complex<double> Cylinder::inertia_amplitude(double order, double crank_spee
 }
 
 double Cylinder::mean_gas_torque(double gas_scale, bool misfire) const {
-  if (!has_trace()) return 0.0;
+  if (!has_trace()) {
+    // Tangential harmonics: T_mean = W_i/(cycle angle) = p_mi·V_s/(2π·P) (standards §4.4);
+    // a misfiring cylinder has no gas torque in this representation (file doc).
+    return misfire ? 0.0 : mean_indicated_pressure_ * swept_volume() / cycle_angle_;
+  }
   // fourier.hpp: mean = c_0/2
   return 0.5 * gas_scale * (misfire ? gas_motoring_ : gas_firing_).front().real();
 }

@@ -158,6 +158,7 @@ class Cylinder {
   std::optional<Polytrope> polytrope_;
 
   std::vector<models::TangentialHarmonic> harmonics_;
+  double mean_indicated_pressure_ = 0;  // p_mi [Pa] of a harmonics table (0: not given)
 
   // Spectra c_k (fourier.hpp convention), k = 0..N/2−1.
   std::vector<std::complex<double>> gas_firing_;    ///< over the cycle, per unit scale s.

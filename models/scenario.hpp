@@ -117,6 +117,9 @@ struct EngineSpec {
   double crankcase_pressure = 1e5;      ///< [Pa]; >= 0.
   std::optional<GasPressureTrace> gas_pressure;
   std::vector<TangentialHarmonic> tangential_harmonics;  ///< alternative to gas_pressure.
+  /// p_mi [Pa] with tangential_harmonics: the mean (order-0) gas torque p_mi·V_s/(2π·P), P the
+  /// revolutions per cycle (standards §4.4, W_i = p_mi·V_s); absent: mean torque 0.
+  std::optional<double> mean_indicated_pressure;
   std::vector<int> misfire;                              ///< cylinder numbers without combustion.
 };
 

@@ -347,7 +347,8 @@ GasPressureTrace read_gas_pressure(const Value& v, double cycle_deg) {
 EngineSpec read_engine(const Value& v, const IdTable& ids) {
   const Object o(v, {"cycle", "throws", "firing_order", "firing_angles_deg", "bore_mm", "stroke_mm",
                      "conrod_length_mm", "reciprocating_mass", "crank_inertia", "rotating_mass",
-                     "crankcase_pressure_bar", "gas_pressure", "tangential_harmonics", "misfire"});
+                     "crankcase_pressure_bar", "gas_pressure", "tangential_harmonics", "misfire",
+                     "mean_indicated_pressure_bar"});
   EngineSpec e;
   const std::string cycle = o.string_or("cycle", "four-stroke");
   if (cycle == "four-stroke") {
@@ -450,6 +451,13 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
       ho.finish();
       e.tangential_harmonics.push_back(th);
     }
+  }
+  if (const auto pmi = o.optional("mean_indicated_pressure_bar")) {
+    if (!has_harmonics)
+      pmi->fail(
+          "no \"mean_indicated_pressure_bar\" with a \"gas_pressure\" trace (its mean torque comes "
+          "from the trace)");
+    e.mean_indicated_pressure = pmi->number(json::positive()) * units::kBarToPa;
   }
   if (const auto mf = o.optional("misfire")) {
     std::set<int> used;

@@ -16,6 +16,7 @@
 #include "engine/campbell.hpp"
 #include "engine/modes.hpp"
 #include "excitation/engine_excitation.hpp"
+#include "models/errors.hpp"
 #include "models/scenario_loader.hpp"
 #include "tests/support/sample_models.hpp"
 
@@ -149,6 +150,33 @@ TEST(TraceEngine, SixthOrderIsAMajorCriticalOfTheEngineMode) {
     EXPECT_NEAR(s.omega, m.modes[3].omega, 1e-9 * s.omega);
   }
   EXPECT_TRUE(found);
+}
+
+TEST(HarmonicsEngine, MeanTorqueFromTheMeanIndicatedPressure) {
+  // scenarios/genset_6l.json: bore 170 mm, stroke 210 mm, p_mi = 22 bar, four-stroke:
+  // V_s = π/4·0.17²·0.21 = 4.76674e-3 m³, W_i = p_mi·V_s = 10486.8 J per cycle,
+  // T_mean = W_i/(4π) = 834.488 N·m per cylinder (standards.md §4.4), 6 cylinders.
+  const models::Model model = models::build_model(
+      models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json"));
+  const excitation::LineExcitation line(model);
+  const double expected = 22e5 * kPi / 4 * 0.17 * 0.17 * 0.21 / (4 * kPi);
+  EXPECT_NEAR(expected, 834.488, 1e-3);
+  EXPECT_NEAR(line.engine()->mean_torque(rpm(1500)), 6 * expected, 1e-9 * expected);
+  // A misfiring cylinder of a harmonics table has no gas torque (excitation/cylinder.hpp).
+  EXPECT_NEAR(line.engine()->mean_torque(rpm(1500), std::vector<int>{2}), 5 * expected,
+              1e-9 * expected);
+}
+
+TEST(HarmonicsEngine, MeanIndicatedPressureOnlyWithHarmonics) {
+  std::string text =
+      testing::read_file(testing::source_dir() + "/scenarios/genset_mwm6_trace.json");
+  text.replace(text.find("\"cycle\""), 7, "\"mean_indicated_pressure_bar\": 20, \"cycle\"");
+  try {
+    (void)models::parse_scenario(text, "trace.json");
+    FAIL() << "accepted mean_indicated_pressure_bar with a pressure trace";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.json_path(), "/engine/mean_indicated_pressure_bar");
+  }
 }
 
 }  // namespace
