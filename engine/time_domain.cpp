@@ -1055,9 +1055,11 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   }
   for (int c = 0; c < cycles; ++c) {
     const double t0 = profile.time_at_angle(c * cycle_angle);
-    const double t1 = profile.time_at_angle((c + 1) * cycle_angle);
+    const double t1 = std::min(end_time, profile.time_at_angle((c + 1) * cycle_angle));
     for (int k = 0; k <= ns; ++k) {
-      const double tk = profile.time_at_angle((c + static_cast<double>(k) / ns) * cycle_angle);
+      // Clamped: the last cycle may end a rounding error after the end of the ramp.
+      const double tk = std::min(
+          end_time, profile.time_at_angle((c + static_cast<double>(k) / ns) * cycle_angle));
       while (integrator.time() < tk) integrator.step(end_time);
       integrator.state_at(tk, y);
       system.outputs(y.data(), torque, velocity);
