@@ -59,6 +59,49 @@ void tree_multiply(const std::vector<int>& parent, const Eigen::VectorXd& d,
   }
 }
 
+/// LDLᵀ on the tree pattern as models::TreeLdl (no fill-in, leaves first), storing the
+/// multipliers l_v = e_v/d_v and 1/d_v so that a solve is multiplications only: the mass matrix
+/// is solved at every right-hand side and the Newton matrix at every Newton iteration, while
+/// each is factorized rarely.
+class TreeFactor {
+ public:
+  explicit TreeFactor(const models::TreeStructure& tree)
+      : order_(tree.order()), parent_(static_cast<std::size_t>(tree.size())) {
+    for (int v = 0; v < tree.size(); ++v) parent_[static_cast<std::size_t>(v)] = tree.parent(v);
+    multiplier_.setZero(tree.size());
+    inverse_pivot_.setZero(tree.size());
+  }
+  /// Returns false for a zero pivot (singular matrix).
+  bool factor(const Eigen::VectorXd& diagonal, const Eigen::VectorXd& to_parent) {
+    inverse_pivot_ = diagonal;  // pivots, inverted below
+    for (int v : order_) {
+      const double d = inverse_pivot_[v];
+      if (d == 0.0) return false;
+      const int p = parent_[static_cast<std::size_t>(v)];
+      multiplier_[v] = p >= 0 ? to_parent[v] / d : 0.0;
+      if (p >= 0) inverse_pivot_[p] -= to_parent[v] * multiplier_[v];
+      inverse_pivot_[v] = 1.0 / d;
+    }
+    return true;
+  }
+  void solve(Eigen::VectorXd& b) const {
+    for (int v : order_) {
+      const int p = parent_[static_cast<std::size_t>(v)];
+      if (p >= 0) b[p] -= multiplier_[v] * b[v];
+    }
+    for (auto it = order_.rbegin(); it != order_.rend(); ++it) {
+      const int v = *it;
+      const int p = parent_[static_cast<std::size_t>(v)];
+      b[v] = b[v] * inverse_pivot_[v] - (p >= 0 ? multiplier_[v] * b[p] : 0.0);
+    }
+  }
+
+ private:
+  std::vector<int> order_;
+  std::vector<int> parent_;
+  Eigen::VectorXd multiplier_, inverse_pivot_;
+};
+
 }  // namespace
 
 double SpeedProfile::time_at_angle(double angle) const {
@@ -81,7 +124,7 @@ struct ShaftLineSystem::Impl {
   Eigen::MatrixXd m_dense, c_dense, k_dense;
   Eigen::LLT<Eigen::MatrixXd> mass_llt;
   bool lumped = true;  // M diagonal
-  std::unique_ptr<models::TreeLdl<double>> mass_ldl, newton_ldl;
+  std::unique_ptr<TreeFactor> mass_ldl, newton_ldl;
   double omega_eq = 0;
   double gamma = 0;
 
@@ -246,9 +289,11 @@ struct ShaftLineSystem::Impl {
       ce = tree->to_parent(damping);
       kd = tree->diagonal(m.stiffness);
       ke = tree->to_parent(m.stiffness);
-      mass_ldl = std::make_unique<models::TreeLdl<double>>(*tree);
-      newton_ldl = std::make_unique<models::TreeLdl<double>>(*tree);
-      mass_ldl->factor(md, me);
+      mass_ldl = std::make_unique<TreeFactor>(*tree);
+      newton_ldl = std::make_unique<TreeFactor>(*tree);
+      if (!mass_ldl->factor(md, me)) {
+        throw NumericalError("time domain: the mass matrix is singular");
+      }
     } else {
       m_dense = Eigen::MatrixXd(mass);
       c_dense = Eigen::MatrixXd(damping);
@@ -515,8 +560,7 @@ struct ShaftLineSystem::Impl {
     gamma = g;
     w = md + g * cd + (g * g) * kd_t;
     r = me + g * ce + (g * g) * ke_t;
-    newton_ldl->factor(w, r);
-    if (newton_ldl->replaced_zero_pivot()) {
+    if (!newton_ldl->factor(w, r)) {
       throw NumericalError(fmt::format(
           "time domain: the Newton matrix M + γC + γ²K is singular at γ = {:.6g} s", g));
     }
