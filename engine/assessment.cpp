@@ -360,7 +360,8 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
     in.discs.emplace(model.discs[i].id, std::move(d));
   }
 
-  // Gear mesh torque: the single shaft at a wheel that carries only this mesh.
+  // Gear mesh torque: from the forced response when it has it, else (results of older callers)
+  // the single shaft at a wheel that carries only this mesh.
   for (std::size_t gi = 0; gi < model.gears.size(); ++gi) {
     const models::GearData& g = model.gears[gi];
     GearSeries gs;
@@ -395,6 +396,16 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
       c.factor = factor;
       return c;
     };
+    if (gi < forced.gears.size() &&
+        forced.gears[gi].vibratory_torque.size() == static_cast<Eigen::Index>(nv)) {
+      // The synthesised mesh torque of the forced response (engine/forced.hpp GearResponse):
+      // exact, from the wheels' dynamic equilibrium.
+      const GearResponse& gr = forced.gears[gi];
+      gs.vibratory_torque.assign(gr.vibratory_torque.data(), gr.vibratory_torque.data() + nv);
+      gs.exact = true;
+      in.gears.emplace(g.id, std::move(gs));
+      continue;
+    }
     Candidate best = candidate(g.from, 1.0);
     const Candidate other = candidate(g.to, g.speed_ratio);  // |M_from| = r·|M_to|
     if (best.shaft < 0 || (!best.exact && other.exact)) best = other;

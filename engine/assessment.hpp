@@ -236,10 +236,11 @@ struct Assessment {
 ///  - shafts: vibratory torque, dissipated power; dominant frequency f = q*·Ω/2π with q* the order
 ///    of largest |T̂_q| (needs ForcedOptions::keep_orders); mean torque from `mean`;
 ///  - discs: amplitude, cyclic irregularity, dissipated power;
-///  - gears: mean mesh torque from `mean`; the vibratory mesh torque is the vibratory torque of the
-///    single shaft at a wheel carrying only that mesh (× speed_ratio when it is the "to" wheel),
-///    exact when that wheel has no inertia, no excitation and the shaft is one undamped element;
-///    otherwise flagged approximate (ForcedResult has no mesh torque yet).
+///  - gears: mean mesh torque from `mean`; the vibratory mesh torque from ForcedResult::gears
+///    (exact, engine/forced.hpp GearResponse); only when those are missing, the vibratory torque
+///    of the single shaft at a wheel carrying only that mesh (× speed_ratio on the "to" wheel),
+///    flagged approximate unless that wheel has no inertia, no excitation and one undamped
+///    element.
 /// \param mean one MeanTorques per speed, or empty for zero mean torque everywhere.
 /// \param rated_speed n_rated [rad/s].
 /// \throws NumericalError when the orders were not kept or sizes disagree.

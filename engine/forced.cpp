@@ -180,6 +180,38 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     d.dissipated_power.setZero(nv);
     if (options.keep_orders) d.order_amplitude.setZero(nv, no);
   }
+  const auto ng = static_cast<Eigen::Index>(model.gears.size());
+  r.gears.resize(model.gears.size());
+  for (GearResponse& g : r.gears) {
+    g.vibratory_torque.setZero(nv);
+    if (options.keep_orders) g.order_torque.setZero(nv, no);
+  }
+  // Per gear, the wheels on its "from" side (reached without crossing this mesh) with their
+  // speed factors relative to the "from" wheel; per wheel, its elements.
+  std::vector<std::vector<std::pair<int, double>>> mesh_side(model.gears.size());
+  std::vector<int> wheels;
+  for (const models::GearData& g : model.gears) {
+    for (int w : {g.from, g.to})
+      if (std::find(wheels.begin(), wheels.end(), w) == wheels.end()) wheels.push_back(w);
+  }
+  for (std::size_t gi = 0; gi < model.gears.size(); ++gi) {
+    const int from = model.gears[gi].from;
+    std::vector<int> side = {from};
+    for (std::size_t i = 0; i < side.size(); ++i) {
+      for (std::size_t o = 0; o < model.gears.size(); ++o) {
+        if (o == gi) continue;
+        const models::GearData& g = model.gears[o];
+        const int next = g.from == side[i] ? g.to : (g.to == side[i] ? g.from : -1);
+        if (next >= 0 && std::find(side.begin(), side.end(), next) == side.end())
+          side.push_back(next);
+      }
+    }
+    const double f_from = model.stations[static_cast<std::size_t>(from)].speed_factor;
+    for (int w : side) {
+      mesh_side[gi].emplace_back(w,
+                                 model.stations[static_cast<std::size_t>(w)].speed_factor / f_from);
+    }
+  }
   r.input_power.setZero(nv, no);
   r.dissipated_power.setZero(nv, no);
 
@@ -193,7 +225,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     Eigen::MatrixXcd theta(ns, no);  // station angle amplitudes
     Eigen::VectorXcd rhs(model.dof_count);
     // Signals for synthesis: element torques, disc angles, disc angular velocities.
-    const Eigen::Index n_signals = ne + 2 * nd;
+    const Eigen::Index n_signals = ne + 2 * nd + ng;
+    Eigen::VectorXcd wheel_torque(static_cast<Eigen::Index>(model.discs.size()));
     Eigen::MatrixXcd amplitudes(no, n_signals);
     Eigen::VectorXd half_range;
     Eigen::MatrixXd work;
@@ -260,7 +293,42 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         }
       }
 
+      // Mesh torques (GearResponse): the residual M_w of every wheel's equilibrium, per order.
+      for (Eigen::Index k = 0; k < no && ng > 0; ++k) {
+        const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+        const double w2 = omega * omega;
+        for (int w : wheels) {
+          const auto wi = static_cast<Eigen::Index>(w);
+          const models::DiscData& disc = model.discs[static_cast<std::size_t>(w)];
+          wheel_torque[wi] = -w2 * disc.inertia * theta(wi, k) +
+                             Complex(0.0, omega * disc.damping) * theta(wi, k) - torque(wi, k);
+        }
+        for (const models::Element& el : model.elements) {
+          const bool at_a = std::find(wheels.begin(), wheels.end(), el.a) != wheels.end();
+          const bool at_b = el.b != models::kGround &&
+                            std::find(wheels.begin(), wheels.end(), el.b) != wheels.end();
+          if (!at_a && !at_b) continue;
+          const Complex ta = theta(el.a, k);
+          const Complex tb = el.b == models::kGround ? Complex(0.0) : theta(el.b, k);
+          const Complex z(el.k, el.eta * el.k + omega * el.c);
+          // Element forces on its ends (Tiwari eqs. 106, 108): −Z(θa − θb) + ω²m(2θa + θb) on a,
+          // +Z(θa − θb) + ω²m(θa + 2θb) on b; M_w subtracts them.
+          if (at_a) wheel_torque[el.a] -= -z * (ta - tb) + w2 * el.m * (2.0 * ta + tb);
+          if (at_b) wheel_torque[el.b] -= z * (ta - tb) + w2 * el.m * (ta + 2.0 * tb);
+        }
+        for (Eigen::Index gi = 0; gi < ng; ++gi) {
+          Complex t = 0.0;
+          for (const auto& [w, ratio] : mesh_side[static_cast<std::size_t>(gi)])
+            t += ratio * wheel_torque[w];
+          amplitudes(k, ne + 2 * nd + gi) = t;
+          if (options.keep_orders)
+            r.gears[static_cast<std::size_t>(gi)].order_torque(v, k) = std::sqrt(std::norm(t));
+        }
+      }
+
       local_synthesis.half_ranges(amplitudes, half_range, work);
+      for (Eigen::Index gi = 0; gi < ng; ++gi)
+        r.gears[static_cast<std::size_t>(gi)].vibratory_torque[v] = half_range[ne + 2 * nd + gi];
 
       for (Eigen::Index e = 0; e < ne; ++e) {
         const models::Element& el = model.elements[static_cast<std::size_t>(e)];

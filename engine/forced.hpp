@@ -55,6 +55,15 @@ struct DiscResponse {
   Eigen::MatrixXd order_amplitude;      ///< |θ̂_q| (speeds × orders) [rad]
 };
 
+/// A rigid gear mesh: the torque the mesh exerts on its "from" wheel, in that wheel's own
+/// coordinates and sense, from the dynamic equilibrium of the wheels on the "from" side (the
+/// virtual work of a rigid train: T_mesh = Σ_w (f_w/f_from)·M_w over the wheels w reached from
+/// "from" without this mesh, M_w = −ω²J_wθ̂_w + iωc_wθ̂_w − T̂_ext,w − Σ T̂_elements→w).
+struct GearResponse {
+  Eigen::VectorXd vibratory_torque;  ///< half-range of the synthesis [N·m]
+  Eigen::MatrixXd order_torque;      ///< |T̂_q| (speeds × orders), with keep_orders
+};
+
 struct ForcedResult {
   std::vector<double> speeds;
   std::vector<double> orders;
@@ -62,6 +71,7 @@ struct ForcedResult {
   bool periodic = true;  ///< every order whole in the synthesis window
   std::vector<ShaftResponse> shafts;
   std::vector<DiscResponse> discs;
+  std::vector<GearResponse> gears;   ///< per model gear
   Eigen::MatrixXd input_power;       ///< ½·Re(Σ T̂·conj(iωθ̂)) (speeds × orders) [W]
   Eigen::MatrixXd dissipated_power;  ///< all dampers, modal damping included (speeds × orders) [W]
 };

@@ -201,6 +201,41 @@ TEST(Forced, GearedBranchEqualsReferredSystem) {
   }
 }
 
+TEST(Forced, MeshTorqueFromEitherWheelAgrees) {
+  // The mesh torque is computed from the equilibrium of the wheels on the gear's "from" side
+  // (GearResponse). Declared pin → wheel it comes from the pinion's equilibrium, declared
+  // wheel → pin from the wheel's: the two must satisfy the rigid mesh's virtual work,
+  // T_pin·f_pin + T_wheel·f_wheel = 0, i.e. |T_pin| = ¼·|T_wheel| for the 1/4 reduction, with
+  // inertia on both wheels, damping in s2 and torques at both ends.
+  const std::string discs =
+      R"("discs": [{"id": "e", "inertia": 5, "damping": 10}, {"id": "pin", "inertia": 0.2}, {"id": "wheel", "inertia": 3.2}, {"id": "p", "inertia": 160}],
+    "shafts": [{"id": "s1", "from": "e", "to": "pin", "stiffness": 2e6}, {"id": "s2", "from": "wheel", "to": "p", "stiffness": 3.2e7, "damping": 800}],)";
+  const Model forward = testing::model_from_json(
+      R"({"torsim": 1, "name": "f", )" + discs +
+      R"("gears": [{"id": "g", "from": "pin", "to": "wheel", "speed_ratio": 0.25}]})");
+  const Model backward = testing::model_from_json(
+      R"({"torsim": 1, "name": "b", )" + discs +
+      R"("gears": [{"id": "g", "from": "wheel", "to": "pin", "speed_ratio": 4}]})");
+  // Same physical loads: forward's reference is e; backward's too (speed factors of p differ
+  // only in sign convention of the declaration, the physics is the same).
+  const auto loads = fixed_loads({{0, 0, 500.0}, {3, 0, 4000.0}});
+  const ForcedResult f = compute_forced(forward, options({200.0, 450.0, 900.0}, {1.0}), loads);
+  const ForcedResult b = compute_forced(backward, options({200.0, 450.0, 900.0}, {1.0}), loads);
+  ASSERT_EQ(f.gears.size(), 1u);
+  for (Eigen::Index v = 0; v < 3; ++v) {
+    EXPECT_NEAR(f.gears[0].vibratory_torque[v] / (0.25 * b.gears[0].vibratory_torque[v]), 1.0,
+                kExact);
+  }
+  // Massless wheels: the mesh torque is the torque of the pinion's only shaft.
+  const Model massless = testing::model_from_json(R"({"torsim": 1, "name": "m",
+    "discs": [{"id": "e", "inertia": 5, "damping": 10}, {"id": "pin", "inertia": 0}, {"id": "wheel", "inertia": 0}, {"id": "p", "inertia": 160}],
+    "shafts": [{"id": "s1", "from": "e", "to": "pin", "stiffness": 2e6}, {"id": "s2", "from": "wheel", "to": "p", "stiffness": 3.2e7, "damping": 800}],
+    "gears": [{"id": "g", "from": "pin", "to": "wheel", "speed_ratio": 0.25}]})");
+  const ForcedResult m = compute_forced(massless, options({200.0, 450.0}, {1.0}), loads);
+  for (Eigen::Index v = 0; v < 2; ++v)
+    EXPECT_NEAR(m.gears[0].vibratory_torque[v] / m.shafts[0].vibratory_torque[v], 1.0, kExact);
+}
+
 TEST(Synthesis, HalfRangeAgainstBruteForceSampling) {
   // 24 half orders over a 720° cycle with scattered amplitudes and phases (a deterministic
   // sequence): the polished extremes agree with 2²⁰ samples, whose own error is at most
