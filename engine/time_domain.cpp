@@ -160,6 +160,7 @@ struct ShaftLineSystem::Impl {
   int load_dof = 0;
   double load_factor = 1;
   double load_speed = 1;
+  double governor_stiffness = 0, governor_damping = 0;  // k_g, c_g (actual angles only)
 
   // Nonlinear shafts (backlash, tabulated characteristic): T(Δθ) replaces k·Δθ.
   struct Nonlinear {
@@ -407,6 +408,19 @@ struct ShaftLineSystem::Impl {
     load_dof = load.dof;
     load_factor = load.dof_factor;
     load_speed = load.speed_factor;
+    if (o.excitation_angle == ExcitationAngle::kActual && m.rigid_body_modes > 0) {
+      // With the excitation at the actual crank angles, its mean over a cycle differs from T̄ at
+      // second order in the vibration, and the rigid-body mode would drift. A weak governor pulls
+      // it back: ω_g = kGovernorRatio × the lowest excitation frequency, critically damped.
+      double lowest = 0;
+      for (const excitation::OrderLoad& l :
+           line->harmonic_loads(p.initial_speed, m.analyses.max_order)) {
+        lowest = lowest == 0 ? l.order : std::min(lowest, l.order);
+      }
+      const double omega_g = kGovernorRatio * lowest * p.initial_speed;
+      governor_stiffness = total_inertia * omega_g * omega_g;
+      governor_damping = 2.0 * total_inertia * omega_g;
+    }
   }
 
   void multiply_mass(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
@@ -465,6 +479,14 @@ struct ShaftLineSystem::Impl {
       out[g.dof] += g.factor * g.g.amplitude_at(omega) * std::cos(g.g.order * angle + g.g.phase);
     }
     out[load_dof] += load_factor * load_torque(omega);
+    if (governor_stiffness > 0) {
+      // Mean-speed governor at the load disc (docs/time-domain.md): on the rigid-body angle
+      // θ_rb = uᵀMq/J_tot, the torque −(k_g θ_rb + c_g θ̇_rb), k_g = J_tot ω_g², c_g = 2 J_tot ω_g.
+      const double angle = mu.dot(qv) / total_inertia;
+      const double rate = mu.dot(vv) / total_inertia;
+      out[load_dof] -=
+          load_factor * (governor_stiffness * angle + governor_damping * rate) / load_speed;
+    }
     for (const Event& ev : events) {
       // EventSpec: piecewise linear in t − start, 0 before, the last value after.
       const double tau = t - ev.spec->start;

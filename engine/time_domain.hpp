@@ -49,6 +49,11 @@ namespace torsim::engine {
 /// frequency: 1000 keeps the error of its dynamic stiffness at (1/1000)² = 1e-6.
 inline constexpr double kRegularisationRatio = 1000.0;
 
+/// Governor frequency / lowest excitation frequency (actual-angle excitation of free lines): its
+/// effect on the response at the excitation frequencies is of order 2·0.01 in phase, 2e-4 in
+/// magnitude, of the rigid-body part only; the drift decays in 1/ω_g (about 16 working cycles).
+inline constexpr double kGovernorRatio = 0.01;
+
 /// Where the engine and generic excitations are evaluated.
 enum class ExcitationAngle {
   kActual,      ///< each throw's instantaneous crank angle φ_j + θ_j and speed (default).
