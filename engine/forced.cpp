@@ -337,7 +337,7 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         if (half_range[e] >= shaft.vibratory_torque[v]) {
           shaft.vibratory_torque[v] = half_range[e];
           if (options.keep_orders)
-            shaft.order_torque.row(v) = amplitudes.col(e).cwiseAbs().transpose();
+            shaft.order_torque.row(v) = amplitudes.col(e).cwiseAbs2().cwiseSqrt().transpose();
           if (options.keep_phasors) shaft.order_phasor.row(v) = amplitudes.col(e).transpose();
         }
         shaft.amplitude_sum[v] = std::max(shaft.amplitude_sum[v], sum);

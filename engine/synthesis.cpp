@@ -70,12 +70,15 @@ Synthesis::Synthesis(std::vector<double> orders, double revolutions_per_cycle)
   im_.resize(m);
   cos_.resize(n, m);
   sin_.resize(n, m);
+  basis_.resize(n, 2 * m);
   for (int j = 0; j < n; ++j) {
     const double theta = 2.0 * units::kPi * cycle_ * j / n;
     theta_[static_cast<std::size_t>(j)] = theta;
     for (Eigen::Index k = 0; k < m; ++k) {
       cos_(j, k) = std::cos(orders_[static_cast<std::size_t>(k)] * theta);
       sin_(j, k) = std::sin(orders_[static_cast<std::size_t>(k)] * theta);
+      basis_(j, k) = cos_(j, k);
+      basis_(j, m + k) = -sin_(j, k);
     }
   }
 }
@@ -224,8 +227,12 @@ std::pair<double, double> Synthesis::extremes(const Eigen::VectorXcd& x) const {
 
 void Synthesis::half_ranges(const Eigen::MatrixXcd& amplitudes, Eigen::VectorXd& half_range,
                             Eigen::MatrixXd& work) const {
-  work.noalias() = cos_ * amplitudes.real();
-  work.noalias() -= sin_ * amplitudes.imag();
+  // One product [cos, −sin]·[Re X; Im X] (samples × 2·orders times 2·orders × signals).
+  const Eigen::Index m = amplitudes.rows();
+  stacked_.resize(2 * m, amplitudes.cols());
+  stacked_.topRows(m) = amplitudes.real();
+  stacked_.bottomRows(m) = amplitudes.imag();
+  work.noalias() = basis_ * stacked_;
   half_range.resize(amplitudes.cols());
   for (Eigen::Index s = 0; s < amplitudes.cols(); ++s) {
     const auto [lo, hi] = refine(work.col(s), amplitudes.col(s));

@@ -72,8 +72,10 @@ class Synthesis {
   double cycle_;
   bool periodic_ = true;
   std::vector<double> theta_;
-  Eigen::MatrixXd cos_, sin_;  // samples × orders
-  std::vector<int> multiple_;  // periodic: q_k·P, so e^{i q_k θ} = (e^{iθ/P})^{q_k·P}
+  Eigen::MatrixXd cos_, sin_;        // samples × orders
+  Eigen::MatrixXd basis_;            // [cos, −sin]: samples × 2·orders
+  mutable Eigen::MatrixXd stacked_;  // [Re X; Im X] scratch
+  std::vector<int> multiple_;        // periodic: q_k·P, so e^{i q_k θ} = (e^{iθ/P})^{q_k·P}
   double q_max_ = 0.0;
   double half_spacing_ = 0.0;  // h/2 [rad of the reference disc]
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>

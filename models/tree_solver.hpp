@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include <type_traits>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
@@ -70,10 +72,12 @@ class TreeLdl {
     const TreeStructure& t = *tree_;
     pivot_ = diagonal;
     coupling_ = to_parent;
-    double size = 0.0;
+    inverse_.resize(pivot_.size());
+    double size = 0.0;  // max |entry|, via |·|² (no hypot per entry)
     for (int v = 0; v < t.size(); ++v) {
-      size = std::max({size, std::abs(diagonal[v]), std::abs(to_parent[v])});
+      size = std::max({size, std::norm(diagonal[v]), std::norm(to_parent[v])});
     }
+    size = std::sqrt(size);
     const Scalar tiny(kTiny * (size > 0 ? size : 1.0));
     replaced_ = false;
     int negative = 0;
@@ -85,7 +89,8 @@ class TreeLdl {
       }
       if (std::real(d) < 0) ++negative;
       const int p = t.parent(v);
-      if (p >= 0) pivot_[p] -= coupling_[v] * coupling_[v] / d;
+      inverse_[v] = reciprocal(d);
+      if (p >= 0) pivot_[p] -= coupling_[v] * coupling_[v] * inverse_[v];
     }
     return negative;
   }
@@ -96,12 +101,12 @@ class TreeLdl {
     const std::vector<int>& order = t.order();
     for (int v : order) {
       const int p = t.parent(v);
-      if (p >= 0) b[p] -= coupling_[v] / pivot_[v] * b[v];
+      if (p >= 0) b[p] -= coupling_[v] * inverse_[v] * b[v];
     }
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
       const int v = *it;
       const int p = t.parent(v);
-      b[v] = (p >= 0 ? b[v] - coupling_[v] * b[p] : b[v]) / pivot_[v];
+      b[v] = (p >= 0 ? b[v] - coupling_[v] * b[p] : b[v]) * inverse_[v];
     }
   }
 
@@ -114,7 +119,18 @@ class TreeLdl {
   const TreeStructure* tree_;
   bool replaced_ = false;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> pivot_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_;  // 1/pivot: one division per pivot
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> coupling_;
+
+  /// 1/d without the library's inf/NaN-careful complex division (pivots here are finite and
+  /// nonzero: exact zeros are replaced in factor()).
+  static Scalar reciprocal(const Scalar& d) {
+    if constexpr (std::is_floating_point_v<Scalar>) {
+      return 1.0 / d;
+    } else {
+      return std::conj(d) / std::norm(d);
+    }
+  }
 };
 
 }  // namespace torsim::models
