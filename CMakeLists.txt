@@ -22,6 +22,7 @@ endif()
 
 option(TORSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TORSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(TORSIM_FUZZ "Build the libFuzzer targets (clang; see cmake/fuzz.sh)" OFF)
 
 include(cmake/TorsimDependencies.cmake)
 
@@ -30,6 +31,12 @@ target_compile_options(torsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                                                  -Wno-sign-conversion)
 if(TORSIM_WARNINGS_AS_ERRORS)
   target_compile_options(torsim_warnings INTERFACE -Werror)
+endif()
+
+if(TORSIM_FUZZ)
+  # Everything instrumented for the fuzzer's coverage and the sanitizers (cmake/fuzz.sh).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 add_subdirectory(models)
@@ -42,3 +49,6 @@ if(TORSIM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 add_subdirectory(bench)
+if(TORSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

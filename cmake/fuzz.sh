@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Fuzz the scenario loader (issue 6): builds tests/fuzz with clang, libFuzzer, ASan and UBSan in
+# build/fuzz, then runs it for SECONDS (default 60) on a seed corpus of every scenario file of
+# the repository and the benchmark models. A finding (crash, hang > 10 s, leak, UB, an exception
+# other than InputError/NumericalError) fails with the reproducer in build/fuzz/findings/;
+# add it to tests/ as a regression test.
+#
+#   bash cmake/fuzz.sh [SECONDS]
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+seconds="${1:-60}"
+
+if ! command -v clang++ >/dev/null; then
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "torsim fuzz: installing clang" >&2
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends clang >&2
+fi
+
+cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+  -DTORSIM_FUZZ=ON -DTORSIM_BUILD_TESTS=OFF >/dev/null
+cmake --build build/fuzz -j 2 --target fuzz_scenario
+
+corpus=build/fuzz/corpus
+mkdir -p "$corpus" build/fuzz/findings
+cp scenarios/*.json "$corpus"/
+if [ -d ../shared/bench ]; then cp ../shared/bench/*.json "$corpus"/; fi
+ASAN_OPTIONS=detect_leaks=1 build/fuzz/tests/fuzz/fuzz_scenario "$corpus" \
+  -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  -artifact_prefix=build/fuzz/findings/ -print_final_stats=1
