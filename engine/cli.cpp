@@ -189,7 +189,7 @@ void print_runup(const models::Model& m, const engine::RunupResult& r) {
 
 /// Time-domain options shared by simulate and runup.
 struct TimeDomainCli {
-  double rtol = 1e-5;
+  double rtol = 5e-6;
   std::string solver = "auto";
   std::string angle = "actual";
   double hysteretic_hz = 0;
@@ -204,7 +204,7 @@ struct TimeDomainCli {
         ->check(CLI::IsMember({"on", "off", "auto"}));
     sub->add_option("--max-order", max_order, "highest BDF order (default 5)")
         ->check(CLI::Range(1, 5));
-    sub->add_option("--rtol", rtol, "CVODE relative tolerance (default 1e-5)")
+    sub->add_option("--rtol", rtol, "CVODE relative tolerance (default 5e-6)")
         ->check(CLI::Range(1e-12, 1e-2));
     sub->add_option("--linear-solver", solver,
                     "auto (default), structured (tree LDLᵀ of M + γC + γ²K), dense or band")

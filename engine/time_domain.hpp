@@ -65,7 +65,7 @@ enum class ExcitationAngle {
 enum class TimeSolver { kAuto, kStructured, kDense, kBand };
 
 struct TimeDomainOptions {
-  double relative_tolerance = 1e-5;  ///< CVODE rtol [-]; absolute tolerances are rtol × the
+  double relative_tolerance = 5e-6;  ///< CVODE rtol [-]; absolute tolerances are rtol × the
                                      ///< steady-state amplitude scale of each state.
   TimeSolver solver = TimeSolver::kAuto;
   ExcitationAngle excitation_angle = ExcitationAngle::kActual;
