@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/analyses.hpp"
+#include "engine/interrupt.hpp"
 #include "engine/modes.hpp"
 #include "engine/results_json.hpp"
 #include "engine/run_job.hpp"
@@ -449,6 +450,7 @@ int run_cli(int argc, char** argv) {
       print_runup(model, result);
     }
   } else if (run->parsed()) {
+    install_interrupt_handlers();  // keep finished results on SIGINT/SIGTERM (docs/run.md)
     RunJobOptions o;
     o.out_dir = out_dir;
     o.time_domain = !no_time_domain;

@@ -6,11 +6,15 @@
 #include <exception>
 
 #include "engine/cli.hpp"
+#include "engine/interrupt.hpp"
 #include "models/errors.hpp"
 
 int main(int argc, char** argv) {
   try {
     return torsim::engine::run_cli(argc, argv);
+  } catch (const torsim::engine::Interrupted& e) {
+    std::fprintf(stderr, "torsim: %s\n", e.what());
+    return torsim::engine::kExitInterrupted;
   } catch (const torsim::InputError& e) {
     std::fprintf(stderr, "torsim: error: %s\n", e.what());
     return torsim::engine::kExitBadInput;

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "engine/interrupt.hpp"
 #include "engine/report.hpp"
 #include "engine/results_json.hpp"
 #include "excitation/engine_excitation.hpp"
@@ -76,6 +77,43 @@ Json misfire_to_json(const RunJobResults& r) {
   return cases;
 }
 
+/// The contract keys of what has been computed so far.
+Json results_json(const models::Model& model, const RunJobResults& r, const RunJobOptions& o,
+                  bool complete) {
+  Json j;
+  j["torsim"] = 1;
+  j["name"] = model.name;
+  j["scenario"] = model.source_file;
+  j["complete"] = complete;
+  if (!r.modes.modes.empty()) j["modes"] = modes_to_json(model, r.modes);
+  if (!r.campbell.natural_frequencies.empty() || !r.campbell.critical_speeds.empty())
+    j["campbell"] = campbell_to_json(model, r.campbell);
+  if (!r.forced.speeds.empty()) j["forced"] = forced_to_json(model, r.forced);
+  if (r.simulate) j["simulate"] = simulate_to_json(model, *r.simulate);
+  if (r.runup) j["runup"] = runup_to_json(model, *r.runup);
+  if (complete || !r.assessment.checks.empty()) {
+    j["assessment"] = assessment_to_json(r.assessment);
+    if (o.misfire_cases) j["assessment"]["misfire"] = misfire_to_json(r);
+    j["assessment"]["pass"] = r.assessment.pass();
+  }
+  j["notes"] = r.notes;
+  j["files"] = r.files;
+  return j;
+}
+
+/// Between stages: on SIGINT/SIGTERM keep what is finished (results.json marked incomplete).
+void check_interrupt(const models::Model& model, const RunJobResults& r, const RunJobOptions& o,
+                     const char* next) {
+  const int signal = interrupt_signal();
+  if (signal == 0) return;
+  write_file_atomically((fs::path(o.out_dir) / "results.json").string(),
+                        results_json(model, r, o, false).dump(1) + "\n");
+  throw Interrupted(
+      fmt::format("interrupted by signal {} before {}: {}/results.json holds what was finished "
+                  "(\"complete\": false); the report was not written",
+                  signal, next, o.out_dir));
+}
+
 }  // namespace
 
 RunJobResults run_job(const models::Model& model, const RunJobOptions& options) {
@@ -96,7 +134,9 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   ModesOptions mo;
   mo.count = model.analyses.mode_count;
   r.modes = compute_modes(model, mo);
+  check_interrupt(model, r, options, "the Campbell diagram");
   r.campbell = run_campbell(model);
+  check_interrupt(model, r, options, "the forced scan");
 
   r.grid = default_speed_grid(model, "run");
   const std::vector<double> speeds = r.grid.speeds();
@@ -105,6 +145,7 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   r.mean = compute_mean_torques(model, speeds);
   const AssessmentInput input = make_assessment_input(model, r.forced, r.mean, op.rated_speed);
   r.assessment = assess(model.limits, {}, input);
+  check_interrupt(model, r, options, "the misfire cases");
 
   if (options.misfire_cases) {
     if (!model.engine) {
@@ -114,6 +155,7 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
         const std::vector<int> misfiring = {static_cast<int>(j)};
         const ForcedResult f = run_forced(model, speeds, misfiring);
         const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
+        check_interrupt(model, r, options, "the next misfire case");
         r.misfire.emplace_back(
             static_cast<int>(j),
             assess(model.limits, {}, make_assessment_input(model, f, mean, op.rated_speed)));
@@ -124,8 +166,11 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   if (options.time_domain) {
     SimulateOptions so;
     so.speed = op.rated_speed;
+    check_interrupt(model, r, options, "the steady state at rated speed");
     r.simulate = run_simulate(model, so);
+    check_interrupt(model, r, options, "the run-up");
     RunupOptions ro;
+    ro.progress = [&](double, double) { check_interrupt(model, r, options, "the run-up's end"); };
     ro.from = op.speed_min;
     ro.to = op.speed_max;
     ro.rate = options.runup_rate > 0 ? options.runup_rate : (op.speed_max - op.speed_min) / 20.0;
@@ -134,29 +179,16 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
     r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
   }
 
+  check_interrupt(model, r, options, "the report");
   // Files: CSVs and the report first, results.json last.
   const ReportFiles report = write_report(model, r, options.out_dir, options.plots);
   r.files = report.files;
   r.plots_drawn = report.plots_drawn;
   for (const std::string& n : report.notes) r.notes.push_back(n);
 
-  Json j;
-  j["torsim"] = 1;
-  j["name"] = model.name;
-  j["scenario"] = model.source_file;
-  j["complete"] = true;
-  j["modes"] = modes_to_json(model, r.modes);
-  j["campbell"] = campbell_to_json(model, r.campbell);
-  j["forced"] = forced_to_json(model, r.forced);
-  if (r.simulate) j["simulate"] = simulate_to_json(model, *r.simulate);
-  if (r.runup) j["runup"] = runup_to_json(model, *r.runup);
-  j["assessment"] = assessment_to_json(r.assessment);
-  if (options.misfire_cases) j["assessment"]["misfire"] = misfire_to_json(r);
-  j["assessment"]["pass"] = r.assessment.pass();
-  j["notes"] = r.notes;
-  j["files"] = r.files;
-  write_file_atomically((fs::path(options.out_dir) / "results.json").string(), j.dump(1) + "\n");
   r.files.push_back("results.json");
+  const Json j = results_json(model, r, options, true);
+  write_file_atomically((fs::path(options.out_dir) / "results.json").string(), j.dump(1) + "\n");
   return r;
 }
 

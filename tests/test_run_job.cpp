@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <csignal>
+
+#include "engine/interrupt.hpp"
 #include "engine/run_job.hpp"
 #include "models/scenario_loader.hpp"
 #include "tests/support/sample_models.hpp"
@@ -131,6 +134,35 @@ TEST_F(RunJob, ReportIsSelfContained) {
   std::size_t svgs = 0;
   for (auto p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1)) ++svgs;
   EXPECT_GE(svgs, 6u);
+}
+
+TEST(RunJobInterrupt, SignalKeepsFinishedResultsMarkedIncomplete) {
+  // A SIGINT recorded before the job starts stops it after its first stage (the modes):
+  // results.json holds the modes with "complete": false, no report, Interrupted is thrown
+  // (main() turns it into exit code 130 with this message on stderr).
+  const fs::path dir =
+      fs::temp_directory_path() / ("torsim_interrupt_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const models::Model model = models::build_model(
+      models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json"));
+  RunJobOptions o;
+  o.out_dir = dir.string();
+  set_interrupt_signal_for_testing(SIGINT);
+  try {
+    (void)run_job(model, o);
+    ADD_FAILURE() << "the job did not stop";
+  } catch (const Interrupted& e) {
+    EXPECT_NE(std::string(e.what()).find("complete\": false"), std::string::npos) << e.what();
+  }
+  set_interrupt_signal_for_testing(0);
+  const auto j = nlohmann::json::parse(slurp(dir / "results.json"));
+  EXPECT_FALSE(j["complete"].get<bool>());
+  EXPECT_TRUE(j.contains("modes"));
+  EXPECT_FALSE(j.contains("forced"));
+  EXPECT_FALSE(fs::exists(dir / "report.html"));
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  fs::remove_all(dir);
 }
 
 }  // namespace
