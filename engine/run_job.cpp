@@ -78,8 +78,7 @@ Json misfire_to_json(const RunJobResults& r) {
 }
 
 /// The contract keys of what has been computed so far.
-Json results_json(const models::Model& model, const RunJobResults& r, const RunJobOptions& o,
-                  bool complete) {
+Json results_json(const models::Model& model, const RunJobResults& r, bool complete) {
   Json j;
   j["torsim"] = 1;
   j["name"] = model.name;
@@ -93,7 +92,7 @@ Json results_json(const models::Model& model, const RunJobResults& r, const RunJ
   if (r.runup) j["runup"] = runup_to_json(model, *r.runup);
   if (complete || !r.assessment.checks.empty()) {
     j["assessment"] = assessment_to_json(r.assessment);
-    if (o.misfire_cases) j["assessment"]["misfire"] = misfire_to_json(r);
+    if (!r.misfire.empty()) j["assessment"]["misfire"] = misfire_to_json(r);
     j["assessment"]["pass"] = r.assessment.pass();
   }
   j["notes"] = r.notes;
@@ -107,7 +106,7 @@ void check_interrupt(const models::Model& model, const RunJobResults& r, const R
   const int signal = interrupt_signal();
   if (signal == 0) return;
   write_file_atomically((fs::path(o.out_dir) / "results.json").string(),
-                        results_json(model, r, o, false).dump(1) + "\n");
+                        results_json(model, r, false).dump(1) + "\n");
   throw Interrupted(
       fmt::format("interrupted by signal {} before {}: {}/results.json holds what was finished "
                   "(\"complete\": false); the report was not written",
@@ -144,10 +143,20 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   r.rated = run_forced(model, {op.rated_speed}, std::nullopt, true);
   r.mean = compute_mean_torques(model, speeds);
   const AssessmentInput input = make_assessment_input(model, r.forced, r.mean, op.rated_speed);
-  r.assessment = assess(model.limits, {}, input);
+  // Options from the scenario's "analyses" and "limits" (the command line can add to them).
+  DamperLimits dampers;
+  for (const auto& [id, power] : model.limits.damper_max_power) dampers[id] = DamperLimit{power};
+  AssessmentOptions ao;
+  ao.barred_margin = model.analyses.barred_speed_margin;
+  const bool misfire_cases = options.misfire_cases || model.analyses.misfire_cases;
+  const bool time_domain = options.time_domain && model.analyses.time_domain;
+  const double runup_rate = options.runup_rate > 0          ? options.runup_rate
+                            : model.analyses.runup_rate > 0 ? model.analyses.runup_rate
+                                                            : (op.speed_max - op.speed_min) / 20.0;
+  r.assessment = assess(model.limits, dampers, input, ao);
   check_interrupt(model, r, options, "the misfire cases");
 
-  if (options.misfire_cases) {
+  if (misfire_cases) {
     if (!model.engine) {
       r.notes.push_back("misfire cases asked for, but the scenario has no engine: skipped");
     } else {
@@ -156,14 +165,14 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
         const ForcedResult f = run_forced(model, speeds, misfiring);
         const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
         check_interrupt(model, r, options, "the next misfire case");
-        r.misfire.emplace_back(
-            static_cast<int>(j),
-            assess(model.limits, {}, make_assessment_input(model, f, mean, op.rated_speed)));
+        r.misfire.emplace_back(static_cast<int>(j),
+                               assess(model.limits, dampers,
+                                      make_assessment_input(model, f, mean, op.rated_speed), ao));
       }
     }
   }
 
-  if (options.time_domain) {
+  if (time_domain) {
     SimulateOptions so;
     so.speed = op.rated_speed;
     check_interrupt(model, r, options, "the steady state at rated speed");
@@ -173,7 +182,7 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
     ro.progress = [&](double, double) { check_interrupt(model, r, options, "the run-up's end"); };
     ro.from = op.speed_min;
     ro.to = op.speed_max;
-    ro.rate = options.runup_rate > 0 ? options.runup_rate : (op.speed_max - op.speed_min) / 20.0;
+    ro.rate = runup_rate;
     r.runup = run_runup(model, ro);
   } else {
     r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
@@ -187,7 +196,7 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   for (const std::string& n : report.notes) r.notes.push_back(n);
 
   r.files.push_back("results.json");
-  const Json j = results_json(model, r, options, true);
+  const Json j = results_json(model, r, true);
   write_file_atomically((fs::path(options.out_dir) / "results.json").string(), j.dump(1) + "\n");
   return r;
 }

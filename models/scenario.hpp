@@ -187,6 +187,9 @@ struct LimitsSpec {
   std::map<std::string, CouplingLimit> couplings;
   std::map<std::string, GearLimit> gears;
   std::map<std::string, DiscLimit> discs;
+  /// Permissible dissipated power [W] of a damper, by the id of its shaft (a damper between two
+  /// discs) or disc (a damper to ground); > 0.
+  std::map<std::string, double> damper_max_power;
 };
 
 /// Options of the analyses (the scenario key "analyses", torsim's own, docs/scenario-format.md).
@@ -194,6 +197,10 @@ struct AnalysesSpec {
   int mode_count = 0;     ///< modes to report; 0: all.
   double speed_step = 0;  ///< forced-scan step [rad/s]; 0: 400 speeds over the operating range.
   double max_order = 12;  ///< highest engine order per crank revolution; > 0.
+  bool misfire_cases = false;  ///< run: forced scan and assessment with each cylinder misfiring.
+  bool time_domain = true;     ///< run: steady state at rated speed and run-up (CVODE).
+  double runup_rate = 0;       ///< run: run-up rate [rad/s²]; 0: the range in 20 s.
+  double barred_speed_margin = 0.03;  ///< widening of barred ranges, fraction of their edges.
 };
 
 struct Scenario {

@@ -517,7 +517,7 @@ OperatingSpec read_operating(const Value& v, const IdTable& ids) {
 }
 
 LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
-  const Object o(v, {"shafts", "couplings", "gears", "discs"});
+  const Object o(v, {"shafts", "couplings", "gears", "discs", "dampers"});
   LimitsSpec lim;
   // Map-like objects: each key is an element id.
   auto each = [&](const char* key, IdKind kind, auto&& read) {
@@ -614,16 +614,38 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
     dob.finish();
     lim.discs.emplace(id, l);
   });
+  if (const auto m = o.optional("dampers")) {
+    // Keyed by a shaft id (damper between discs) or a disc id (damper to ground).
+    const Object mo(*m);
+    for (const auto& item : m->json().items()) {
+      const Value entry = mo.required(item.key());
+      if (!ids.is(item.key(), IdKind::kShaft) && !ids.is(item.key(), IdKind::kDisc)) {
+        throw InputError(v.file(), entry.path(), "a key that is the id of a shaft or a disc",
+                         fmt::format("\"{}\"", item.key()),
+                         ids.hint_for(item.key(), IdKind::kShaft));
+      }
+      const Object eo(entry, {"max_power_kw"});
+      lim.damper_max_power.emplace(item.key(), eo.number("max_power_kw", json::positive()) * 1e3);
+      eo.finish();
+    }
+  }
   o.finish();
   return lim;
 }
 
 AnalysesSpec read_analyses(const Value& v) {
-  const Object o(v, {"mode_count", "speed_step_rpm", "max_order"});
+  const Object o(v, {"mode_count", "speed_step_rpm", "max_order", "misfire_cases", "time_domain",
+                     "runup_rate_rpm_per_s", "barred_speed_margin"});
   AnalysesSpec a;
   a.mode_count = o.integer_or("mode_count", 0, 0, 1000000);
   a.speed_step = units::rpm_to_rad_per_s(o.number_or("speed_step_rpm", 0.0, json::positive()));
   a.max_order = o.number_or("max_order", 12.0, json::closed(0.5, 100.0));
+  a.misfire_cases = o.boolean_or("misfire_cases", false);
+  a.time_domain = o.boolean_or("time_domain", true);
+  // rpm/s of the reference disc -> rad/s².
+  a.runup_rate =
+      units::rpm_to_rad_per_s(o.number_or("runup_rate_rpm_per_s", 0.0, json::positive()));
+  a.barred_speed_margin = o.number_or("barred_speed_margin", 0.03, json::half_open(0.0, 0.5));
   o.finish();
   return a;
 }

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "models/errors.hpp"
 #include "models/scenario_loader.hpp"
 #include "tests/support/sample_models.hpp"
 
@@ -106,6 +107,55 @@ TEST(ScenarioLoader, ConvertsGasTraceLimitsAndExcitations) {
   EXPECT_NEAR(*sc.limits.discs.at("gen").max_electrical_angle, 3.5 * kPi / 180, 1e-12);
   EXPECT_EQ(sc.analyses.mode_count, 3);
   EXPECT_FALSE(sc.discs[0].inertia.has_value());  // derived from crank_inertia
+}
+
+}  // namespace
+}  // namespace torsim::models
+
+namespace torsim::models {
+namespace {
+
+TEST(ScenarioLoader, RunOptionsAndDamperLimits) {
+  // analyses: rpm/s → rad/s² (×π/30), defaults documented in docs/scenario-format.md;
+  // limits.dampers: kW → W, keyed by a shaft or a disc id.
+  const Scenario sc = testing::scenario_from_json(R"({"torsim": 1, "name": "opts",
+    "discs": [{"id": "a", "inertia": 1, "damping": 5}, {"id": "b", "inertia": 2}],
+    "shafts": [{"id": "s", "from": "a", "to": "b", "stiffness": 1e5, "damping": 3}],
+    "analyses": {"misfire_cases": true, "time_domain": false, "runup_rate_rpm_per_s": 30,
+                 "barred_speed_margin": 0.05},
+    "limits": {"dampers": {"s": {"max_power_kw": 1.5}, "a": {"max_power_kw": 0.2}}}})");
+  EXPECT_TRUE(sc.analyses.misfire_cases);
+  EXPECT_FALSE(sc.analyses.time_domain);
+  EXPECT_DOUBLE_EQ(sc.analyses.runup_rate, 30 * std::numbers::pi / 30);
+  EXPECT_DOUBLE_EQ(sc.analyses.barred_speed_margin, 0.05);
+  EXPECT_DOUBLE_EQ(sc.limits.damper_max_power.at("s"), 1500.0);
+  EXPECT_DOUBLE_EQ(sc.limits.damper_max_power.at("a"), 200.0);
+  const Scenario d = testing::scenario_from_json(R"({"torsim": 1, "name": "defaults",
+    "discs": [{"id": "a", "inertia": 1}], "shafts": [{"id": "s", "from": "a", "to": "ground", "stiffness": 1}]})");
+  EXPECT_FALSE(d.analyses.misfire_cases);
+  EXPECT_TRUE(d.analyses.time_domain);
+  EXPECT_EQ(d.analyses.runup_rate, 0.0);
+  EXPECT_DOUBLE_EQ(d.analyses.barred_speed_margin, 0.03);
+}
+
+TEST(ScenarioLoader, DamperLimitOfAnUnknownElementIsRejected) {
+  try {
+    (void)testing::scenario_from_json(R"({"torsim": 1, "name": "bad",
+      "discs": [{"id": "a", "inertia": 1}], "shafts": [{"id": "s", "from": "a", "to": "ground", "stiffness": 1}],
+      "limits": {"dampers": {"nope": {"max_power_kw": 1}}}})");
+    FAIL() << "accepted";
+  } catch (const torsim::InputError& e) {
+    EXPECT_EQ(e.json_path(), "/limits/dampers/nope");
+    EXPECT_EQ(e.expected(), "a key that is the id of a shaft or a disc");
+  }
+  try {
+    (void)testing::scenario_from_json(R"({"torsim": 1, "name": "bad",
+      "discs": [{"id": "a", "inertia": 1}], "shafts": [{"id": "s", "from": "a", "to": "ground", "stiffness": 1}],
+      "analyses": {"barred_speed_margin": 0.7}})");
+    FAIL() << "accepted";
+  } catch (const torsim::InputError& e) {
+    EXPECT_EQ(e.json_path(), "/analyses/barred_speed_margin");
+  }
 }
 
 }  // namespace
