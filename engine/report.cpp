@@ -164,7 +164,22 @@ std::vector<ShaftPlot> shaft_plots(const models::Model& model, const RunJobResul
     p.id = id;
     p.quantity = "vibratory torque [N·m]";
     p.actual = to_vector(r.forced.shafts[s].vibratory_torque);
-    if (l.tkw) p.limits.emplace_back("T_KW (at 10 Hz)", std::vector<double>(nv, *l.tkw));
+    if (l.tkw) {
+      p.limits.emplace_back("T_KW (at 10 Hz)", std::vector<double>(nv, *l.tkw));
+      // What the check compares with: T_KW·√(10 Hz/f), f of the largest order at each speed.
+      const Eigen::MatrixXd& orders = r.forced.shafts[s].order_torque;
+      if (orders.rows() == static_cast<Eigen::Index>(nv)) {
+        std::vector<double> permissible;
+        for (std::size_t v = 0; v < nv; ++v) {
+          Eigen::Index k = 0;
+          orders.row(static_cast<Eigen::Index>(v)).maxCoeff(&k);
+          const double f = r.forced.orders[static_cast<std::size_t>(k)] * r.forced.speeds[v] /
+                           (2.0 * units::kPi);
+          permissible.push_back(coupling_permissible_vibratory_torque(*l.tkw, f));
+        }
+        p.limits.emplace_back("T_KW(f) permissible", permissible);
+      }
+    }
     plots.push_back(std::move(p));
   }
   return plots;
@@ -364,11 +379,16 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
   std::vector<std::pair<std::string, std::string>> figures;  // file, caption
   std::string gp;
   auto svg = [&](const std::string& name, int width, int height) {
-    gp += fmt::format("set terminal svg size {},{} font 'Helvetica,12' background rgb 'white'\n",
-                      width, height);
+    // noenhanced: ids with underscores are names, not subscripts.
+    gp += fmt::format(
+        "set terminal svg size {},{} noenhanced font 'Helvetica,12' background rgb 'white'\n",
+        width, height);
     gp += "set output " + gp_string(w.path(name)) + "\n";
   };
-  gp += "set datafile separator ','\nset datafile missing ''\nset grid\nset key outside right\n";
+  // Headroom above the curves so that limit lines at the top stay visible.
+  gp +=
+      "set datafile separator ','\nset datafile missing ''\nset grid\nset key outside right\n"
+      "set offsets 0, 0, graph 0.08, 0\n";
   if (!elastic.empty()) {
     svg("modes.svg", 900, 420);
     gp +=
@@ -454,9 +474,12 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
                         gp_string(p.limits[i].first));
     }
     gp += "\n";
+    const bool coupling = model.limits.couplings.count(p.id) > 0;
     figures.emplace_back(name, p.id + ": " + p.quantity +
-                                   " with its limits (barred ranges shaded). Coupling T_KW is "
-                                   "drawn at 10 Hz; the check applies the frequency correction.");
+                                   " with its limits (barred ranges shaded)." +
+                                   (coupling ? " T_KW is drawn at 10 Hz; the check applies the "
+                                               "frequency correction √(10 Hz/f)."
+                                             : ""));
   }
   gp += "unset object\n";
   if (r.runup) {
