@@ -15,6 +15,7 @@
 
 #include "engine/interrupt.hpp"
 #include "engine/run_job.hpp"
+#include "excitation/engine_excitation.hpp"
 #include "models/scenario_loader.hpp"
 #include "tests/support/sample_models.hpp"
 
@@ -134,6 +135,56 @@ TEST_F(RunJob, ReportIsSelfContained) {
   std::size_t svgs = 0;
   for (auto p = html.find("<svg"); p != std::string::npos; p = html.find("<svg", p + 1)) ++svgs;
   EXPECT_GE(svgs, 6u);
+}
+
+TEST(RunJobDeterminism, ResultsJsonIsByteIdenticalRunAfterRun) {
+  // Issue 6: the same scenario gives byte-identical results.json, also with the forced scan
+  // on different numbers of threads (each speed's work is independent and done in the same
+  // order on whichever thread).
+  const models::Model model = models::build_model(
+      models::load_scenario(testing::source_dir() + "/scenarios/marine_propulsion.json"));
+  std::string first;
+  for (int i = 0; i < 2; ++i) {
+    const fs::path dir = fs::temp_directory_path() /
+                         ("torsim_det_" + std::to_string(::getpid()) + "_" + std::to_string(i));
+    fs::remove_all(dir);
+    RunJobOptions o;
+    o.out_dir = dir.string();
+    o.plots = false;
+    (void)run_job(model, o);
+    const std::string text = slurp(dir / "results.json");
+    if (i == 0) {
+      first = text;
+    } else {
+      EXPECT_TRUE(text == first) << "results.json differs between two runs";
+    }
+    fs::remove_all(dir);
+  }
+  // run_forced uses all cores (97 speeds: 2 or more blocks); a one-thread scan of the same
+  // loads must give every number identically.
+  std::vector<double> many;
+  for (int v = 0; v < 97; ++v) many.push_back(37.0 + 0.5 * v);
+  const ForcedResult reference = run_forced(model, many);
+  const excitation::LineExcitation line(model);
+  ForcedOptions single;
+  single.speeds = many;
+  single.orders = reference.orders;
+  single.revolutions_per_cycle = reference.revolutions_per_cycle;
+  single.threads = 1;
+  const double max_order = model.analyses.max_order;
+  const LoadFunction loads = [&](double speed, Eigen::MatrixXcd& torque) {
+    const auto at = line.harmonic_loads(speed, max_order);
+    for (std::size_t k = 0; k < at.size(); ++k)
+      for (std::size_t d = 0; d < at[k].disc_torque.size(); ++d)
+        torque(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k)) = at[k].disc_torque[d];
+  };
+  const ForcedResult serial = compute_forced(model, single, loads);
+  for (std::size_t s = 0; s < serial.shafts.size(); ++s) {
+    EXPECT_TRUE(serial.shafts[s].vibratory_torque == reference.shafts[s].vibratory_torque) << s;
+  }
+  for (std::size_t d = 0; d < serial.discs.size(); ++d) {
+    EXPECT_TRUE(serial.discs[d].cyclic_irregularity == reference.discs[d].cyclic_irregularity) << d;
+  }
 }
 
 TEST(RunJobInterrupt, SignalKeepsFinishedResultsMarkedIncomplete) {
