@@ -22,53 +22,17 @@
 
 #include <fmt/format.h>
 
+#include "bench/bench_support.hpp"
 #include "engine/forced.hpp"
 #include "models/model.hpp"
 #include "models/scenario_loader.hpp"
 #include "models/units.hpp"
 
-extern char** environ;
-
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-/// Wall time [s] of one run of argv with stdout to /dev/null.
-double spawn_once(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", 01 /* O_WRONLY */, 0);
-  const auto start = Clock::now();
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
-    std::fprintf(stderr, "bench_forced: cannot start %s\n", argv[0]);
-    std::exit(1);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  const double t = std::chrono::duration<double>(Clock::now() - start).count();
-  posix_spawn_file_actions_destroy(&actions);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::fprintf(stderr, "bench_forced: %s failed\n", argv[0]);
-    std::exit(1);
-  }
-  return t;
-}
-
-std::pair<double, double> spawn_stats(const std::vector<std::string>& args, int repetitions) {
-  std::vector<double> t;
-  for (int i = 0; i < repetitions; ++i) t.push_back(spawn_once(args));
-  return {median(t), *std::min_element(t.begin(), t.end())};
-}
+using torsim::bench::Clock;
+using torsim::bench::median;
+using torsim::bench::spawn_stats;
 
 std::string chain_json(int discs) {
   std::string s = R"({"torsim": 1, "name": "chain", "discs": [)";
