@@ -5,6 +5,7 @@
 #include "engine/cli.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -474,8 +475,11 @@ int run_cli(int argc, char** argv) {
                  r.assessment.checks.size(), pass ? "" : " — LIMITS EXCEEDED");
       for (const Check& c : r.assessment.checks) {
         if (!c.pass) {
-          fmt::print("    FAIL {} {}: ratio {:.3g} at {:.1f} rpm\n", c.kind, c.element,
-                     c.worst_ratio, units::rad_per_s_to_rpm(c.at_speed));
+          // An infinite ratio (a limit of 0, e.g. hammering without mean torque) is "unbounded".
+          fmt::print("    FAIL {} {}: ratio {} at {:.1f} rpm\n", c.kind, c.element,
+                     std::isfinite(c.worst_ratio) ? fmt::format("{:.3g}", c.worst_ratio)
+                                                  : std::string("unbounded"),
+                     units::rad_per_s_to_rpm(c.at_speed));
         }
       }
       for (const std::string& n : r.notes) fmt::print("  note: {}\n", n);
