@@ -1,6 +1,7 @@
 #include "integrators/cvode_integrator.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -165,8 +166,10 @@ void Integrator::check(int flag, const char* function) const {
   // CVLS functions (linear-solver interface) have their own flag names.
   const bool linear =
       std::strstr(function, "Lin") != nullptr || std::strstr(function, "Jac") != nullptr;
-  const char* name = linear ? CVodeGetLinReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
+  // SUNDIALS allocates the name with malloc; the caller frees it (found by LeakSanitizer).
+  char* name = linear ? CVodeGetLinReturnFlagName(flag) : CVodeGetReturnFlagName(flag);
   std::string why = name != nullptr ? name : "unknown flag";
+  std::free(name);
   if (handles_ && !handles_->last_message.empty()) why += " (" + handles_->last_message + ")";
   throw NumericalError(
       fmt::format("time domain: {} failed at t = {:.9g} s with {} ({})", function, t_, why, flag));

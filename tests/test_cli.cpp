@@ -3,6 +3,7 @@
 // ctest-label: regression
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -75,7 +76,9 @@ TEST(Cli, ModesJsonEigenAndHolzerAgree) {
 }
 
 TEST(Cli, BadInputExitsTwoWithPath) {
-  const std::string file = ::testing::TempDir() + "torsim_bad.json";
+  // Unique per process: test runs of several builds may share the temporary directory.
+  const std::string file =
+      ::testing::TempDir() + "torsim_bad_" + std::to_string(::getpid()) + ".json";
   std::ofstream(file) << R"({"torsim": 1, "name": "x", "discs": [{"id": "a", "inertia": -1}]})";
   const CommandResult r = run("modes " + file + " --json");
   EXPECT_EQ(r.exit_code, 2);
