@@ -9,6 +9,7 @@
 
 #include "engine/holzer.hpp"
 #include "models/errors.hpp"
+#include "models/tree_solver.hpp"
 
 namespace torsim::engine {
 
@@ -148,6 +149,22 @@ ModalBasis compute_modal_basis(const Model& model) {
 
 ModesResult compute_modes(const Model& model, const ModesOptions& options) {
   if (options.method == ModesMethod::kHolzer) return compute_modes_holzer(model, options);
+  if (model.dof_count > kDenseEigenLimit) {
+    // Large models: the dense generalized eigensolver costs O(n³) time and O(n²) memory. On a
+    // tree the lowest modes come from the Sturm-count bisection with inverse iteration (the
+    // Holzer solver, O(n) per trial frequency), which finds every mode in order.
+    if (!models::TreeStructure::build(model, models::TreeStructure::Pattern::kUndamped)) {
+      throw NumericalError(fmt::format(
+          "modes (eigen): {} coordinates exceed the dense solver's limit of {} and the model is "
+          "not a tree (a closed loop of shafts), so the structured solver cannot take over",
+          model.dof_count, kDenseEigenLimit));
+    }
+    ModesOptions lowest = options;
+    lowest.count = options.count > 0 ? options.count : kLargeModelModes;
+    ModesResult r = compute_modes_holzer(model, lowest);
+    r.method = ModesMethod::kEigen;  // same eigenproblem, structured solver
+    return r;
+  }
   ModesResult result;
   result.method = ModesMethod::kEigen;
   const ModalBasis basis = compute_modal_basis(model);

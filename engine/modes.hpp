@@ -19,6 +19,12 @@ namespace torsim::engine {
 
 enum class ModesMethod { kEigen, kHolzer };
 
+/// Above this many dynamic coordinates `--method eigen` solves the lowest modes of a tree model
+/// by the structured Sturm-bisection solver instead of the dense one (issue 6, large models).
+inline constexpr int kDenseEigenLimit = 2000;
+/// Modes computed for such a model when no count is given.
+inline constexpr int kLargeModelModes = 30;
+
 struct ModesOptions {
   ModesMethod method = ModesMethod::kEigen;
   int count = 0;  ///< modes wanted, lowest first (rigid-body modes included); 0: all.

@@ -224,3 +224,28 @@ TEST(ModesClosedForm, BenchModelsAgree) {
 
 }  // namespace
 }  // namespace torsim::engine
+
+namespace torsim::engine {
+namespace {
+
+TEST(LargeModel, LowestModesOfA2500DiscChainByTheStructuredSolver) {
+  // Above kDenseEigenLimit coordinates `--method eigen` takes the structured (Sturm-bisection)
+  // solver for the lowest modes. Closed form for n equal discs J on springs k, free-free:
+  // ω_r = 2·sqrt(k/J)·sin(r·π/(2n)), r = 0..n-1 (sample_models.hpp).
+  const int n = 2500;
+  const double j = 2.0, k = 3.0e6;
+  const models::Model model = testing::model_from_json(testing::uniform_chain(n, j, k, false));
+  ASSERT_GT(model.dof_count, kDenseEigenLimit);
+  ModesOptions o;
+  o.count = 6;
+  const ModesResult r = compute_modes(model, o);
+  ASSERT_EQ(r.modes.size(), 6u);
+  EXPECT_TRUE(r.modes[0].rigid_body);
+  for (int m = 1; m < 6; ++m) {
+    const double exact = 2.0 * std::sqrt(k / j) * std::sin(m * std::numbers::pi / (2.0 * n));
+    EXPECT_NEAR(r.modes[static_cast<std::size_t>(m)].omega / exact, 1.0, 1e-9) << m;
+  }
+}
+
+}  // namespace
+}  // namespace torsim::engine
