@@ -113,6 +113,9 @@ void check_interrupt(const models::Model& model, const RunJobResults& r, const R
                   signal, next, o.out_dir));
 }
 
+/// The stages of the job, filling r as they finish (run_job keeps r when one fails).
+void run_stages(const models::Model& model, const RunJobOptions& options, RunJobResults& r);
+
 }  // namespace
 
 RunJobResults run_job(const models::Model& model, const RunJobOptions& options) {
@@ -127,7 +130,25 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
     throw InputError(options.out_dir, "", "a directory for the results (--out)",
                      ec ? ec.message() : "not a directory");
   }
+  // A results.json in DIR must belong to this run: remove the one of an earlier run first.
+  fs::remove(fs::path(options.out_dir) / "results.json", ec);
   RunJobResults r;
+  try {
+    run_stages(model, options, r);
+  } catch (const NumericalError& e) {
+    // Keep what was finished (issue 6): the partial results, marked incomplete, then report the
+    // failure as usual (exit 3 in main).
+    r.notes.push_back(std::string("stopped by a numerical failure: ") + e.what());
+    write_file_atomically((fs::path(options.out_dir) / "results.json").string(),
+                          results_json(model, r, false).dump(1) + "\n");
+    throw;
+  }
+  return r;
+}
+
+namespace {
+
+void run_stages(const models::Model& model, const RunJobOptions& options, RunJobResults& r) {
   const models::OperatingSpec& op = *model.operating;
 
   ModesOptions mo;
@@ -198,7 +219,8 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   r.files.push_back("results.json");
   const Json j = results_json(model, r, true);
   write_file_atomically((fs::path(options.out_dir) / "results.json").string(), j.dump(1) + "\n");
-  return r;
 }
+
+}  // namespace
 
 }  // namespace torsim::engine
