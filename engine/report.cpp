@@ -351,7 +351,7 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
       const Eigen::MatrixXcd& ph = r.rated.shafts[s].order_phasor;
       std::vector<double> t;
       for (double a : angle) {
-        double v = r.mean.empty() ? 0.0 : 0.0;
+        double v = 0.0;  // vibratory part only (the mean torque is in forced_shafts.csv)
         for (Eigen::Index k = 0; k < ph.cols(); ++k) {
           v += (ph(0, k) * std::polar(1.0, r.rated.orders[static_cast<std::size_t>(k)] * a *
                                                units::kPi / 180.0))
