@@ -28,26 +28,10 @@
 #include "models/scenario_loader.hpp"
 #include "models/units.hpp"
 
-namespace {
-
+using torsim::bench::chain_json;
 using torsim::bench::Clock;
 using torsim::bench::median;
 using torsim::bench::spawn_stats;
-
-std::string chain_json(int discs) {
-  std::string s = R"({"torsim": 1, "name": "chain", "discs": [)";
-  for (int i = 0; i < discs; ++i)
-    s += fmt::format(R"({}{{"id": "d{}", "inertia": 1.0}})", i ? "," : "", i);
-  s += R"(], "shafts": [)";
-  for (int i = 0; i + 1 < discs; ++i) {
-    s += fmt::format(
-        R"({}{{"id": "s{}", "from": "d{}", "to": "d{}", "stiffness": 1e6, "damping": 20}})",
-        i ? "," : "", i, i, i + 1);
-  }
-  return s + "]}";
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::max(3, std::atoi(argv[1])) : 21;

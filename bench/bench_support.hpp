@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 extern char** environ;
 
 namespace torsim::bench {
@@ -56,6 +58,21 @@ inline std::pair<double, double> spawn_stats(const std::vector<std::string>& arg
   std::vector<double> t;
   for (int i = 0; i < repetitions; ++i) t.push_back(spawn_once(args));
   return {median(t), *std::min_element(t.begin(), t.end())};
+}
+
+/// Scenario text of a free-free chain of `discs` unit inertias on springs k = 1e6 N·m/rad with
+/// relative damping 20 N·m·s/rad; `extra` (e.g. `, "excitations": [...]`) goes before the end.
+inline std::string chain_json(int discs, const std::string& extra = "") {
+  std::string s = R"({"torsim": 1, "name": "chain", "discs": [)";
+  for (int i = 0; i < discs; ++i)
+    s += fmt::format(R"({}{{"id": "d{}", "inertia": 1.0}})", i ? "," : "", i);
+  s += R"(], "shafts": [)";
+  for (int i = 0; i + 1 < discs; ++i) {
+    s += fmt::format(
+        R"({}{{"id": "s{}", "from": "d{}", "to": "d{}", "stiffness": 1e6, "damping": 20}})",
+        i ? "," : "", i, i, i + 1);
+  }
+  return s + "]" + extra + "}";
 }
 
 }  // namespace torsim::bench

@@ -55,22 +55,13 @@ double time_median(const std::function<void()>& f, int repetitions) {
   return median(t);
 }
 
-std::string chain_json(int discs) {
-  std::string s = R"({"torsim": 1, "name": "chain", "discs": [)";
-  for (int i = 0; i < discs; ++i)
-    s += fmt::format(R"({}{{"id": "d{}", "inertia": 1.0}})", i ? "," : "", i);
-  s += R"(], "shafts": [)";
-  for (int i = 0; i + 1 < discs; ++i) {
-    s += fmt::format(
-        R"({}{{"id": "s{}", "from": "d{}", "to": "d{}", "stiffness": 1e6, "damping": 20}})",
-        i ? "," : "", i, i, i + 1);
-  }
-  s += R"(], "excitations": [)";
-  for (int q = 1; q <= 12; ++q) {
-    s += fmt::format(R"({}{{"disc": "d0", "order": {}, "amplitude": 100}})", q > 1 ? "," : "", q);
-  }
-  s += "]}";
-  return s;
+/// The benchmark chain with 12 orders of 100 N·m at its first disc.
+std::string excited_chain_json(int discs) {
+  std::string excitations = R"(, "excitations": [)";
+  for (int q = 1; q <= 12; ++q)
+    excitations +=
+        fmt::format(R"({}{{"disc": "d0", "order": {}, "amplitude": 100}})", q > 1 ? "," : "", q);
+  return torsim::bench::chain_json(discs, excitations + "]");
 }
 
 void print_counts(const char* what, double seconds, const engine::SolverStatistics& s) {
@@ -141,7 +132,7 @@ int main(int argc, char** argv) {
   fmt::print("\ncost against size: chains, 0.5 s at 600 rpm (median of {}):\n", repetitions);
   for (const int n : {10, 100, 1000}) {
     const models::Model model =
-        models::build_model(models::parse_scenario(chain_json(n), "chain.json"));
+        models::build_model(models::parse_scenario(excited_chain_json(n), "chain.json"));
     for (const engine::TimeSolver solver :
          {engine::TimeSolver::kStructured, engine::TimeSolver::kBand, engine::TimeSolver::kDense}) {
       if (solver == engine::TimeSolver::kDense && n > 100) continue;
