@@ -24,7 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Elastic modes drawn in the mode-shape plot.
 constexpr int kPlottedModes = 6;
 /// Points of the rated-speed cycle trace.
@@ -684,25 +683,13 @@ figcaption{font-size:0.9em;color:#555}svg{max-width:100%;height:auto}
   if (!r.misfire.empty()) {
     h += "<h3>Misfire (each cylinder in turn)</h3>\n<table><tr><th class=l>check</th><th "
          "class=l>element</th><th>worst ratio</th><th>cylinder</th><th>at rpm</th></tr>\n";
-    for (const Check& base : r.assessment.checks) {
-      double worst = -1;
-      int cyl = 0;
-      double at = kNaN;
-      for (const auto& [c, a] : r.misfire) {
-        for (const Check& x : a.checks) {
-          if (x.kind == base.kind && x.element == base.element && x.worst_ratio > worst) {
-            worst = x.worst_ratio;
-            cyl = c;
-            at = x.at_speed;
-          }
-        }
-      }
-      if (cyl == 0) continue;
+    for (const MisfireCase& m : r.misfire_worst) {
       h += fmt::format(
-          "<tr><td class=l>{}</td><td class=l>{}</td><td class={}>{:.3f}</td><td>{}"
-          "</td><td>{}</td></tr>\n",
-          html_escape(base.kind), html_escape(base.element), worst > 1 ? "fail" : "pass", worst,
-          cyl, std::isfinite(at) ? fmt::format("{:.1f}", rpm(at)) : "–");
+          "<tr><td class=l>{}</td><td class=l>{}</td><td class={}>{}</td><td>{}</td><td>{}</td>"
+          "</tr>\n",
+          html_escape(m.kind), html_escape(m.element), m.pass ? "pass" : "fail",
+          std::isfinite(m.worst_ratio) ? fmt::format("{:.3f}", m.worst_ratio) : "unbounded",
+          m.cylinder, std::isfinite(m.at_speed) ? fmt::format("{:.1f}", rpm(m.at_speed)) : "–");
     }
     h += "</table>\n";
   }

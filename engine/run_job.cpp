@@ -44,34 +44,41 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 
 namespace {
 
-/// Worst misfire case per check: the check of the base assessment, its ratio replaced by the
-/// largest over the cylinders, with the cylinder that gives it.
-Json misfire_to_json(const RunJobResults& r) {
-  Json cases = Json::array();
+/// Worst misfire case per check of the base assessment: the largest ratio over the cylinders
+/// and the cylinder that gives it.
+std::vector<MisfireCase> worst_misfire_cases(const RunJobResults& r) {
+  std::vector<MisfireCase> cases;
   for (const Check& base : r.assessment.checks) {
-    double worst = -1.0;
-    int cylinder = 0;
-    double at = std::numeric_limits<double>::quiet_NaN();
-    bool pass = true;
-    for (const auto& [cyl, a] : r.misfire) {
+    MisfireCase m{base.kind, base.element,
+                  true,      -std::numeric_limits<double>::infinity(),
+                  0,         std::numeric_limits<double>::quiet_NaN()};
+    for (const auto& [cylinder, a] : r.misfire) {
       for (const Check& c : a.checks) {
         if (c.kind != base.kind || c.element != base.element) continue;
-        pass = pass && c.pass;
-        if (std::isfinite(c.worst_ratio) ? c.worst_ratio > worst : worst < 1e300) {
-          worst = std::isfinite(c.worst_ratio) ? c.worst_ratio : 1e301;
-          cylinder = cyl;
-          at = c.at_speed;
+        m.pass = m.pass && c.pass;
+        if (c.worst_ratio > m.worst_ratio) {
+          m.worst_ratio = c.worst_ratio;
+          m.cylinder = cylinder;
+          m.at_speed = c.at_speed;
         }
       }
     }
-    if (cylinder == 0) continue;
+    if (m.cylinder != 0) cases.push_back(m);
+  }
+  return cases;
+}
+
+Json misfire_to_json(const RunJobResults& r) {
+  Json cases = Json::array();
+  for (const MisfireCase& m : r.misfire_worst) {
     Json j;
-    j["kind"] = base.kind;
-    j["element"] = base.element;
-    j["pass"] = pass;
-    j["worst_ratio"] = worst > 1e300 ? Json(nullptr) : Json(worst);
-    j["at_rpm"] = std::isfinite(at) ? Json(units::rad_per_s_to_rpm(at)) : Json(nullptr);
-    j["misfiring_cylinder"] = cylinder;
+    j["kind"] = m.kind;
+    j["element"] = m.element;
+    j["pass"] = m.pass;
+    j["worst_ratio"] = std::isfinite(m.worst_ratio) ? Json(m.worst_ratio) : Json(nullptr);
+    j["at_rpm"] =
+        std::isfinite(m.at_speed) ? Json(units::rad_per_s_to_rpm(m.at_speed)) : Json(nullptr);
+    j["misfiring_cylinder"] = m.cylinder;
     cases.push_back(j);
   }
   return cases;
@@ -190,6 +197,7 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
                                assess(model.limits, dampers,
                                       make_assessment_input(model, f, mean, op.rated_speed), ao));
       }
+      r.misfire_worst = worst_misfire_cases(r);
     }
   }
 

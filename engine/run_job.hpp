@@ -31,6 +31,16 @@ struct RunJobOptions {
   bool plots = true;           ///< draw the report's plots with gnuplot.
 };
 
+/// The worst misfire case of one check (RunJobOptions::misfire_cases).
+struct MisfireCase {
+  std::string kind;
+  std::string element;
+  bool pass = true;        ///< the check passes with every cylinder misfiring in turn.
+  double worst_ratio = 0;  ///< the largest ratio over the cylinders (+∞ possible).
+  int cylinder = 0;        ///< 1-based, the one that gives it.
+  double at_speed = 0;     ///< [rad/s]; NaN when the check has no speed.
+};
+
 /// Everything the job computed (kept for the report).
 struct RunJobResults {
   ModesResult modes;
@@ -42,6 +52,7 @@ struct RunJobResults {
   Assessment assessment;
   /// Misfire cases: cylinder (1-based) and its assessment; the worst per check is reported.
   std::vector<std::pair<int, Assessment>> misfire;
+  std::vector<MisfireCase> misfire_worst;  ///< per check of `assessment`, from `misfire`.
   std::optional<SimulateResult> simulate;
   std::optional<RunupResult> runup;
   std::vector<std::string> notes;  ///< what was skipped and why, assumptions of the job.
