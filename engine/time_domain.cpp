@@ -531,18 +531,22 @@ struct ShaftLineSystem::Impl {
       f[e.da] -= e.fa * correction;
       if (e.db >= 0) f[e.db] += e.fb * correction;
     }
-    // q̈ = M⁻¹(…): diagonal, tree LDLᵀ or Cholesky solves (never an inverse).
-    if (lumped && tree) {
-      f.array() /= md.array();
-    } else if (tree) {
-      mass_ldl->solve(f);
-    } else {
-      mass_llt.matrixL().solveInPlace(f);
-      mass_llt.matrixU().solveInPlace(f);
-    }
+    solve_mass(f);  // q̈ = M⁻¹(…)
     for (int i = 0; i < n; ++i) {
       ydot[2 * i] = v[i];
       ydot[2 * i + 1] = f[i];
+    }
+  }
+
+  /// x ← M⁻¹x: diagonal, tree LDLᵀ or Cholesky solves (never an inverse).
+  void solve_mass(Eigen::VectorXd& x) const {
+    if (lumped && tree) {
+      x.array() /= md.array();
+    } else if (tree) {
+      mass_ldl->solve(x);
+    } else {
+      mass_llt.matrixL().solveInPlace(x);
+      mass_llt.matrixU().solveInPlace(x);
     }
   }
 
@@ -559,14 +563,7 @@ struct ShaftLineSystem::Impl {
         } else {
           r.noalias() = (pass == 0 ? k_dense_t : c_dense) * w;
         }
-        if (lumped && tree) {
-          r.array() /= md.array();
-        } else if (tree) {
-          mass_ldl->solve(r);
-        } else {
-          mass_llt.matrixL().solveInPlace(r);
-          mass_llt.matrixU().solveInPlace(r);
-        }
+        solve_mass(r);
         // ∂q̈/∂q = −M⁻¹K, ∂q̈/∂q̇ = −M⁻¹C
         for (int i = 0; i < n; ++i) {
           if (r[i] != 0) set(2 * i + 1, 2 * j + pass, -r[i]);
