@@ -194,6 +194,20 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     for (int w : {g.from, g.to})
       if (std::find(wheels.begin(), wheels.end(), w) == wheels.end()) wheels.push_back(w);
   }
+  // The elements with an end on a wheel, and which ends (fixed: found once, not per order).
+  struct WheelElement {
+    const models::Element* element;
+    bool at_a, at_b;
+  };
+  std::vector<WheelElement> wheel_elements;
+  const auto is_wheel = [&](int station) {
+    return std::find(wheels.begin(), wheels.end(), station) != wheels.end();
+  };
+  for (const models::Element& el : model.elements) {
+    const bool at_a = is_wheel(el.a);
+    const bool at_b = el.b != models::kGround && is_wheel(el.b);
+    if (at_a || at_b) wheel_elements.push_back({&el, at_a, at_b});
+  }
   for (std::size_t gi = 0; gi < model.gears.size(); ++gi) {
     const int from = model.gears[gi].from;
     std::vector<int> side = {from};
@@ -303,11 +317,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
           wheel_torque[wi] = -w2 * disc.inertia * theta(wi, k) +
                              Complex(0.0, omega * disc.damping) * theta(wi, k) - torque(wi, k);
         }
-        for (const models::Element& el : model.elements) {
-          const bool at_a = std::find(wheels.begin(), wheels.end(), el.a) != wheels.end();
-          const bool at_b = el.b != models::kGround &&
-                            std::find(wheels.begin(), wheels.end(), el.b) != wheels.end();
-          if (!at_a && !at_b) continue;
+        for (const auto& [element, at_a, at_b] : wheel_elements) {
+          const models::Element& el = *element;
           const Complex ta = theta(el.a, k);
           const Complex tb = el.b == models::kGround ? Complex(0.0) : theta(el.b, k);
           const Complex z(el.k, el.eta * el.k + omega * el.c);
