@@ -120,7 +120,7 @@ struct EngineSpec {
   /// p_mi [Pa] with tangential_harmonics: the mean (order-0) gas torque p_mi·V_s/(2π·P), P the
   /// revolutions per cycle (standards §4.4, W_i = p_mi·V_s); absent: mean torque 0.
   std::optional<double> mean_indicated_pressure;
-  std::vector<int> misfire;                              ///< cylinder numbers without combustion.
+  std::vector<int> misfire;  ///< cylinder numbers without combustion.
 };
 
 enum class ExcitationScaling { kConstant, kSpeedSquared };
