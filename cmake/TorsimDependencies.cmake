@@ -17,3 +17,20 @@ torsim_require(SUNDIALS libsundials-dev)
 if(TORSIM_BUILD_TESTS)
   torsim_require(GTest libgtest-dev)
 endif()
+
+# MPI backend of `torsim sweep` (engine/sweep_mpi.cpp): AUTO uses Debian's OpenMPI
+# (libopenmpi-dev, openmpi-bin) when it is installed, ON requires it, OFF builds without.
+set(TORSIM_MPI AUTO CACHE STRING "MPI backend for torsim sweep: AUTO, ON or OFF")
+set_property(CACHE TORSIM_MPI PROPERTY STRINGS AUTO ON OFF)
+set(TORSIM_HAVE_MPI OFF)
+if(NOT TORSIM_MPI STREQUAL "OFF")
+  set(MPI_CXX_SKIP_MPICXX TRUE)  # the C API only (the C++ bindings are deprecated)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
+    set(TORSIM_HAVE_MPI ON)
+  elseif(TORSIM_MPI STREQUAL "ON")
+    message(FATAL_ERROR "TORSIM_MPI=ON needs MPI: install the Debian packages 'libopenmpi-dev' "
+                        "and 'openmpi-bin', or run 'bash cmake/setup.sh test'.")
+  endif()
+endif()
+message(STATUS "torsim: MPI backend for sweep: ${TORSIM_HAVE_MPI} (TORSIM_MPI=${TORSIM_MPI})")

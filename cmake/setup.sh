@@ -19,7 +19,8 @@ esac
 # gnuplot-nox draws the report's plots; chromium renders the report in a test (test only).
 packages=(cmake make g++ libeigen3-dev libsundials-dev libfmt-dev nlohmann-json3-dev
           libgtest-dev libcli11-dev gnuplot-nox)
-if [ "$mode" = test ]; then packages+=(chromium fonts-dejavu-core); fi
+# libopenmpi-dev and openmpi-bin: the MPI backend of `torsim sweep` and its mpirun test.
+if [ "$mode" = test ]; then packages+=(chromium fonts-dejavu-core libopenmpi-dev openmpi-bin); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -10,3 +10,9 @@ target_link_libraries(torsim_engine
 add_executable(torsim main.cpp)
 target_link_libraries(torsim PRIVATE torsim::engine torsim_warnings)
 set_target_properties(torsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The MPI backend of `torsim sweep` (cmake/TorsimDependencies.cmake, option TORSIM_MPI).
+if(TORSIM_HAVE_MPI)
+  target_link_libraries(torsim_engine PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(torsim_engine PRIVATE TORSIM_HAVE_MPI=1)
+endif()

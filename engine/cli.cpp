@@ -20,6 +20,8 @@
 #include "engine/modes.hpp"
 #include "engine/results_json.hpp"
 #include "engine/run_job.hpp"
+#include "engine/sweep_mpi.hpp"
+#include "engine/sweep_run.hpp"
 #include "engine/time_domain.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/errors.hpp"
@@ -348,6 +350,25 @@ int run_cli(int argc, char** argv) {
                   "run-up rate [rpm/s] (default: the operating range in 20 s)")
       ->check(CLI::PositiveNumber);
 
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "parameter sweep of a scenario: cases, worst cases, tolerance envelopes, report");
+  std::string sweep_path;
+  int sweep_threads = 0;
+  bool fresh = false;
+  sweep->add_option("sweep", sweep_path, "sweep file (JSON, docs/sweep.md)")->required();
+  sweep->add_flag("--json", json, "machine-readable result on stdout, nothing else");
+  sweep->add_option("--out", out_dir, "output directory (created; holds the checkpoint)")
+      ->required();
+  sweep
+      ->add_option("--threads", sweep_threads,
+                   "cases in parallel on this machine (default: all cores); under mpirun each "
+                   "rank computes one case at a time")
+      ->check(CLI::Range(1, 4096));
+  sweep->add_flag("--fresh", fresh,
+                  "discard a checkpoint of another sweep in --out instead of refusing it");
+  sweep->add_flag("--strict", strict, "exit 1 when a case fails a check");
+  sweep->add_flag("--no-plots", no_plots, "do not draw the envelopes (no gnuplot)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -355,6 +376,47 @@ int run_cli(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);
     return kExitBadInput;
+  }
+
+  if (sweep->parsed()) {
+    install_interrupt_handlers();  // finished cases stay in the checkpoint (docs/sweep.md)
+    SweepOptions o;
+    o.out_dir = out_dir;
+    o.threads = sweep_threads;
+    o.fresh = fresh;
+    o.plots = !no_plots;
+    SweepRunInfo info;
+    int ranks = 0;
+    if (launched_by_mpirun()) {
+      MpiSweepOutcome outcome = run_sweep_mpi(sweep_path, o);
+      if (!outcome.root) return kExitOk;
+      ranks = outcome.ranks;
+      info = std::move(outcome.info);
+    } else {
+      info = run_sweep(load_sweep(sweep_path), o);
+    }
+    if (json) {
+      nlohmann::ordered_json j;
+      j["out"] = out_dir;
+      j["cases"] = info.cases;
+      j["failing_cases"] = info.failing;
+      j["pass"] = info.failing == 0;
+      j["resumed_cases"] = info.resumed;
+      j["computed_cases"] = info.computed;
+      j["mpi_ranks"] = ranks;
+      j["files"] = info.files;
+      j["notes"] = info.notes;
+      std::cout << j.dump(2) << '\n';
+    } else {
+      fmt::print("sweep: {} cases written to {} ({} computed now, {} from the checkpoint{})\n",
+                 info.cases, out_dir, info.computed, info.resumed,
+                 ranks > 0 ? fmt::format(", {} MPI ranks", ranks) : std::string());
+      fmt::print("  {} of {} cases pass every check{}\n", info.cases - info.failing, info.cases,
+                 info.failing ? " — LIMITS EXCEEDED" : "");
+      for (const std::string& n : info.notes) fmt::print("  note: {}\n", n);
+      fmt::print("  report: {}/report.html\n", out_dir);
+    }
+    return strict && info.failing > 0 ? kExitLimitExceeded : kExitOk;
   }
 
   const models::Scenario scenario = models::load_scenario(scenario_path);

@@ -32,3 +32,8 @@ foreach(source IN LISTS torsim_test_sources)
   endif()
   torsim_test(${name} ${label})
 endforeach()
+
+# The sweep's mpirun test (tests/test_sweep.cpp) needs the launcher of the MPI it was built with.
+if(TORSIM_HAVE_MPI AND TARGET test_sweep)
+  target_compile_definitions(test_sweep PRIVATE TORSIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
