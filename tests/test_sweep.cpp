@@ -465,9 +465,11 @@ TEST_F(SweepRun, MpirunTwoRanksGivesTheSameFiles) {
 #else
   const fs::path out = *dir_ / "mpi";
   const std::string root = ::geteuid() == 0 ? " --allow-run-as-root" : "";
-  const CommandResult r =
-      shell(std::string(TORSIM_MPIEXEC) + " --oversubscribe" + root + " -np 2 " +
-            testing::torsim_exe() + " sweep " + *sweep_ + " --out " + out.string());
+  // detect_leaks=0: in the asan-ubsan build, LeakSanitizer would report what OpenMPI keeps
+  // allocated after MPI_Finalize (its own, not torsim's); ignored by other builds.
+  const CommandResult r = shell("ASAN_OPTIONS=detect_leaks=0 " + std::string(TORSIM_MPIEXEC) +
+                                " --oversubscribe" + root + " -np 2 " + testing::torsim_exe() +
+                                " sweep " + *sweep_ + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(outputs(out), outputs(*dir_ / "t1"));
 #endif
