@@ -198,7 +198,7 @@ struct TimeDomainCli {
   std::string angle = "actual";
   double hysteretic_hz = 0;
   bool from_rest = false;
-  int max_order = 5;
+  int max_order = 0;  // 0: the default of TimeDomainOptions::max_order
   std::string stald = "auto";
 
   void add(CLI::App* sub) {
@@ -206,7 +206,8 @@ struct TimeDomainCli {
                     "CVODE's BDF stability limit detection: on, off or auto (default: on for "
                     "models with FE shafts)")
         ->check(CLI::IsMember({"on", "off", "auto"}));
-    sub->add_option("--max-order", max_order, "highest BDF order (default 5)")
+    sub->add_option("--max-order", max_order,
+                    "highest BDF order (default: 3 for models with FE shafts, 5 otherwise)")
         ->check(CLI::Range(1, 5));
     sub->add_option("--rtol", rtol, "CVODE relative tolerance (default 5e-6)")
         ->check(CLI::Range(1e-12, 1e-2));
@@ -227,7 +228,7 @@ struct TimeDomainCli {
   engine::TimeDomainOptions options() const {
     engine::TimeDomainOptions o;
     o.relative_tolerance = rtol;
-    o.max_order = max_order;
+    if (max_order > 0) o.max_order = max_order;
     if (stald != "auto") o.stability_limit_detection = stald == "on";
     o.solver = solver == "structured" ? engine::TimeSolver::kStructured
                : solver == "dense"    ? engine::TimeSolver::kDense

@@ -59,48 +59,24 @@ void tree_multiply(const std::vector<int>& parent, const Eigen::VectorXd& d,
   }
 }
 
-/// LDLᵀ on the tree pattern as models::TreeLdl (no fill-in, leaves first), storing the
-/// multipliers l_v = e_v/d_v and 1/d_v so that a solve is multiplications only: the mass matrix
-/// is solved at every right-hand side and the Newton matrix at every Newton iteration, while
-/// each is factorized rarely.
-class TreeFactor {
- public:
-  explicit TreeFactor(const models::TreeStructure& tree)
-      : order_(tree.order()), parent_(static_cast<std::size_t>(tree.size())) {
-    for (int v = 0; v < tree.size(); ++v) parent_[static_cast<std::size_t>(v)] = tree.parent(v);
-    multiplier_.setZero(tree.size());
-    inverse_pivot_.setZero(tree.size());
-  }
-  /// Returns false for a zero pivot (singular matrix).
-  bool factor(const Eigen::VectorXd& diagonal, const Eigen::VectorXd& to_parent) {
-    inverse_pivot_ = diagonal;  // pivots, inverted below
-    for (int v : order_) {
-      const double d = inverse_pivot_[v];
-      if (d == 0.0) return false;
-      const int p = parent_[static_cast<std::size_t>(v)];
-      multiplier_[v] = p >= 0 ? to_parent[v] / d : 0.0;
-      if (p >= 0) inverse_pivot_[p] -= to_parent[v] * multiplier_[v];
-      inverse_pivot_[v] = 1.0 / d;
+/// y ← y − (A x + B z) for two symmetric matrices with the same tree pattern (diagonals a, b,
+/// couplings ae, be to the parent): K q + C q̇ of the right-hand side, and M v − γ K q of the
+/// Newton solve, in one pass over the tree.
+void tree_subtract_two(const std::vector<int>& parent, const Eigen::VectorXd& a,
+                       const Eigen::VectorXd& ae, const Eigen::VectorXd& x,
+                       const Eigen::VectorXd& b, const Eigen::VectorXd& be,
+                       const Eigen::VectorXd& z, Eigen::VectorXd& y) {
+  const Eigen::Index n = a.size();
+  for (Eigen::Index v = 0; v < n; ++v) {
+    double sum = a[v] * x[v] + b[v] * z[v];
+    const int p = parent[static_cast<std::size_t>(v)];
+    if (p >= 0) {
+      sum += ae[v] * x[p] + be[v] * z[p];
+      y[p] -= ae[v] * x[v] + be[v] * z[v];
     }
-    return true;
+    y[v] -= sum;
   }
-  void solve(Eigen::VectorXd& b) const {
-    for (int v : order_) {
-      const int p = parent_[static_cast<std::size_t>(v)];
-      if (p >= 0) b[p] -= multiplier_[v] * b[v];
-    }
-    for (auto it = order_.rbegin(); it != order_.rend(); ++it) {
-      const int v = *it;
-      const int p = parent_[static_cast<std::size_t>(v)];
-      b[v] = b[v] * inverse_pivot_[v] - (p >= 0 ? multiplier_[v] * b[p] : 0.0);
-    }
-  }
-
- private:
-  std::vector<int> order_;
-  std::vector<int> parent_;
-  Eigen::VectorXd multiplier_, inverse_pivot_;
-};
+}
 
 }  // namespace
 
@@ -121,10 +97,11 @@ struct ShaftLineSystem::Impl {
   std::optional<models::TreeStructure> tree;
   std::vector<int> parent;
   Eigen::VectorXd md, me, cd, ce, kd, ke;
+  Eigen::VectorXd negative_md, negative_me;  // −M (tree form), for the Newton solve
   Eigen::MatrixXd m_dense, c_dense, k_dense;
   Eigen::LLT<Eigen::MatrixXd> mass_llt;
   bool lumped = true;  // M diagonal
-  std::unique_ptr<TreeFactor> mass_ldl, newton_ldl;
+  std::optional<models::TreeLdl<double>> mass_ldl, newton_ldl;
   double omega_eq = 0;
   double gamma = 0;
 
@@ -290,9 +267,12 @@ struct ShaftLineSystem::Impl {
       ce = tree->to_parent(damping);
       kd = tree->diagonal(m.stiffness);
       ke = tree->to_parent(m.stiffness);
-      mass_ldl = std::make_unique<TreeFactor>(*tree);
-      newton_ldl = std::make_unique<TreeFactor>(*tree);
-      if (!mass_ldl->factor(md, me)) {
+      negative_md = -md;
+      negative_me = -me;
+      mass_ldl.emplace(*tree);
+      newton_ldl.emplace(*tree);
+      mass_ldl->factor(md, me);
+      if (mass_ldl->replaced_zero_pivot()) {
         throw NumericalError("time domain: the mass matrix is singular");
       }
     } else {
@@ -444,7 +424,11 @@ struct ShaftLineSystem::Impl {
     const double phi = profile.angle(t);
     const double omega = profile.speed(t);
     const bool actual = options.excitation_angle == ExcitationAngle::kActual;
-    out = -profile.acceleration * mu;  // −M u α
+    if (profile.acceleration != 0) {
+      out = -profile.acceleration * mu;  // −M u α
+    } else {
+      out.setZero();
+    }
     if (cylinder != nullptr) {
       const double scale = gas_scale(omega);
       for (const Throw& th : throws) {
@@ -515,10 +499,7 @@ struct ShaftLineSystem::Impl {
     forces(t, q, v, f);
     // f − K q − C q̇
     if (tree) {
-      tree_multiply(parent, kd, ke, q, w);
-      f -= w;
-      tree_multiply(parent, cd, ce, v, w);
-      f -= w;
+      tree_subtract_two(parent, kd, ke, q, cd, ce, v, f);
     } else {
       f.noalias() -= k_dense * q;
       f.noalias() -= c_dense * v;
@@ -579,7 +560,8 @@ struct ShaftLineSystem::Impl {
     gamma = g;
     w = md + g * cd + (g * g) * kd_t;
     r = me + g * ce + (g * g) * ke_t;
-    if (!newton_ldl->factor(w, r)) {
+    newton_ldl->factor(w, r);
+    if (newton_ldl->replaced_zero_pivot()) {
       throw NumericalError(fmt::format(
           "time domain: the Newton matrix M + γC + γ²K is singular at γ = {:.6g} s", g));
     }
@@ -588,9 +570,10 @@ struct ShaftLineSystem::Impl {
   void newton_solve(double* b) {
     // x_q − γ x_v = b_q;  (M + γC + γ²K) x_v = M b_v − γ K b_q;  x_q = b_q + γ x_v.
     unpack(b);
-    tree_multiply(parent, md, me, v, f);
-    tree_multiply(parent, kd_t, ke_t, q, w);
-    f -= gamma * w;
+    // f = M b_v − γ K b_q = −((−M) b_v + K (γ b_q)): w = γ b_q, then one pass.
+    w = gamma * q;
+    f.setZero();
+    tree_subtract_two(parent, kd_t, ke_t, w, negative_md, negative_me, v, f);
     newton_ldl->solve(f);
     for (int i = 0; i < n; ++i) {
       b[2 * i] = q[i] + gamma * f[i];
@@ -619,6 +602,15 @@ void ShaftLineSystem::jacobian(double, const double* y, const integrators::Jacob
 
 bool ShaftLineSystem::jacobian_depends_on_state() const {
   return !impl_->nonlinear.empty();
+}
+
+bool ShaftLineSystem::is_affine() const {
+  // (1) is affine in (q, q̇) when the excitation does not depend on the state (prescribed
+  // angles: no crank-angle feedback, hence no governor either) and every shaft is linear; the
+  // structured solver then solves the exact Newton matrix M + γC + γ²K.
+  const Impl& s = *impl_;
+  return s.tree && s.nonlinear.empty() && s.governor_stiffness == 0 &&
+         s.options.excitation_angle == ExcitationAngle::kPrescribed;
 }
 
 std::pair<int, int> ShaftLineSystem::bandwidths() const {
@@ -859,9 +851,9 @@ integrators::IntegratorOptions integrator_options(const ShaftLineSystem& system,
   integrators::IntegratorOptions o;
   o.relative_tolerance = td.relative_tolerance;
   o.linear_solver = system.solver_kind(td.solver);
-  o.max_order = td.max_order;
   bool fe = false;
   for (const models::ShaftData& sh : system.model().shafts) fe = fe || sh.inertia > 0;
+  o.max_order = td.max_order.value_or(fe ? kFeMaxOrder : 5);
   o.stability_limit_detection = td.stability_limit_detection.value_or(fe);
   o.absolute_tolerance.resize(scale.size());
   // Vector absolute tolerances: rtol × the steady-state amplitude of each state (angles in rad,

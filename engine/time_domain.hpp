@@ -54,6 +54,17 @@ inline constexpr double kRegularisationRatio = 1000.0;
 /// magnitude, of the rigid-body part only; the drift decays in 1/ω_g (about 16 working cycles).
 inline constexpr double kGovernorRatio = 0.01;
 
+/// Highest BDF order for models with FE shafts. BDF orders 3, 4, 5 are A(α)-stable with
+/// α = 86.0°, 73.4°, 51.8° (Hairer & Wanner II, §V.2, Table 2.3): a mode λ = ω(−ζ ± i√(1−ζ²))
+/// with ζ < cos α can be unstable at some h|λ|. The internal modes of an FE shaft are lightly
+/// damped (stiffness-proportional damping: ζ = βω/2, 0.5 %–40 % on shaftline80's 0.2–12 kHz
+/// modes), so orders 4–5 are unstable over most of them at the step sizes accuracy allows,
+/// while BDF3 only for ζ < 7 %, at h|λ| ≈ 0.6–2 (computed from the roots of the BDF
+/// characteristic polynomials, docs/time-domain.md): on shaftline80 the step is stability
+/// limited either way, and order ≤ 3 takes 16 % fewer steps, at a lower cost per step, than
+/// order ≤ 5 with stability limit detection.
+inline constexpr int kFeMaxOrder = 3;
+
 /// Where the engine and generic excitations are evaluated.
 enum class ExcitationAngle {
   kActual,      ///< each throw's instantaneous crank angle φ_j + θ_j and speed (default).
@@ -70,7 +81,8 @@ struct TimeDomainOptions {
   TimeSolver solver = TimeSolver::kAuto;
   ExcitationAngle excitation_angle = ExcitationAngle::kActual;
   double hysteretic_frequency = 0;  ///< ω_eq [rad/s] of (2); 0: lowest elastic natural frequency.
-  int max_order = 5;                ///< BDF order.
+  /// Highest BDF order; nullopt: kFeMaxOrder for models with FE shafts, 5 otherwise.
+  std::optional<int> max_order;
   /// CVODE's BDF stability limit detection; nullopt: on for models with FE shafts, whose lightly
   /// damped high modes make BDF orders 3–5 unstable at the step sizes accuracy allows (it cut the
   /// shaftline80 steps by 30 %), off otherwise (it costs genset6 10 % more steps).
@@ -188,6 +200,7 @@ class ShaftLineSystem : public integrators::OdeSystem {
   std::pair<int, int> bandwidths() const override;
   bool has_newton_solver() const override;
   bool jacobian_depends_on_state() const override;
+  bool is_affine() const override;
   void newton_factor(double t, const double* y, double gamma) override;
   void newton_solve(double* b) override;
 

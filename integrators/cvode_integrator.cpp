@@ -35,6 +35,13 @@ const char* linear_solver_name(LinearSolverKind kind) {
 
 namespace {
 
+/// CVODE's nonlinear convergence coefficient for affine systems with an exact Newton matrix
+/// (IntegratorOptions::exact_newton), and CVODE's defaults of it and of the linear-solver
+/// tolerance factor (CVODE guide, CVodeSetNonlinConvCoef, CVodeSetEpsLin).
+constexpr double kExactNewtonConvCoef = 1.0;
+constexpr double kDefaultConvCoef = 0.1;
+constexpr double kDefaultEpsLin = 0.05;
+
 struct ContextDeleter {
   void operator()(SUNContext c) const { SUNContext_Free(&c); }
 };
@@ -264,6 +271,17 @@ Integrator::Integrator(OdeSystem& system, double t0, std::span<const double> y0,
     // which is then the answer we want.
     const int flag = CVodeSetLinearSolutionScaling(mem, SUNFALSE);
     if (flag != CVLS_ILL_INPUT) check(flag, "CVodeSetLinearSolutionScaling");
+    if (options.exact_newton && system.is_affine()) {
+      // CVODE's test is dcon = ‖δ₀‖·min(1, rate)·tq₂/nlscoef ≤ 1 (cvNlsConvTest, tq₄ =
+      // nlscoef/tq₂), its error test ‖δ‖·tq₂ ≤ 1 (cvDoErrorTest). With nlscoef = 1 the first
+      // iterate passes on every step whose error test can pass; on the others a second
+      // iteration (a rounding-size correction) precedes the failing error test, as before.
+      check(CVodeSetNonlinConvCoef(mem, kExactNewtonConvCoef), "CVodeSetNonlinConvCoef");
+      // CVLS skips the solve of a non-direct linear solver when ‖b‖ ≤ eplifac·tq₄ (cvLsSolve);
+      // keep that threshold where CVODE's defaults put it (0.05 × 0.1/tq₂).
+      check(CVodeSetEpsLin(mem, kDefaultEpsLin * kDefaultConvCoef / kExactNewtonConvCoef),
+            "CVodeSetEpsLin");
+    }
   } else {
     check(CVodeSetJacFn(mem, &CallbackAccess::jacobian), "CVodeSetJacFn");
   }

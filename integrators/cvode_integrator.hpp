@@ -51,6 +51,11 @@ class OdeSystem {
   /// Whether ∂f/∂y depends on y (nonlinear elements): kStructured then refactorizes at every
   /// new Newton iterate, not only when γ changes.
   virtual bool jacobian_depends_on_state() const { return false; }
+  /// Whether f is affine in y, f = A(t)·y + b(t), with newton_solve() solving I − γA exactly
+  /// (kStructured only). Newton's method then converges in one iteration to rounding, and the
+  /// integrator skips CVODE's second iteration, which only confirms it (see
+  /// IntegratorOptions::exact_newton).
+  virtual bool is_affine() const { return false; }
   /// Factorizes I − γ·∂f/∂y at (t, y).
   virtual void newton_factor(double /*t*/, const double* /*y*/, double /*gamma*/) {}
   /// Solves (I − γ·∂f/∂y) x = b in place (after newton_factor()).
@@ -73,6 +78,13 @@ struct IntegratorOptions {
   /// BDF stability limit detection (CVODE guide §2.3): orders 3–5 are unstable for lightly
   /// damped modes with h·ω near the imaginary axis (FE shafts' high modes); it lowers the order.
   bool stability_limit_detection = false;
+  /// With kStructured and an affine system (OdeSystem::is_affine): accept the first Newton
+  /// iterate. For y' = A y + b, the BDF corrector equation y − γ(A y + b) = a is linear and one
+  /// Newton step with the exact matrix I − γA solves it; CVODE's convergence test
+  /// (‖δ_m‖·min(1, rate)/tol ≤ 1, CVODE guide §2.1, eq. (2.10)) would ask for a second iteration
+  /// whose correction is rounding. The local error test of the step is unchanged (it uses the
+  /// norm of the first correction, as CVODE does for a one-iteration convergence).
+  bool exact_newton = true;
 };
 
 /// Counters since construction (or the last reset()).

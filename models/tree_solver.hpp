@@ -56,7 +56,10 @@ class TreeStructure {
 };
 
 /// LDLᵀ (no pivoting, leaves first) of a symmetric (real) or complex-symmetric matrix
-/// with tree pattern, given its diagonal d and couplings e to the parent.
+/// with tree pattern, given its diagonal d and couplings e to the parent. The factor keeps the
+/// reciprocal pivots 1/d_v and the multipliers l_v = e_v/d_v, so that a solve is
+/// multiplications only (the integrator solves its mass and Newton matrices at every step and
+/// factorizes them rarely).
 template <class Scalar>
 class TreeLdl {
  public:
@@ -73,6 +76,7 @@ class TreeLdl {
     pivot_ = diagonal;
     coupling_ = to_parent;
     inverse_.resize(pivot_.size());
+    multiplier_.resize(pivot_.size());
     double size = 0.0;  // max |entry|, via |·|² (no hypot per entry)
     for (int v = 0; v < t.size(); ++v) {
       size = std::max({size, std::norm(diagonal[v]), std::norm(to_parent[v])});
@@ -90,7 +94,8 @@ class TreeLdl {
       if (std::real(d) < 0) ++negative;
       const int p = t.parent(v);
       inverse_[v] = reciprocal(d);
-      if (p >= 0) pivot_[p] -= coupling_[v] * coupling_[v] * inverse_[v];
+      multiplier_[v] = coupling_[v] * inverse_[v];
+      if (p >= 0) pivot_[p] -= coupling_[v] * multiplier_[v];
     }
     return negative;
   }
@@ -101,7 +106,7 @@ class TreeLdl {
     const std::vector<int>& order = t.order();
     for (int v : order) {
       const int p = t.parent(v);
-      if (p >= 0) b[p] -= coupling_[v] * inverse_[v] * b[v];
+      if (p >= 0) b[p] -= multiplier_[v] * b[v];
     }
     for (auto it = order.rbegin(); it != order.rend(); ++it) {
       const int v = *it;
@@ -119,7 +124,8 @@ class TreeLdl {
   const TreeStructure* tree_;
   bool replaced_ = false;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> pivot_;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_;  // 1/pivot: one division per pivot
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_;     // 1/pivot: one division per pivot
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> multiplier_;  // L entry e_v/d_v: solves multiply only
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> coupling_;
 
   /// 1/d without the library's inf/NaN-careful complex division (pivots here are finite and

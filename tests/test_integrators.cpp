@@ -38,6 +38,7 @@ class Oscillator : public OdeSystem {
   }
   std::pair<int, int> bandwidths() const override { return {1, 1}; }
   bool has_newton_solver() const override { return true; }
+  bool is_affine() const override { return affine; }
   void newton_factor(double, const double*, double gamma) override {
     gamma_ = gamma;
     ++factors;
@@ -50,6 +51,7 @@ class Oscillator : public OdeSystem {
   long rhs_calls = 0;
   long throw_at_call = 0;
   long factors = 0;
+  bool affine = false;  // declare the (linear) system affine: one Newton iteration per step
 
  private:
   double w2_;
@@ -95,6 +97,35 @@ TEST_P(EachSolver, HarmonicOscillatorMatchesCosine) {
 INSTANTIATE_TEST_SUITE_P(Solvers, EachSolver,
                          ::testing::Values(LinearSolverKind::kDense, LinearSolverKind::kBand,
                                            LinearSolverKind::kStructured));
+
+TEST(Integrator, AffineSystemTakesOneNewtonIterationPerStepAtTheSameAccuracy) {
+  // The oscillator is linear and its structured solve exact: IntegratorOptions::exact_newton
+  // accepts the first Newton iterate. Closed form cos ωt as in HarmonicOscillatorMatchesCosine;
+  // the run with CVODE's own convergence test is the reference for the counts.
+  const double omega = 2.0;
+  const double t_end = 3.0 * 2.0 * M_PI / omega;
+  const std::vector<double> y0{1.0, 0.0};
+  IntegratorStatistics counts[2];
+  for (const bool affine : {false, true}) {
+    Oscillator system(omega);
+    system.affine = affine;
+    Integrator integrator(system, 0.0, y0, tight(LinearSolverKind::kStructured));
+    integrator.advance_to(t_end);
+    EXPECT_NEAR(integrator.state()[0], std::cos(omega * t_end), kGlobal);
+    EXPECT_NEAR(integrator.state()[1], -omega * std::sin(omega * t_end), omega * kGlobal);
+    counts[affine ? 1 : 0] = integrator.statistics();
+  }
+  const IntegratorStatistics& reference = counts[0];
+  const IntegratorStatistics& affine = counts[1];
+  // One iteration per attempted step: steps + error-test failures (each failed attempt has one
+  // iteration, possibly two) and no convergence failures.
+  EXPECT_LE(affine.nonlinear_iterations, affine.steps + 2 * affine.error_test_failures);
+  EXPECT_EQ(affine.nonlinear_convergence_failures, 0);
+  // CVODE's own test needs more iterations than steps on this problem (it is what the option
+  // saves); if it did not, the comparison below would not test anything.
+  EXPECT_GT(reference.nonlinear_iterations, reference.steps + reference.error_test_failures);
+  EXPECT_LT(affine.rhs_evaluations, reference.rhs_evaluations);
+}
 
 TEST(Integrator, ExceptionFromRhsIsRethrownAfterCVode) {
   Oscillator system(1.0);
