@@ -1,7 +1,9 @@
 #include "engine/analyses.hpp"
 
 #include <cmath>
+#include <complex>
 #include <cstdlib>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -83,23 +85,24 @@ ForcedResult run_forced(const models::Model& model, const std::vector<double>& s
     throw InputError(model.source_file, "/",
                      "an \"engine\" or \"excitations\" to drive the forced response", "neither");
   }
-  const double max_order = model.analyses.max_order;
-  auto loads_at = [&](double speed) {
-    return misfiring ? excitation.harmonic_loads(speed, *misfiring, max_order)
-                     : excitation.harmonic_loads(speed, max_order);
-  };
+  // The loads split by their speed dependence once (LoadTable), evaluated per speed.
+  const excitation::LoadTable table =
+      misfiring ? excitation.load_table(*misfiring, model.analyses.max_order)
+                : excitation.load_table(model.analyses.max_order);
   ForcedOptions options;
   options.speeds = speeds;
   options.keep_phasors = keep_phasors;
-  for (const excitation::OrderLoad& l : loads_at(speeds.front())) options.orders.push_back(l.order);
+  options.orders = table.orders();
   // One working cycle: 720° of the crank for four-stroke engines (half orders), one
   // revolution otherwise; longer when generic orders need it to repeat.
   options.revolutions_per_cycle = common_period(options.orders, 1.0, kMaxWindow);
-  const LoadFunction loads = [&](double speed, Eigen::MatrixXcd& torque) {
-    const std::vector<excitation::OrderLoad> at = loads_at(speed);
-    for (std::size_t k = 0; k < at.size(); ++k) {
-      for (std::size_t d = 0; d < at[k].disc_torque.size(); ++d) {
-        torque(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k)) = at[k].disc_torque[d];
+  const LoadFunction loads = [&table](double speed, Eigen::MatrixXcd& torque) {
+    thread_local std::vector<std::complex<double>> at;  // one per scan thread, reused
+    table.evaluate(speed, at);
+    const std::size_t nd = table.disc_count();
+    for (std::size_t k = 0; k < table.orders().size(); ++k) {
+      for (std::size_t d = 0; d < nd; ++d) {
+        torque(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k)) = at[k * nd + d];
       }
     }
   };

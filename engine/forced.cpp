@@ -160,6 +160,14 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     }
   }
 
+  // The elements of each shaft: a shaft's result is the largest of its elements', so an element
+  // that provably cannot be that largest one (its upper bound from the samples below a value
+  // already found) is not refined (scan loop).
+  std::vector<std::vector<Eigen::Index>> shaft_elements(model.shafts.size());
+  for (Eigen::Index e = 0; e < ne; ++e)
+    shaft_elements[static_cast<std::size_t>(model.elements[static_cast<std::size_t>(e)].shaft)]
+        .push_back(e);
+
   r.shafts.resize(model.shafts.size());
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     ShaftResponse& s = r.shafts[i];
@@ -242,8 +250,12 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     const Eigen::Index n_signals = ne + 2 * nd + ng;
     Eigen::VectorXcd wheel_torque(static_cast<Eigen::Index>(model.discs.size()));
     Eigen::MatrixXcd amplitudes(no, n_signals);
-    Eigen::VectorXd half_range;
-    Eigen::MatrixXd work;
+    Eigen::VectorXd half_range(n_signals);
+    // Sampled signals: station angles, disc speeds, mesh torques ([Re; Im] in `stacked`).
+    Eigen::MatrixXd stacked(2 * no, ns + nd + ng);
+    Eigen::MatrixXd samples;
+    Eigen::MatrixXd element_samples(local_synthesis.samples(), ne);
+    std::vector<std::pair<double, double>> bounds(static_cast<std::size_t>(ne));
     for (Eigen::Index v = first; v < last; ++v) {
       const double speed = options.speeds[static_cast<std::size_t>(v)];
       torque.setZero();
@@ -337,7 +349,79 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         }
       }
 
-      local_synthesis.half_ranges(amplitudes, half_range, work);
+      // Samples of the station angles, disc speeds and mesh torques in one product; the element
+      // torques k·(θ̂_a − θ̂_b) are linear in the angles, so their samples are k·(x_a − x_b) of
+      // the angle samples (synthesis.hpp: sampling is linear).
+      for (Eigen::Index k = 0; k < no; ++k) {
+        for (Eigen::Index st = 0; st < ns; ++st) {
+          stacked(k, st) = theta(st, k).real();
+          stacked(no + k, st) = theta(st, k).imag();
+        }
+        for (Eigen::Index c = 0; c < nd + ng; ++c) {
+          stacked(k, ns + c) = amplitudes(k, ne + nd + c).real();
+          stacked(no + k, ns + c) = amplitudes(k, ne + nd + c).imag();
+        }
+      }
+      local_synthesis.sample(stacked, samples);
+      for (Eigen::Index e = 0; e < ne; ++e) {
+        const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+        if (el.b == models::kGround) {
+          element_samples.col(e) = el.k * samples.col(el.a);
+        } else {
+          element_samples.col(e) = el.k * (samples.col(el.a) - samples.col(el.b));
+        }
+      }
+      for (Eigen::Index d = 0; d < nd; ++d) {
+        half_range[ne + d] = local_synthesis.half_range(samples.col(d), amplitudes.col(ne + d));
+        half_range[ne + nd + d] =
+            local_synthesis.half_range(samples.col(ns + d), amplitudes.col(ne + nd + d));
+      }
+      for (Eigen::Index gi = 0; gi < ng; ++gi) {
+        half_range[ne + 2 * nd + gi] =
+            local_synthesis.half_range(samples.col(ns + nd + gi), amplitudes.col(ne + 2 * nd + gi));
+      }
+      // Per shaft, only the elements that can hold its largest half-range or stress are refined:
+      // element e's half-range lies in [lower_e, upper_e] from its samples, so it is skipped when
+      // upper_e (and upper_e/W_p) is below a refined element's value; it then keeps lower_e,
+      // which the maxima below never pick (it is below a refined value).
+      for (const std::vector<Eigen::Index>& elements : shaft_elements) {
+        if (elements.size() == 1) {
+          const Eigen::Index e = elements.front();
+          half_range[e] = local_synthesis.half_range(element_samples.col(e), amplitudes.col(e));
+          continue;
+        }
+        Eigen::Index by_torque = -1, by_stress = -1;
+        for (Eigen::Index e : elements) {
+          const auto ue = static_cast<std::size_t>(e);
+          bounds[ue] = local_synthesis.half_range_bounds(element_samples.col(e), amplitudes.col(e));
+          if (by_torque < 0 || bounds[ue].first > bounds[static_cast<std::size_t>(by_torque)].first)
+            by_torque = e;
+          if (by_stress < 0 || bounds[ue].first * inverse_modulus[ue] >
+                                   bounds[static_cast<std::size_t>(by_stress)].first *
+                                       inverse_modulus[static_cast<std::size_t>(by_stress)])
+            by_stress = e;
+        }
+        double top = 0.0, top_stress = 0.0;
+        auto refine = [&](Eigen::Index e) {
+          half_range[e] = local_synthesis.half_range(element_samples.col(e), amplitudes.col(e));
+          top = std::max(top, half_range[e]);
+          top_stress =
+              std::max(top_stress, half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+        };
+        refine(by_torque);
+        if (by_stress != by_torque) refine(by_stress);
+        for (Eigen::Index e : elements) {
+          if (e == by_torque || e == by_stress) continue;
+          const auto ue = static_cast<std::size_t>(e);
+          const double upper = bounds[ue].second;
+          if (upper >= top ||
+              (inverse_modulus[ue] > 0 && upper * inverse_modulus[ue] >= top_stress)) {
+            refine(e);
+          } else {
+            half_range[e] = bounds[ue].first;
+          }
+        }
+      }
       for (Eigen::Index gi = 0; gi < ng; ++gi)
         r.gears[static_cast<std::size_t>(gi)].vibratory_torque[v] = half_range[ne + 2 * nd + gi];
 

@@ -195,8 +195,7 @@ double Synthesis::cell_extreme(const Eigen::Ref<const Eigen::VectorXcd>& x, Eige
 std::pair<double, double> Synthesis::refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
                                             const Eigen::Ref<const Eigen::VectorXcd>& x) const {
   const auto n = static_cast<Eigen::Index>(theta_.size());
-  double margin = 0.0;
-  for (Eigen::Index k = 0; k < x.size(); ++k) margin += curvature_[k] * std::sqrt(std::norm(x[k]));
+  const double margin = this->margin(x);
   // Only a sample within `margin` of the sampled extreme can have the true extreme in its
   // cell; cells are searched best sample first until no remaining one can beat the result.
   auto best = [&](double sign) {
@@ -218,6 +217,24 @@ std::pair<double, double> Synthesis::refine(const Eigen::Ref<const Eigen::Vector
   const double hi = best(1.0);
   const double lo = best(-1.0);
   return {lo, hi};
+}
+
+double Synthesis::margin(const Eigen::Ref<const Eigen::VectorXcd>& x) const {
+  double m = 0.0;
+  for (Eigen::Index k = 0; k < x.size(); ++k) m += curvature_[k] * std::sqrt(std::norm(x[k]));
+  return m;
+}
+
+void Synthesis::sample(const Eigen::MatrixXd& stacked, Eigen::MatrixXd& samples) const {
+  TORSIM_ASSERT(stacked.rows() == basis_.cols());
+  samples.noalias() = basis_ * stacked;
+}
+
+std::pair<double, double> Synthesis::half_range_bounds(
+    const Eigen::Ref<const Eigen::VectorXd>& samples,
+    const Eigen::Ref<const Eigen::VectorXcd>& x) const {
+  const double sampled = 0.5 * (samples.maxCoeff() - samples.minCoeff());
+  return {sampled, sampled + margin(x)};
 }
 
 std::pair<double, double> Synthesis::extremes(const Eigen::VectorXcd& x) const {

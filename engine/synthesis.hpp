@@ -53,6 +53,22 @@ class Synthesis {
   void half_ranges(const Eigen::MatrixXcd& amplitudes, Eigen::VectorXd& half_range,
                    Eigen::MatrixXd& work) const;
 
+  /// Samples of many signals: column s of `stacked` (2·orders × signals) holds [Re X̂; Im X̂]
+  /// of signal s; writes samples(j, s) = x_s(θ_j) (samples × signals) in one matrix product.
+  /// The samples are linear in X̂: samples of a linear combination of signals are that
+  /// combination of their samples.
+  void sample(const Eigen::MatrixXd& stacked, Eigen::MatrixXd& samples) const;
+  /// What the samples alone prove about a signal's half-range: it lies in
+  /// [sampled half-range, sampled half-range + margin] (file doc, margin = Σ q²|X̂_q|(h/2)²/2).
+  std::pair<double, double> half_range_bounds(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                                              const Eigen::Ref<const Eigen::VectorXcd>& x) const;
+  /// One signal's half-range from its samples (sample()) and amplitudes.
+  double half_range(const Eigen::Ref<const Eigen::VectorXd>& samples,
+                    const Eigen::Ref<const Eigen::VectorXcd>& x) const {
+    const auto [lo, hi] = refine(samples, x);
+    return 0.5 * (hi - lo);
+  }
+
   /// One signal's synthesis at θ. Not thread-safe (scratch buffers): one Synthesis per thread.
   double value(const Eigen::VectorXcd& amplitudes, double theta) const;
   /// Extremes of one signal: {min, max}.
@@ -67,6 +83,8 @@ class Synthesis {
   void phasors(double theta) const;
   std::pair<double, double> refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
                                    const Eigen::Ref<const Eigen::VectorXcd>& amplitudes) const;
+  /// Σ_q q²(h/2)²/2·|X̂_q|: the most a sample can miss the extreme in its cell by.
+  double margin(const Eigen::Ref<const Eigen::VectorXcd>& amplitudes) const;
 
   std::vector<double> orders_;
   double cycle_;

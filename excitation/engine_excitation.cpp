@@ -14,24 +14,6 @@ double sign(double x) {
   return x < 0 ? -1.0 : 1.0;
 }
 
-/// Adds T̂ at (reference order, disc) to the loads, merging equal orders.
-void add_load(std::vector<OrderLoad>& loads, std::size_t disc_count, double order, int disc,
-              std::complex<double> torque) {
-  auto it = std::find_if(loads.begin(), loads.end(), [&](const OrderLoad& l) {
-    return std::abs(l.order - order) <= kOrderMergeTolerance * std::max(1.0, order);
-  });
-  if (it == loads.end()) {
-    loads.push_back(OrderLoad{order, std::vector<std::complex<double>>(disc_count)});
-    it = loads.end() - 1;
-  }
-  it->disc_torque[static_cast<std::size_t>(disc)] += torque;
-}
-
-void sort_loads(std::vector<OrderLoad>& loads) {
-  std::sort(loads.begin(), loads.end(),
-            [](const OrderLoad& a, const OrderLoad& b) { return a.order < b.order; });
-}
-
 const models::EngineSpec& require_engine(const models::Model& model) {
   if (!model.engine) {
     throw InputError(model.source_file, "/engine", "an engine section", "none",
@@ -41,6 +23,63 @@ const models::EngineSpec& require_engine(const models::Model& model) {
 }
 
 }  // namespace
+
+void LoadTable::add(double order, int disc, std::complex<double> gas, std::complex<double> square,
+                    std::complex<double> constant) {
+  auto it = std::find_if(orders_.begin(), orders_.end(), [&](double q) {
+    return std::abs(q - order) <= kOrderMergeTolerance * std::max(1.0, order);
+  });
+  std::size_t k = static_cast<std::size_t>(it - orders_.begin());
+  if (it == orders_.end()) {
+    orders_.push_back(order);
+    terms_.emplace_back(3 * discs_);
+  }
+  std::vector<std::complex<double>>& t = terms_[k];
+  const auto d = static_cast<std::size_t>(disc);
+  t[d] += gas;
+  t[discs_ + d] += square;
+  t[2 * discs_ + d] += constant;
+}
+
+void LoadTable::sort() {
+  std::vector<std::size_t> index(orders_.size());
+  for (std::size_t i = 0; i < index.size(); ++i) index[i] = i;
+  std::sort(index.begin(), index.end(),
+            [&](std::size_t a, std::size_t b) { return orders_[a] < orders_[b]; });
+  std::vector<double> orders;
+  std::vector<std::vector<std::complex<double>>> terms;
+  for (std::size_t i : index) {
+    orders.push_back(orders_[i]);
+    terms.push_back(std::move(terms_[i]));
+  }
+  orders_ = std::move(orders);
+  terms_ = std::move(terms);
+}
+
+void LoadTable::evaluate(double speed, std::vector<std::complex<double>>& out) const {
+  const double s = cylinder_ ? cylinder_->gas_scale(speed) : 1.0;
+  const double w2 = speed * speed;
+  out.resize(orders_.size() * discs_);
+  for (std::size_t k = 0; k < orders_.size(); ++k) {
+    const std::complex<double>* t = terms_[k].data();
+    std::complex<double>* o = out.data() + k * discs_;
+    for (std::size_t d = 0; d < discs_; ++d)
+      o[d] = s * t[d] + w2 * t[discs_ + d] + t[2 * discs_ + d];
+  }
+}
+
+std::vector<OrderLoad> LoadTable::loads(double speed) const {
+  std::vector<std::complex<double>> all;
+  evaluate(speed, all);
+  std::vector<OrderLoad> out;
+  for (std::size_t k = 0; k < orders_.size(); ++k) {
+    out.push_back(
+        OrderLoad{orders_[k], std::vector<std::complex<double>>(
+                                  all.begin() + static_cast<std::ptrdiff_t>(k * discs_),
+                                  all.begin() + static_cast<std::ptrdiff_t>((k + 1) * discs_))});
+  }
+  return out;
+}
 
 EngineExcitation::EngineExcitation(const models::Model& model)
     : file_(model.source_file),
@@ -139,24 +178,33 @@ std::vector<OrderLoad> EngineExcitation::harmonic_loads(double reference_speed,
 std::vector<OrderLoad> EngineExcitation::harmonic_loads(double reference_speed,
                                                         std::span<const int> misfiring,
                                                         double max_order) const {
+  return load_table(misfiring, max_order).loads(reference_speed);
+}
+
+LoadTable EngineExcitation::load_table(std::span<const int> misfiring, double max_order) const {
   check_misfire(misfiring);
   const std::vector<double> q = orders(max_order);
-  const double s = cylinder_.gas_scale(reference_speed);
-  std::vector<OrderLoad> loads;
+  LoadTable table;
+  table.discs_ = disc_count_;
+  // A trace's gas torque scales with s(Ω); tangential harmonics do not (Cylinder::gas_amplitude).
+  const bool scaled = cylinder_.has_trace();
+  if (scaled) table.cylinder_ = &cylinder_;
   for (std::size_t j = 0; j < throw_discs_.size(); ++j) {
     const bool misfire = contains(misfiring, static_cast<int>(j) + 1);
     const double factor = speed_factors_[j];
-    const double omega = std::abs(factor) * reference_speed;
     for (double order : q) {
-      const std::complex<double> t =
-          cylinder_.gas_amplitude(order, s, misfire) + cylinder_.inertia_amplitude(order, omega);
-      // standards §4.6: cylinder j's order-q torque is T̂_q e^{−i q δ_j}
-      add_load(loads, disc_count_, order * std::abs(factor), throw_discs_[j],
-               sign(factor) * t * std::polar(1.0, -order * firing_angles_[j]));
+      // standards §4.6: cylinder j's order-q torque is T̂_q e^{−i q δ_j}; its crank turns at
+      // ω = |s_j|·Ω, so the inertia torque ω²·T̂_i,q = Ω²·(s_j²·T̂_i,q).
+      const std::complex<double> phase = sign(factor) * std::polar(1.0, -order * firing_angles_[j]);
+      const std::complex<double> gas = cylinder_.gas_amplitude(order, 1.0, misfire) * phase;
+      const std::complex<double> inertia =
+          cylinder_.inertia_amplitude(order, std::abs(factor)) * phase;
+      table.add(order * std::abs(factor), throw_discs_[j], scaled ? gas : 0.0, inertia,
+                scaled ? 0.0 : gas);
     }
   }
-  sort_loads(loads);
-  return loads;
+  table.sort();
+  return table;
 }
 
 void EngineExcitation::evaluate_cylinders(double crank_angle, double crank_speed,
@@ -229,18 +277,35 @@ std::vector<OrderLoad> LineExcitation::harmonic_loads(double reference_speed,
 std::vector<OrderLoad> LineExcitation::harmonic_loads(double reference_speed,
                                                       std::span<const int> misfiring,
                                                       double max_order) const {
-  std::vector<OrderLoad> loads;
+  return load_table(misfiring, max_order).loads(reference_speed);
+}
+
+LoadTable LineExcitation::load_table(double max_order) const {
+  return load_table(
+      engine_ ? std::span<const int>(engine_->scenario_misfire()) : std::span<const int>(),
+      max_order);
+}
+
+LoadTable LineExcitation::load_table(std::span<const int> misfiring, double max_order) const {
+  LoadTable table;
   if (engine_) {
-    loads = engine_->harmonic_loads(reference_speed, misfiring, max_order);
+    table = engine_->load_table(misfiring, max_order);
   } else if (!misfiring.empty()) {
     throw InputError(file_, "/engine/misfire", "no misfiring cylinders (the model has no engine)",
                      fmt::format("{} cylinders", misfiring.size()));
   }
+  table.discs_ = disc_count_;
   for (const GenericExcitation& g : generic_) {
-    add_load(loads, disc_count_, g.reference_order, g.disc, g.complex_amplitude(reference_speed));
+    // T̂ = A_n e^{i·sign(s_d)·phase} (file doc), A_n = A·(Ω/Ω_ref)² for speed_squared.
+    const std::complex<double> a = g.complex_amplitude(g.reference_speed);
+    if (g.speed_squared) {
+      table.add(g.reference_order, g.disc, 0.0, a / (g.reference_speed * g.reference_speed), 0.0);
+    } else {
+      table.add(g.reference_order, g.disc, 0.0, 0.0, a);
+    }
   }
-  sort_loads(loads);
-  return loads;
+  table.sort();
+  return table;
 }
 
 void LineExcitation::evaluate(double reference_angle, double reference_speed,

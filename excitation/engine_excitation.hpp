@@ -67,6 +67,43 @@ struct OrderLoad {
   std::vector<std::complex<double>> disc_torque;
 };
 
+/// The harmonic loads of a line over speed, split by how they depend on the reference speed Ω
+/// so that a scan evaluates them with two complex multiplications per order and disc:
+///
+///   T̂_{q,d}(Ω) = s(Ω)·gas_{q,d} + Ω²·square_{q,d} + constant_{q,d}
+///
+/// s(Ω) the peak-pressure scale of a gas-pressure trace (Cylinder::gas_scale; tangential
+/// harmonics are constant), square the inertia torques (∝ ω² = s_j²Ω², standards §4.1) and the
+/// "speed_squared" generic excitations (A/Ω_ref²), constant the rest. The firing phases
+/// e^{−iqδ_j} and the merging of equal orders are done once, when the table is built.
+/// harmonic_loads() is this table evaluated, so both give identical numbers.
+class LoadTable {
+ public:
+  /// Reference orders q, merged, ascending.
+  const std::vector<double>& orders() const { return orders_; }
+  std::size_t disc_count() const { return discs_; }
+  /// T̂ [N·m] of order k on disc d at reference speed Ω [rad/s] into out[k·disc_count() + d]
+  /// (out resized to orders × discs). Allocates only when out is too small.
+  void evaluate(double speed, std::vector<std::complex<double>>& out) const;
+  /// The same as OrderLoad per order.
+  std::vector<OrderLoad> loads(double speed) const;
+
+ private:
+  friend class EngineExcitation;
+  friend class LineExcitation;
+  /// Adds a term to (order, disc), merging orders within kOrderMergeTolerance.
+  void add(double order, int disc, std::complex<double> gas, std::complex<double> square,
+           std::complex<double> constant);
+  /// Sorts the orders ascending (after all add()).
+  void sort();
+
+  const Cylinder* cylinder_ = nullptr;  ///< gas scale (trace); owned by the excitation
+  std::size_t discs_ = 0;
+  std::vector<double> orders_;
+  /// Per order: gas, square and constant terms per disc (3·discs values).
+  std::vector<std::vector<std::complex<double>>> terms_;
+};
+
 /// The reciprocating engine: z equal cylinders on the throw discs.
 class EngineExcitation {
  public:
@@ -109,6 +146,9 @@ class EngineExcitation {
                                         double max_order = kDefaultMaxOrder) const;
   std::vector<OrderLoad> harmonic_loads(double reference_speed, std::span<const int> misfiring,
                                         double max_order = kDefaultMaxOrder) const;
+  /// The loads of harmonic_loads() for every speed (LoadTable); valid while this object lives.
+  /// \throws InputError as harmonic_loads().
+  LoadTable load_table(std::span<const int> misfiring, double max_order = kDefaultMaxOrder) const;
 
   /// Instantaneous torque of each cylinder [N·m], in the crankshaft's sense of rotation, at
   /// crank angle φ [rad] of cylinder 1 (from its firing TDC) and crank speed ω [rad/s].
@@ -177,6 +217,10 @@ class LineExcitation {
                                         double max_order = kDefaultMaxOrder) const;
   std::vector<OrderLoad> harmonic_loads(double reference_speed, std::span<const int> misfiring,
                                         double max_order = kDefaultMaxOrder) const;
+  /// The loads of harmonic_loads() for every speed (LoadTable); valid while this object lives.
+  /// With the scenario's misfires / the given misfiring cylinders.
+  LoadTable load_table(double max_order = kDefaultMaxOrder) const;
+  LoadTable load_table(std::span<const int> misfiring, double max_order = kDefaultMaxOrder) const;
 
   /// Total instantaneous torque on every disc [N·m] at reference angle φ_ref [rad] and speed
   /// Ω [rad/s] (engine with the scenario's misfires + generic excitations). Does not allocate.

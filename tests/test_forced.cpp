@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include <gtest/gtest.h>
+#include <Eigen/LU>
 
 #include "engine/forced.hpp"
 #include "engine/modes.hpp"
@@ -234,6 +235,80 @@ TEST(Forced, MeshTorqueFromEitherWheelAgrees) {
   const ForcedResult m = compute_forced(massless, options({200.0, 450.0}, {1.0}), loads);
   for (Eigen::Index v = 0; v < 2; ++v)
     EXPECT_NEAR(m.gears[0].vibratory_torque[v] / m.shafts[0].vibratory_torque[v], 1.0, kExact);
+}
+
+TEST(Forced, FeShaftLargestElementAgainstEveryElementSynthesised) {
+  // The scan refines only the elements of a shaft that can hold its largest half-range or
+  // stress (bounds from the samples); here every element is solved independently (dense
+  // complex LU of K + iH + iωC − ω²M on the reduced coordinates, θ_s = f_s·q_dof) and
+  // synthesised one by one (Synthesis::extremes, tested against brute force below). The bench
+  // shaft line has a 70-element FE line shaft with geometry; throws loaded with 24 half
+  // orders of scattered phases; speeds near and between resonances. Both sides are exact
+  // to the synthesis bound 1.1e-10·Σ|X̂| plus rounding: 1e-9 relative.
+  const Model m = testing::model_from_json(
+      testing::read_file(testing::source_dir() + "/../shared/bench/shaftline80.json"));
+  std::vector<double> orders;
+  for (int k = 1; k <= 24; ++k) orders.push_back(0.5 * k);
+  std::vector<Load> loads;
+  for (int c = 0; c < 6; ++c) {
+    for (int k = 0; k < 24; ++k) {
+      loads.push_back({m.throw_discs[static_cast<std::size_t>(c)], k,
+                       std::polar(2000.0 / (1.0 + k), 0.9 * c * (k + 1) + 0.3 * k * k)});
+    }
+  }
+  const std::vector<double> speeds = {60.0, 97.3, 131.0, 157.08};
+  const ForcedResult r = compute_forced(m, options(speeds, orders, 2.0), fixed_loads(loads));
+  const Synthesis synthesis(orders, 2.0);
+  const Complex i(0.0, 1.0);
+  const Eigen::MatrixXcd k = Eigen::MatrixXd(m.stiffness).cast<Complex>();
+  const Eigen::MatrixXcd h = Eigen::MatrixXd(m.hysteretic).cast<Complex>();
+  const Eigen::MatrixXcd c = Eigen::MatrixXd(m.damping).cast<Complex>();
+  const Eigen::MatrixXcd mass = Eigen::MatrixXd(m.mass).cast<Complex>();
+  for (std::size_t v = 0; v < speeds.size(); ++v) {
+    const auto ne = static_cast<Eigen::Index>(m.elements.size());
+    Eigen::MatrixXcd torque(24, ne);
+    for (Eigen::Index q = 0; q < 24; ++q) {
+      const double w = orders[static_cast<std::size_t>(q)] * speeds[v];
+      Eigen::VectorXcd f = Eigen::VectorXcd::Zero(m.dof_count);
+      for (const Load& l : loads) {
+        if (l.order_index != q) continue;
+        const models::Station& st = m.stations[static_cast<std::size_t>(l.station)];
+        f[st.dof] += st.dof_factor * l.amplitude;
+      }
+      const Eigen::VectorXcd dofs =
+          (k + i * h + (i * w) * c - (w * w) * mass).partialPivLu().solve(f);
+      auto angle = [&](int s) {
+        const models::Station& st = m.stations[static_cast<std::size_t>(s)];
+        return st.dof_factor * dofs[st.dof];
+      };
+      for (Eigen::Index e = 0; e < ne; ++e) {
+        const models::Element& el = m.elements[static_cast<std::size_t>(e)];
+        torque(q, e) =
+            el.k * (angle(el.a) - (el.b == models::kGround ? Complex(0.0) : angle(el.b)));
+      }
+    }
+    for (std::size_t s = 0; s < m.shafts.size(); ++s) {
+      double largest = 0.0, stress = 0.0, bound = 0.0;
+      for (Eigen::Index e = 0; e < ne; ++e) {
+        const models::Element& el = m.elements[static_cast<std::size_t>(e)];
+        if (el.shaft != static_cast<int>(s)) continue;
+        const Eigen::VectorXcd x = torque.col(e);
+        const auto [lo, hi] = synthesis.extremes(x);
+        largest = std::max(largest, 0.5 * (hi - lo));
+        bound = std::max(bound, x.cwiseAbs().sum());
+        if (m.shafts[s].has_geometry()) {
+          const auto& sec = m.shafts[s].sections[static_cast<std::size_t>(el.section)];
+          stress = std::max(stress, 0.5 * (hi - lo) / section_modulus(sec));
+        }
+      }
+      EXPECT_NEAR(r.shafts[s].vibratory_torque[static_cast<Eigen::Index>(v)], largest, 1e-9 * bound)
+          << m.shafts[s].id << " at " << speeds[v] << " rad/s";
+      if (m.shafts[s].has_geometry()) {
+        EXPECT_NEAR(r.shafts[s].stress[static_cast<Eigen::Index>(v)] / stress, 1.0, 1e-9)
+            << m.shafts[s].id << " at " << speeds[v] << " rad/s";
+      }
+    }
+  }
 }
 
 TEST(Synthesis, HalfRangeAgainstBruteForceSampling) {
