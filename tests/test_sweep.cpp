@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -414,6 +416,25 @@ TEST_F(SweepRun, ResumeComputesOnlyTheMissingCases) {
   EXPECT_EQ(outputs(out), outputs(*dir_ / "t1"));
 }
 
+TEST_F(SweepRun, SignalKeepsFinishedCasesAndMarksTheSummaryIncomplete) {
+  // SIGTERM recorded before any case is handed out (engine/interrupt.hpp): nothing computed,
+  // sweep.json says incomplete, the next run computes everything.
+  const fs::path out = *dir_ / "signal";
+  SweepOptions o;
+  o.out_dir = out.string();
+  o.threads = 2;
+  set_interrupt_signal_for_testing(SIGTERM);
+  EXPECT_THROW(run_sweep(load_sweep(*sweep_), o), Interrupted);
+  set_interrupt_signal_for_testing(0);
+  const json summary = json::parse(slurp(out / "sweep.json"));
+  EXPECT_FALSE(summary["complete"]);
+  EXPECT_EQ(summary["finished_cases"], 0);
+  EXPECT_EQ(summary["stopped"], fmt::format("interrupted by signal {}", SIGTERM));
+  const SweepRunInfo info = run_sweep(load_sweep(*sweep_), o);
+  EXPECT_EQ(info.computed, 14u);
+  EXPECT_EQ(outputs(out), outputs(*dir_ / "t1"));
+}
+
 TEST_F(SweepRun, CheckpointOfAnotherSweepIsRefused) {
   const fs::path out = *dir_ / "other";
   fs::create_directories(out);
@@ -471,6 +492,33 @@ TEST_F(SweepRun, MpirunTwoRanksGivesTheSameFiles) {
                                 " --oversubscribe" + root + " -np 2 " + testing::torsim_exe() +
                                 " sweep " + *sweep_ + " --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(outputs(out), outputs(*dir_ / "t1"));
+#endif
+}
+
+TEST_F(SweepRun, MpirunResumesAThreadedCheckpoint) {
+#ifndef TORSIM_MPIEXEC
+  GTEST_SKIP() << "torsim built without the MPI backend (TORSIM_MPI)";
+#else
+  // 3 cases on one thread, then the rest on 2 MPI ranks: only the 11 missing ones are computed.
+  const fs::path out = *dir_ / "mpi_resume";
+  SweepOptions o;
+  o.out_dir = out.string();
+  o.threads = 1;
+  o.stop_after = 3;
+  EXPECT_THROW(run_sweep(load_sweep(*sweep_), o), Interrupted);
+  const std::string root = ::geteuid() == 0 ? " --allow-run-as-root" : "";
+  const std::string json_file = (*dir_ / "mpi_resume.json").string();
+  const int status =
+      std::system(("ASAN_OPTIONS=detect_leaks=0 " + std::string(TORSIM_MPIEXEC) +
+                   " --oversubscribe" + root + " -np 2 " + testing::torsim_exe() + " sweep " +
+                   *sweep_ + " --out " + out.string() + " --json >" + json_file + " 2>/dev/null")
+                      .c_str());
+  ASSERT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 0);
+  const json j = json::parse(slurp(json_file));
+  EXPECT_EQ(j["resumed_cases"], 3);
+  EXPECT_EQ(j["computed_cases"], 11);
+  EXPECT_EQ(j["mpi_ranks"], 2);
   EXPECT_EQ(outputs(out), outputs(*dir_ / "t1"));
 #endif
 }
