@@ -6,12 +6,15 @@
 /// stiffness (factors 0.8 … 1.2) is written to a temporary directory and run as whole processes:
 /// `torsim sweep --threads 1` and `--threads 2`, and (when built with MPI) `mpirun -np 1` and
 /// `-np 2`, each `repetitions` times into a fresh output directory (no resume). Reported: median
-/// wall time, cases per second and the scaling efficiency (cases/s on 2) / (2 · cases/s on 1).
-/// The outputs of every configuration are compared byte for byte with --threads 1.
-/// Medians, because the machine is shared and noisy.
+/// wall time, CPU time per case (user + system, ranks included), cases per second and the scaling
+/// efficiency (cases/s on 2) / (2 · cases/s on 1). The outputs of every configuration are compared
+/// byte for byte with --threads 1. Medians, because the machine is shared and noisy.
 
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -27,7 +30,6 @@
 #include "bench/bench_support.hpp"
 
 using torsim::bench::median;
-using torsim::bench::spawn_once;
 
 namespace fs = std::filesystem;
 
@@ -70,6 +72,36 @@ fs::path write_sweep(const fs::path& dir, const std::string& scenario, int cases
   return p;
 }
 
+/// Wall time and CPU time (user + system of the process and the children it waited for,
+/// e.g. mpirun's ranks) [s] of one run; exits the benchmark when the program fails.
+std::pair<double, double> spawn_timed(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", 01 /* O_WRONLY */, 0);
+  const auto start = torsim::bench::Clock::now();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) {
+    std::fprintf(stderr, "benchmark: cannot start %s\n", argv[0]);
+    std::exit(1);
+  }
+  int status = 0;
+  rusage usage{};
+  wait4(pid, &status, 0, &usage);
+  const double wall = std::chrono::duration<double>(torsim::bench::Clock::now() - start).count();
+  posix_spawn_file_actions_destroy(&actions);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "benchmark: %s failed\n", argv[0]);
+    std::exit(1);
+  }
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return {wall, seconds(usage.ru_utime) + seconds(usage.ru_stime)};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -84,8 +116,8 @@ int main(int argc, char** argv) {
   fs::create_directories(tmp);
 
   fmt::print("torsim sweep benchmark: medians of {} runs (2 shared cores, noisy)\n\n", repetitions);
-  fmt::print("{:<12} {:>6} {:<16} {:>10} {:>10} {:>11} {:>10}\n", "scenario", "cases",
-             "configuration", "median s", "min s", "cases/s", "same files");
+  fmt::print("{:<12} {:>6} {:<16} {:>10} {:>10} {:>11} {:>14} {:>10}\n", "scenario", "cases",
+             "configuration", "median s", "min s", "cases/s", "CPU ms/case", "same files");
   for (const auto& [name, cases] : case_counts) {
     const fs::path sweep = write_sweep(tmp, bench + name + ".json", cases);
     struct Config {
@@ -106,27 +138,34 @@ int main(int argc, char** argv) {
       configs.push_back({fmt::format("mpirun -np {}", np), p, {}, np});
     }
 #endif
-    std::map<int, double> rate_by_workers_threads, rate_by_workers_mpi;
-    std::map<std::string, std::string> reference;
-    for (const Config& c : configs) {
-      std::vector<double> t;
-      const fs::path out = tmp / (name + "_" + std::to_string(&c - configs.data()));
-      for (int r = 0; r < repetitions; ++r) {
+    // Round robin over the configurations, so that a change of the machine's load affects
+    // all of them alike.
+    std::vector<std::vector<double>> wall(configs.size()), cpu(configs.size());
+    for (int r = 0; r < repetitions; ++r) {
+      for (std::size_t k = 0; k < configs.size(); ++k) {
+        const fs::path out = tmp / (name + "_" + std::to_string(k));
         fs::remove_all(out);
-        std::vector<std::string> args = c.prefix;
+        std::vector<std::string> args = configs[k].prefix;
         for (const std::string& a : {exe, std::string("sweep"), sweep.string(),
                                      std::string("--out"), out.string(), std::string("--no-plots")})
           args.push_back(a);
-        for (const std::string& a : c.suffix) args.push_back(a);
-        t.push_back(spawn_once(args));
+        for (const std::string& a : configs[k].suffix) args.push_back(a);
+        const auto [w, c] = spawn_timed(args);
+        wall[k].push_back(w);
+        cpu[k].push_back(c);
       }
-      const auto files = outputs(out);
-      if (reference.empty()) reference = files;
-      const double m = median(t);
+    }
+    std::map<int, double> rate_by_workers_threads, rate_by_workers_mpi;
+    const auto reference = outputs(tmp / (name + "_0"));
+    for (std::size_t k = 0; k < configs.size(); ++k) {
+      const Config& c = configs[k];
+      const double m = median(wall[k]);
       const double rate = cases / m;
       (c.prefix.empty() ? rate_by_workers_threads : rate_by_workers_mpi)[c.workers] = rate;
-      fmt::print("{:<12} {:>6} {:<16} {:>10.3f} {:>10.3f} {:>11.2f} {:>10}\n", name, cases, c.label,
-                 m, *std::min_element(t.begin(), t.end()), rate, files == reference ? "yes" : "NO");
+      fmt::print("{:<12} {:>6} {:<16} {:>10.3f} {:>10.3f} {:>11.2f} {:>14.1f} {:>10}\n", name,
+                 cases, c.label, m, *std::min_element(wall[k].begin(), wall[k].end()), rate,
+                 1e3 * median(cpu[k]) / cases,
+                 outputs(tmp / (name + "_" + std::to_string(k))) == reference ? "yes" : "NO");
     }
     fmt::print("{:<12} scaling efficiency 2 threads: {:.2f}", name,
                rate_by_workers_threads[2] / (2 * rate_by_workers_threads[1]));
