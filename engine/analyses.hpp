@@ -35,10 +35,11 @@ double rated_speed(const models::Model& model, const char* command);
 
 /// Forced response to the model's whole excitation (engine with its misfires, generic
 /// excitations) over the given speeds; `misfiring` overrides engine.misfire when given.
-/// `keep_phasors` keeps the complex shaft-torque harmonics (ForcedOptions::keep_phasors).
+/// `keep_phasors` keeps the complex shaft-torque harmonics (ForcedOptions::keep_phasors);
+/// `threads` as ForcedOptions::threads (0: all cores; the sweep runs each case on 1).
 ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
                         const std::optional<std::vector<int>>& misfiring = std::nullopt,
-                        bool keep_phasors = false);
+                        bool keep_phasors = false, int threads = 0);
 
 /// Campbell over the operating range, from the eigen modes.
 CampbellResult run_campbell(const models::Model& model);

@@ -17,7 +17,6 @@
 #include "engine/assessment.hpp"
 #include "engine/interrupt.hpp"
 #include "engine/run_job.hpp"
-#include "engine/synthesis.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/errors.hpp"
 
@@ -27,9 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Longest synthesis window for orders that are not commensurate [revolutions]; the value of
-/// engine/analyses.cpp (run_forced), whose scan this repeats on one thread.
-constexpr double kMaxWindow = 64.0;
 /// First line of a checkpoint file.
 constexpr const char* kCheckpointMagic = "torsim-sweep-checkpoint 1";
 /// Record marker in the checkpoint.
@@ -89,35 +85,6 @@ struct Reader {
 
 std::vector<double> to_vector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
-}
-
-/// engine/analyses.cpp run_forced with one thread (each case is one task of the pool).
-ForcedResult forced_one_thread(const models::Model& model, const std::vector<double>& speeds,
-                               const std::optional<std::vector<int>>& misfiring) {
-  const excitation::LineExcitation excitation(model);
-  if (!excitation.engine() && excitation.generic().empty()) {
-    throw InputError(model.source_file, "/",
-                     "an \"engine\" or \"excitations\" to drive the forced response", "neither");
-  }
-  const double max_order = model.analyses.max_order;
-  auto loads_at = [&](double speed) {
-    return misfiring ? excitation.harmonic_loads(speed, *misfiring, max_order)
-                     : excitation.harmonic_loads(speed, max_order);
-  };
-  ForcedOptions options;
-  options.speeds = speeds;
-  options.threads = 1;
-  for (const excitation::OrderLoad& l : loads_at(speeds.front())) options.orders.push_back(l.order);
-  options.revolutions_per_cycle = common_period(options.orders, 1.0, kMaxWindow);
-  const LoadFunction loads = [&](double speed, Eigen::MatrixXcd& torque) {
-    const std::vector<excitation::OrderLoad> at = loads_at(speed);
-    for (std::size_t k = 0; k < at.size(); ++k) {
-      for (std::size_t d = 0; d < at[k].disc_torque.size(); ++d) {
-        torque(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(k)) = at[k].disc_torque[d];
-      }
-    }
-  };
-  return compute_forced(model, options, loads);
 }
 
 }  // namespace
@@ -203,7 +170,8 @@ CaseResult compute_case(const SweepPlan& plan, const SweepLayout& layout, std::s
   std::optional<std::vector<int>> misfiring;
   if (c.misfire_cylinder > 0) misfiring = std::vector<int>{c.misfire_cylinder};
   const std::vector<double>& speeds = layout.speeds;
-  const ForcedResult forced = forced_one_thread(model, speeds, misfiring);
+  // One thread per case: the cases are the parallel tasks.
+  const ForcedResult forced = run_forced(model, speeds, misfiring, false, 1);
   const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
   const double rated = model.operating->rated_speed;
   // As engine/run_job.cpp: the scenario's damper limits and barred-range margin.

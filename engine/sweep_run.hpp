@@ -55,8 +55,8 @@ struct SweepLayout {
 };
 SweepLayout sweep_layout(const models::Model& base);
 
-/// Runs one case: load, forced scan on one thread (engine/analyses.hpp run_forced with
-/// ForcedOptions::threads = 1), mean torques, assessment (as engine/run_job.cpp does).
+/// Runs one case: load, forced scan on one thread (engine/analyses.hpp run_forced, threads =
+/// 1), mean torques, assessment (as engine/run_job.cpp does).
 /// \throws NumericalError naming the case; InputError as the assessment.
 CaseResult compute_case(const SweepPlan& plan, const SweepLayout& layout, std::size_t index);
 
