@@ -56,7 +56,8 @@ void check_mpi(int rc, const char* what) {
     char text[MPI_MAX_ERROR_STRING];
     int len = 0;
     MPI_Error_string(rc, text, &len);
-    throw NumericalError(fmt::format("sweep: {} failed: {}", what, std::string(text, len)));
+    throw NumericalError(fmt::format("sweep: {} failed: {}", what,
+                                     std::string(text, static_cast<std::size_t>(len))));
   }
 }
 

@@ -206,8 +206,8 @@ std::uint64_t sweep_stream_seed(std::uint64_t seed, std::size_t sample, std::siz
 
 std::uint64_t fnv1a64(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
     h *= 0x100000001b3ULL;
   }
   return h;
