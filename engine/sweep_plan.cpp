@@ -243,6 +243,17 @@ SweepPlan load_sweep(const std::string& path) {
   if (const auto vars = o.optional("variations")) {
     for (const Value& v : vars->array()) {
       plan.variations.push_back(read_variation(v, plan.base, plan.scenario_file));
+      // Names are the columns of the outputs, pointers what is written: both unique.
+      for (std::size_t k = 0; k + 1 < plan.variations.size(); ++k) {
+        const SweepVariation& a = plan.variations[k];
+        const SweepVariation& b = plan.variations.back();
+        if (a.name == b.name || a.pointer.text == b.pointer.text) {
+          throw InputError(path, b.path,
+                           "a variation with its own name and pointer (they name the columns "
+                           "of the outputs and the value written)",
+                           fmt::format("\"{}\" at \"{}\", as {}", b.name, b.pointer.text, a.path));
+        }
+      }
     }
   }
   if (plan.variations.size() > 65535) {

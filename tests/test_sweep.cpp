@@ -265,6 +265,11 @@ TEST(SweepPlan, StrictErrors) {
   EXPECT_NE(message(s).find(f + ": /variations/0/value: expected one of the keys"),
             std::string::npos);
   s = small_sweep();
+  s["variations"].push_back(s["variations"][0]);
+  EXPECT_EQ(message(s), f + ": /variations/1: expected a variation with its own name and pointer "
+                            "(they name the columns of the outputs and the value written), found "
+                            "\"k\" at \"/shafts/8/stiffness\", as /variations/0");
+  s = small_sweep();
   s["misfire"] = "all";
   EXPECT_EQ(message(s), f + ": /misfire: expected \"none\", \"each\" or \"none_and_each\", found "
                             "\"all\"");
