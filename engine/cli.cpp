@@ -198,7 +198,8 @@ struct TimeDomainCli {
   std::string angle = "actual";
   double hysteretic_hz = 0;
   bool from_rest = false;
-  int max_order = 0;  // 0: the default of TimeDomainOptions::max_order
+  int max_order = 0;   // 0: the default of TimeDomainOptions::max_order
+  long max_steps = 0;  // 0: analyses.time_domain_max_steps, else TimeDomainOptions' default
   std::string stald = "auto";
 
   void add(CLI::App* sub) {
@@ -209,6 +210,10 @@ struct TimeDomainCli {
     sub->add_option("--max-order", max_order,
                     "highest BDF order (default: 3 for models with FE shafts, 5 otherwise)")
         ->check(CLI::Range(1, 5));
+    sub->add_option("--max-steps", max_steps,
+                    "CVODE internal steps allowed for the whole run (default: "
+                    "analyses.time_domain_max_steps, else 10000000)")
+        ->check(CLI::Range(1L, 2'000'000'000L));
     sub->add_option("--rtol", rtol, "CVODE relative tolerance (default 5e-6)")
         ->check(CLI::Range(1e-12, 1e-2));
     sub->add_option("--linear-solver", solver,
@@ -225,9 +230,16 @@ struct TimeDomainCli {
     sub->add_flag("--from-rest", from_rest,
                   "start from q = q̇ = 0 instead of the frequency-domain steady state");
   }
-  engine::TimeDomainOptions options() const {
+  engine::TimeDomainOptions options(const models::Model& model) const {
     engine::TimeDomainOptions o;
     o.relative_tolerance = rtol;
+    if (max_steps > 0) {
+      o.max_steps = max_steps;
+      o.max_steps_source = "--max-steps";
+    } else if (model.analyses.time_domain_max_steps > 0) {
+      o.max_steps = model.analyses.time_domain_max_steps;
+      o.max_steps_source = "analyses.time_domain_max_steps";
+    }
     if (max_order > 0) o.max_order = max_order;
     if (stald != "auto") o.stability_limit_detection = stald == "on";
     o.solver = solver == "structured" ? engine::TimeSolver::kStructured
@@ -471,7 +483,7 @@ int run_cli(int argc, char** argv) {
     options.max_cycles = max_cycles;
     options.initial =
         simulate_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
-    options.time_domain = simulate_td.options();
+    options.time_domain = simulate_td.options(model);
     options.csv_path = simulate_csv;
     const engine::SimulateResult result = engine::run_simulate(model, options);
     if (json) {
@@ -486,7 +498,7 @@ int run_cli(int argc, char** argv) {
     options.rate = units::rpm_to_rad_per_s(rate_rpm);
     options.initial =
         runup_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
-    options.time_domain = runup_td.options();
+    options.time_domain = runup_td.options(model);
     options.samples_per_cycle = samples_per_cycle;
     options.csv_path = csv_path;
     // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).

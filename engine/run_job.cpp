@@ -120,8 +120,10 @@ void check_interrupt(const models::Model& model, const RunJobResults& r, const R
                   signal, next, o.out_dir));
 }
 
-/// The stages of the job, filling r as they finish (run_job keeps r when one fails).
-void run_stages(const models::Model& model, const RunJobOptions& options, RunJobResults& r);
+/// The stages of the job, filling r as they finish (run_job keeps r when one fails);
+/// `before_time_domain` is set when every stage before the time domain has finished.
+void run_stages(const models::Model& model, const RunJobOptions& options, RunJobResults& r,
+                bool& before_time_domain);
 
 }  // namespace
 
@@ -140,12 +142,22 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   // A results.json in DIR must belong to this run: remove the one of an earlier run first.
   fs::remove(fs::path(options.out_dir) / "results.json", ec);
   RunJobResults r;
+  bool before_time_domain = false;
   try {
-    run_stages(model, options, r);
+    run_stages(model, options, r, before_time_domain);
   } catch (const NumericalError& e) {
     // Keep what was finished (issue 6): the partial results, marked incomplete, then report the
     // failure as usual (exit 3 in main).
     r.notes.push_back(std::string("stopped by a numerical failure: ") + e.what());
+    if (before_time_domain) {
+      // The frequency-domain stages are complete: their CSVs and the report (which shows what
+      // is there, with this note), written as after a full run.
+      const ReportFiles report = write_report(model, r, options.out_dir, options.plots);
+      r.files = report.files;
+      r.plots_drawn = report.plots_drawn;
+      for (const std::string& n : report.notes) r.notes.push_back(n);
+      r.files.push_back("results.json");
+    }
     write_file_atomically((fs::path(options.out_dir) / "results.json").string(),
                           results_json(model, r, false).dump(1) + "\n");
     throw;
@@ -155,7 +167,8 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
 
 namespace {
 
-void run_stages(const models::Model& model, const RunJobOptions& options, RunJobResults& r) {
+void run_stages(const models::Model& model, const RunJobOptions& options, RunJobResults& r,
+                bool& before_time_domain) {
   const models::OperatingSpec& op = *model.operating;
 
   ModesOptions mo;
@@ -201,9 +214,16 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
     }
   }
 
+  before_time_domain = true;
   if (time_domain) {
+    TimeDomainOptions td;
+    if (model.analyses.time_domain_max_steps > 0) {
+      td.max_steps = model.analyses.time_domain_max_steps;
+      td.max_steps_source = "analyses.time_domain_max_steps";
+    }
     SimulateOptions so;
     so.speed = op.rated_speed;
+    so.time_domain = td;
     check_interrupt(model, r, options, "the steady state at rated speed");
     r.simulate = run_simulate(model, so);
     check_interrupt(model, r, options, "the run-up");
@@ -212,6 +232,7 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
     ro.from = op.speed_min;
     ro.to = op.speed_max;
     ro.rate = runup_rate;
+    ro.time_domain = td;
     r.runup = run_runup(model, ro);
   } else {
     r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");

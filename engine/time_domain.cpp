@@ -604,6 +604,32 @@ bool ShaftLineSystem::jacobian_depends_on_state() const {
   return !impl_->nonlinear.empty();
 }
 
+std::string ShaftLineSystem::state_name(int i) const {
+  const Model& m = impl_->model;
+  const int dof = i / 2;
+  const char* kind = i % 2 == 0 ? "vibratory angle" : "vibratory speed";
+  // A coordinate may carry several stations (a gear group): name its first disc, else its
+  // first FE inner node.
+  const models::Station* node = nullptr;
+  for (const models::Station& st : m.stations) {
+    if (st.dof != dof) continue;
+    if (st.disc >= 0) {
+      return fmt::format("{} of disc \"{}\"", kind, m.discs[static_cast<std::size_t>(st.disc)].id);
+    }
+    if (node == nullptr) node = &st;
+  }
+  if (node != nullptr) {
+    return fmt::format("{} of node {} of shaft \"{}\"", kind, node->node,
+                       m.shafts[static_cast<std::size_t>(node->shaft)].id);
+  }
+  return fmt::format("{} of coordinate {}", kind, dof);
+}
+
+std::string ShaftLineSystem::describe_time(double t) const {
+  return fmt::format("reference disc at {:.6g} rpm",
+                     units::rad_per_s_to_rpm(impl_->profile.speed(t)));
+}
+
 bool ShaftLineSystem::is_affine() const {
   // (1) is affine in (q, q̇) when the excitation does not depend on the state (prescribed
   // angles: no crank-angle feedback, hence no governor either) and every shaft is linear; the
@@ -854,6 +880,8 @@ integrators::IntegratorOptions integrator_options(const ShaftLineSystem& system,
   bool fe = false;
   for (const models::ShaftData& sh : system.model().shafts) fe = fe || sh.inertia > 0;
   o.max_order = td.max_order.value_or(fe ? kFeMaxOrder : 5);
+  o.max_steps = td.max_steps;
+  o.max_steps_source = td.max_steps_source;
   o.stability_limit_detection = td.stability_limit_detection.value_or(fe);
   o.absolute_tolerance.resize(scale.size());
   // Vector absolute tolerances: rtol × the steady-state amplitude of each state (angles in rad,

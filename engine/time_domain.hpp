@@ -65,6 +65,10 @@ inline constexpr double kGovernorRatio = 0.01;
 /// order ≤ 5 with stability limit detection.
 inline constexpr int kFeMaxOrder = 3;
 
+/// Default step limit of one time-domain analysis: 100× the 110 k steps of genset6's 20 s at
+/// 1500 rpm, so that only a run that is going wrong (steps collapsing) reaches it.
+inline constexpr long kDefaultMaxSteps = 10'000'000;
+
 /// Where the engine and generic excitations are evaluated.
 enum class ExcitationAngle {
   kActual,      ///< each throw's instantaneous crank angle φ_j + θ_j and speed (default).
@@ -87,6 +91,10 @@ struct TimeDomainOptions {
   /// damped high modes make BDF orders 3–5 unstable at the step sizes accuracy allows (it cut the
   /// shaftline80 steps by 30 %), off otherwise (it costs genset6 10 % more steps).
   std::optional<bool> stability_limit_detection;
+  /// CVODE internal steps of the whole analysis; more is a NumericalError ("too much work").
+  long max_steps = kDefaultMaxSteps;
+  /// Where max_steps is set, for the failure hint.
+  std::string max_steps_source = "analyses.time_domain_max_steps (--max-steps)";
 };
 
 /// Prescribed mean rotation of the reference disc: Ω(t) = Ω₀ + α·t, φ(t) = Ω₀·t + ½·α·t².
@@ -201,6 +209,10 @@ class ShaftLineSystem : public integrators::OdeSystem {
   bool has_newton_solver() const override;
   bool jacobian_depends_on_state() const override;
   bool is_affine() const override;
+  /// `vibratory angle|speed of disc "id"` or `... of node k of shaft "id"` (FE inner node).
+  std::string state_name(int i) const override;
+  /// "reference disc at … rpm" (the prescribed speed at t).
+  std::string describe_time(double t) const override;
   void newton_factor(double t, const double* y, double gamma) override;
   void newton_solve(double* b) override;
 

@@ -1,6 +1,7 @@
 #include "integrators/cvode_integrator.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 
@@ -182,6 +183,86 @@ void Integrator::check(int flag, const char* function) const {
       fmt::format("time domain: {} failed at t = {:.9g} s with {} ({})", function, t_, why, flag));
 }
 
+std::string OdeSystem::state_name(int i) const {
+  return fmt::format("state {}", i);
+}
+
+namespace {
+
+/// What to try after a failed integration, by CVODE flag.
+std::string failure_hint(int flag, const std::string& max_steps_source) {
+  switch (flag) {
+    case CV_TOO_MUCH_WORK:
+      return fmt::format(
+          "raise {}; if the steps became tiny, check the stiffness units (a stiffness 1000 times "
+          "too high puts natural frequencies 30 times higher), add damping or reduce the run-up "
+          "rate",
+          max_steps_source);
+    case CV_ERR_FAILURE:
+      return "the local error test failed repeatedly with the smallest step: reduce the run-up "
+             "rate, add damping, check the stiffness units, or smooth a discontinuous "
+             "characteristic or event";
+    case CV_CONV_FAILURE:
+      return "Newton's iteration failed repeatedly: check nonlinear characteristics (backlash, "
+             "tabulated couplings) for steep slopes, add damping or reduce the run-up rate";
+    case CV_TOO_MUCH_ACC:
+      return "the tolerance is below what double precision resolves: raise --rtol";
+    default:
+      return "check the model (stiffness units, damping) and the solver options";
+  }
+}
+
+}  // namespace
+
+long Integrator::steps_taken() const {
+  long steps = 0;
+  check(CVodeGetNumSteps(handles_->cvode.get(), &steps), "CVodeGetNumSteps");
+  return steps + carried_.steps;
+}
+
+void Integrator::fail(int flag, const std::string& why) const {
+  void* mem = handles_->cvode.get();
+  realtype t = t_;
+  if (CVodeGetCurrentTime(mem, &t) != CV_SUCCESS) t = t_;
+  std::string where = fmt::format("t = {:.9g} s", t);
+  const std::string doing = system_.describe_time(t);
+  if (!doing.empty()) where += ", " + doing;
+  // The component with the largest weighted local error |w_i·e_i| of the last step (the
+  // quantity CVODE's error test bounds: ‖w·e‖_WRMS ≤ 1).
+  std::string component;
+  const int n = system_.size();
+  N_Vector weights = N_VClone(handles_->y.get());
+  N_Vector errors = N_VClone(handles_->y.get());
+  if (weights != nullptr && errors != nullptr && CVodeGetErrWeights(mem, weights) == CV_SUCCESS &&
+      CVodeGetEstLocalErrors(mem, errors) == CV_SUCCESS) {
+    const double* w = N_VGetArrayPointer(weights);
+    const double* e = N_VGetArrayPointer(errors);
+    int best = -1;
+    double largest = 0;
+    for (int i = 0; i < n; ++i) {
+      const double x = std::abs(w[i] * e[i]);
+      if (x > largest) {
+        largest = x;
+        best = i;
+      }
+    }
+    if (best >= 0) {
+      component = fmt::format(
+          "; the largest weighted local error ({:.3g} of the tolerance) is in "
+          "the {}",
+          largest, system_.state_name(best));
+    }
+  }
+  if (weights != nullptr) N_VDestroy(weights);
+  if (errors != nullptr) N_VDestroy(errors);
+  char* name = CVodeGetReturnFlagName(flag);
+  const std::string flag_name = name != nullptr ? name : "unknown flag";
+  std::free(name);
+  throw NumericalError(fmt::format("time domain: CVode failed at {} with {} ({}){}; hint: {}",
+                                   where, flag_name, why, component,
+                                   failure_hint(flag, options_.max_steps_source)));
+}
+
 void Integrator::rethrow_stored() {
   if (stored_) {
     std::exception_ptr e = stored_;
@@ -289,25 +370,38 @@ Integrator::Integrator(OdeSystem& system, double t0, std::span<const double> y0,
 
 Integrator::~Integrator() = default;
 
+std::string Integrator::failure_reason(int flag) const {
+  if (flag == CV_TOO_MUCH_WORK) {
+    return fmt::format("too much work: the limit of {} steps ({}) was reached", options_.max_steps,
+                       options_.max_steps_source);
+  }
+  return handles_->last_message.empty() ? std::string("CVode") : handles_->last_message;
+}
+
 double Integrator::step(double t_stop) {
   void* mem = handles_->cvode.get();
+  if (steps_taken() >= options_.max_steps) fail(CV_TOO_MUCH_WORK, failure_reason(CV_TOO_MUCH_WORK));
   check(CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime");
   realtype t = t_;
   const int flag = CVode(mem, t_stop, handles_->y.get(), &t, CV_ONE_STEP);
   rethrow_stored();
   t_ = t;
-  check(flag, "CVode");
+  if (flag < 0) fail(flag, failure_reason(flag));
   return t_;
 }
 
 void Integrator::advance_to(double t_out) {
   void* mem = handles_->cvode.get();
+  // The step limit is for the whole integration: this call may take what is left of it.
+  const long left = options_.max_steps - steps_taken();
+  if (left <= 0) fail(CV_TOO_MUCH_WORK, failure_reason(CV_TOO_MUCH_WORK));
+  check(CVodeSetMaxNumSteps(mem, left), "CVodeSetMaxNumSteps");
   check(CVodeSetStopTime(mem, t_out), "CVodeSetStopTime");
   realtype t = t_;
   const int flag = CVode(mem, t_out, handles_->y.get(), &t, CV_NORMAL);
   rethrow_stored();
   t_ = t;
-  check(flag, "CVode");
+  if (flag < 0) fail(flag, failure_reason(flag));
 }
 
 void Integrator::state_at(double t, std::span<double> y) const {

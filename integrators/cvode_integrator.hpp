@@ -56,6 +56,12 @@ class OdeSystem {
   /// integrator skips CVODE's second iteration, which only confirms it (see
   /// IntegratorOptions::exact_newton).
   virtual bool is_affine() const { return false; }
+  /// Name of state component i in failure messages, e.g. `vibratory speed of disc "cyl3"`
+  /// (default "state i").
+  virtual std::string state_name(int i) const;
+  /// What the system is doing at time t, for failure messages, e.g. "reference disc at
+  /// 1234.5 rpm" (default: nothing).
+  virtual std::string describe_time(double /*t*/) const { return {}; }
   /// Factorizes I − γ·∂f/∂y at (t, y).
   virtual void newton_factor(double /*t*/, const double* /*y*/, double /*gamma*/) {}
   /// Solves (I − γ·∂f/∂y) x = b in place (after newton_factor()).
@@ -71,9 +77,13 @@ struct IntegratorOptions {
   double relative_tolerance = 1e-6;        ///< [-]; > 0.
   std::vector<double> absolute_tolerance;  ///< per state, in its unit; size() of the system, > 0.
   LinearSolverKind linear_solver = LinearSolverKind::kStructured;
-  int max_order = 5;        ///< BDF order 1..5.
-  double max_step = 0;      ///< [s]; 0: no limit.
-  long max_steps = 100000;  ///< internal steps per call of advance(); > 0.
+  int max_order = 5;    ///< BDF order 1..5.
+  double max_step = 0;  ///< [s]; 0: no limit.
+  /// Internal steps of the whole integration (all calls of step() and advance_to() since
+  /// construction, restarts included); > 0. Exceeding it is CVODE's "too much work" failure.
+  long max_steps = 100000;
+  /// Where the user sets max_steps, named in the failure hint (e.g. a scenario key).
+  std::string max_steps_source = "the step limit";
   double initial_step = 0;  ///< [s]; 0: CVODE's estimate.
   /// BDF stability limit detection (CVODE guide §2.3): orders 3–5 are unstable for lightly
   /// damped modes with h·ω near the imaginary axis (FE shafts' high modes); it lowers the order.
@@ -112,7 +122,11 @@ class Integrator {
   Integrator& operator=(const Integrator&) = delete;
 
   /// One internal step, never past t_stop; returns the time reached.
-  /// \throws NumericalError (flag name, time, why) or the exception a callback threw.
+  /// \throws NumericalError or the exception a callback threw. A failure of the integration
+  ///   (too much work, repeated error-test or convergence failures, …) names the CVODE flag,
+  ///   the time and OdeSystem::describe_time(), the state component that dominates the
+  ///   weighted local error estimate (CVodeGetErrWeights × CVodeGetEstLocalErrors) by
+  ///   OdeSystem::state_name(), and a hint.
   double step(double t_stop);
   /// Integrates to exactly t_out (internal steps, stop time t_out).
   void advance_to(double t_out);
@@ -130,6 +144,12 @@ class Integrator {
  private:
   struct Handles;
   void check(int flag, const char* function) const;
+  /// Throws the NumericalError of a failed CVode() call (see step()).
+  [[noreturn]] void fail(int flag, const std::string& why) const;
+  /// What went wrong, for fail(): CVODE's message, or the step limit for too much work.
+  std::string failure_reason(int flag) const;
+  /// Internal steps taken since construction (summed over restarts).
+  long steps_taken() const;
   void rethrow_stored();
   friend struct CallbackAccess;  // the C callbacks (cvode_integrator.cpp)
 

@@ -197,9 +197,10 @@ struct AnalysesSpec {
   int mode_count = 0;     ///< modes to report; 0: all.
   double speed_step = 0;  ///< forced-scan step [rad/s]; 0: 400 speeds over the operating range.
   double max_order = 12;  ///< highest engine order per crank revolution; > 0.
-  bool misfire_cases = false;  ///< run: forced scan and assessment with each cylinder misfiring.
-  bool time_domain = true;     ///< run: steady state at rated speed and run-up (CVODE).
-  double runup_rate = 0;       ///< run: run-up rate [rad/s²]; 0: the range in 20 s.
+  bool misfire_cases = false;     ///< run: forced scan and assessment with each cylinder misfiring.
+  bool time_domain = true;        ///< run: steady state at rated speed and run-up (CVODE).
+  double runup_rate = 0;          ///< run: run-up rate [rad/s²]; 0: the range in 20 s.
+  int time_domain_max_steps = 0;  ///< CVODE steps per time-domain analysis; 0: the default.
   double barred_speed_margin = 0.03;  ///< widening of barred ranges, fraction of their edges.
 };
 
