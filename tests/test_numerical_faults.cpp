@@ -5,6 +5,7 @@
 // ctest-label: regression
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
@@ -37,7 +38,9 @@ struct CommandResult {
 };
 
 CommandResult run(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "torsim_faults_stderr.txt";
+  // One file per process: ctest runs the tests of this file in parallel.
+  const std::string err_file =
+      ::testing::TempDir() + "torsim_faults_stderr_" + std::to_string(::getpid()) + ".txt";
   const std::string cmd = testing::torsim_exe() + " " + args + " 2>" + err_file;
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -48,6 +51,7 @@ CommandResult run(const std::string& args) {
   const int status = pclose(p);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.err = testing::read_file(err_file);
+  fs::remove(err_file);
   return r;
 }
 
@@ -182,7 +186,8 @@ TEST(TimeDomainFaults, ScenarioKeySetsTheLimitAndTheHintNamesIt) {
   std::ifstream in(bench("genset6.json"));
   nlohmann::json j = nlohmann::json::parse(in);
   j["analyses"]["time_domain_max_steps"] = 300;
-  const fs::path file = fs::path(::testing::TempDir()) / "torsim_faults_limit.json";
+  const fs::path file = fs::path(::testing::TempDir()) /
+                        ("torsim_faults_limit_" + std::to_string(::getpid()) + ".json");
   std::ofstream(file) << j.dump();
   const CommandResult r =
       run("simulate " + file.string() + " --speed-rpm 1500 --duration 1 --json");
@@ -219,7 +224,8 @@ TEST(RunFaults, TimeDomainFailureKeepsTheFrequencyDomainResultsAndFiles) {
   std::ifstream in(testing::source_dir() + "/scenarios/genset_6l.json");
   nlohmann::json j = nlohmann::json::parse(in);
   j["analyses"]["time_domain_max_steps"] = 200;
-  const fs::path dir = fs::path(::testing::TempDir()) / "torsim_faults_run";
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("torsim_faults_run_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path file = dir / "scenario.json";
