@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# The whole test suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer
+# (issue 6.2): installs the Debian packages the tests need (as cmake/setup.sh test; g++ brings
+# libasan and libubsan), builds the asan-ubsan preset (-O1, assertions on, bench/ left out) in
+# build/asan-ubsan and runs every test there, two at a time. Any sanitizer report fails the test
+# that triggered it (-fno-sanitize-recover, halt_on_error), hence the job.
+#
+#   bash cmake/sanitize.sh
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+# The packages of `cmake/setup.sh test` (keep the two lists equal).
+packages=(cmake make g++ libeigen3-dev libsundials-dev libfmt-dev nlohmann-json3-dev
+          libgtest-dev libcli11-dev gnuplot-nox chromium fonts-dejavu-core)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  echo "torsim sanitize: installing ${missing[*]}" >&2
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+started=$(date +%s)
+cmake --preset asan-ubsan >/dev/null
+cmake --build --preset asan-ubsan
+built=$(date +%s)
+ctest --preset asan-ubsan -j 2
+finished=$(date +%s)
+echo "torsim sanitize: build $((built - started)) s, tests $((finished - built)) s" >&2
