@@ -7,8 +7,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <string>
+#include <utility>
 
 #include <unistd.h>
 
@@ -253,6 +255,37 @@ struct TimeDomainCli {
   }
 };
 
+/// A --csv file of simulate or runup: streamed to PATH.tmp, renamed to PATH when the command
+/// finishes (issue 6.5: never a half-written file under its name). When the command stops
+/// early (a signal, a numerical failure), what was written is kept as PATH.incomplete.
+class StreamedFile {
+ public:
+  explicit StreamedFile(std::string path) : path_(std::move(path)) {
+    std::error_code ec;
+    if (!path_.empty()) std::filesystem::remove(incomplete(), ec);  // of an earlier run
+  }
+  StreamedFile(const StreamedFile&) = delete;
+  StreamedFile& operator=(const StreamedFile&) = delete;
+  ~StreamedFile() {
+    std::error_code ec;
+    if (!path_.empty() && !done_) std::filesystem::rename(temporary(), incomplete(), ec);
+  }
+  /// Where the command writes; "" without --csv.
+  std::string temporary() const { return path_.empty() ? "" : path_ + ".tmp"; }
+  std::string incomplete() const { return path_ + ".incomplete"; }
+  void commit() {
+    done_ = true;
+    if (path_.empty()) return;
+    std::error_code ec;
+    std::filesystem::rename(temporary(), path_, ec);
+    if (ec) throw InputError(path_, "", "a writable output file (--csv)", ec.message());
+  }
+
+ private:
+  std::string path_;
+  bool done_ = false;
+};
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -359,6 +392,10 @@ int run_cli(int argc, char** argv) {
                 "skip the steady state at rated speed and the run-up (time domain)");
   run->add_flag("--misfire", run_misfire, "also assess each cylinder misfiring in turn");
   run->add_flag("--no-plots", no_plots, "do not draw the report's plots (no gnuplot)");
+  int threads = 0;
+  run->add_option("--threads", threads,
+                  "threads of the forced scans (default 0: all cores); results are identical")
+      ->check(CLI::Range(0, 1024));
   run->add_option("--runup-rate", runup_rate_rpm,
                   "run-up rate [rpm/s] (default: the operating range in 20 s)")
       ->check(CLI::PositiveNumber);
@@ -484,8 +521,10 @@ int run_cli(int argc, char** argv) {
     options.initial =
         simulate_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
     options.time_domain = simulate_td.options(model);
-    options.csv_path = simulate_csv;
+    StreamedFile csv(simulate_csv);
+    options.csv_path = csv.temporary();
     const engine::SimulateResult result = engine::run_simulate(model, options);
+    csv.commit();
     if (json) {
       std::cout << engine::simulate_to_json(model, result).dump(2) << '\n';
     } else {
@@ -500,25 +539,38 @@ int run_cli(int argc, char** argv) {
         runup_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
     options.time_domain = runup_td.options(model);
     options.samples_per_cycle = samples_per_cycle;
-    options.csv_path = csv_path;
+    StreamedFile csv(csv_path);
+    options.csv_path = csv.temporary();
+    // SIGINT/SIGTERM stop the run-up after the working cycle in progress (issue 6.5).
+    install_interrupt_handlers();
     // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).
     constexpr auto kProgressAfter = std::chrono::seconds(2);
     constexpr auto kProgressEvery = std::chrono::milliseconds(250);
     const auto started = std::chrono::steady_clock::now();
+    const bool terminal = isatty(fileno(stderr)) != 0;
     auto last = started;
     bool shown = false;
-    if (isatty(fileno(stderr)) != 0) {
-      options.progress = [&](double fraction, double speed) {
-        const auto now = std::chrono::steady_clock::now();
-        if (now - started < kProgressAfter || now - last < kProgressEvery) return;
-        last = now;
-        shown = true;
-        std::fprintf(stderr, "\rrunup: %6.1f rpm, %3.0f %%", units::rad_per_s_to_rpm(speed),
-                     100.0 * fraction);
-        std::fflush(stderr);
-      };
-    }
+    options.progress = [&](double fraction, double speed) {
+      if (const int signal = interrupt_signal(); signal != 0) {
+        if (shown) std::fprintf(stderr, "\n");
+        throw Interrupted(fmt::format(
+            "interrupted by signal {} during the run-up at {:.1f} rpm ({:.0f} % done): {}", signal,
+            units::rad_per_s_to_rpm(speed), 100.0 * fraction,
+            csv_path.empty() ? std::string("no result printed")
+                             : fmt::format("{} holds the time history of the finished working "
+                                           "cycles; no result printed",
+                                           csv.incomplete())));
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (!terminal || now - started < kProgressAfter || now - last < kProgressEvery) return;
+      last = now;
+      shown = true;
+      std::fprintf(stderr, "\rrunup: %6.1f rpm, %3.0f %%", units::rad_per_s_to_rpm(speed),
+                   100.0 * fraction);
+      std::fflush(stderr);
+    };
     const engine::RunupResult result = engine::run_runup(model, options);
+    csv.commit();
     if (shown) std::fprintf(stderr, "\n");
     if (json) {
       std::cout << engine::runup_to_json(model, result).dump(2) << '\n';
@@ -533,6 +585,7 @@ int run_cli(int argc, char** argv) {
     o.misfire_cases = run_misfire;
     o.plots = !no_plots;
     o.runup_rate = units::rpm_to_rad_per_s(runup_rate_rpm);
+    o.threads = threads;
     const RunJobResults r = run_job(model, o);
     const bool pass = r.assessment.pass();
     if (json) {

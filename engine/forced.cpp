@@ -87,12 +87,14 @@ class DynamicSolver {
     }
     if (tree_) {
       const double w2 = omega * omega;
+      double scale = 0;  // of k and ω²m before k − ω²m cancels (near a resonance)
       for (Eigen::Index v = 0; v < diag_.size(); ++v) {
         diag_[v] = Complex(kd_[v] - w2 * md_[v], hd_[v] + omega * cd_[v]);
         off_[v] = Complex(ke_[v] - w2 * me_[v], he_[v] + omega * ce_[v]);
+        scale = std::max(scale, std::abs(kd_[v]) + w2 * std::abs(md_[v]));
       }
-      ldl_->factor(diag_, off_);
-      if (ldl_->replaced_zero_pivot()) return false;
+      ldl_->factor(diag_, off_, scale);
+      if (ldl_->singular()) return false;  // zero to working precision (issue 6.4)
       ldl_->solve(rhs);
       return rhs.allFinite();
     }
@@ -271,8 +273,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         if (!solver.solve(omega, dofs)) {
           throw NumericalError(fmt::format(
               "forced: the dynamic stiffness is singular at {:.6g} rpm, order {:g} ({:.6g} Hz): an "
-              "undamped natural frequency lies exactly on this scan point; add damping or shift "
-              "the speed grid",
+              "undamped natural frequency (or, near 0 Hz, the rigid-body mode of a free line) lies "
+              "exactly on this scan point; add damping or shift the speed grid",
               units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
               units::rad_per_s_to_hz(omega)));
         }

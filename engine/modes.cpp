@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include <fmt/format.h>
 #include <Eigen/Cholesky>
@@ -46,8 +47,9 @@ Mode make_mode(const Model& model, double omega, bool rigid_body, const Eigen::V
   }
   const double largest = mode.shape.cwiseAbs().maxCoeff();
   if (!(largest > 0) || !std::isfinite(largest)) {
-    throw NumericalError(
-        fmt::format("modes: mode shape at {:.6g} rad/s is zero or not finite", omega));
+    throw NumericalError(fmt::format(
+        "modes: the mode shape at {} is zero or not finite",
+        std::isfinite(omega) ? fmt::format("{:.6g} rad/s", omega) : std::string("a non-finite ω")));
   }
   Eigen::Index pick = 0;
   while (std::abs(mode.shape[pick]) < (1.0 - kLargestTie) * largest) ++pick;
@@ -173,12 +175,14 @@ ModesResult compute_modes(const Model& model, const ModesOptions& options) {
   for (int i = 0; i < wanted; ++i) {
     const bool rigid = i < model.rigid_body_modes;
     const double lambda = basis.omega_squared[i];
-    if (!rigid && !(lambda > 0)) {
+    if (!rigid && !(lambda > 0 && std::isfinite(lambda))) {
+      // Never print inf or NaN (issue 6.4): say what is wrong with the number instead.
       throw NumericalError(fmt::format(
-          "modes (eigen): elastic mode {} has ω² = {:.6g} rad²/s², not > 0: the model is too "
-          "ill-conditioned for the dense solver (stiffness or inertia ratios near 1e16?); try "
-          "--method holzer",
-          i + 1, lambda));
+          "modes (eigen): elastic mode {} has ω² {}: the model is too ill-conditioned for the "
+          "dense solver (stiffness or inertia ratios near 1e16?); try --method holzer",
+          i + 1,
+          std::isfinite(lambda) ? fmt::format("= {:.6g} rad²/s², not > 0", lambda)
+                                : std::string("not a finite number")));
     }
     result.modes.push_back(
         make_mode(model, rigid ? 0.0 : std::sqrt(lambda), rigid, basis.vectors.col(i)));

@@ -180,8 +180,8 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
 
   r.grid = default_speed_grid(model, "run");
   const std::vector<double> speeds = r.grid.speeds();
-  r.forced = run_forced(model, speeds);
-  r.rated = run_forced(model, {op.rated_speed}, std::nullopt, true);
+  r.forced = run_forced(model, speeds, std::nullopt, false, options.threads);
+  r.rated = run_forced(model, {op.rated_speed}, std::nullopt, true, options.threads);
   r.mean = compute_mean_torques(model, speeds);
   const AssessmentInput input = make_assessment_input(model, r.forced, r.mean, op.rated_speed);
   // Options from the scenario's "analyses" and "limits" (the command line can add to them).
@@ -203,7 +203,7 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
     } else {
       for (std::size_t j = 1; j <= model.engine->throws.size(); ++j) {
         const std::vector<int> misfiring = {static_cast<int>(j)};
-        const ForcedResult f = run_forced(model, speeds, misfiring);
+        const ForcedResult f = run_forced(model, speeds, misfiring, false, options.threads);
         const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
         check_interrupt(model, r, options, "the next misfire case");
         r.misfire.emplace_back(static_cast<int>(j),

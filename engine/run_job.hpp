@@ -29,6 +29,7 @@ struct RunJobOptions {
   double runup_rate = 0;
   bool misfire_cases = false;  ///< forced scan with each cylinder misfiring in turn.
   bool plots = true;           ///< draw the report's plots with gnuplot.
+  int threads = 0;             ///< of the forced scans (ForcedOptions::threads); 0: all cores.
 };
 
 /// The worst misfire case of one check (RunJobOptions::misfire_cases).

@@ -1,6 +1,7 @@
 #include "models/json_reader.hpp"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -81,8 +82,16 @@ std::string describe(const Json& value) {
 }
 
 std::string child_path(const std::string& path, const std::string& key) {
+  // A key longer than any id (a hostile 1 MB key) is cut, so that messages stay readable.
+  constexpr std::size_t kLongestKey = 200;
+  std::string cut = key;
+  if (cut.size() > kLongestKey) {
+    std::size_t at = kLongestKey - 3;  // back up to the start of a UTF-8 character
+    while (at > 0 && (static_cast<unsigned char>(cut[at]) & 0xC0) == 0x80) --at;
+    cut = cut.substr(0, at) + "...";
+  }
   std::string escaped;
-  for (char c : key) {
+  for (char c : cut) {
     if (c == '~') {
       escaped += "~0";
     } else if (c == '/') {
@@ -100,44 +109,85 @@ std::string child_path(const std::string& path, std::size_t index) {
 
 namespace {
 
-/// Tracks the JSON pointer of the value being parsed, so that syntax errors and
-/// duplicate keys can name where they are.
+/// `text` with every byte that is not part of a well-formed UTF-8 sequence (RFC 3629: no
+/// overlong forms, no surrogates, at most U+10FFFF) written as \xNN: nlohmann's message quotes
+/// the bytes it last read, and an error message must itself be valid text (issue 6.3).
+std::string printable_utf8(const std::string& text) {
+  std::string out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto b = static_cast<unsigned char>(text[i]);
+    std::size_t n = 0;              // continuation bytes
+    unsigned lo = 0x80, hi = 0xBF;  // range of the first continuation byte
+    if (b < 0x80) {
+      n = 0;
+    } else if (b >= 0xC2 && b <= 0xDF) {
+      n = 1;
+    } else if (b >= 0xE0 && b <= 0xEF) {
+      n = 2;
+      if (b == 0xE0) lo = 0xA0;
+      if (b == 0xED) hi = 0x9F;
+    } else if (b >= 0xF0 && b <= 0xF4) {
+      n = 3;
+      if (b == 0xF0) lo = 0x90;
+      if (b == 0xF4) hi = 0x8F;
+    } else {
+      n = std::string::npos;
+    }
+    // All n continuation bytes present (at i + 1 .. i + n), the first in [lo, hi].
+    bool ok = n != std::string::npos && i + n < text.size();
+    for (std::size_t k = 1; ok && k <= n; ++k) {
+      const auto c = static_cast<unsigned char>(text[i + k]);
+      ok = k == 1 ? (c >= lo && c <= hi) : (c >= 0x80 && c <= 0xBF);
+    }
+    if (ok) {
+      out.append(text, i, n + 1);
+      i += n + 1;
+    } else {
+      out += fmt::format("\\x{:02X}", static_cast<unsigned>(b));
+      ++i;
+    }
+  }
+  return out;
+}
+
+/// A SAX handler (nlohmann's sax_parse interface) that only tracks the JSON pointer of the value
+/// being parsed, so that syntax errors, duplicate keys and too deep nesting can name where they
+/// are. A separate pass: nlohmann's callback parser (parse with a callback) scans the parent
+/// container at every object end, O(n²) for an array of n objects (issue 6.3: 200 000 discs
+/// took 74 s); this pass and the plain parse are both linear.
 class PathTracker {
  public:
   explicit PathTracker(const std::string& file) : file_(file) {}
 
-  bool on_event(int depth, Json::parse_event_t event, const Json& parsed) {
-    using E = Json::parse_event_t;
-    switch (event) {
-      case E::object_start:
-        enter_value();
-        check_depth(depth);
-        frames_.push_back(Frame{false, 0, {}, {}});
-        break;
-      case E::array_start:
-        enter_value();
-        check_depth(depth);
-        frames_.push_back(Frame{true, 0, {}, {}});
-        break;
-      case E::key: {
-        Frame& f = frames_.back();
-        const std::string key = parsed.get<std::string>();
-        f.key = key;
-        if (!f.keys.insert(key).second) {
-          throw InputError(file_, path(), "each key at most once in an object",
-                           fmt::format("key \"{}\" a second time", key));
-        }
-        break;
-      }
-      case E::value:
-        enter_value();
-        break;
-      case E::object_end:
-      case E::array_end:
-        frames_.pop_back();
-        break;
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(Json::number_integer_t) { return value(); }
+  bool number_unsigned(Json::number_unsigned_t) { return value(); }
+  bool number_float(Json::number_float_t, const Json::string_t&) { return value(); }
+  bool string(Json::string_t&) { return value(); }
+  bool binary(Json::binary_t&) { return value(); }
+  bool start_object(std::size_t) { return start(false); }
+  bool start_array(std::size_t) { return start(true); }
+  bool end_object() { return end(); }
+  bool end_array() { return end(); }
+  bool key(Json::string_t& key) {
+    Frame& f = frames_.back();
+    f.key = key;
+    if (!f.keys.insert(key).second) {
+      throw InputError(file_, path(), "each key at most once in an object",
+                       fmt::format("key {} a second time", describe(Json(key))));
     }
     return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+    // nlohmann's text is "[json.exception.parse_error.101] parse error at line L, column C: ...".
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    // 406: a number beyond the range of a double ("1e999"), which nlohmann refuses to store.
+    if (e.id == 406) throw InputError(file_, path(), "a finite number", what);
+    throw InputError(file_, path(), "valid JSON (RFC 8259, UTF-8)", printable_utf8(what));
   }
 
   std::string path() const {
@@ -160,14 +210,22 @@ class PathTracker {
     std::set<std::string> keys;
   };
 
-  void enter_value() {
+  bool value() {
     if (!frames_.empty() && frames_.back().is_array) ++frames_.back().count;
+    return true;
   }
-  void check_depth(int depth) const {
-    if (depth >= kMaxDepth) {
+  bool start(bool is_array) {
+    value();
+    if (frames_.size() >= static_cast<std::size_t>(kMaxDepth)) {
       throw InputError(file_, path(), fmt::format("at most {} levels of nesting", kMaxDepth),
                        "deeper nesting");
     }
+    frames_.push_back(Frame{is_array, 0, {}, {}});
+    return true;
+  }
+  bool end() {
+    frames_.pop_back();
+    return true;
   }
   const std::string& file_;
   std::vector<Frame> frames_;
@@ -177,26 +235,11 @@ class PathTracker {
 
 Json parse_strict(const std::string& text, const std::string& file) {
   PathTracker tracker(file);
-  try {
-    return Json::parse(
-        text,
-        [&tracker](int depth, Json::parse_event_t event, Json& parsed) {
-          return tracker.on_event(depth, event, parsed);
-        },
-        /*allow_exceptions=*/true, /*ignore_comments=*/false);
-  } catch (const Json::parse_error& e) {
-    // nlohmann's text is "[json.exception.parse_error.101] parse error at line L, column C: ...".
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw InputError(file, tracker.path(), "valid JSON (RFC 8259, UTF-8)", what);
-  } catch (const Json::out_of_range& e) {
-    // A number beyond the range of a double ("1e999"): nlohmann refuses to store it.
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw InputError(file, tracker.path(), "a finite number", what);
-  }
+  // Pass 1: syntax, duplicate keys and depth, with the JSON pointer of any error (throws).
+  (void)Json::sax_parse(text, &tracker, Json::input_format_t::json, /*strict=*/true,
+                        /*ignore_comments=*/false);
+  // Pass 2: the document (pass 1 accepted the text, so this parse cannot fail).
+  return Json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);
 }
 
 void Value::fail(const std::string& expected, const std::string& hint) const {
@@ -208,6 +251,11 @@ double Value::number(const Bound& bound) const {
   const double v = j_->get<double>();
   if (!std::isfinite(v)) fail(bound.describe("a finite number"));
   if (!bound.contains(v)) fail(bound.describe());
+  // A subnormal number (0 < |v| < 2.2e-308) is no physical quantity and overflows what it
+  // divides (a subnormal inertia gives ω² = inf): issue 6.3/6.4.
+  if (v != 0 && std::abs(v) < std::numeric_limits<double>::min()) {
+    fail(bound.describe("a number") + " of magnitude 0 or >= 2.2e-308 (not subnormal)");
+  }
   return v;
 }
 
@@ -319,7 +367,7 @@ void Object::finish() const {
       for (const std::string& k : known_) list += (list.empty() ? "" : ", ") + k;
       throw InputError(self_.file(), child_path(self_.path(), item.key()),
                        fmt::format("one of the keys {}", list),
-                       fmt::format("unknown key \"{}\"", item.key()));
+                       fmt::format("unknown key {}", describe(Json(item.key()))));
     }
   }
 }

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,8 +71,10 @@ class TreeLdl {
   /// matrix (largest |entry|), a perturbation that leaves the inertia count consistent.
   /// Returns the number of negative pivots (real part), which for K − λM is the count of
   /// eigenvalues below λ.
+  /// `scale` [same unit as the entries]: the size of the terms the entries were formed from
+  /// (k and ω²m of k − ω²m) when it exceeds the entries' own, for singular().
   int factor(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& diagonal,
-             const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_parent) {
+             const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_parent, double scale = 0.0) {
     const TreeStructure& t = *tree_;
     pivot_ = diagonal;
     coupling_ = to_parent;
@@ -83,10 +86,18 @@ class TreeLdl {
     }
     size = std::sqrt(size);
     const Scalar tiny(kTiny * (size > 0 ? size : 1.0));
+    // Singular to working precision: a pivot within rounding of zero, |d| <= n·ε·max|a_ij|
+    // (the backward-error scale of an LDLᵀ without growth, Golub & Van Loan §3.3, §4.2), a_ij
+    // measured before cancellation when `scale` is given.
+    const double negligible = static_cast<double>(t.size()) *
+                              std::numeric_limits<double>::epsilon() * std::max(size, scale);
+    const double negligible2 = negligible * negligible;  // compared with |d|²: no hypot
     replaced_ = false;
+    singular_ = false;
     int negative = 0;
     for (int v : t.order()) {
       Scalar& d = pivot_[v];
+      if (std::norm(d) <= negligible2) singular_ = true;  // exact zeros included
       if (d == Scalar(0)) {
         d = tiny;
         replaced_ = true;
@@ -118,11 +129,15 @@ class TreeLdl {
   const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& pivots() const { return pivot_; }
   /// True when the last factor() met an exactly singular pivot (the matrix is singular).
   bool replaced_zero_pivot() const { return replaced_; }
+  /// True when the last factor() met a pivot that is zero to working precision (an exact zero
+  /// included): a solve would return rounding noise amplified beyond meaning.
+  bool singular() const { return singular_; }
 
  private:
   static constexpr double kTiny = 1e-14;
   const TreeStructure* tree_;
   bool replaced_ = false;
+  bool singular_ = false;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> pivot_;
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_;     // 1/pivot: one division per pivot
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> multiplier_;  // L entry e_v/d_v: solves multiply only

@@ -25,7 +25,9 @@ struct CommandResult {
 };
 
 CommandResult run(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "torsim_cli_stderr.txt";
+  // Unique per process: ctest runs the tests of this file in parallel processes.
+  const std::string err_file =
+      ::testing::TempDir() + "torsim_cli_stderr_" + std::to_string(::getpid()) + ".txt";
   const std::string cmd = testing::torsim_exe() + " " + args + " 2>" + err_file;
   CommandResult r;
   FILE* p = popen(cmd.c_str(), "r");

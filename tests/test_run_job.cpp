@@ -3,15 +3,23 @@
 /// the JSON, and the report (self-contained, with the plots when gnuplot is installed).
 // ctest-label: regression
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <csignal>
+#include <thread>
 
 #include "engine/interrupt.hpp"
 #include "engine/run_job.hpp"
@@ -143,20 +151,22 @@ TEST(RunJobDeterminism, ResultsJsonIsByteIdenticalRunAfterRun) {
   // order on whichever thread).
   const models::Model model = models::build_model(
       models::load_scenario(testing::source_dir() + "/scenarios/marine_propulsion.json"));
+  // Three runs: all cores (the default), one thread, two threads (`torsim run --threads N`).
   std::string first;
-  for (int i = 0; i < 2; ++i) {
-    const fs::path dir = fs::temp_directory_path() /
-                         ("torsim_det_" + std::to_string(::getpid()) + "_" + std::to_string(i));
+  for (const int threads : {0, 1, 2}) {
+    const fs::path dir = fs::temp_directory_path() / ("torsim_det_" + std::to_string(::getpid()) +
+                                                      "_" + std::to_string(threads));
     fs::remove_all(dir);
     RunJobOptions o;
     o.out_dir = dir.string();
     o.plots = false;
+    o.threads = threads;
     (void)run_job(model, o);
     const std::string text = slurp(dir / "results.json");
-    if (i == 0) {
+    if (threads == 0) {
       first = text;
     } else {
-      EXPECT_TRUE(text == first) << "results.json differs between two runs";
+      EXPECT_TRUE(text == first) << "results.json differs with " << threads << " thread(s)";
     }
     fs::remove_all(dir);
   }
@@ -212,6 +222,144 @@ TEST(RunJobInterrupt, SignalKeepsFinishedResultsMarkedIncomplete) {
   EXPECT_FALSE(j.contains("forced"));
   EXPECT_FALSE(fs::exists(dir / "report.html"));
   for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  fs::remove_all(dir);
+}
+
+/// A torsim command in a child process (stdout and stderr to files in `dir`), so that a real
+/// signal can be sent to it.
+struct Child {
+  pid_t pid = -1;
+  fs::path dir;
+  Child(const fs::path& d, const std::vector<std::string>& args) : dir(d) {
+    std::vector<std::string> argv_text = {testing::torsim_exe()};
+    argv_text.insert(argv_text.end(), args.begin(), args.end());
+    pid = ::fork();
+    if (pid == 0) {
+      std::freopen((dir / "stdout.txt").c_str(), "w", stdout);
+      std::freopen((dir / "stderr.txt").c_str(), "w", stderr);
+      std::vector<char*> argv;
+      for (std::string& a : argv_text) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execv(argv[0], argv.data());
+      std::_Exit(127);
+    }
+  }
+  /// The exit code, or -1 when it did not end within `limit` (then it is killed).
+  int wait(std::chrono::seconds limit) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    int status = 0;
+    while (::waitpid(pid, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > end) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+        return -1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+};
+
+/// Two discs driven by a generic order-2 torque; a 300 → 3000 rpm ramp at 1 rpm/s lasts 45 min,
+/// so a signal always arrives during it.
+constexpr const char* kSlowScenario = R"({
+  "torsim": 1, "name": "slow",
+  "discs": [{"id": "a", "inertia": 1, "damping": 2}, {"id": "b", "inertia": 2}],
+  "shafts": [{"id": "s", "from": "a", "to": "b", "stiffness": 1e5, "damping": 10}],
+  "excitations": [{"disc": "a", "order": 2, "amplitude": 100}],
+  "operating": {"speed_min_rpm": 300, "speed_max_rpm": 3000, "rated_speed_rpm": 500},
+  "analyses": {"runup_rate_rpm_per_s": 1}})";
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "slow.json") << kSlowScenario;
+  return dir;
+}
+
+TEST(RunupInterrupt, SigtermKeepsTheFinishedCyclesAsIncompleteCsv) {
+  // Issue 6.5 for `runup`: SIGTERM once the CSV has rows stops the run-up after the working cycle
+  // in progress, exit 130, nothing on stdout, stderr says what was kept; FILE.incomplete holds
+  // the header and whole rows only, FILE itself and FILE.tmp do not exist.
+  for (const int signal : {SIGTERM, SIGINT}) {
+    const fs::path dir = fresh_dir("torsim_runup_signal");
+    const fs::path csv = dir / "runup.csv";
+    Child child(dir, {"runup", (dir / "slow.json").string(), "--from", "300", "--to", "3000",
+                      "--rate", "1", "--csv", csv.string()});
+    ASSERT_GT(child.pid, 0);
+    // Wait for the first rows (a few cycles) in the temporary file.
+    const fs::path tmp = dir / "runup.csv.tmp";
+    const auto start = std::chrono::steady_clock::now();
+    while (!(fs::exists(tmp) && fs::file_size(tmp) > 2000) &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(120)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_TRUE(fs::exists(tmp)) << "no CSV rows after 120 s";
+    ::kill(child.pid, signal);
+    ASSERT_EQ(child.wait(std::chrono::seconds(120)), kExitInterrupted);
+    EXPECT_TRUE(slurp(dir / "stdout.txt").empty());
+    const std::string err = slurp(dir / "stderr.txt");
+    EXPECT_EQ(
+        err.rfind(fmt::format("torsim: interrupted by signal {} during the run-up at ", signal), 0),
+        0u)
+        << err;
+    EXPECT_NE(err.find(csv.string() + ".incomplete holds the time history of the finished working "
+                                      "cycles; no result printed"),
+              std::string::npos)
+        << err;
+    EXPECT_FALSE(fs::exists(csv));
+    EXPECT_FALSE(fs::exists(tmp));
+    std::istringstream rows(slurp(dir / "runup.csv.incomplete"));
+    std::string header, row;
+    ASSERT_TRUE(std::getline(rows, header));
+    EXPECT_EQ(header, "time_s,speed_rpm,torque_s_nm,speed_a_rpm,speed_b_rpm");
+    int count = 0;
+    while (std::getline(rows, row)) {
+      ++count;
+      EXPECT_EQ(std::count(row.begin(), row.end(), ','), 4) << "row " << count << ": " << row;
+    }
+    EXPECT_GT(count, 10);
+    fs::remove_all(dir);
+  }
+}
+
+TEST(RunupInterrupt, CompletedRunupRenamesItsCsv) {
+  // Without a signal: FILE exists, FILE.tmp and FILE.incomplete do not (a stale FILE.incomplete
+  // of an earlier run is removed).
+  const fs::path dir = fresh_dir("torsim_runup_done");
+  const fs::path csv = dir / "runup.csv";
+  std::ofstream(dir / "runup.csv.incomplete") << "stale";
+  Child child(dir, {"runup", (dir / "slow.json").string(), "--from", "300", "--to", "320", "--rate",
+                    "100", "--csv", csv.string()});
+  ASSERT_EQ(child.wait(std::chrono::seconds(300)), 0) << slurp(dir / "stderr.txt");
+  EXPECT_TRUE(fs::exists(csv));
+  EXPECT_FALSE(fs::exists(dir / "runup.csv.tmp"));
+  EXPECT_FALSE(fs::exists(dir / "runup.csv.incomplete"));
+  fs::remove_all(dir);
+}
+
+TEST(RunJobInterrupt, RealSigtermDuringRunKeepsResultsMarkedIncomplete) {
+  // The whole job in a child process, SIGTERM after 1 s (during the forced scan, the steady
+  // state or the 45-minute run-up): exit 130, results.json with "complete": false, no report,
+  // no temporary file, stderr says so.
+  const fs::path dir = fresh_dir("torsim_run_signal");
+  const fs::path out = dir / "out";
+  Child child(dir, {"run", (dir / "slow.json").string(), "--out", out.string(), "--no-plots"});
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ::kill(child.pid, SIGTERM);
+  ASSERT_EQ(child.wait(std::chrono::seconds(300)), kExitInterrupted) << slurp(dir / "stderr.txt");
+  const std::string err = slurp(dir / "stderr.txt");
+  EXPECT_EQ(err.rfind("torsim: interrupted by signal 15 before ", 0), 0u) << err;
+  EXPECT_NE(err.find("results.json holds what was finished (\"complete\": false)"),
+            std::string::npos)
+      << err;
+  const auto j = nlohmann::json::parse(slurp(out / "results.json"));
+  EXPECT_FALSE(j["complete"].get<bool>());
+  EXPECT_TRUE(j.contains("modes"));
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  for (const auto& e : fs::directory_iterator(out))
     EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   fs::remove_all(dir);
 }
