@@ -180,11 +180,26 @@ class PathTracker {
     }
     return true;
   }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) {
+  bool parse_error(std::size_t, const std::string& last_token,
+                   const nlohmann::detail::exception& e) {
     // nlohmann's text is "[json.exception.parse_error.101] parse error at line L, column C: ...".
     std::string what = e.what();
     const auto pos = what.find("] ");
     if (pos != std::string::npos) what = what.substr(pos + 2);
+    // It quotes the whole token it last read ("last read: '...'"), 10 MB for an unterminated
+    // 10 MB string: keep its last kTokenTail bytes, where the error is.
+    constexpr std::size_t kTokenTail = 40;
+    if (last_token.size() > kTokenTail) {
+      const auto at = what.find(last_token);
+      if (at != std::string::npos) {
+        std::size_t cut = last_token.size() - kTokenTail;  // forward to a UTF-8 character start
+        while (cut < last_token.size() &&
+               (static_cast<unsigned char>(last_token[cut]) & 0xC0) == 0x80) {
+          ++cut;
+        }
+        what.replace(at, last_token.size(), "..." + last_token.substr(cut));
+      }
+    }
     // 406: a number beyond the range of a double ("1e999"), which nlohmann refuses to store.
     if (e.id == 406) throw InputError(file_, path(), "a finite number", what);
     throw InputError(file_, path(), "valid JSON (RFC 8259, UTF-8)", printable_utf8(what));

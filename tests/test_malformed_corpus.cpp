@@ -149,9 +149,13 @@ TEST(MalformedCorpus, TenMegabyteFilesAreRejected) {
   const std::size_t size = 10u << 20;
   EXPECT_NE(rejection(std::string(size, '['), "deep.json").find("levels of nesting"),
             std::string::npos);
-  EXPECT_NE(rejection("{\"torsim\": 1, \"name\": \"" + std::string(size, 'a'), "string.json")
-                .find("expected valid JSON"),
-            std::string::npos);
+  // The message quotes the last 40 bytes of the token, not the 10 MB (it did before).
+  EXPECT_EQ(
+      rejection("{\"torsim\": 1, \"name\": \"" + std::string(size, 'a'), "string.json"),
+      "string.json: /name: expected valid JSON (RFC 8259, UTF-8), found parse error at line 1, "
+      "column 10485784: syntax error while parsing value - invalid string: missing closing "
+      "quote; last read: '..." +
+          std::string(40, 'a') + "'");
   std::string array = "{\"torsim\": 1, \"name\": \"m\", \"discs\": [";
   while (array.size() < size) array += "1, ";
   array += "1], \"shafts\": []}";
