@@ -31,6 +31,7 @@
 #include "excitation/engine_excitation.hpp"
 #include "models/model.hpp"
 #include "models/scenario.hpp"
+#include "models/tree_solver.hpp"
 
 namespace torsim::engine {
 
@@ -126,6 +127,9 @@ struct MeanTorques {
 /// balances the power, T_load −= Σ_d s_d·T_d / s_load (s the speed factors), so that the
 /// rigid-body mode is not excited. Shaft torques follow from the elastic twist; a mesh torque
 /// from the equilibrium of a wheel with exactly one mesh. Keeps a reference to the model.
+/// On a tree (chains, geared branches) K is factorised by the O(n) tree LDLᵀ with every
+/// singular pivot (a free rigid-body coordinate) pinned to 0 — any particular solution gives
+/// the same elastic twists; loops take a dense complete orthogonal decomposition.
 class MeanTorqueSolver {
  public:
   explicit MeanTorqueSolver(const models::Model& model);
@@ -136,7 +140,10 @@ class MeanTorqueSolver {
 
  private:
   const models::Model& model_;
-  Eigen::MatrixXd stiffness_;
+  std::optional<models::TreeStructure> tree_;
+  Eigen::VectorXd pivot_, coupling_, multiplier_;  // tree LDLᵀ of K
+  std::vector<char> pinned_;                       // singular pivot: coordinate held at 0
+  Eigen::MatrixXd stiffness_;                      // loops only
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> factor_;
 };
 

@@ -36,6 +36,31 @@ constexpr Eigen::Index kMinSpeedsPerThread = 32;
 class DynamicSolver {
  public:
   explicit DynamicSolver(const Model& model) : model_(model) {
+    if (model.modal_damping_ratio > 0 && model.dof_count > kDenseEigenLimit) {
+      // Large models: modal damping of the lowest kLargeModelModes modes as a low-rank term,
+      // C_modal = V Vᵀ with V = MΦ diag(2ζω)^{1/2} (n × r), solved by the Sherman-Morrison-
+      // Woodbury identity around the tree factorization: O(n·r) per solve, never n × n.
+      tree_ = models::TreeStructure::build(model, models::TreeStructure::Pattern::kDamped);
+      if (!tree_) {
+        throw NumericalError(fmt::format(
+            "forced: {} coordinates with modal damping exceed the dense solver's limit of {} "
+            "and the model is not a tree (a closed loop of shafts)",
+            model.dof_count, kDenseEigenLimit));
+      }
+      const ModalBasis basis = compute_lowest_modal_basis(model, kLargeModelModes);
+      std::vector<Eigen::Index> elastic;
+      for (Eigen::Index i = model.rigid_body_modes; i < basis.omega_squared.size(); ++i)
+        if (basis.omega_squared[i] > 0) elastic.push_back(i);
+      low_rank_.resize(model.dof_count, static_cast<Eigen::Index>(elastic.size()));
+      for (std::size_t c = 0; c < elastic.size(); ++c) {
+        const double w = std::sqrt(basis.omega_squared[elastic[c]]);
+        low_rank_.col(static_cast<Eigen::Index>(c)) =
+            std::sqrt(2.0 * model.modal_damping_ratio * w) *
+            (model.mass * basis.vectors.col(elastic[c]));
+      }
+      init_tree(model);
+      return;
+    }
     if (model.modal_damping_ratio > 0) {
       // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes, Φ mass-normalised (CONTRACT.md).
       const ModalBasis basis = compute_modal_basis(model);
@@ -55,23 +80,27 @@ class DynamicSolver {
     }
     tree_ = models::TreeStructure::build(model, models::TreeStructure::Pattern::kDamped);
     if (tree_) {
-      ldl_ = std::make_unique<models::TreeLdl<Complex>>(*tree_);
-      kd_ = tree_->diagonal(model.stiffness);
-      hd_ = tree_->diagonal(model.hysteretic);
-      cd_ = tree_->diagonal(model.damping);
-      md_ = tree_->diagonal(model.mass);
-      ke_ = tree_->to_parent(model.stiffness);
-      he_ = tree_->to_parent(model.hysteretic);
-      ce_ = tree_->to_parent(model.damping);
-      me_ = tree_->to_parent(model.mass);
-      diag_.resize(model.dof_count);
-      off_.resize(model.dof_count);
+      init_tree(model);
     } else {
       pattern_ = Eigen::SparseMatrix<Complex>(
           model.stiffness.cast<Complex>() + model.mass.cast<Complex>() +
           model.damping.cast<Complex>() + model.hysteretic.cast<Complex>());
       sparse_.analyzePattern(pattern_);
     }
+  }
+
+  void init_tree(const Model& model) {
+    ldl_ = std::make_unique<models::TreeLdl<Complex>>(*tree_);
+    kd_ = tree_->diagonal(model.stiffness);
+    hd_ = tree_->diagonal(model.hysteretic);
+    cd_ = tree_->diagonal(model.damping);
+    md_ = tree_->diagonal(model.mass);
+    ke_ = tree_->to_parent(model.stiffness);
+    he_ = tree_->to_parent(model.hysteretic);
+    ce_ = tree_->to_parent(model.damping);
+    me_ = tree_->to_parent(model.mass);
+    diag_.resize(model.dof_count);
+    off_.resize(model.dof_count);
   }
 
   /// Solves in place; returns false when Z(ω) is singular.
@@ -96,6 +125,22 @@ class DynamicSolver {
       ldl_->factor(diag_, off_, scale);
       if (ldl_->singular()) return false;  // zero to working precision (issue 6.4)
       ldl_->solve(rhs);
+      if (low_rank_.cols() > 0) {
+        // (Z₀ + iω V Vᵀ)⁻¹F = y − Y·S⁻¹·(iω Vᵀy), y = Z₀⁻¹F, Y = Z₀⁻¹V, S = I + iω VᵀY
+        // (Sherman-Morrison-Woodbury; S is r × r, solved by LU, no inverse formed).
+        const Eigen::Index r = low_rank_.cols();
+        y_.resize(low_rank_.rows(), r);
+        for (Eigen::Index c = 0; c < r; ++c) {
+          column_ = low_rank_.col(c).cast<Complex>();
+          ldl_->solve(column_);
+          y_.col(c) = column_;
+        }
+        const Complex iw(0.0, omega);
+        capacitance_ = iw * (low_rank_.transpose().cast<Complex>() * y_);
+        capacitance_.diagonal().array() += 1.0;
+        const Eigen::VectorXcd t = iw * (low_rank_.transpose().cast<Complex>() * rhs);
+        rhs -= y_ * Eigen::PartialPivLU<Eigen::MatrixXcd>(capacitance_).solve(t);
+      }
       return rhs.allFinite();
     }
     Eigen::SparseMatrix<Complex> z = model_.stiffness.cast<Complex>() +
@@ -111,6 +156,8 @@ class DynamicSolver {
 
   /// ½·ω²·Θᴴ C_modal Θ: power dissipated by the modal damping [W].
   double modal_power(double omega, const Eigen::VectorXcd& theta) const {
+    if (low_rank_.cols() > 0)
+      return 0.5 * omega * omega * (low_rank_.transpose().cast<Complex>() * theta).squaredNorm();
     if (!modal_) return 0.0;
     return 0.5 * omega * omega * (theta.adjoint() * (*modal_) * theta)(0, 0).real();
   }
@@ -123,6 +170,9 @@ class DynamicSolver {
   std::unique_ptr<models::TreeLdl<Complex>> ldl_;
   Eigen::VectorXd kd_, hd_, cd_, md_, ke_, he_, ce_, me_;
   Eigen::VectorXcd diag_, off_;
+  Eigen::MatrixXd low_rank_;  // V (n × r) of the large-model modal damping V Vᵀ
+  Eigen::MatrixXcd y_, capacitance_;
+  Eigen::VectorXcd column_;
   Eigen::SparseMatrix<Complex> pattern_;
   Eigen::SparseLU<Eigen::SparseMatrix<Complex>> sparse_;
 };

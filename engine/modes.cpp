@@ -149,6 +149,31 @@ ModalBasis compute_modal_basis(const Model& model) {
   return basis;
 }
 
+ModalBasis compute_lowest_modal_basis(const Model& model, int count) {
+  ModesOptions o;
+  o.count = count;
+  const ModesResult r = compute_modes(model, o);
+  ModalBasis basis;
+  const auto n = static_cast<Eigen::Index>(r.modes.size());
+  basis.omega_squared.resize(n);
+  basis.vectors.setZero(model.dof_count, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Mode& mode = r.modes[static_cast<std::size_t>(i)];
+    basis.omega_squared[i] = mode.omega * mode.omega;
+    for (std::size_t s = 0; s < model.stations.size(); ++s) {
+      const models::Station& st = model.stations[s];
+      basis.vectors(st.dof, i) = mode.shape[static_cast<Eigen::Index>(s)] / st.dof_factor;
+    }
+    const double norm = basis.vectors.col(i).dot(model.mass * basis.vectors.col(i));
+    if (!(norm > 0)) {
+      throw NumericalError(
+          fmt::format("modes: mode {} has no kinetic energy (qᵀMq = {:.3g})", i + 1, norm));
+    }
+    basis.vectors.col(i) /= std::sqrt(norm);
+  }
+  return basis;
+}
+
 ModesResult compute_modes(const Model& model, const ModesOptions& options) {
   if (options.method == ModesMethod::kHolzer) return compute_modes_holzer(model, options);
   if (model.dof_count > kDenseEigenLimit) {

@@ -64,6 +64,10 @@ struct ModalBasis {
   Eigen::MatrixXd vectors;        ///< dof_count × n_dynamic, mass-normalised (Φᵀ M Φ = I)
 };
 ModalBasis compute_modal_basis(const models::Model& model);
+/// The lowest `count` modes (rigid-body modes included) as a ModalBasis, from compute_modes
+/// (the structured solver above kDenseEigenLimit): O(n·count) memory, never n×n. Station
+/// shapes are turned into coordinates (q = θ_s/f_s) and mass-normalised (qᵀMq = 1).
+ModalBasis compute_lowest_modal_basis(const models::Model& model, int count);
 
 /// Scales a station shape (max |a| = 1, largest positive) and finds its nodes along shafts.
 Mode make_mode(const models::Model& model, double omega, bool rigid_body,

@@ -157,6 +157,43 @@ TEST(Forced, ModalSuperpositionWithModalDamping) {
   }
 }
 
+TEST(Forced, LargeModelModalDampingOnTheLowestModes) {
+  // Above kDenseEigenLimit coordinates modal damping acts on the lowest kLargeModelModes modes
+  // as a low-rank term solved around the tree factorization (never n × n). Such damping keeps
+  // the modes uncoupled, so modal superposition over all n modes is exact: closed-form modes of
+  // n equal discs J on springs k, free-free (sample_models.hpp): ω_r = 2√(k/J)·sin(rπ/2n),
+  // mass-normalised φ_r(j) = √(2/nJ)·cos(rπ(j+½)/n), φ_0 = 1/√(nJ);
+  //   θ̂_d = Σ_r φ_r(0)φ_r(d)·F/(ω_r² − ω² + 2iζω_rω·[1 ≤ r < kLargeModelModes]).
+  const int n = 2400;
+  const double j = 1.0, k = 1e6, zeta = 0.02;
+  std::string text = testing::uniform_chain(n, j, k, false);
+  text.replace(0, 12, R"({"torsim": 1, "modal_damping_ratio": 0.02)");
+  const Model m = testing::model_from_json(text);
+  ASSERT_GT(m.dof_count, kDenseEigenLimit);
+  const Complex f(700.0, -200.0);
+  auto omega = [&](int r) { return 2.0 * std::sqrt(k / j) * std::sin(r * kPi / (2.0 * n)); };
+  auto phi = [&](int r, int d) {
+    return r == 0 ? 1.0 / std::sqrt(n * j)
+                  : std::sqrt(2.0 / (n * j)) * std::cos(r * kPi * (d + 0.5) / n);
+  };
+  // Between modes 3 and 4 (damped), near mode 5 (damped), between 40 and 41 (undamped range).
+  for (double w : {0.5 * (omega(3) + omega(4)), 1.001 * omega(5), 0.5 * (omega(40) + omega(41))}) {
+    const ForcedResult r = compute_forced(m, options({w}, {1.0}), fixed_loads({{0, 0, f}}));
+    for (int d : {0, n / 3, n - 1}) {
+      Complex expected = 0.0;
+      for (int mode = 0; mode < n; ++mode) {
+        const double wr = omega(mode);
+        const double c = (mode >= 1 && mode < kLargeModelModes) ? 2.0 * zeta * wr : 0.0;
+        expected += phi(mode, 0) * phi(mode, d) * f / Complex(wr * wr - w * w, c * w);
+      }
+      EXPECT_NEAR(r.discs[static_cast<std::size_t>(d)].amplitude[0] / std::abs(expected), 1.0, 1e-8)
+          << "disc " << d << " at " << w << " rad/s";
+    }
+    // The low-rank modal damping dissipates what is put in.
+    EXPECT_NEAR(r.dissipated_power(0, 0) / r.input_power(0, 0), 1.0, 1e-8) << w;
+  }
+}
+
 TEST(Forced, ZeroInertiaDiscEqualsSeriesSpring) {
   // A massless disc between springs k1, k2 is exactly one spring k1k2/(k1 + k2) (static
   // condensation): the responses of the discs with inertia are identical, and both springs

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "engine/assessment.hpp"
 #include "engine/holzer.hpp"
 #include "engine/modes.hpp"
 #include "models/errors.hpp"
@@ -220,6 +221,25 @@ TEST(ModesClosedForm, BenchModelsAgree) {
     expect_methods_agree(testing::model_from_json(
         testing::read_file(testing::source_dir() + "/../shared/bench/" + std::string(name))));
   }
+}
+
+TEST(LargeModel, MeanTorquesOfA20000DiscChainWithoutDenseAlgebra) {
+  // The static mean-torque distribution (MeanTorqueSolver) is an O(n) tree solve with the free
+  // rigid-body coordinate pinned. At 20000 coordinates a dense K (3.2 GB, O(n³) factorization)
+  // could not run in a test's time and memory: this test fails if a dense path comes back.
+  // Closed form: T at the first disc, the reaction at the load disc (the last), so every shaft
+  // of the chain carries T (k·(θ_from − θ_to) = T, docs/notation.md).
+  const int n = 20000;
+  std::string text = testing::uniform_chain(n, 1.0, 1e6, false);
+  text.insert(text.size() - 1, fmt::format(R"(, "operating": {{"reference_disc": "d0",
+    "speed_min_rpm": 100, "speed_max_rpm": 200, "rated_speed_rpm": 150, "load_disc": "d{}"}})",
+                                           n - 1));
+  const models::Model model = testing::model_from_json(text);
+  std::vector<double> torque(static_cast<std::size_t>(n), 0.0);
+  torque[0] = 2500.0;
+  const MeanTorques t = MeanTorqueSolver(model).solve(torque);
+  ASSERT_EQ(t.shaft.size(), static_cast<std::size_t>(n - 1));
+  for (double s : t.shaft) EXPECT_NEAR(s / 2500.0, 1.0, 1e-9);
 }
 
 }  // namespace
