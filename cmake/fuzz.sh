@@ -45,9 +45,10 @@ ASAN_OPTIONS=detect_leaks=1 build/fuzz/tests/fuzz/fuzz_scenario "$corpus" \
   -artifact_prefix=build/fuzz/findings/ -print_final_stats=1
 
 # The command line: the checked-in seeds, and what earlier runs found, in build/fuzz/cli_corpus.
-cli_corpus=build/fuzz/cli_corpus
+# Absolute paths: the target works in its own temporary directory (tests/fuzz/fuzz_cli.cpp).
+cli_corpus="$PWD/build/fuzz/cli_corpus"
 mkdir -p "$cli_corpus"
 cp tests/fuzz/cli_corpus/* "$cli_corpus"/
 ASAN_OPTIONS=detect_leaks=1 build/fuzz/tests/fuzz/fuzz_cli "$cli_corpus" \
   -max_total_time="$cli_seconds" -timeout=30 -rss_limit_mb=2048 -max_len=1024 -close_fd_mask=3 \
-  -artifact_prefix=build/fuzz/findings/ -print_final_stats=1
+  -artifact_prefix="$PWD/build/fuzz/findings/" -print_final_stats=1
