@@ -1,8 +1,5 @@
 #include "engine/report.hpp"
 
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -12,11 +9,10 @@
 
 #include <fmt/format.h>
 
+#include "engine/report_files.hpp"
 #include "engine/run_job.hpp"
 #include "engine/synthesis.hpp"
 #include "models/units.hpp"
-
-extern char** environ;
 
 namespace torsim::engine {
 
@@ -63,36 +59,6 @@ struct Csv {
 
 std::vector<double> to_vector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
-}
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-/// gnuplot string literal (single quotes doubled).
-std::string gp_string(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
 }
 
 class Writer {
@@ -182,41 +148,6 @@ std::vector<ShaftPlot> shaft_plots(const models::Model& model, const RunJobResul
     plots.push_back(std::move(p));
   }
   return plots;
-}
-
-/// Runs gnuplot on `script`; false (with the reason in `why`) when it cannot.
-bool run_gnuplot(const std::string& script, const std::string& log, std::string& why) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), 01 | 0100 | 01000, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::string prog = "gnuplot";
-  std::vector<char*> argv = {prog.data(), const_cast<char*>(script.c_str()), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    why =
-        "gnuplot was not found on PATH (Debian package gnuplot-nox); the CSV files hold every "
-        "curve";
-    return false;
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    why = "gnuplot failed, see gnuplot.log in the output directory";
-    return false;
-  }
-  return true;
-}
-
-std::string read_svg(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
-  const auto start = s.find("<svg");
-  return start == std::string::npos ? std::string() : s.substr(start);
 }
 
 std::string ranges_objects(const RunJobResults& r) {
@@ -546,7 +477,8 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
 
   std::string why;
   if (plots) {
-    out.plots_drawn = run_gnuplot(w.path("plots.gp"), w.path("gnuplot.log"), why);
+    out.plots_drawn = run_gnuplot("", w.path("plots.gp"), w.path("gnuplot.log"),
+                                  "the CSV files hold every curve", why);
     if (out.plots_drawn) {
       for (const auto& f : figures) w.files().push_back(f.first);
     }

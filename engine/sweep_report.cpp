@@ -5,9 +5,6 @@
 /// results in case order, so the files are the same for any number of threads or ranks; the
 /// gnuplot script names its files relative to DIR (it runs there), so nothing depends on DIR.
 
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -20,12 +17,11 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/assessment.hpp"
+#include "engine/report_files.hpp"
 #include "engine/run_job.hpp"
 #include "engine/sweep_run.hpp"
 #include "models/scenario_loader.hpp"
 #include "models/units.hpp"
-
-extern char** environ;
 
 namespace torsim::engine {
 
@@ -54,73 +50,6 @@ std::string csv_field(const std::string& s) {
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
-}
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-std::string gp_string(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-  return out + "'";
-}
-
-/// Runs gnuplot on `script` in directory `dir` (output in dir/gnuplot.log); false with the
-/// reason when it cannot (as engine/report.cpp).
-bool run_gnuplot_in(const std::string& dir, const std::string& script, std::string& why) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  posix_spawn_file_actions_addopen(&actions, 1, "gnuplot.log", 01 | 0100 | 01000, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  std::string prog = "gnuplot";
-  std::string arg = script;
-  std::vector<char*> argv = {prog.data(), arg.data(), nullptr};
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    why =
-        "gnuplot was not found on PATH (Debian package gnuplot-nox); envelopes.csv holds every "
-        "curve";
-    return false;
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    why = "gnuplot failed, see gnuplot.log in the output directory";
-    return false;
-  }
-  return true;
-}
-
-std::string read_svg(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
-  const auto start = s.find("<svg");
-  return start == std::string::npos ? std::string() : s.substr(start);
 }
 
 /// A check across the cases: where it is worst and how often it fails.
@@ -397,7 +326,7 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
   bool drawn = false;
   std::string why = "plots not drawn (disabled)";
   if (plots && !limited.empty()) {
-    drawn = run_gnuplot_in(dir, "plots.gp", why);
+    drawn = run_gnuplot(dir, "plots.gp", "gnuplot.log", "envelopes.csv holds every curve", why);
     if (drawn) {
       for (const auto& f : figures) files.push_back(f.first);
     }
