@@ -722,23 +722,30 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
       const models::Station& st = s.model.stations[d];
       rhs[st.dof] += st.dof_factor * load.disc_torque[d];
     }
+    bool singular = false;
     if (s.tree) {
+      double size = 0;  // of k and ω²m before k − ω²m cancels (near a resonance)
       for (int i = 0; i < n; ++i) {
         diag[i] = Complex(s.kd[i] - w * w * s.md[i], w * s.cd[i]);
         off[i] = Complex(s.ke[i] - w * w * s.me[i], w * s.ce[i]);
+        size = std::max(size, std::abs(s.kd[i]) + w * w * std::abs(s.md[i]));
       }
-      ldl->factor(diag, off);
-      ldl->solve(rhs);
+      ldl->factor(diag, off, size);
+      // A pivot zero to working precision (as in the forced response, issue 6.4): solving on
+      // would print an amplitude of 1e18 instead of saying that the resonance is undamped.
+      singular = ldl->singular();
+      if (!singular) ldl->solve(rhs);
     } else {
       const Eigen::MatrixXcd z = s.k_dense.cast<Complex>() -
                                  Complex(w * w) * s.m_dense.cast<Complex>() +
                                  Complex(0.0, w) * s.c_dense.cast<Complex>();
       rhs = Eigen::PartialPivLU<Eigen::MatrixXcd>(z).solve(rhs).eval();
     }
-    if (!rhs.allFinite()) {
+    if (singular || !rhs.allFinite()) {
       throw NumericalError(fmt::format(
           "time domain: the steady state at {:.6g} rpm is singular at order {:g} (an undamped "
-          "resonance); start from rest (--from-rest) or add damping",
+          "resonance has no steady state, and its amplitude also scales the tolerances); add "
+          "damping or choose another speed",
           units::rad_per_s_to_rpm(omega), load.order));
     }
     for (int i = 0; i < n; ++i) {

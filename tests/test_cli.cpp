@@ -18,27 +18,10 @@
 namespace torsim {
 namespace {
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using testing::CommandResult;
 
 CommandResult run(const std::string& args) {
-  // Unique per process: ctest runs the tests of this file in parallel processes.
-  const std::string err_file =
-      ::testing::TempDir() + "torsim_cli_stderr_" + std::to_string(::getpid()) + ".txt";
-  const std::string cmd = testing::torsim_exe() + " " + args + " 2>" + err_file;
-  CommandResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = testing::read_file(err_file);
-  return r;
+  return testing::run_torsim(args);
 }
 
 std::string bench(const char* name) {

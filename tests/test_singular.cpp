@@ -25,11 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
+using testing::CommandResult;
 
 fs::path work_dir() {
   // Unique per process: test runs of several builds may share the temporary directory.
@@ -40,18 +36,7 @@ fs::path work_dir() {
 }
 
 CommandResult run(const std::string& args) {
-  const std::string err_file = (work_dir() / "stderr.txt").string();
-  const std::string cmd = testing::torsim_exe() + " " + args + " 2>" + err_file;
-  CommandResult r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = testing::read_file(err_file);
-  return r;
+  return testing::run_torsim(args);
 }
 
 std::string write_scenario(const std::string& name, const std::string& text) {
@@ -179,6 +164,24 @@ TEST(Singular, UndampedResonanceExactlyOnAScanPointIsANumericalError) {
   const auto jf = nlohmann::json::parse(forced.out);
   const double amplitude = jf["discs"]["a"]["amplitude_rad"][0].get<double>();
   EXPECT_NEAR(amplitude, 10.0 / (k * 1.0201) / (1 - 1 / 1.0201), 1e-9 * amplitude);
+}
+
+TEST(Singular, UndampedResonanceAtTheSimulatedSpeedIsANumericalError) {
+  // `simulate` starts from the frequency-domain steady state: at 600 rpm, order 1, on the
+  // undamped 10 Hz disc (k = (20π)² N·m/rad, J = 1 kg·m²: ω_n = 20π rad/s, closed form) that
+  // state does not exist. Before, the pivot 1 ulp from zero gave a vibratory torque of 3.9e18
+  // N·m and exit 0.
+  const double k = std::pow(600.0 * M_PI / 30.0, 2);
+  for (const double stiffness : {k, std::nextafter(k, 0.0), std::nextafter(k, 2 * k)}) {
+    const std::string file = write_scenario("resonant_td.json", resonant_disc(stiffness));
+    expect_outcome("simulate " + file + " --speed-rpm 600", 3,
+                   "time domain: the steady state at 600 rpm is singular at order 1");
+  }
+  // From rest too: the steady amplitudes scale the absolute tolerances, and the resonance
+  // never settles, so the command refuses rather than integrate with tolerances of 1e18.
+  const std::string file = write_scenario("resonant_td.json", resonant_disc(k));
+  expect_outcome("simulate " + file + " --speed-rpm 600 --from-rest --duration 0.2", 3,
+                 "add damping or choose another speed");
 }
 
 // A free line (no ground) without any damping has K u = 0 for the rigid-body mode u: at a speed

@@ -1,6 +1,11 @@
 #include "tests/support/sample_models.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -58,6 +63,25 @@ std::string source_dir() {
 
 std::string torsim_exe() {
   return TORSIM_EXE;
+}
+
+CommandResult run_torsim(const std::string& args) {
+  const std::string err_file = (std::filesystem::temp_directory_path() /
+                                ("torsim_test_stderr_" + std::to_string(::getpid()) + ".txt"))
+                                   .string();
+  const std::string cmd = torsim_exe() + " " + args + " 2>" + err_file;
+  CommandResult r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = read_file(err_file);
+  std::error_code ec;
+  std::filesystem::remove(err_file, ec);
+  return r;
 }
 
 }  // namespace torsim::testing

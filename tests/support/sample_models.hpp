@@ -30,4 +30,16 @@ std::string source_dir();
 /// Path of the built torsim executable.
 std::string torsim_exe();
 
+/// What a torsim command printed and returned.
+struct CommandResult {
+  int exit_code = -1;  ///< -1 when it did not exit normally (or could not be started)
+  std::string out;
+  std::string err;
+};
+
+/// Runs `torsim ARGS` through the shell (ARGS may hold redirections of stdin), capturing
+/// stdout and stderr; stderr goes through a file unique to this process, because ctest runs
+/// the tests of one file in parallel processes.
+CommandResult run_torsim(const std::string& args);
+
 }  // namespace torsim::testing
