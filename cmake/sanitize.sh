@@ -4,6 +4,9 @@
 # libasan and libubsan), builds the asan-ubsan preset (-O1, assertions on, bench/ left out) in
 # build/asan-ubsan and runs every test there, two at a time. Any sanitizer report fails the test
 # that triggered it (-fno-sanitize-recover, halt_on_error), hence the job.
+# -Wmaybe-uninitialized stays a warning, not an error, in this build only: at -O1 with the
+# sanitizers GCC 12 reports it inside libstdc++'s <regex> (std::function in _State), a false
+# positive of its flow analysis that the release build (-O3) does not show.
 #
 #   bash cmake/sanitize.sh
 set -euo pipefail
