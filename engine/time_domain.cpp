@@ -1111,6 +1111,17 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   const double alpha = options.to > options.from ? options.rate : -options.rate;
   const SpeedProfile profile{options.from, alpha};
   const double end_time = (options.to - options.from) / alpha;
+  const double cycle_angle = 2.0 * units::kPi * setup.revolutions;
+  const double total_angle = profile.angle(end_time);
+  const auto cycles = static_cast<int>(std::floor(total_angle / cycle_angle * (1.0 + 1e-12)));
+  // The results are per working cycle: a ramp shorter than one has none (found by fuzz_cli).
+  if (cycles < 1) {
+    throw InputError(
+        cli, "--rate", "a ramp of at least one working cycle (lower --rate or widen --from/--to)",
+        fmt::format("{:g} → {:g} rpm at {:g} rpm/s: {:.3g} s, {:.3g} of a cycle",
+                    units::rad_per_s_to_rpm(options.from), units::rad_per_s_to_rpm(options.to),
+                    units::rad_per_s_to_rpm(options.rate), end_time, total_angle / cycle_angle));
+  }
   ShaftLineSystem system(model, options.time_domain, profile, setup.max_order * top_speed);
   std::vector<double> y0, scale;
   system.steady_state(y0, scale);
@@ -1120,9 +1131,6 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
 
   const std::size_t ne = model.elements.size(), nd = model.discs.size();
   const int ns = options.samples_per_cycle;
-  const double cycle_angle = 2.0 * units::kPi * setup.revolutions;
-  const double total_angle = profile.angle(end_time);
-  const auto cycles = static_cast<int>(std::floor(total_angle / cycle_angle * (1.0 + 1e-12)));
   const std::vector<double> inverse_modulus = inverse_moduli(model);
 
   RunupResult result;

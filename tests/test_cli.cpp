@@ -82,5 +82,15 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("--help").exit_code, 0);
 }
 
+TEST(Cli, RunupShorterThanOneWorkingCycleIsBadInput) {
+  // Found by fuzz_cli: 600 → 601 rpm at 300 rpm/s lasts 1/300 s, while a four-stroke working
+  // cycle (720°) at ~600 rpm takes 0.2 s, so the ramp has no cycle to report; printing it
+  // read the last element of an empty vector (UB). One clear error instead, nothing on stdout.
+  const CommandResult r = run("runup " + bench("genset6.json") + " --from 600 --to 601 --rate 300");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("--rate: expected a ramp of at least one working cycle"), std::string::npos)
+      << r.err;
+}
 }  // namespace
 }  // namespace torsim
