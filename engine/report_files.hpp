@@ -10,6 +10,10 @@ namespace torsim::engine {
 /// Text for HTML element content and attribute values (& < > " escaped).
 std::string html_escape(const std::string& s);
 
+/// The start of a self-contained HTML report up to <body>: the page title (escaped here) and
+/// the one style sheet of the run and sweep reports (screen and print).
+std::string html_head(const std::string& title);
+
 /// A gnuplot string literal: single quotes, embedded ones doubled.
 std::string gp_string(const std::string& s);
 

@@ -336,19 +336,7 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
   // ---- report.html ----
   const bool all_pass = failing_cases == 0;
   std::string h;
-  h += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" +
-       html_escape(plan.name) + " — parameter sweep</title>\n";
-  h += R"(<style>
-body{font-family:Helvetica,Arial,sans-serif;margin:2em auto;max-width:1000px;color:#222;line-height:1.4}
-h1{font-size:1.6em;margin-bottom:0.2em}h2{border-bottom:2px solid #1f5fa8;padding-bottom:0.2em;margin-top:1.6em}
-table{border-collapse:collapse;margin:0.6em 0;font-size:0.9em}td,th{border:1px solid #bbb;padding:0.25em 0.6em;text-align:right}
-th{background:#eef2f8}td.l,th.l{text-align:left}.pass{color:#1e7d32;font-weight:bold}.fail{color:#b71c1c;font-weight:bold}
-.verdict{font-size:1.3em;padding:0.5em 1em;border-radius:4px;display:inline-block}
-.verdict.pass{background:#e3f4e5}.verdict.fail{background:#fbe4e4}figure{margin:1em 0;page-break-inside:avoid}
-figcaption{font-size:0.9em;color:#555}svg{max-width:100%;height:auto}
-@media print{body{margin:0;max-width:none}h2{page-break-after:avoid}table{page-break-inside:avoid}}
-</style></head><body>
-)";
+  h += html_head(plan.name + " — parameter sweep");
   h += "<h1>" + html_escape(plan.name) + "</h1>\n";
   h += fmt::format(
       "<p>Parameter sweep by torsim 0.1.0 of <code>{}</code> over <code>{}</code>: {} cases, "
