@@ -11,8 +11,16 @@ add_executable(torsim main.cpp)
 target_link_libraries(torsim PRIVATE torsim::engine torsim_warnings)
 set_target_properties(torsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# The MPI backend of `torsim sweep` (cmake/TorsimDependencies.cmake, option TORSIM_MPI).
+# The MPI backend of `torsim sweep` (cmake/TorsimDependencies.cmake, option TORSIM_MPI) is a
+# second executable, torsim-mpi, next to torsim: the same program with sweep_mpi.cpp compiled
+# against MPI. torsim never loads libmpi (and its 8 shared libraries); `torsim sweep` under
+# mpirun replaces itself by torsim-mpi (engine/sweep_mpi.hpp, docs/architecture.md). The MPI
+# object defines every function of sweep_mpi.cpp, so the linker never takes the archive's
+# MPI-less sweep_mpi.o into torsim-mpi.
 if(TORSIM_HAVE_MPI)
-  target_link_libraries(torsim_engine PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(torsim_engine PRIVATE TORSIM_HAVE_MPI=1)
+  add_executable(torsim-mpi main.cpp sweep_mpi.cpp)
+  target_link_libraries(torsim-mpi PRIVATE torsim::engine torsim_warnings MPI::MPI_CXX)
+  target_compile_definitions(torsim-mpi PRIVATE TORSIM_HAVE_MPI=1)
+  set_target_properties(torsim-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  add_dependencies(torsim torsim-mpi)  # building torsim builds the backend `torsim sweep` uses
 endif()

@@ -429,6 +429,9 @@ int run_cli(int argc, char** argv) {
   }
 
   if (sweep->parsed()) {
+    // Under mpirun, the MPI backend is the sibling executable torsim-mpi (engine/sweep_mpi.hpp):
+    // this one does not load libmpi. Before anything else happens in this process.
+    if (launched_by_mpirun() && !mpi_backend_available()) exec_mpi_backend(argv);
     install_interrupt_handlers();  // finished cases stay in the checkpoint (docs/sweep.md)
     SweepOptions o;
     o.out_dir = out_dir;

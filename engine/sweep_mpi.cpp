@@ -3,8 +3,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <limits>
+#include <system_error>
 #include <thread>
+
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -21,6 +25,15 @@ bool launched_by_mpirun() {
     if (std::getenv(v) != nullptr) return true;
   }
   return false;
+}
+
+void exec_mpi_backend(char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return;
+  const std::string backend = (self.parent_path() / "torsim-mpi").string();
+  if (::access(backend.c_str(), X_OK) != 0) return;
+  ::execv(backend.c_str(), argv);  // returns only on failure
 }
 
 #ifndef TORSIM_HAVE_MPI

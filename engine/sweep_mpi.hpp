@@ -9,6 +9,14 @@
 ///
 /// MPI is initialised only here, and only when the process was started by mpirun (its
 /// environment says so), so that no other command pays for MPI_Init.
+///
+/// Two executables (docs/architecture.md, "Executables"): `torsim` is built from this file
+/// without MPI (TORSIM_HAVE_MPI undefined) and never loads libmpi, so that no command pays for
+/// loading and relocating OpenMPI's libraries; `torsim-mpi`, next to it and built only when
+/// CMake finds MPI, is the same program with this file compiled against MPI. `torsim sweep`
+/// under mpirun replaces itself (execv, same process and rank) by `torsim-mpi`
+/// (exec_mpi_backend). Both variants define the same functions, so the MPI object given to the
+/// `torsim-mpi` link line keeps the archive's variant out.
 
 #include <string>
 
@@ -20,8 +28,14 @@ namespace torsim::engine {
 /// PMIX_RANK in the environment).
 bool launched_by_mpirun();
 
-/// True when this torsim was built with the MPI backend.
+/// True when this executable was built with the MPI backend (torsim-mpi).
 bool mpi_backend_available();
+
+/// Replaces this process by `torsim-mpi` from the directory of the running executable
+/// (/proc/self/exe) with the same arguments and environment. Returns only when there is no
+/// such executable (torsim built without MPI) or it cannot be started; run_sweep_mpi then
+/// reports the error.
+void exec_mpi_backend(char** argv);
 
 struct MpiSweepOutcome {
   bool root = true;  ///< rank 0 (prints the summary); other ranks print nothing.

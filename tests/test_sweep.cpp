@@ -457,16 +457,18 @@ TEST_F(SweepRun, CheckpointOfAnotherSweepIsRefused) {
 
 struct CommandResult {
   int exit_code = -1;
+  std::string out;
   std::string err;
 };
 
 CommandResult shell(const std::string& cmd) {
-  const std::string err_file =
-      ::testing::TempDir() + "torsim_sweep_stderr_" + std::to_string(::getpid()) + ".txt";
-  const int status = std::system((cmd + " >/dev/null 2>" + err_file).c_str());
+  const std::string stem = ::testing::TempDir() + "torsim_sweep_" + std::to_string(::getpid());
+  const int status =
+      std::system((cmd + " >" + stem + "_stdout.txt 2>" + stem + "_stderr.txt").c_str());
   CommandResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.err = slurp(err_file);
+  r.out = slurp(stem + "_stdout.txt");
+  r.err = slurp(stem + "_stderr.txt");
   return r;
 }
 
@@ -483,6 +485,18 @@ TEST_F(SweepRun, CommandLineBadInputExits2AndWritesNothing) {
             std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(SweepRun, TorsimItselfDoesNotLoadLibmpi) {
+  // The MPI backend is the sibling executable torsim-mpi (engine/sweep_mpi.hpp): the dynamic
+  // loader's list of what torsim loads (glibc's LD_TRACE_LOADED_OBJECTS, what ldd prints; a
+  // statically linked torsim ignores it and prints its version) must not name libmpi.
+  const CommandResult r =
+      shell("LD_TRACE_LOADED_OBJECTS=1 " + testing::torsim_exe() + " --version");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(r.out.empty());
+  EXPECT_EQ(r.out.find("libmpi"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("libopen-pal"), std::string::npos) << r.out;
 }
 
 TEST_F(SweepRun, MpirunTwoRanksGivesTheSameFiles) {
