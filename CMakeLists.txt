@@ -26,6 +26,7 @@ option(TORSIM_FUZZ "Build the libFuzzer targets (clang; see cmake/fuzz.sh)" OFF)
 option(TORSIM_BUILD_BENCH "Build the benchmark programs in bench/" ON)
 
 include(cmake/TorsimDependencies.cmake)
+include(cmake/TorsimStartup.cmake)
 
 add_library(torsim_warnings INTERFACE)
 target_compile_options(torsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

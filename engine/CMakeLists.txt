@@ -10,6 +10,7 @@ target_link_libraries(torsim_engine
 add_executable(torsim main.cpp)
 target_link_libraries(torsim PRIVATE torsim::engine torsim_warnings)
 set_target_properties(torsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+torsim_startup_link(torsim)  # static PIE (cmake/TorsimStartup.cmake)
 
 # The MPI backend of `torsim sweep` (cmake/TorsimDependencies.cmake, option TORSIM_MPI) is a
 # second executable, torsim-mpi, next to torsim: the same program with sweep_mpi.cpp compiled
