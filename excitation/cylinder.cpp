@@ -105,12 +105,17 @@ Cylinder::Cylinder(const models::EngineSpec& engine, const std::string& file)
     gas_motoring_ = compute_fourier_coefficients(motoring);
   }
   // The inertia torque has period 2π (one revolution) for either cycle: integer orders only.
+  // Without reciprocating mass it is zero (no sampling, no FFT: every coefficient is 0).
+  if (reciprocating_mass_ == 0.0) {
+    inertia_.assign(static_cast<std::size_t>(n / 2), std::complex<double>{});
+    return;
+  }
   std::vector<double> inertia(n);
   for (int j = 0; j < n; ++j) {
     const double theta = 2.0 * kPi * j / n;
     // standards §4.1: T_i = F_i·dx/dθ = −m_rec ω² (d²x/dθ²)(dx/dθ), here per unit ω².
-    inertia[j] =
-        -reciprocating_mass_ * crank_.acceleration_ratio(theta) * crank_.velocity_ratio(theta);
+    const SliderCrank::Ratios k = crank_.ratios(theta);
+    inertia[j] = -reciprocating_mass_ * k.acceleration * k.velocity;
   }
   inertia_ = compute_fourier_coefficients(inertia);
 }

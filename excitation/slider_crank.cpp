@@ -35,4 +35,17 @@ double SliderCrank::acceleration_ratio(double theta) const {
                                      (root * root * root));
 }
 
+SliderCrank::Ratios SliderCrank::ratios(double theta) const {
+  const double s = std::sin(theta);
+  const double c = std::cos(theta);
+  // The expressions of velocity_ratio and acceleration_ratio, operation for operation (the two
+  // square roots are grouped differently there, so both are kept): identical results.
+  const double root_v = std::sqrt(1.0 - lambda_ * lambda_ * s * s);
+  const double s2 = s * s;
+  const double root_a = std::sqrt(1.0 - lambda_ * lambda_ * s2);
+  return {r_ * (s + lambda_ * s * c / root_v),
+          r_ * (c + lambda_ * (std::cos(2.0 * theta) + lambda_ * lambda_ * s2 * s2) /
+                        (root_a * root_a * root_a))};
+}
+
 }  // namespace torsim::excitation

@@ -30,6 +30,13 @@ class SliderCrank {
   double velocity_ratio(double theta) const;
   /// d²x/dθ² [m/rad²]; the piston acceleration at constant crank speed ω is ω²·d²x/dθ².
   double acceleration_ratio(double theta) const;
+  /// velocity_ratio(θ) and acceleration_ratio(θ) together, bit for bit the same values, with one
+  /// sin θ and cos θ for both (the sampling of the inertia torque, Cylinder).
+  struct Ratios {
+    double velocity;      ///< dx/dθ [m/rad].
+    double acceleration;  ///< d²x/dθ² [m/rad²].
+  };
+  Ratios ratios(double theta) const;
 
  private:
   double r_;

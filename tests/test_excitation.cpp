@@ -160,8 +160,67 @@ TEST(SliderCrank, DerivativesMatchCentralFiniteDifferences) {
   }
 }
 
+TEST(SliderCrank, RatiosAreBitForBitTheSingleFunctions) {
+  // ratios() (one sin/cos for both, used to sample the inertia torque) must give exactly the
+  // values of velocity_ratio and acceleration_ratio: the inertia spectrum may not move by a
+  // rounding error when it is computed the cheaper way (issue 3).
+  for (double lambda : {0.25, 0.30, 0.45}) {
+    const SliderCrank sc(0.0685, 0.0685 / lambda);
+    for (int j = 0; j < kSamplesPerCycle; ++j) {
+      const double theta = 2.0 * kPi * j / kSamplesPerCycle;
+      const SliderCrank::Ratios k = sc.ratios(theta);
+      ASSERT_EQ(k.velocity, sc.velocity_ratio(theta)) << "θ=" << theta;
+      ASSERT_EQ(k.acceleration, sc.acceleration_ratio(theta)) << "θ=" << theta;
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Fourier convention (standards §4.5)
+
+/// The radix-2 FFT with the twiddles e^{−i 2π k/len} computed per stage, as torsim did before
+/// the twiddle table (issue 3): the reference of FftTwiddleTableIsBitForBitTheDirectTwiddles.
+void fft_direct_twiddles(std::vector<cplx>& data) {
+  const std::size_t n = data.size();
+  for (std::size_t i = 1, j = 0; i < n; ++i) {
+    std::size_t bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) std::swap(data[i], data[j]);
+  }
+  for (std::size_t len = 2; len <= n; len <<= 1) {
+    const double angle = -2.0 * kPi / static_cast<double>(len);
+    for (std::size_t k = 0; k < len / 2; ++k) {
+      const cplx w = std::polar(1.0, angle * static_cast<double>(k));
+      for (std::size_t i = k; i < n; i += len) {
+        const cplx u = data[i];
+        const cplx v = data[i + len / 2] * w;
+        data[i] = u + v;
+        data[i + len / 2] = u - v;
+      }
+    }
+  }
+}
+
+TEST(Fourier, FftTwiddleTableIsBitForBitTheDirectTwiddles) {
+  // One table of N/2 twiddles replaces N − 1 sin/cos pairs; the angles (−2π/len)·k and
+  // (−2π/N)·(k·N/len) are the same double (powers of two apart), so every coefficient must be
+  // identical, not only close, for every size up to the one torsim uses.
+  for (int n = 2; n <= kSamplesPerCycle; n *= 2) {
+    std::vector<cplx> a(static_cast<std::size_t>(n));
+    for (int j = 0; j < n; ++j) {
+      // An arbitrary aperiodic signal (all harmonics present).
+      a[static_cast<std::size_t>(j)] = cplx(std::exp(0.01 * j) * std::sin(1.7 * j + 0.3), 0.0);
+    }
+    std::vector<cplx> b = a;
+    fft(a);
+    fft_direct_twiddles(b);
+    for (int k = 0; k < n; ++k) {
+      ASSERT_EQ(a[static_cast<std::size_t>(k)], b[static_cast<std::size_t>(k)])
+          << "N=" << n << " k=" << k;
+    }
+  }
+}
 
 TEST(Fourier, CoefficientsOfAKnownSignal) {
   // f = 3 + 2 cos(5t + 0.4) − 0.5 sin(7t): c_0/2 = 3, c_5 = 2 e^{0.4i}, c_7 = 0.5i
@@ -216,6 +275,14 @@ TEST(InertiaTorque, HarmonicsMatchExactTableOfStandards) {
     EXPECT_EQ(cyl.inertia_amplitude(0.5, omega), cplx(0.0));
     EXPECT_EQ(cyl.inertia_amplitude(2.5, omega), cplx(0.0));
   }
+}
+
+TEST(InertiaTorque, WithoutReciprocatingMassEveryHarmonicIsExactlyZero) {
+  // m_rec = 0: T_i = −m_rec ω² (d²x/dθ²)(dx/dθ) = 0 (standards §4.1), so the cylinder skips the
+  // sampling and FFT; every order, integer or not, and the mean must be exactly 0.
+  const Cylinder c(base_engine(1), "test.json");
+  for (int k = 1; k <= 48; ++k) EXPECT_EQ(c.inertia_amplitude(0.5 * k, 150.0), cplx(0.0));
+  for (int j = 0; j < 16; ++j) EXPECT_EQ(c.inertia_torque(j * 0.4, 150.0), 0.0);
 }
 
 TEST(InertiaTorque, LeadingLambdaSeries) {
