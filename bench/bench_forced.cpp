@@ -44,6 +44,11 @@ int main(int argc, char** argv) {
   const auto floor = spawn_stats({"/bin/true"}, repetitions);
   fmt::print("{:<44} {:>12.2f} {:>12.2f}\n", "/bin/true (process floor)", 1e3 * floor.first,
              1e3 * floor.second);
+  // Start-up alone (exec, loading, static initialisers, command-line set-up; no file read):
+  // --version minus the floor is what every command pays before it reads its input.
+  const auto version = spawn_stats({exe, "--version"}, repetitions);
+  fmt::print("{:<44} {:>12.2f} {:>12.2f}\n", "torsim --version (start-up only)",
+             1e3 * version.first, 1e3 * version.second);
   for (const char* name : {"genset6", "shaftline80"}) {
     const auto check = spawn_stats({exe, "check", bench + name + ".json", "--json"}, repetitions);
     fmt::print("{:<44} {:>12.2f} {:>12.2f}\n", fmt::format("torsim check {} (load only)", name),

@@ -300,124 +300,151 @@ int run_cli(int argc, char** argv) {
         ->required();
     sub->add_flag("--json", json, "machine-readable result on stdout, nothing else");
   };
+  // Every subcommand is declared (name and description: `torsim --help` lists them), but only
+  // the subcommands named by a word of argv get their options (issue 3: the options of all
+  // nine cost 0.9 M of the 3.4 M instructions of a whole `torsim check`). CLI11 matches a
+  // subcommand by its exact name and consults its options only when it is invoked, so parsing,
+  // `CMD --help` and every error message are those of the full set-up (docs/cli.md).
+  const auto named = [&](const CLI::App* sub) {
+    for (int i = 1; i < argc; ++i) {
+      if (sub->get_name() == argv[i]) return true;
+    }
+    return false;
+  };
 
   CLI::App* check = app.add_subcommand("check", "validate and summarise the model");
-  add_common(check);
+  if (named(check)) add_common(check);
 
   CLI::App* modes = app.add_subcommand("modes", "natural frequencies, mode shapes and nodes");
-  add_common(modes);
   std::string method = "eigen";
   int count = 0;
-  modes->add_option("--method", method, "eigen (default) or holzer")
-      ->check(CLI::IsMember({"eigen", "holzer"}));
-  modes
-      ->add_option("--count", count,
-                   "number of modes, lowest first (default: all, or analyses.mode_count)")
-      ->check(CLI::NonNegativeNumber);
+  if (named(modes)) {
+    add_common(modes);
+    modes->add_option("--method", method, "eigen (default) or holzer")
+        ->check(CLI::IsMember({"eigen", "holzer"}));
+    modes
+        ->add_option("--count", count,
+                     "number of modes, lowest first (default: all, or analyses.mode_count)")
+        ->check(CLI::NonNegativeNumber);
+  }
 
   CLI::App* excitation_cmd = app.add_subcommand(
       "excitation", "per-cylinder gas, inertia and total harmonic torques at one speed");
-  add_common(excitation_cmd);
   double speed_rpm = 0;
   bool misfire = false;
-  excitation_cmd
-      ->add_option("--speed-rpm", speed_rpm, "reference-disc speed (default: rated speed)")
-      ->check(CLI::PositiveNumber);
-  excitation_cmd->add_flag("--misfire", misfire, "the misfiring (compression-only) cylinder");
+  if (named(excitation_cmd)) {
+    add_common(excitation_cmd);
+    excitation_cmd
+        ->add_option("--speed-rpm", speed_rpm, "reference-disc speed (default: rated speed)")
+        ->check(CLI::PositiveNumber);
+    excitation_cmd->add_flag("--misfire", misfire, "the misfiring (compression-only) cylinder");
+  }
 
   CLI::App* forced =
       app.add_subcommand("forced", "frequency-domain steady state over the speed range");
-  add_common(forced);
   std::string speeds_text;
-  forced->add_option("--speeds", speeds_text,
-                     "FROM:TO:STEP in rpm (default: the operating range, 400 speeds)");
+  if (named(forced)) {
+    add_common(forced);
+    forced->add_option("--speeds", speeds_text,
+                       "FROM:TO:STEP in rpm (default: the operating range, 400 speeds)");
+  }
 
   CLI::App* campbell = app.add_subcommand("campbell", "critical speeds in the operating range");
-  add_common(campbell);
+  if (named(campbell)) add_common(campbell);
 
   CLI::App* simulate = app.add_subcommand(
       "simulate", "time domain (CVODE) at constant speed until steady state or for --duration");
-  add_common(simulate);
   TimeDomainCli simulate_td;
-  simulate_td.add(simulate);
   double duration = 0;
   double cycle_tolerance = 1e-4;
   int max_cycles = 2000;
-  simulate->add_option("--speed-rpm", speed_rpm, "reference-disc speed (default: rated speed)")
-      ->check(CLI::PositiveNumber);
-  simulate->add_option("--duration", duration, "integrate exactly this long [s]")
-      ->check(CLI::PositiveNumber);
-  simulate
-      ->add_option("--cycle-tolerance", cycle_tolerance,
-                   "steady when the half-ranges of consecutive working cycles agree to this "
-                   "(relative, default 1e-4)")
-      ->check(CLI::Range(1e-12, 1.0));
   std::string simulate_csv;
-  simulate->add_option("--csv", simulate_csv,
-                       "write the time history (shaft torques, disc speeds) of every cycle here");
-  simulate->add_option("--max-cycles", max_cycles, "give up after this many cycles (default 2000)")
-      ->check(CLI::Range(2, 100000000));
+  if (named(simulate)) {
+    add_common(simulate);
+    simulate_td.add(simulate);
+    simulate->add_option("--speed-rpm", speed_rpm, "reference-disc speed (default: rated speed)")
+        ->check(CLI::PositiveNumber);
+    simulate->add_option("--duration", duration, "integrate exactly this long [s]")
+        ->check(CLI::PositiveNumber);
+    simulate
+        ->add_option("--cycle-tolerance", cycle_tolerance,
+                     "steady when the half-ranges of consecutive working cycles agree to this "
+                     "(relative, default 1e-4)")
+        ->check(CLI::Range(1e-12, 1.0));
+    simulate->add_option("--csv", simulate_csv,
+                         "write the time history (shaft torques, disc speeds) of every cycle here");
+    simulate
+        ->add_option("--max-cycles", max_cycles, "give up after this many cycles (default 2000)")
+        ->check(CLI::Range(2, 100000000));
+  }
 
   CLI::App* runup = app.add_subcommand("runup", "time domain (CVODE) speed ramp FROM → TO");
-  add_common(runup);
   TimeDomainCli runup_td;
-  runup_td.add(runup);
   double from_rpm = 0, to_rpm = 0, rate_rpm = 0;
   std::string csv_path;
   int samples_per_cycle = 720;
-  runup->add_option("--from", from_rpm, "start speed [rpm]")
-      ->required()
-      ->check(CLI::PositiveNumber);
-  runup->add_option("--to", to_rpm, "end speed [rpm] (below --from: run-down)")
-      ->required()
-      ->check(CLI::PositiveNumber);
-  runup->add_option("--rate", rate_rpm, "speed change [rpm/s]")
-      ->required()
-      ->check(CLI::PositiveNumber);
-  runup->add_option("--csv", csv_path, "write the time history (shaft torques, disc speeds) here");
-  runup
-      ->add_option("--samples-per-cycle", samples_per_cycle,
-                   "samples per working cycle for the half-ranges (default 720)")
-      ->check(CLI::Range(16, 100000));
+  if (named(runup)) {
+    add_common(runup);
+    runup_td.add(runup);
+    runup->add_option("--from", from_rpm, "start speed [rpm]")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    runup->add_option("--to", to_rpm, "end speed [rpm] (below --from: run-down)")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    runup->add_option("--rate", rate_rpm, "speed change [rpm/s]")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    runup->add_option("--csv", csv_path,
+                      "write the time history (shaft torques, disc speeds) here");
+    runup
+        ->add_option("--samples-per-cycle", samples_per_cycle,
+                     "samples per working cycle for the half-ranges (default 720)")
+        ->check(CLI::Range(16, 100000));
+  }
 
   CLI::App* run = app.add_subcommand(
       "run", "the whole job: modes, Campbell, forced scan, time domain, assessment, report");
-  add_common(run);
   std::string out_dir;
   bool strict = false, no_time_domain = false, run_misfire = false, no_plots = false;
   double runup_rate_rpm = 0;
-  run->add_option("--out", out_dir, "output directory (created)")->required();
-  run->add_flag("--strict", strict, "exit 1 when a check fails");
-  run->add_flag("--no-time-domain", no_time_domain,
-                "skip the steady state at rated speed and the run-up (time domain)");
-  run->add_flag("--misfire", run_misfire, "also assess each cylinder misfiring in turn");
-  run->add_flag("--no-plots", no_plots, "do not draw the report's plots (no gnuplot)");
   int threads = 0;
-  run->add_option("--threads", threads,
-                  "threads of the forced scans (default 0: all cores); results are identical")
-      ->check(CLI::Range(0, 1024));
-  run->add_option("--runup-rate", runup_rate_rpm,
-                  "run-up rate [rpm/s] (default: the operating range in 20 s)")
-      ->check(CLI::PositiveNumber);
+  if (named(run)) {
+    add_common(run);
+    run->add_option("--out", out_dir, "output directory (created)")->required();
+    run->add_flag("--strict", strict, "exit 1 when a check fails");
+    run->add_flag("--no-time-domain", no_time_domain,
+                  "skip the steady state at rated speed and the run-up (time domain)");
+    run->add_flag("--misfire", run_misfire, "also assess each cylinder misfiring in turn");
+    run->add_flag("--no-plots", no_plots, "do not draw the report's plots (no gnuplot)");
+    run->add_option("--threads", threads,
+                    "threads of the forced scans (default 0: all cores); results are identical")
+        ->check(CLI::Range(0, 1024));
+    run->add_option("--runup-rate", runup_rate_rpm,
+                    "run-up rate [rpm/s] (default: the operating range in 20 s)")
+        ->check(CLI::PositiveNumber);
+  }
 
   CLI::App* sweep = app.add_subcommand(
       "sweep", "parameter sweep of a scenario: cases, worst cases, tolerance envelopes, report");
   std::string sweep_path;
   int sweep_threads = 0;
   bool fresh = false;
-  sweep->add_option("sweep", sweep_path, "sweep file (JSON, docs/sweep.md)")->required();
-  sweep->add_flag("--json", json, "machine-readable result on stdout, nothing else");
-  sweep->add_option("--out", out_dir, "output directory (created; holds the checkpoint)")
-      ->required();
-  sweep
-      ->add_option("--threads", sweep_threads,
-                   "cases in parallel on this machine (default: all cores); under mpirun each "
-                   "rank computes one case at a time")
-      ->check(CLI::Range(1, 4096));
-  sweep->add_flag("--fresh", fresh,
-                  "discard a checkpoint of another sweep in --out instead of refusing it");
-  sweep->add_flag("--strict", strict, "exit 1 when a case fails a check");
-  sweep->add_flag("--no-plots", no_plots, "do not draw the envelopes (no gnuplot)");
+  if (named(sweep)) {
+    sweep->add_option("sweep", sweep_path, "sweep file (JSON, docs/sweep.md)")->required();
+    sweep->add_flag("--json", json, "machine-readable result on stdout, nothing else");
+    sweep->add_option("--out", out_dir, "output directory (created; holds the checkpoint)")
+        ->required();
+    sweep
+        ->add_option("--threads", sweep_threads,
+                     "cases in parallel on this machine (default: all cores); under mpirun each "
+                     "rank computes one case at a time")
+        ->check(CLI::Range(1, 4096));
+    sweep->add_flag("--fresh", fresh,
+                    "discard a checkpoint of another sweep in --out instead of refusing it");
+    sweep->add_flag("--strict", strict, "exit 1 when a case fails a check");
+    sweep->add_flag("--no-plots", no_plots, "do not draw the envelopes (no gnuplot)");
+  }
 
   try {
     app.parse(argc, argv);
