@@ -151,26 +151,31 @@ std::string printable_utf8(const std::string& text) {
   return out;
 }
 
-/// A SAX handler (nlohmann's sax_parse interface) that only tracks the JSON pointer of the value
+/// A SAX handler (nlohmann's sax_parse interface) that tracks the JSON pointer of the value
 /// being parsed, so that syntax errors, duplicate keys and too deep nesting can name where they
-/// are. A separate pass: nlohmann's callback parser (parse with a callback) scans the parent
+/// are, and hands every event, once it passed these checks, to nlohmann's own DOM builder (the
+/// handler of Json::parse without a callback), so one pass reads the text and builds the
+/// document (issue 3: the former second pass, a plain Json::parse, was 0.49 M of the 2.7 M
+/// instructions of `torsim check genset6`). Not nlohmann's callback parser: it scans the parent
 /// container at every object end, O(n²) for an array of n objects (issue 6.3: 200 000 discs
-/// took 74 s); this pass and the plain parse are both linear.
+/// took 74 s); this pass is linear.
 class PathTracker {
  public:
-  explicit PathTracker(const std::string& file) : file_(file) {}
+  PathTracker(const std::string& file, Json& document) : file_(file), dom_(document, true) {}
 
-  bool null() { return value(); }
-  bool boolean(bool) { return value(); }
-  bool number_integer(Json::number_integer_t) { return value(); }
-  bool number_unsigned(Json::number_unsigned_t) { return value(); }
-  bool number_float(Json::number_float_t, const Json::string_t&) { return value(); }
-  bool string(Json::string_t&) { return value(); }
-  bool binary(Json::binary_t&) { return value(); }
-  bool start_object(std::size_t) { return start(false); }
-  bool start_array(std::size_t) { return start(true); }
-  bool end_object() { return end(); }
-  bool end_array() { return end(); }
+  bool null() { return value() && dom_.null(); }
+  bool boolean(bool v) { return value() && dom_.boolean(v); }
+  bool number_integer(Json::number_integer_t v) { return value() && dom_.number_integer(v); }
+  bool number_unsigned(Json::number_unsigned_t v) { return value() && dom_.number_unsigned(v); }
+  bool number_float(Json::number_float_t v, const Json::string_t& text) {
+    return value() && dom_.number_float(v, text);
+  }
+  bool string(Json::string_t& v) { return value() && dom_.string(v); }
+  bool binary(Json::binary_t& v) { return value() && dom_.binary(v); }
+  bool start_object(std::size_t n) { return start(false) && dom_.start_object(n); }
+  bool start_array(std::size_t n) { return start(true) && dom_.start_array(n); }
+  bool end_object() { return end() && dom_.end_object(); }
+  bool end_array() { return end() && dom_.end_array(); }
   bool key(Json::string_t& key) {
     Frame& f = frames_.back();
     f.key = key;
@@ -178,7 +183,7 @@ class PathTracker {
       throw InputError(file_, path(), "each key at most once in an object",
                        fmt::format("key {} a second time", describe(Json(key))));
     }
-    return true;
+    return dom_.key(key);
   }
   bool parse_error(std::size_t, const std::string& last_token,
                    const nlohmann::detail::exception& e) {
@@ -244,17 +249,19 @@ class PathTracker {
   }
   const std::string& file_;
   std::vector<Frame> frames_;
+  nlohmann::detail::json_sax_dom_parser<Json> dom_;
 };
 
 }  // namespace
 
 Json parse_strict(const std::string& text, const std::string& file) {
-  PathTracker tracker(file);
-  // Pass 1: syntax, duplicate keys and depth, with the JSON pointer of any error (throws).
+  // One pass: syntax, duplicate keys and depth, with the JSON pointer of any error (throws),
+  // and the document.
+  Json document;
+  PathTracker tracker(file, document);
   (void)Json::sax_parse(text, &tracker, Json::input_format_t::json, /*strict=*/true,
                         /*ignore_comments=*/false);
-  // Pass 2: the document (pass 1 accepted the text, so this parse cannot fail).
-  return Json::parse(text, nullptr, /*allow_exceptions=*/true, /*ignore_comments=*/false);
+  return document;
 }
 
 void Value::fail(const std::string& expected, const std::string& hint) const {
