@@ -156,6 +156,14 @@ void print_solver(const engine::SolverStatistics& s) {
     fmt::print("  loss factors as equivalent viscous damping η·k/ω_eq at {:.6g} Hz\n",
                units::rad_per_s_to_hz(s.hysteretic_frequency));
   }
+  for (const engine::ReducedShaft& r : s.reduced_shafts) {
+    fmt::print(
+        "  FE shaft \"{}\" reduced (Craig-Bampton; --fe-reduction off: full model): {} inner "
+        "nodes → {} fixed-interface modes up to {:.5g} Hz (cutoff {:.5g} Hz; first omitted {:.5g} "
+        "Hz)\n",
+        r.id, r.inner_nodes, r.modes, units::rad_per_s_to_hz(r.highest_kept),
+        units::rad_per_s_to_hz(s.fe_cutoff), units::rad_per_s_to_hz(r.first_omitted));
+  }
 }
 
 void print_simulate(const models::Model& m, const engine::SimulateResult& r) {
@@ -203,14 +211,24 @@ struct TimeDomainCli {
   int max_order = 0;   // 0: the default of TimeDomainOptions::max_order
   long max_steps = 0;  // 0: analyses.time_domain_max_steps, else TimeDomainOptions' default
   std::string stald = "auto";
+  std::string fe_reduction = "on";
+  double fe_cutoff_ratio = engine::kFeCutoffRatio;
 
   void add(CLI::App* sub) {
+    sub->add_option("--fe-reduction", fe_reduction,
+                    "Craig-Bampton reduction of FE shafts: on (default: fixed-interface modes up "
+                    "to --fe-cutoff-ratio × the highest excitation frequency kept) or off")
+        ->check(CLI::IsMember({"on", "off"}));
+    sub->add_option("--fe-cutoff-ratio", fe_cutoff_ratio,
+                    "cutoff of the kept FE shaft modes / highest excitation frequency (default 3)")
+        ->check(CLI::Range(1.0, 1e6));
     sub->add_option("--stability-limit-detection", stald,
                     "CVODE's BDF stability limit detection: on, off or auto (default: on for "
-                    "models with FE shafts)")
+                    "models with unreduced FE shafts at --max-order 4 or 5)")
         ->check(CLI::IsMember({"on", "off", "auto"}));
     sub->add_option("--max-order", max_order,
-                    "highest BDF order (default: 3 for models with FE shafts, 5 otherwise)")
+                    "highest BDF order (default: 3 for models with FE shafts not reduced, 5 "
+                    "otherwise)")
         ->check(CLI::Range(1, 5));
     sub->add_option("--max-steps", max_steps,
                     "CVODE internal steps allowed for the whole run (default: "
@@ -251,6 +269,8 @@ struct TimeDomainCli {
     o.excitation_angle = angle == "prescribed" ? engine::ExcitationAngle::kPrescribed
                                                : engine::ExcitationAngle::kActual;
     o.hysteretic_frequency = 2.0 * units::kPi * hysteretic_hz;
+    o.fe_reduction = fe_reduction == "on";
+    o.fe_cutoff_ratio = fe_cutoff_ratio;
     return o;
   }
 };

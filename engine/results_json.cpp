@@ -201,6 +201,17 @@ Json solver_to_json(const SolverStatistics& s) {
   if (s.hysteretic_frequency > 0) {
     j["hysteretic_equivalent_frequency_hz"] = units::rad_per_s_to_hz(s.hysteretic_frequency);
   }
+  if (!s.reduced_shafts.empty()) {  // Craig–Bampton reduced FE shafts (docs/time-domain.md)
+    Json reduced = Json::array();
+    for (const ReducedShaft& r : s.reduced_shafts) {
+      reduced.push_back({{"shaft", r.id},
+                         {"inner_nodes", r.inner_nodes},
+                         {"modes", r.modes},
+                         {"highest_kept_hz", units::rad_per_s_to_hz(r.highest_kept)},
+                         {"first_omitted_hz", units::rad_per_s_to_hz(r.first_omitted)}});
+    }
+    j["fe_reduction"] = {{"cutoff_hz", units::rad_per_s_to_hz(s.fe_cutoff)}, {"shafts", reduced}};
+  }
   return j;
 }
 

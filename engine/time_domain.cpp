@@ -8,9 +8,12 @@
 #include <cmath>
 #include <complex>
 #include <fstream>
+#include <optional>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
 #include "engine/forced.hpp"
@@ -78,6 +81,182 @@ void tree_subtract_two(const std::vector<int>& parent, const Eigen::VectorXd& a,
   }
 }
 
+/// Craig–Bampton reduction of the FE shafts (docs/time-domain.md, "Reduced FE shafts"). For the
+/// inner nodes I of a shaft between end coordinates B (one or two; a grounded end has none):
+///
+///   q_I = Ψ q_B + Φ η,   Ψ = −K_II⁻¹ K_IB (constraint modes: the static shape),
+///   K_II φ_k = ω_k² M_II φ_k, φ_kᵀ M_II φ_k = 1 (fixed-interface modes, ω_k ≤ cutoff kept)
+///
+/// (Craig & Bampton, AIAA J. 6 (1968) 1313). Then q_model = T q with q = (kept model coordinates,
+/// η of every reduced shaft), and M_r = TᵀMT, C_r = TᵀCT, K_r = TᵀKT: η_k has unit mass, stiffness
+/// ω_k² and no stiffness coupling to q_B (KΨ + K_IB = 0); its mass couples it to the two ends.
+/// The shaft's damping is stiffness-proportional (c_e/k_e equal for all its elements, and the
+/// loss factor's c_eq ∝ k), so C_r has the same pattern: checked, else the shaft stays full.
+struct CbReduction {
+  int kept = 0;                           // kept model coordinates (lead the coordinates)
+  std::vector<int> index;                 // model dof → coordinate, −1: condensed inner node
+  std::vector<int> model_dof;             // coordinate → model dof, −1: modal coordinate
+  Eigen::SparseMatrix<double> transform;  // T (model dofs × coordinates)
+  // Residual-flexibility recovery of the inner nodes (the omitted modes' quasi-static response
+  // to the ends' inertia and damping loads): q_model = T q + R_a q̈ + R_v q̇ (model dofs ×
+  // coordinates, nonzero in the ends' columns only).
+  Eigen::SparseMatrix<double> recover_a, recover_v;
+  struct Modal {
+    int shaft = 0, number = 0;
+    double omega = 0;
+    int a = -1, b = -1;  // model dofs of the shaft's ends (b −1: grounded end)
+  };
+  std::vector<Modal> modal;  // coordinate kept + i
+  std::vector<ReducedShaft> shafts;
+};
+
+/// Dropped entries of the reduced matrices (rounding of exact CB zeros) must be this small
+/// relative to √(A_ii·A_jj).
+constexpr double kCbZero = 1e-9;
+
+std::optional<CbReduction> craig_bampton(const Model& m, const Eigen::SparseMatrix<double>& mass,
+                                         const Eigen::SparseMatrix<double>& damping,
+                                         const Eigen::SparseMatrix<double>& stiffness,
+                                         double cutoff) {
+  const int n = m.dof_count;
+  std::vector<int> stations_on(static_cast<std::size_t>(n), 0);
+  for (const models::Station& st : m.stations) ++stations_on[static_cast<std::size_t>(st.dof)];
+  std::vector<bool> massless(static_cast<std::size_t>(n), false);
+  for (int d : m.massless_dofs) massless[static_cast<std::size_t>(d)] = true;
+  struct Part {
+    int shaft = 0;
+    std::vector<int> inner;  // model dofs, node order
+    int a = -1, b = -1;      // end dofs (b −1: ground)
+    Eigen::MatrixXd psi, phi, ra, rv;
+    Eigen::VectorXd omega;  // kept
+    double first_omitted = 0;
+  };
+  std::vector<Part> parts;
+  std::vector<int> local(static_cast<std::size_t>(n), -1);
+  for (std::size_t s = 0; s < m.shafts.size(); ++s) {
+    const models::ShaftData& sh = m.shafts[s];
+    if (sh.element_count < 2 || sh.inertia <= 0 || sh.backlash > 0 || sh.characteristic) continue;
+    Part p;
+    p.shaft = static_cast<int>(s);
+    bool ok = true;
+    for (const models::Station& st : m.stations) {
+      if (st.disc >= 0 || st.shaft != p.shaft) continue;
+      ok = ok && stations_on[static_cast<std::size_t>(st.dof)] == 1 &&
+           !massless[static_cast<std::size_t>(st.dof)];
+      p.inner.push_back(st.dof);
+    }
+    const models::Element& first = m.elements[static_cast<std::size_t>(sh.first_element)];
+    const models::Element& last =
+        m.elements[static_cast<std::size_t>(sh.first_element + sh.element_count - 1)];
+    p.a = m.stations[static_cast<std::size_t>(first.a)].dof;
+    p.b = last.b == models::kGround ? -1 : m.stations[static_cast<std::size_t>(last.b)].dof;
+    if (!ok || p.inner.empty() || p.a == p.b) continue;
+    const auto ni = static_cast<Eigen::Index>(p.inner.size());
+    for (Eigen::Index i = 0; i < ni; ++i)
+      local[static_cast<std::size_t>(p.inner[static_cast<std::size_t>(i)])] = static_cast<int>(i);
+    const Eigen::Index nb = p.b >= 0 ? 2 : 1;
+    // Dense blocks of the inner nodes (ii) and their couplings to the ends (ib).
+    Eigen::MatrixXd kii = Eigen::MatrixXd::Zero(ni, ni), mii = kii, cii = kii;
+    Eigen::MatrixXd kib = Eigen::MatrixXd::Zero(ni, nb), mib = kib, cib = kib;
+    for (const auto& [a, ii, ib] :
+         {std::tuple{&stiffness, &kii, &kib}, std::tuple{&mass, &mii, &mib},
+          std::tuple{&damping, &cii, &cib}}) {
+      for (Eigen::Index j = 0; j < ni && ok; ++j) {
+        for (Eigen::SparseMatrix<double>::InnerIterator it(*a, p.inner[j]); it; ++it) {
+          const int row = static_cast<int>(it.row());
+          const int l = local[static_cast<std::size_t>(row)];
+          if (l >= 0) {
+            (*ii)(l, j) = it.value();
+          } else if (row == p.a) {
+            (*ib)(j, 0) = it.value();
+          } else if (row == p.b) {
+            (*ib)(j, 1) = it.value();
+          } else if (it.value() != 0) {
+            ok = false;  // coupled to something else (not an FE shaft's inner node)
+          }
+        }
+      }
+    }
+    for (int d : p.inner) local[static_cast<std::size_t>(d)] = -1;
+    if (!ok) continue;
+    const Eigen::LLT<Eigen::MatrixXd> kii_llt(kii);
+    if (kii_llt.info() != Eigen::Success) continue;
+    p.psi = -kii_llt.solve(kib);
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> eig(kii, mii);
+    if (eig.info() != Eigen::Success) continue;
+    const Eigen::VectorXd& w2 = eig.eigenvalues();  // ascending
+    Eigen::Index keep = 0;
+    while (keep < ni && w2[keep] <= cutoff * cutoff) ++keep;
+    p.phi = eig.eigenvectors().leftCols(keep);
+    p.omega = w2.head(keep).cwiseMax(0.0).cwiseSqrt();
+    p.first_omitted = keep < ni ? std::sqrt(w2[keep]) : 0.0;
+    // Residual flexibility G = K_II⁻¹ − Φ Ω⁻² Φᵀ (the omitted modes' static flexibility) times the
+    // loads on the inner nodes from the ends' motion, −(M_II Ψ + M_IB) q̈_B − (C_II Ψ + C_IB) q̇_B
+    // (the mode-acceleration method, e.g. Craig & Kurdila, "Fundamentals of Structural
+    // Dynamics", §14.3): the kept modes' own parts cancel exactly.
+    const Eigen::MatrixXd la = mii * p.psi + mib, lv = cii * p.psi + cib;
+    const Eigen::VectorXd inverse_w2 = w2.head(keep).cwiseInverse();
+    p.ra = -(kii_llt.solve(la) - p.phi * inverse_w2.asDiagonal() * (p.phi.transpose() * la));
+    p.rv = -(kii_llt.solve(lv) - p.phi * inverse_w2.asDiagonal() * (p.phi.transpose() * lv));
+    // Stiffness-proportional damping: Φᵀ(C_II Ψ + C_IB) = 0 is not needed (mass-like coupling to
+    // the ends is allowed), but ΦᵀC_IIΦ must be diagonal for η to stay uncoupled leaves.
+    const Eigen::MatrixXd cmm = p.phi.transpose() * cii * p.phi;
+    for (Eigen::Index i = 0; i < keep && ok; ++i) {
+      for (Eigen::Index j = 0; j < keep; ++j) {
+        if (i != j && std::abs(cmm(i, j)) > kCbZero * std::sqrt(std::abs(cmm(i, i) * cmm(j, j))))
+          ok = false;
+      }
+    }
+    if (ok) parts.push_back(std::move(p));
+  }
+  if (parts.empty()) return std::nullopt;
+
+  CbReduction r;
+  r.index.assign(static_cast<std::size_t>(n), 0);
+  for (const Part& p : parts) {
+    for (int d : p.inner) r.index[static_cast<std::size_t>(d)] = -1;
+  }
+  for (int d = 0; d < n; ++d) {
+    if (r.index[static_cast<std::size_t>(d)] < 0) continue;
+    r.index[static_cast<std::size_t>(d)] = r.kept++;
+    r.model_dof.push_back(d);
+  }
+  std::vector<Eigen::Triplet<double>> t, ta, tv;
+  for (int d = 0; d < n; ++d) {
+    const int c = r.index[static_cast<std::size_t>(d)];
+    if (c >= 0) t.emplace_back(d, c, 1.0);
+  }
+  for (const Part& p : parts) {
+    const int first_mode = r.kept + static_cast<int>(r.modal.size());
+    for (Eigen::Index k = 0; k < p.omega.size(); ++k) {
+      r.modal.push_back({p.shaft, static_cast<int>(k) + 1, p.omega[k], p.a, p.b});
+      r.model_dof.push_back(-1);
+    }
+    for (std::size_t i = 0; i < p.inner.size(); ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      for (Eigen::Index e = 0; e < p.psi.cols(); ++e) {
+        const int c = r.index[static_cast<std::size_t>(e == 0 ? p.a : p.b)];
+        t.emplace_back(p.inner[i], c, p.psi(ii, e));
+        ta.emplace_back(p.inner[i], c, p.ra(ii, e));
+        tv.emplace_back(p.inner[i], c, p.rv(ii, e));
+      }
+      for (Eigen::Index k = 0; k < p.omega.size(); ++k)
+        t.emplace_back(p.inner[i], first_mode + static_cast<int>(k), p.phi(ii, k));
+    }
+    r.shafts.push_back(
+        ReducedShaft{p.shaft, m.shafts[static_cast<std::size_t>(p.shaft)].id,
+                     static_cast<int>(p.inner.size()), static_cast<int>(p.omega.size()),
+                     p.omega.size() > 0 ? p.omega[p.omega.size() - 1] : 0.0, p.first_omitted});
+  }
+  r.transform.resize(n, r.kept + static_cast<int>(r.modal.size()));
+  r.transform.setFromTriplets(t.begin(), t.end());
+  r.recover_a.resize(n, r.transform.cols());
+  r.recover_a.setFromTriplets(ta.begin(), ta.end());
+  r.recover_v.resize(n, r.transform.cols());
+  r.recover_v.setFromTriplets(tv.begin(), tv.end());
+  return r;
+}
+
 }  // namespace
 
 double SpeedProfile::time_at_angle(double angle) const {
@@ -93,11 +272,21 @@ struct ShaftLineSystem::Impl {
   SpeedProfile profile;
   int n = 0;
 
-  // Matrices: tree form (diagonal + coupling to the parent) or dense.
+  // Craig–Bampton reduced FE shafts (CbReduction; nullopt: the coordinates are the model's).
+  std::optional<CbReduction> cb;
+  double fe_cutoff = 0;
+  Eigen::VectorXd full_q, full_v;   // scratch of outputs()
+  std::vector<double> expanded;     // the model's interleaved state (outputs())
+  std::vector<double> output_rate;  // ẏ at an output (outputs())
+
+  // Matrices: tree form (diagonal + coupling to the parent, and to the second coordinate of
+  // attached leaves: the CB modes) or dense.
   std::optional<models::TreeStructure> tree;
   std::vector<int> parent;
+  std::vector<int> attached;  // coordinates with a second coupling
   Eigen::VectorXd md, me, cd, ce, kd, ke;
-  Eigen::VectorXd negative_md, negative_me;  // −M (tree form), for the Newton solve
+  Eigen::VectorXd mx, cx, kx;                             // couplings to the second coordinate
+  Eigen::VectorXd negative_md, negative_me, negative_mx;  // −M (tree form), for the Newton solve
   Eigen::MatrixXd m_dense, c_dense, k_dense;
   Eigen::LLT<Eigen::MatrixXd> mass_llt;
   bool lumped = true;  // M diagonal
@@ -123,11 +312,14 @@ struct ShaftLineSystem::Impl {
   std::vector<Throw> throws;
   bool has_trace = false;
   bool has_inertia_torque = false;
-  double cycle_revolutions = 2;              // of the engine's working cycle
-  std::vector<Complex> gas_harmonics;        // index m: order m/P (tangential harmonics)
-  std::vector<double> gas_re, gas_im;        // the same, split
-  double mean_unit = 0;                      // Σ_j |s_j|·T̄_j at gas scale 1
-  double mean_firing = 0, mean_misfire = 0;  // T̄ of one cylinder at gas scale 1
+  double cycle_revolutions = 2;                    // of the engine's working cycle
+  std::vector<Complex> gas_harmonics;              // index m: order m/P (tangential harmonics)
+  std::vector<double> gas_re, gas_im;              // the same, split
+  bool shared_recurrence = false;                  // prescribed angles, one crank speed
+  std::vector<double> throw_re, throw_im;          // [j·M + m]: T̂_m e^{−imδ_j/P} per throw
+  std::vector<double> recurrence_c, recurrence_s;  // cos, sin of m·s·φ/P (scratch)
+  double mean_unit = 0;                            // Σ_j |s_j|·T̄_j at gas scale 1
+  double mean_firing = 0, mean_misfire = 0;        // T̄ of one cylinder at gas scale 1
   struct Generic {
     int dof = 0;
     double factor = 1;
@@ -213,13 +405,16 @@ struct ShaftLineSystem::Impl {
     }
   }
 
+  /// Coordinate of model dof d (a disc's: never condensed).
+  int coordinate(int d) const {
+    if (!cb) return d;
+    const int c = cb->index[static_cast<std::size_t>(d)];
+    TORSIM_ASSERT(c >= 0);
+    return c;
+  }
+
   Impl(const Model& m, const TimeDomainOptions& o, const SpeedProfile& p, double max_frequency)
       : model(m), options(o), profile(p), n(m.dof_count) {
-    q.setZero(n);
-    v.setZero(n);
-    f.setZero(n);
-    w.setZero(n);
-    r.setZero(n);
     // Hysteretic loss factors → equivalent viscous damping (2).
     bool hysteretic = false;
     for (const models::Element& e : m.elements) hysteretic = hysteretic || e.eta > 0;
@@ -249,36 +444,60 @@ struct ShaftLineSystem::Impl {
       const double k = m.stiffness.coeff(d, d);
       mass.coeffRef(d, d) = k / (omega_reg * omega_reg);
     }
+    Eigen::SparseMatrix<double> stiffness = m.stiffness;
+    const bool dense = m.modal_damping_ratio > 0;
+    if (!dense) {
+      tree = models::TreeStructure::build(m, models::TreeStructure::Pattern::kDamped);
+    }
+    if (tree && o.fe_reduction && o.solver != TimeSolver::kBand) {
+      fe_cutoff = o.fe_cutoff_ratio * max_frequency;
+      cb = craig_bampton(m, mass, damping, stiffness, fe_cutoff);
+      if (cb) reduce(mass, damping, stiffness);
+      if (cb) {
+        full_q.setZero(m.dof_count);
+        full_v.setZero(m.dof_count);
+        expanded.assign(static_cast<std::size_t>(2 * m.dof_count), 0.0);
+        output_rate.assign(static_cast<std::size_t>(2 * n), 0.0);
+      }
+    }
+    q.setZero(n);
+    v.setZero(n);
+    f.setZero(n);
+    w.setZero(n);
+    r.setZero(n);
     for (int d = 0; d < n; ++d) {
       for (Eigen::SparseMatrix<double>::InnerIterator it(mass, d); it; ++it) {
         if (it.row() != d && it.value() != 0) lumped = false;
       }
     }
-    const bool dense = m.modal_damping_ratio > 0;
-    if (!dense) {
-      tree = models::TreeStructure::build(m, models::TreeStructure::Pattern::kDamped);
-    }
     if (tree) {
       parent.resize(static_cast<std::size_t>(n));
-      for (int d = 0; d < n; ++d) parent[static_cast<std::size_t>(d)] = tree->parent(d);
+      for (int d = 0; d < n; ++d) {
+        parent[static_cast<std::size_t>(d)] = tree->parent(d);
+        if (tree->second(d) >= 0) attached.push_back(d);
+      }
       md = tree->diagonal(mass);
       me = tree->to_parent(mass);
+      mx = tree->to_second(mass);
       cd = tree->diagonal(damping);
       ce = tree->to_parent(damping);
-      kd = tree->diagonal(m.stiffness);
-      ke = tree->to_parent(m.stiffness);
+      cx = tree->to_second(damping);
+      kd = tree->diagonal(stiffness);
+      ke = tree->to_parent(stiffness);
+      kx = tree->to_second(stiffness);
       negative_md = -md;
       negative_me = -me;
+      negative_mx = -mx;
       mass_ldl.emplace(*tree);
       newton_ldl.emplace(*tree);
-      mass_ldl->factor(md, me);
+      mass_ldl->factor(md, me, mx, 0.0);
       if (mass_ldl->replaced_zero_pivot()) {
         throw NumericalError("time domain: the mass matrix is singular");
       }
     } else {
       m_dense = Eigen::MatrixXd(mass);
       c_dense = Eigen::MatrixXd(damping);
-      k_dense = Eigen::MatrixXd(m.stiffness);
+      k_dense = Eigen::MatrixXd(stiffness);
       if (m.modal_damping_ratio > 0) {
         // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes (CONTRACT.md), as forced.cpp.
         const ModalBasis basis = compute_modal_basis(m);
@@ -298,7 +517,12 @@ struct ShaftLineSystem::Impl {
 
     // Rigid-body mode: u_d = s_s/f_s for a station s on coordinate d.
     u.setZero(n);
-    for (const models::Station& st : m.stations) u[st.dof] = st.speed_factor / st.dof_factor;
+    for (const models::Station& st : m.stations) {
+      // Condensed inner nodes move with their shaft's ends (the constraint modes reproduce the
+      // rigid rotation); the modal coordinates have no rigid-body part.
+      if (cb && cb->index[static_cast<std::size_t>(st.dof)] < 0) continue;
+      u[coordinate(st.dof)] = st.speed_factor / st.dof_factor;
+    }
     mu.setZero(n);
     multiply_mass(u, mu);
     total_inertia = u.dot(mu);
@@ -315,7 +539,7 @@ struct ShaftLineSystem::Impl {
         const auto js = static_cast<std::size_t>(j);
         const models::Station& st = m.stations[static_cast<std::size_t>(e.throw_discs()[js])];
         Throw t;
-        t.dof = st.dof;
+        t.dof = coordinate(st.dof);
         t.factor = st.dof_factor;
         t.speed = std::abs(e.speed_factors()[js]);
         t.sense = sign_of(e.speed_factors()[js]);
@@ -340,6 +564,28 @@ struct ShaftLineSystem::Impl {
           gas_re.push_back(a.real());
           gas_im.push_back(a.imag());
         }
+        // Prescribed angles, one crank speed: θ_j = s·φ − δ_j, so T_j = Σ_m Re(T̂_m e^{−imδ_j/P}
+        // e^{imsφ/P}): one recurrence of e^{isφ/P} serves every throw, each with its own
+        // coefficients (0 for a misfiring cylinder's tangential harmonics).
+        shared_recurrence = o.excitation_angle == ExcitationAngle::kPrescribed && !throws.empty();
+        for (const Throw& t : throws) {
+          shared_recurrence = shared_recurrence && t.speed == throws.front().speed;
+        }
+        if (shared_recurrence) {
+          const std::size_t top_m = gas_harmonics.size();
+          for (const Throw& t : throws) {
+            for (std::size_t k = 0; k < top_m; ++k) {
+              const Complex c =
+                  t.misfire ? Complex{}
+                            : gas_harmonics[k] * std::polar(1.0, -static_cast<double>(k) *
+                                                                     t.firing / cycle_revolutions);
+              throw_re.push_back(c.real());
+              throw_im.push_back(c.imag());
+            }
+          }
+          recurrence_c.assign(top_m, 0.0);
+          recurrence_s.assign(top_m, 0.0);
+        }
       } else {
         // Mean torque (3) of the interpolated trace, exactly as integrated (kMeanSamples).
         for (int misfire = 0; misfire < 2; ++misfire) {
@@ -356,18 +602,18 @@ struct ShaftLineSystem::Impl {
     }
     for (const excitation::GenericExcitation& g : line->generic()) {
       const models::Station& st = m.stations[static_cast<std::size_t>(g.disc)];
-      generic.push_back(Generic{st.dof, st.dof_factor, g});
+      generic.push_back(Generic{coordinate(st.dof), st.dof_factor, g});
     }
     for (const models::ShaftData& sh : m.shafts) {
       if (sh.backlash <= 0 && !sh.characteristic) continue;
       const models::Element& el = m.elements[static_cast<std::size_t>(sh.first_element)];
       const models::Station& a = m.stations[static_cast<std::size_t>(el.a)];
       Nonlinear e;
-      e.da = a.dof;
+      e.da = coordinate(a.dof);
       e.fa = a.dof_factor;
       if (el.b != models::kGround) {
         const models::Station& b = m.stations[static_cast<std::size_t>(el.b)];
-        e.db = b.dof;
+        e.db = coordinate(b.dof);
         e.fb = b.dof_factor;
       }
       e.k = el.k;
@@ -382,10 +628,10 @@ struct ShaftLineSystem::Impl {
     k_dense_t = k_dense;
     for (const models::EventSpec& ev : m.events) {
       const models::Station& st = m.stations[static_cast<std::size_t>(m.disc_index(ev.disc))];
-      events.push_back(Event{st.dof, st.dof_factor, &ev});
+      events.push_back(Event{coordinate(st.dof), st.dof_factor, &ev});
     }
     const models::Station& load = m.stations[static_cast<std::size_t>(m.load_disc)];
-    load_dof = load.dof;
+    load_dof = coordinate(load.dof);
     load_factor = load.dof_factor;
     load_speed = load.speed_factor;
     if (o.excitation_angle == ExcitationAngle::kActual && m.rigid_body_modes > 0) {
@@ -403,9 +649,77 @@ struct ShaftLineSystem::Impl {
     }
   }
 
+  /// Replaces the model's matrices by TᵀAT of the CB reduction and the model's tree by the
+  /// reduced one (kept coordinates, modes as attached leaves); keeps the full model (cb reset)
+  /// when an entry outside that pattern is more than rounding (kCbZero).
+  void reduce(Eigen::SparseMatrix<double>& mass, Eigen::SparseMatrix<double>& damping,
+              Eigen::SparseMatrix<double>& stiffness) {
+    const Eigen::SparseMatrix<double>& t = cb->transform;
+    const Eigen::SparseMatrix<double> tt = t.transpose();
+    Eigen::SparseMatrix<double> mr = tt * mass * t, cr = tt * damping * t, kr = tt * stiffness * t;
+    const int nr = static_cast<int>(t.cols());
+    // Forest of the kept coordinates (their couplings), modes attached to the shaft's ends.
+    std::vector<std::pair<int, int>> edges;
+    for (const Eigen::SparseMatrix<double>* a : {&mr, &cr, &kr}) {
+      for (int col = 0; col < cb->kept; ++col) {
+        for (Eigen::SparseMatrix<double>::InnerIterator it(*a, col); it; ++it) {
+          if (it.row() < col && it.value() != 0)
+            edges.emplace_back(static_cast<int>(it.row()), col);
+        }
+      }
+    }
+    std::vector<models::TreeStructure::Attached> leaves;
+    for (std::size_t i = 0; i < cb->modal.size(); ++i) {
+      const CbReduction::Modal& mo = cb->modal[i];
+      leaves.push_back(
+          {cb->kept + static_cast<int>(i), coordinate(mo.a), mo.b >= 0 ? coordinate(mo.b) : -1});
+    }
+    const int root = coordinate(model.stations[static_cast<std::size_t>(model.reference_disc)].dof);
+    std::optional<models::TreeStructure> reduced =
+        models::TreeStructure::from_graph(nr, edges, root, leaves);
+    // Entries outside the pattern (mode–mode, the modes' stiffness coupling to the ends) are
+    // zero in exact arithmetic: check that they are rounding, then drop them.
+    auto structural = [&](int i, int j) {
+      const models::TreeStructure& rt = *reduced;
+      return rt.parent(i) == j || rt.parent(j) == i || rt.second(i) == j || rt.second(j) == i;
+    };
+    bool ok = reduced.has_value();
+    for (const Eigen::SparseMatrix<double>* a : {&mr, &cr, &kr}) {
+      for (int col = 0; col < nr && ok; ++col) {
+        for (Eigen::SparseMatrix<double>::InnerIterator it(*a, col); it; ++it) {
+          const int row = static_cast<int>(it.row());
+          if (row == col || structural(row, col)) continue;
+          const double scale = std::sqrt(std::abs(mr.coeff(row, row) * mr.coeff(col, col))) +
+                               std::sqrt(std::abs(a->coeff(row, row) * a->coeff(col, col)));
+          if (std::abs(it.value()) > kCbZero * scale) ok = false;
+        }
+      }
+    }
+    if (!ok) {
+      cb.reset();
+      return;
+    }
+    tree = std::move(reduced);
+    mass = std::move(mr);
+    damping = std::move(cr);
+    stiffness = std::move(kr);
+    n = nr;
+  }
+
+  /// y += A x for the couplings of attached leaves (x_s: A(v, second(v))).
+  void attached_multiply(const Eigen::VectorXd& xs, const Eigen::VectorXd& x,
+                         Eigen::VectorXd& y) const {
+    for (int a : attached) {
+      const int s = tree->second(a);
+      y[a] += xs[a] * x[s];
+      y[s] += xs[a] * x[a];
+    }
+  }
+
   void multiply_mass(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
     if (tree) {
       tree_multiply(parent, md, me, x, y);
+      attached_multiply(mx, x, y);
     } else {
       y.noalias() = m_dense * x;
     }
@@ -429,7 +743,31 @@ struct ShaftLineSystem::Impl {
     } else {
       out.setZero();
     }
-    if (cylinder != nullptr) {
+    if (cylinder != nullptr && shared_recurrence) {
+      const std::size_t top_m = recurrence_c.size();
+      const double x = throws.front().speed * phi / cycle_revolutions;
+      const double c1 = std::cos(x), s1 = std::sin(x);
+      double c = 1.0, sn = 0.0;
+      for (std::size_t k = 1; k < top_m; ++k) {
+        const double cn = c * c1 - sn * s1;
+        sn = sn * c1 + c * s1;
+        c = cn;
+        recurrence_c[k] = c;
+        recurrence_s[k] = sn;
+      }
+      for (std::size_t j = 0; j < throws.size(); ++j) {
+        const Throw& th = throws[j];
+        const double* re = throw_re.data() + j * top_m;
+        const double* im = throw_im.data() + j * top_m;
+        double torque = 0;
+        for (std::size_t k = 1; k < top_m; ++k)
+          torque += re[k] * recurrence_c[k] - im[k] * recurrence_s[k];
+        if (has_inertia_torque) {
+          torque += cylinder->inertia_torque(th.speed * phi - th.firing, th.speed * omega);
+        }
+        out[th.dof] += th.factor * th.sense * torque;
+      }
+    } else if (cylinder != nullptr) {
       const double scale = gas_scale(omega);
       for (const Throw& th : throws) {
         // Crank angle from this cylinder's firing TDC and crank speed, in its sense of rotation.
@@ -500,6 +838,11 @@ struct ShaftLineSystem::Impl {
     // f − K q − C q̇
     if (tree) {
       tree_subtract_two(parent, kd, ke, q, cd, ce, v, f);
+      for (int a : attached) {  // the CB modes' couplings to their shaft's second end
+        const int sc = tree->second(a);
+        f[a] -= kx[a] * q[sc] + cx[a] * v[sc];
+        f[sc] -= kx[a] * q[a] + cx[a] * v[a];
+      }
     } else {
       f.noalias() -= k_dense * q;
       f.noalias() -= c_dense * v;
@@ -541,6 +884,7 @@ struct ShaftLineSystem::Impl {
         w[j] = 1.0;
         if (tree) {
           tree_multiply(parent, pass == 0 ? kd_t : cd, pass == 0 ? ke_t : ce, w, r);
+          attached_multiply(pass == 0 ? kx : cx, w, r);
         } else {
           r.noalias() = (pass == 0 ? k_dense_t : c_dense) * w;
         }
@@ -560,7 +904,11 @@ struct ShaftLineSystem::Impl {
     gamma = g;
     w = md + g * cd + (g * g) * kd_t;
     r = me + g * ce + (g * g) * ke_t;
-    newton_ldl->factor(w, r);
+    if (attached.empty()) {
+      newton_ldl->factor(w, r);
+    } else {
+      newton_ldl->factor(w, r, mx + g * cx + (g * g) * kx, 0.0);
+    }
     if (newton_ldl->replaced_zero_pivot()) {
       throw NumericalError(fmt::format(
           "time domain: the Newton matrix M + γC + γ²K is singular at γ = {:.6g} s", g));
@@ -574,6 +922,11 @@ struct ShaftLineSystem::Impl {
     w = gamma * q;
     f.setZero();
     tree_subtract_two(parent, kd_t, ke_t, w, negative_md, negative_me, v, f);
+    for (int a : attached) {
+      const int sc = tree->second(a);
+      f[a] -= kx[a] * w[sc] + negative_mx[a] * v[sc];
+      f[sc] -= kx[a] * w[a] + negative_mx[a] * v[a];
+    }
     newton_ldl->solve(f);
     for (int i = 0; i < n; ++i) {
       b[2 * i] = q[i] + gamma * f[i];
@@ -606,8 +959,19 @@ bool ShaftLineSystem::jacobian_depends_on_state() const {
 
 std::string ShaftLineSystem::state_name(int i) const {
   const Model& m = impl_->model;
-  const int dof = i / 2;
+  int dof = i / 2;
   const char* kind = i % 2 == 0 ? "vibratory angle" : "vibratory speed";
+  if (impl_->cb) {
+    const CbReduction& cb = *impl_->cb;
+    if (dof >= cb.kept) {
+      const CbReduction::Modal& mo = cb.modal[static_cast<std::size_t>(dof - cb.kept)];
+      return fmt::format("{} of fixed-interface mode {} ({:.5g} Hz) of shaft \"{}\"",
+                         i % 2 == 0 ? "modal coordinate" : "modal velocity", mo.number,
+                         units::rad_per_s_to_hz(mo.omega),
+                         m.shafts[static_cast<std::size_t>(mo.shaft)].id);
+    }
+    dof = cb.model_dof[static_cast<std::size_t>(dof)];
+  }
   // A coordinate may carry several stations (a gear group): name its first disc, else its
   // first FE inner node.
   const models::Station* node = nullptr;
@@ -669,6 +1033,15 @@ const Model& ShaftLineSystem::model() const {
   return impl_->model;
 }
 
+const std::vector<ReducedShaft>& ShaftLineSystem::reduced_shafts() const {
+  static const std::vector<ReducedShaft> none;
+  return impl_->cb ? impl_->cb->shafts : none;
+}
+
+double ShaftLineSystem::fe_cutoff() const {
+  return impl_->cb ? impl_->fe_cutoff : 0.0;
+}
+
 double ShaftLineSystem::hysteretic_frequency() const {
   return impl_->omega_eq;
 }
@@ -712,7 +1085,7 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
   // Harmonic part: (K − ω²M + iωC) Θ̂ = F̂ per order; q(0) = Re ΣΘ̂, q̇(0) = Re Σ iωΘ̂.
   const std::vector<excitation::OrderLoad> loads =
       s.line->harmonic_loads(omega, s.model.analyses.max_order);
-  Eigen::VectorXcd rhs(n), diag(n), off(n);
+  Eigen::VectorXcd rhs(n), diag(n), off(n), second(n);
   std::optional<models::TreeLdl<Complex>> ldl;
   if (s.tree) ldl.emplace(*s.tree);
   for (const excitation::OrderLoad& load : loads) {
@@ -720,7 +1093,7 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
     rhs.setZero();
     for (std::size_t d = 0; d < load.disc_torque.size(); ++d) {
       const models::Station& st = s.model.stations[d];
-      rhs[st.dof] += st.dof_factor * load.disc_torque[d];
+      rhs[s.coordinate(st.dof)] += st.dof_factor * load.disc_torque[d];
     }
     bool singular = false;
     if (s.tree) {
@@ -728,9 +1101,10 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
       for (int i = 0; i < n; ++i) {
         diag[i] = Complex(s.kd[i] - w * w * s.md[i], w * s.cd[i]);
         off[i] = Complex(s.ke[i] - w * w * s.me[i], w * s.ce[i]);
+        second[i] = Complex(s.kx[i] - w * w * s.mx[i], w * s.cx[i]);
         size = std::max(size, std::abs(s.kd[i]) + w * w * std::abs(s.md[i]));
       }
-      ldl->factor(diag, off, size);
+      ldl->factor(diag, off, second, size);
       // A pivot zero to working precision (as in the forced response, issue 6.4): solving on
       // would print an amplitude of 1e18 instead of saying that the resonance is undamped.
       singular = ldl->singular();
@@ -777,7 +1151,7 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
   Eigen::VectorXd qs = f;
   if (s.tree) {
     models::TreeLdl<double> st(*s.tree);
-    st.factor(s.kd + shift * s.md, s.ke + shift * s.me);
+    st.factor(s.kd + shift * s.md, s.ke + shift * s.me, s.kx + shift * s.mx, 0.0);
     st.solve(qs);
   } else {
     qs = Eigen::PartialPivLU<Eigen::MatrixXd>(s.k_dense + shift * s.m_dense).solve(f).eval();
@@ -807,9 +1181,28 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
   }
 }
 
-void ShaftLineSystem::outputs(const double* y, std::span<double> element_torque,
-                              std::span<double> disc_velocity) const {
+void ShaftLineSystem::outputs(double t, const double* yr, std::span<double> element_torque,
+                              std::span<double> disc_velocity, std::span<double> disc_angle) const {
   const Model& m = impl_->model;
+  Impl& s = *impl_;
+  const double* y = yr;
+  std::vector<double>& expanded = s.expanded;
+  if (s.cb) {
+    // q_model = T q + R_a q̈ + R_v q̇ (static, modal and residual-flexibility parts of the
+    // condensed inner nodes), interleaved; q̈ from the right-hand side at (t, y).
+    s.rhs(t, yr, s.output_rate.data());
+    for (int i = 0; i < s.n; ++i) s.full_v[i] = s.output_rate[static_cast<std::size_t>(2 * i + 1)];
+    s.full_q.noalias() = s.cb->recover_a * s.full_v.head(s.n);
+    s.unpack(yr);
+    s.full_q.noalias() += s.cb->transform * s.q;
+    s.full_q.noalias() += s.cb->recover_v * s.v;
+    s.full_v.noalias() = s.cb->transform * s.v;
+    for (int i = 0; i < m.dof_count; ++i) {
+      expanded[static_cast<std::size_t>(2 * i)] = s.full_q[i];
+      expanded[static_cast<std::size_t>(2 * i + 1)] = s.full_v[i];
+    }
+    y = expanded.data();
+  }
   for (std::size_t e = 0; e < m.elements.size(); ++e) {
     const models::Element& el = m.elements[e];
     const models::Station& a = m.stations[static_cast<std::size_t>(el.a)];
@@ -821,12 +1214,20 @@ void ShaftLineSystem::outputs(const double* y, std::span<double> element_torque,
     element_torque[e] = el.k * twist;
   }
   for (const Impl::Nonlinear& nl : impl_->nonlinear) {
-    const double d = nl.fa * y[2 * nl.da] - (nl.db >= 0 ? nl.fb * y[2 * nl.db] : 0.0);
-    element_torque[nl.element] = Impl::nonlinear_torque(nl, d).first;  // T(Δθ), not k·Δθ
+    // T(Δθ), not k·Δθ (the twist in model coordinates: y is the model's state here).
+    const models::Element& el = m.elements[nl.element];
+    const models::Station& a = m.stations[static_cast<std::size_t>(el.a)];
+    double d = a.dof_factor * y[2 * a.dof];
+    if (el.b != models::kGround) {
+      const models::Station& b = m.stations[static_cast<std::size_t>(el.b)];
+      d -= b.dof_factor * y[2 * b.dof];
+    }
+    element_torque[nl.element] = Impl::nonlinear_torque(nl, d).first;
   }
   for (std::size_t d = 0; d < m.discs.size(); ++d) {
     const models::Station& st = m.stations[d];
     disc_velocity[d] = st.dof_factor * y[2 * st.dof + 1];
+    if (!disc_angle.empty()) disc_angle[d] = st.dof_factor * y[2 * st.dof];
   }
 }
 
@@ -884,12 +1285,22 @@ integrators::IntegratorOptions integrator_options(const ShaftLineSystem& system,
   integrators::IntegratorOptions o;
   o.relative_tolerance = td.relative_tolerance;
   o.linear_solver = system.solver_kind(td.solver);
+  // FE shafts integrated in full (their lightly damped high modes: kFeMaxOrder); reduced ones
+  // keep only modes up to kFeCutoffRatio × the highest excitation frequency.
   bool fe = false;
-  for (const models::ShaftData& sh : system.model().shafts) fe = fe || sh.inertia > 0;
+  const std::vector<ReducedShaft>& reduced = system.reduced_shafts();
+  for (std::size_t i = 0; i < system.model().shafts.size(); ++i) {
+    const bool is_reduced = std::any_of(reduced.begin(), reduced.end(), [&](const ReducedShaft& r) {
+      return r.shaft == static_cast<int>(i);
+    });
+    fe = fe || (system.model().shafts[i].inertia > 0 && !is_reduced);
+  }
   o.max_order = td.max_order.value_or(fe ? kFeMaxOrder : 5);
   o.max_steps = td.max_steps;
   o.max_steps_source = td.max_steps_source;
-  o.stability_limit_detection = td.stability_limit_detection.value_or(fe);
+  // Stability limit detection only pays at orders 4–5 (measured on shaftline80 at order ≤ 3: the
+  // same steps, 20 % more instructions; docs/time-domain.md).
+  o.stability_limit_detection = td.stability_limit_detection.value_or(fe && o.max_order > 3);
   o.absolute_tolerance.resize(scale.size());
   // Vector absolute tolerances: rtol × the steady-state amplitude of each state (angles in rad,
   // speeds in rad/s), STYLE.md 10.
@@ -905,6 +1316,8 @@ SolverStatistics statistics(const integrators::Integrator& integrator,
   s.counts = integrator.statistics();
   s.relative_tolerance = td.relative_tolerance;
   s.hysteretic_frequency = system.hysteretic_frequency();
+  s.reduced_shafts = system.reduced_shafts();
+  s.fe_cutoff = system.fe_cutoff();
   return s;
 }
 
@@ -958,7 +1371,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   const int ns = kSteadySamples;
   const std::size_t nsig = ne + 2 * nd;  // element torques, disc angles, disc speeds
   Eigen::MatrixXd samples(ns, static_cast<Eigen::Index>(nsig));
-  std::vector<double> y(y0.size()), torque(ne), velocity(nd);
+  std::vector<double> y(y0.size()), torque(ne), velocity(nd), angle(nd);
   std::vector<double> previous(ne, -1.0), current(ne);
 
   std::vector<double> peak(model.shafts.size(), 0.0);
@@ -998,7 +1411,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
         continue;
       }
       integrator.state_at(tk, y);
-      system.outputs(y.data(), torque, velocity);
+      system.outputs(tk, y.data(), torque, velocity, angle);
       for (std::size_t e = 0; e < ne; ++e) {
         samples(k, static_cast<Eigen::Index>(e)) = torque[e];
         const auto sh = static_cast<std::size_t>(model.elements[e].shaft);
@@ -1017,9 +1430,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
         csv << '\n';
       }
       for (std::size_t d = 0; d < nd; ++d) {
-        const models::Station& st = model.stations[d];
-        samples(k, static_cast<Eigen::Index>(ne + d)) =
-            st.dof_factor * y[2 * static_cast<std::size_t>(st.dof)];
+        samples(k, static_cast<Eigen::Index>(ne + d)) = angle[d];
         samples(k, static_cast<Eigen::Index>(ne + nd + d)) = velocity[d];
       }
       ++k;
@@ -1049,14 +1460,19 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   const int top_harmonic = ns / 2 - 1;
   std::vector<double> orders;
   for (int h = 1; h <= top_harmonic; ++h) orders.push_back(h / setup.revolutions);
-  Eigen::MatrixXcd amplitudes(top_harmonic, static_cast<Eigen::Index>(nsig));
-  Eigen::MatrixXcd basis(top_harmonic, ns);
+  // X̂_h = (2/N) Σ_k x_k e^{−2πihk/N}, real and imaginary parts by two real products (the
+  // samples are real: a complex product would cost twice as much).
+  Eigen::MatrixXd cosine(top_harmonic, ns), sine(top_harmonic, ns);
   for (int h = 1; h <= top_harmonic; ++h) {
     for (int k = 0; k < ns; ++k) {
-      basis(h - 1, k) = std::polar(2.0 / ns, -2.0 * units::kPi * h * k / ns);
+      const Complex b = std::polar(2.0 / ns, -2.0 * units::kPi * h * k / ns);
+      cosine(h - 1, k) = b.real();
+      sine(h - 1, k) = b.imag();
     }
   }
-  amplitudes.noalias() = basis * samples.cast<Complex>();
+  Eigen::MatrixXcd amplitudes(top_harmonic, static_cast<Eigen::Index>(nsig));
+  amplitudes.real().noalias() = cosine * samples;
+  amplitudes.imag().noalias() = sine * samples;
   const Eigen::VectorXd means = samples.colwise().mean();
   const Synthesis synthesis(orders, setup.revolutions);
   Eigen::VectorXd half_range;
@@ -1160,7 +1576,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
           end_time, profile.time_at_angle((c + static_cast<double>(k) / ns) * cycle_angle));
       while (integrator.time() < tk) integrator.step(end_time);
       integrator.state_at(tk, y);
-      system.outputs(y.data(), torque, velocity);
+      system.outputs(tk, y.data(), torque, velocity);
       double* row = buffer.data() + static_cast<std::size_t>(k) * (ne + nd);
       std::copy(torque.begin(), torque.end(), row);
       std::copy(velocity.begin(), velocity.end(), row + ne);

@@ -62,8 +62,20 @@ inline constexpr double kGovernorRatio = 0.01;
 /// while BDF3 only for ζ < 7 %, at h|λ| ≈ 0.6–2 (computed from the roots of the BDF
 /// characteristic polynomials, docs/time-domain.md): on shaftline80 the step is stability
 /// limited either way, and order ≤ 3 takes 16 % fewer steps, at a lower cost per step, than
-/// order ≤ 5 with stability limit detection.
+/// order ≤ 5 with stability limit detection. Applies to FE shafts integrated in full
+/// (--fe-reduction off); a Craig–Bampton reduced shaft keeps modes up to kFeCutoffRatio × the
+/// highest excitation frequency only, and the model runs order ≤ 5 like a lumped one.
 inline constexpr int kFeMaxOrder = 3;
+
+/// Craig–Bampton reduction of FE shafts (docs/time-domain.md, "Reduced FE shafts"): every
+/// fixed-interface mode of a shaft's inner nodes up to kFeCutoffRatio × the highest excitation
+/// frequency of the run is kept, the others enter by their static part only (the constraint
+/// modes) and, in the outputs, by their residual flexibility (mode-acceleration recovery of the
+/// inner nodes). Measured on shaftline80 at 1500 rpm, 2 s, largest deviation of a shaft's
+/// half-range from `forced` (integration error included): unreduced 3.2e-4; ratio 2: 2.1e-4,
+/// 3: 6.3e-5, 4: 2.0e-5 (order ≤ 5); without the residual-flexibility recovery the line shaft was
+/// off by 2.6e-3 at ratio 2 and 1.6e-3 at ratio 4 (docs/time-domain.md).
+inline constexpr double kFeCutoffRatio = 3.0;
 
 /// Default step limit of one time-domain analysis: 100× the 110 k steps of genset6's 20 s at
 /// 1500 rpm, so that only a run that is going wrong (steps collapsing) reaches it.
@@ -85,12 +97,21 @@ struct TimeDomainOptions {
   TimeSolver solver = TimeSolver::kAuto;
   ExcitationAngle excitation_angle = ExcitationAngle::kActual;
   double hysteretic_frequency = 0;  ///< ω_eq [rad/s] of (2); 0: lowest elastic natural frequency.
-  /// Highest BDF order; nullopt: kFeMaxOrder for models with FE shafts, 5 otherwise.
+  /// Highest BDF order; nullopt: kFeMaxOrder for models with FE shafts integrated in full, 5
+  /// otherwise (reduced FE shafts included).
   std::optional<int> max_order;
-  /// CVODE's BDF stability limit detection; nullopt: on for models with FE shafts, whose lightly
-  /// damped high modes make BDF orders 3–5 unstable at the step sizes accuracy allows (it cut the
-  /// shaftline80 steps by 30 %), off otherwise (it costs genset6 10 % more steps).
+  /// CVODE's BDF stability limit detection; nullopt: on for models with FE shafts integrated in
+  /// full (not reduced) when the highest
+  /// order is above 3 (their lightly damped high modes make BDF orders 4–5 unstable at the step
+  /// sizes accuracy allows; it cut the shaftline80 steps at order ≤ 5 by 30 %), off otherwise (at
+  /// order ≤ 3 it gave shaftline80 the same steps for 20 % more instructions; it costs genset6
+  /// 10 % more steps).
   std::optional<bool> stability_limit_detection;
+  /// Craig–Bampton reduction of FE shafts (kFeCutoffRatio); false: every inner node integrated.
+  /// Not applied with the band solver, modal damping or loops (dense Newton matrix).
+  bool fe_reduction = true;
+  /// Cutoff of the kept fixed-interface modes / highest excitation frequency of the run.
+  double fe_cutoff_ratio = kFeCutoffRatio;
   /// CVODE internal steps of the whole analysis; more is a NumericalError ("too much work").
   long max_steps = kDefaultMaxSteps;
   /// Where max_steps is set, for the failure hint.
@@ -107,9 +128,21 @@ struct SpeedProfile {
   double time_at_angle(double angle) const;
 };
 
+/// One FE shaft reduced by Craig–Bampton (TimeDomainOptions::fe_reduction).
+struct ReducedShaft {
+  int shaft = 0;             ///< index into Model::shafts.
+  std::string id;            ///< the shaft's id.
+  int inner_nodes = 0;       ///< coordinates replaced.
+  int modes = 0;             ///< fixed-interface modes kept.
+  double highest_kept = 0;   ///< [rad/s] (0 without modes).
+  double first_omitted = 0;  ///< [rad/s] lowest mode left out (0: none left out).
+};
+
 /// Solver statistics of a run, as reported in results.
 struct SolverStatistics {
   std::string linear_solver;
+  std::vector<ReducedShaft> reduced_shafts;  ///< FE shafts reduced (empty: full model).
+  double fe_cutoff = 0;                      ///< [rad/s] cutoff of the kept modes (with reduction).
   integrators::IntegratorStatistics counts;
   double relative_tolerance = 0;
   double hysteretic_frequency = 0;  ///< ω_eq used [rad/s] (0 when no loss factors).
@@ -227,9 +260,14 @@ class ShaftLineSystem : public integrators::OdeSystem {
   /// torques); also returns per-state amplitude scales for the absolute tolerances.
   void steady_state(std::vector<double>& y0, std::vector<double>& scale) const;
   /// Elastic torque k·Δθ of every element [N·m] and vibratory velocity of every disc [rad/s]
-  /// (own coordinates) from a state.
-  void outputs(const double* y, std::span<double> element_torque,
-               std::span<double> disc_velocity) const;
+  /// (own coordinates) from a state at time t, and (when given) every disc's vibratory angle
+  /// [rad]. With reduced FE shafts the inner nodes are recovered as q = T q_r + R_a q̈_r + R_v q̇_r
+  /// (static, modal and residual-flexibility parts; q̈_r from rhs() at (t, y)).
+  void outputs(double t, const double* y, std::span<double> element_torque,
+               std::span<double> disc_velocity, std::span<double> disc_angle = {}) const;
+  /// FE shafts reduced by Craig–Bampton (empty: the full model), and the cutoff [rad/s].
+  const std::vector<ReducedShaft>& reduced_shafts() const;
+  double fe_cutoff() const;
 
  private:
   struct Impl;

@@ -67,6 +67,87 @@ std::optional<TreeStructure> TreeStructure::build(const Model& model, Pattern pa
   return t;
 }
 
+std::optional<TreeStructure> TreeStructure::from_graph(
+    int n, const std::vector<std::pair<int, int>>& edges, int root,
+    const std::vector<Attached>& attached) {
+  const auto size = static_cast<std::size_t>(n);
+  std::vector<std::set<int>> adj(size);
+  for (const auto& [a, b] : edges) {
+    if (a == b) continue;
+    adj[static_cast<std::size_t>(a)].insert(b);
+    adj[static_cast<std::size_t>(b)].insert(a);
+  }
+  TreeStructure t;
+  t.parent_.assign(size, -1);
+  t.second_.assign(size, -1);
+  t.edge_.assign(size, -1);
+  std::vector<bool> is_attached(size, false);
+  for (const Attached& x : attached) is_attached[static_cast<std::size_t>(x.node)] = true;
+  std::vector<bool> seen(size, false);
+  std::vector<int> bfs;
+  bfs.reserve(size);
+  auto start = [&](int r) {
+    std::deque<int> queue{r};
+    seen[static_cast<std::size_t>(r)] = true;
+    while (!queue.empty()) {
+      const int v = queue.front();
+      queue.pop_front();
+      bfs.push_back(v);
+      for (int w : adj[static_cast<std::size_t>(v)]) {
+        if (w == t.parent_[static_cast<std::size_t>(v)]) continue;
+        if (seen[static_cast<std::size_t>(w)]) return false;  // a loop
+        seen[static_cast<std::size_t>(w)] = true;
+        t.parent_[static_cast<std::size_t>(w)] = v;
+        queue.push_back(w);
+      }
+    }
+    return true;
+  };
+  for (std::size_t v = 0; v < size; ++v) {
+    if (is_attached[v] && !adj[v].empty()) return std::nullopt;
+  }
+  if (root >= 0 && !is_attached[static_cast<std::size_t>(root)] && !start(root)) {
+    return std::nullopt;
+  }
+  for (std::size_t v = 0; v < size; ++v) {
+    if (!seen[v] && !is_attached[v] && !start(static_cast<int>(v))) return std::nullopt;
+  }
+  std::vector<int> leaves;  // attached with a second coupling: they lead the order
+  std::vector<int> plain;   // attached with one coupling: ordinary leaves
+  for (const Attached& x : attached) {
+    const auto v = static_cast<std::size_t>(x.node);
+    t.parent_[v] = x.parent;
+    if (x.second < 0) {
+      plain.push_back(x.node);
+      continue;
+    }
+    const int p = x.parent, w = x.second;
+    if (t.parent_[static_cast<std::size_t>(p)] == w) {
+      t.edge_[v] = p;
+    } else if (t.parent_[static_cast<std::size_t>(w)] == p) {
+      t.edge_[v] = w;
+    } else {
+      return std::nullopt;  // p and w not adjacent: eliminating v would fill in
+    }
+    t.second_[v] = w;
+    leaves.push_back(x.node);
+  }
+  t.order_ = leaves;
+  t.order_.insert(t.order_.end(), plain.begin(), plain.end());
+  t.order_.insert(t.order_.end(), bfs.rbegin(), bfs.rend());
+  t.attached_count_ = static_cast<int>(leaves.size());
+  return t;
+}
+
+Eigen::VectorXd TreeStructure::to_second(const Eigen::SparseMatrix<double>& a) const {
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(size());
+  for (int v = 0; v < size(); ++v) {
+    const int w = second(v);
+    if (w >= 0) e[v] = a.coeff(v, w);
+  }
+  return e;
+}
+
 Eigen::VectorXd TreeStructure::diagonal(const Eigen::SparseMatrix<double>& a) const {
   Eigen::VectorXd d(size());
   for (int v = 0; v < size(); ++v) d[v] = a.coeff(v, v);

@@ -40,20 +40,49 @@ class TreeStructure {
   static std::optional<TreeStructure> build(const Model& model, Pattern pattern,
                                             int* loop_shaft = nullptr);
 
+  /// A forest of `n` coordinates from its undirected edges, rooted at `root` (then at the
+  /// lowest unvisited coordinate of every further component), plus "attached" leaves: a
+  /// coordinate v coupled to exactly two coordinates (parent p and second w) that are adjacent
+  /// in the forest, and to nothing else. Eliminating v first adds fill only at (p, w), which is
+  /// an edge already: the factorization stays fill-in free. This is the pattern of a
+  /// Craig–Bampton reduced FE shaft (engine/time_domain.cpp): each fixed-interface mode couples
+  /// to the shaft's two end coordinates (by mass), which the static part couples directly.
+  /// Attached leaves with a single coupling (w = -1) are ordinary leaves.
+  /// Returns nullopt when the edges are not a forest, an attached leaf appears in `edges`, or
+  /// its two couplings are not adjacent.
+  struct Attached {
+    int node = 0, parent = 0, second = -1;
+  };
+  static std::optional<TreeStructure> from_graph(int n,
+                                                 const std::vector<std::pair<int, int>>& edges,
+                                                 int root, const std::vector<Attached>& attached);
+
   int size() const { return static_cast<int>(parent_.size()); }
-  /// Coordinates in elimination order: every child before its parent.
+  /// Coordinates in elimination order: every child before its parent; attached leaves
+  /// (second() >= 0) first, at positions 0 .. attached_count() − 1.
   const std::vector<int>& order() const { return order_; }
   /// Parent coordinate, or -1 for a root.
   int parent(int v) const { return parent_[static_cast<std::size_t>(v)]; }
+  /// Second coupling of an attached leaf, or -1.
+  int second(int v) const { return second_.empty() ? -1 : second_[static_cast<std::size_t>(v)]; }
+  /// The coordinate whose coupling to its parent is the edge (parent(v), second(v)).
+  int second_edge(int v) const { return edge_[static_cast<std::size_t>(v)]; }
+  /// Number of attached leaves with a second coupling (they lead order()).
+  int attached_count() const { return attached_count_; }
 
   /// Diagonal of a reduced matrix, and each coordinate's coupling to its parent A(v, parent(v))
   /// (0 for roots).
   Eigen::VectorXd diagonal(const Eigen::SparseMatrix<double>& a) const;
   Eigen::VectorXd to_parent(const Eigen::SparseMatrix<double>& a) const;
+  /// A(v, second(v)) (0 where there is no second coupling).
+  Eigen::VectorXd to_second(const Eigen::SparseMatrix<double>& a) const;
 
  private:
   std::vector<int> order_;
   std::vector<int> parent_;
+  std::vector<int> second_;  // empty: none
+  std::vector<int> edge_;
+  int attached_count_ = 0;
 };
 
 /// LDLᵀ (no pivoting, leaves first) of a symmetric (real) or complex-symmetric matrix
@@ -75,14 +104,27 @@ class TreeLdl {
   /// (k and ω²m of k − ω²m) when it exceeds the entries' own, for singular().
   int factor(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& diagonal,
              const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_parent, double scale = 0.0) {
+    return factor(diagonal, to_parent, Eigen::Matrix<Scalar, Eigen::Dynamic, 1>(), scale);
+  }
+  /// The same with the couplings A(v, second(v)) of attached leaves (TreeStructure::from_graph;
+  /// empty or zero where there are none).
+  int factor(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& diagonal,
+             const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_parent,
+             const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_second, double scale) {
     const TreeStructure& t = *tree_;
     pivot_ = diagonal;
     coupling_ = to_parent;
     inverse_.resize(pivot_.size());
     multiplier_.resize(pivot_.size());
+    const int attached = t.attached_count();
+    if (attached > 0) {
+      second_coupling_ = to_second;
+      second_multiplier_.resize(pivot_.size());
+    }
     double size = 0.0;  // max |entry|, via |·|² (no hypot per entry)
     for (int v = 0; v < t.size(); ++v) {
       size = std::max({size, std::norm(diagonal[v]), std::norm(to_parent[v])});
+      if (attached > 0) size = std::max(size, std::norm(to_second[v]));
     }
     size = std::sqrt(size);
     const Scalar tiny(kTiny * (size > 0 ? size : 1.0));
@@ -95,7 +137,27 @@ class TreeLdl {
     replaced_ = false;
     singular_ = false;
     int negative = 0;
-    for (int v : t.order()) {
+    const std::vector<int>& order = t.order();
+    for (int i = 0; i < attached; ++i) {
+      // An attached leaf v: eliminating it updates both pivots and the edge (p, w).
+      const int v = order[static_cast<std::size_t>(i)];
+      Scalar& d = pivot_[v];
+      if (std::norm(d) <= negligible2) singular_ = true;
+      if (d == Scalar(0)) {
+        d = tiny;
+        replaced_ = true;
+      }
+      if (std::real(d) < 0) ++negative;
+      const int p = t.parent(v), w = t.second(v);
+      inverse_[v] = reciprocal(d);
+      multiplier_[v] = coupling_[v] * inverse_[v];
+      second_multiplier_[v] = second_coupling_[v] * inverse_[v];
+      pivot_[p] -= coupling_[v] * multiplier_[v];
+      pivot_[w] -= second_coupling_[v] * second_multiplier_[v];
+      coupling_[t.second_edge(v)] -= coupling_[v] * second_multiplier_[v];
+    }
+    for (std::size_t i = static_cast<std::size_t>(attached); i < order.size(); ++i) {
+      const int v = order[i];
       Scalar& d = pivot_[v];
       if (std::norm(d) <= negligible2) singular_ = true;  // exact zeros included
       if (d == Scalar(0)) {
@@ -115,14 +177,26 @@ class TreeLdl {
   void solve(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) const {
     const TreeStructure& t = *tree_;
     const std::vector<int>& order = t.order();
-    for (int v : order) {
+    const auto attached = static_cast<std::size_t>(t.attached_count());
+    for (std::size_t i = 0; i < attached; ++i) {
+      const int v = order[i];
+      b[t.parent(v)] -= multiplier_[v] * b[v];
+      b[t.second(v)] -= second_multiplier_[v] * b[v];
+    }
+    for (std::size_t i = attached; i < order.size(); ++i) {
+      const int v = order[i];
       const int p = t.parent(v);
       if (p >= 0) b[p] -= multiplier_[v] * b[v];
     }
-    for (auto it = order.rbegin(); it != order.rend(); ++it) {
-      const int v = *it;
+    for (std::size_t i = order.size(); i-- > attached;) {
+      const int v = order[i];
       const int p = t.parent(v);
       b[v] = (p >= 0 ? b[v] - coupling_[v] * b[p] : b[v]) * inverse_[v];
+    }
+    for (std::size_t i = attached; i-- > 0;) {
+      const int v = order[i];
+      b[v] = (b[v] - coupling_[v] * b[t.parent(v)] - second_coupling_[v] * b[t.second(v)]) *
+             inverse_[v];
     }
   }
 
@@ -142,6 +216,8 @@ class TreeLdl {
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_;     // 1/pivot: one division per pivot
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> multiplier_;  // L entry e_v/d_v: solves multiply only
   Eigen::Matrix<Scalar, Eigen::Dynamic, 1> coupling_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> second_coupling_;    // attached leaves only
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> second_multiplier_;  // attached leaves only
 
   /// 1/d without the library's inf/NaN-careful complex division (pivots here are finite and
   /// nonzero: exact zeros are replaced in factor()).

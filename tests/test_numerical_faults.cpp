@@ -64,13 +64,16 @@ std::string expect_diagnosis(const std::string& message, const std::set<std::str
   EXPECT_NE(message.find("t = "), std::string::npos) << message;
   EXPECT_NE(message.find(" rpm"), std::string::npos) << message;
   EXPECT_NE(message.find("hint: raise"), std::string::npos) << message;
-  // `vibratory angle|speed of disc "id"` or `... of node k of shaft "id"`.
-  const std::regex named("vibratory (angle|speed) of (disc|node [0-9]+ of shaft) \"([^\"]+)\"");
+  // `vibratory angle|speed of disc "id"`, `... of node k of shaft "id"`, or (Craig–Bampton
+  // reduced FE shafts) `modal coordinate|velocity of fixed-interface mode k (f Hz) of shaft "id"`.
+  const std::regex named(
+      "(vibratory (angle|speed) of (disc|node [0-9]+ of shaft)|modal (coordinate|velocity) of "
+      "fixed-interface mode [0-9]+ \\([0-9.e+-]+ Hz\\) of shaft) \"([^\"]+)\"");
   std::smatch m;
   EXPECT_TRUE(std::regex_search(message, m, named)) << message;
   if (m.empty()) return {};
-  EXPECT_EQ(ids.count(m[3].str()), 1u) << m[3].str() << " is no id of the scenario";
-  return m[3].str();
+  EXPECT_EQ(ids.count(m[5].str()), 1u) << m[5].str() << " is no id of the scenario";
+  return m[5].str();
 }
 
 // --- the integrator layer ------------------------------------------------------------------
@@ -142,11 +145,16 @@ TEST(TimeDomainFaults, SimulateTooMuchWorkNamesSpeedAndComponent) {
 }
 
 TEST(TimeDomainFaults, SimulateOnAnFeModelCanNameAnFeNodeOrDisc) {
-  const CommandResult r = run("simulate " + bench("shaftline80.json") +
-                              " --speed-rpm 1500 --duration 1 --max-steps 500 --json");
-  EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-  expect_diagnosis(r.err, scenario_ids(bench("shaftline80.json")));
+  // The full FE model (its coordinates are discs and inner nodes) and the default Craig–Bampton
+  // reduced one (discs and the line shaft's fixed-interface modes): both name a component.
+  for (const char* reduction : {" --fe-reduction off", ""}) {
+    const CommandResult r =
+        run("simulate " + bench("shaftline80.json") +
+            " --speed-rpm 1500 --duration 1 --max-steps 500 --json" + reduction);
+    EXPECT_EQ(r.exit_code, 3) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    expect_diagnosis(r.err, scenario_ids(bench("shaftline80.json")));
+  }
 }
 
 TEST(TimeDomainFaults, RunupFailureNamesTheSpeedOfTheRampAtTheTimeOfFailure) {

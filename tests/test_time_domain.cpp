@@ -12,12 +12,15 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <nlohmann/json.hpp>
 
 #include "engine/analyses.hpp"
 #include "engine/time_domain.hpp"
 #include "integrators/cvode_integrator.hpp"
 #include "models/errors.hpp"
+#include "models/tree_solver.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim::engine {
@@ -128,6 +131,51 @@ TEST(TimeDomainSteadyState, FixedDurationEndsExactlyAndCountsSteps) {
   EXPECT_THROW(run_simulate(model, o), InputError);
 }
 
+/// The analytic Jacobian against central differences of the right-hand side, and the
+/// structured Newton solve against the dense I − γJ (TimeDomainSystem tests below).
+void check_jacobian_and_newton(const Model& model, bool reduce, double max_frequency) {
+  TimeDomainOptions td;
+  td.excitation_angle = ExcitationAngle::kPrescribed;
+  td.fe_reduction = reduce;
+  ShaftLineSystem system(model, td, SpeedProfile{90.0, 0.0}, max_frequency);
+  EXPECT_EQ(system.reduced_shafts().size(), reduce ? 1u : 0u);
+  if (reduce) {
+    EXPECT_EQ(system.reduced_shafts()[0].modes > 0, max_frequency > 1000);
+  }
+  const int n = system.size();
+  std::vector<double> y(static_cast<std::size_t>(n)), f1(y.size()), f2(y.size());
+  for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = 1e-3 * std::sin(1.0 + i);
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, n);
+  system.jacobian(0.01, y.data(), [&](int r, int c, double v) { jac(r, c) += v; });
+  const double h = 1e-6;
+  double worst = 0;
+  for (int j = 0; j < n; ++j) {
+    std::vector<double> yp = y, ym = y;
+    yp[static_cast<std::size_t>(j)] += h;
+    ym[static_cast<std::size_t>(j)] -= h;
+    system.rhs(0.01, yp.data(), f1.data());
+    system.rhs(0.01, ym.data(), f2.data());
+    for (int i = 0; i < n; ++i) {
+      const double fd =
+          (f1[static_cast<std::size_t>(i)] - f2[static_cast<std::size_t>(i)]) / (2 * h);
+      worst = std::max(worst, std::abs(fd - jac(i, j)));
+    }
+  }
+  // Rounding: |f| ~ 1e3, h = 1e-6 → 1e-16·1e3/1e-6 ≈ 1e-7, relative to max |J| ≈ 1e8.
+  EXPECT_LT(worst, 1e-8 * jac.cwiseAbs().maxCoeff());
+
+  // The structured Newton solve against the dense matrix I − γJ.
+  for (const double gamma : {1e-5, 3e-4}) {
+    system.newton_factor(0.0, y.data(), gamma);
+    Eigen::VectorXd b(n);
+    for (int i = 0; i < n; ++i) b[i] = std::cos(0.3 * i);
+    Eigen::VectorXd x = b;
+    system.newton_solve(x.data());
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n) - gamma * jac;
+    EXPECT_LT((a * x - b).norm(), 1e-9 * (a.norm() * x.norm()));
+  }
+}
+
 /// Single disc J on a spring k to ground with loss factor η, driven by A·cos(φ) at the disc.
 std::string hysteretic_sdof(double eta) {
   return fmt::format(R"({{"torsim": 1, "name": "sdof",
@@ -170,43 +218,80 @@ TEST(TimeDomainHysteretic, EquivalentViscousDampingIsExactAtItsFrequencyOnly) {
 
 TEST(TimeDomainSystem, AnalyticJacobianMatchesFiniteDifferences) {
   // Prescribed excitation: the system is affine in y, so central differences are exact up to
-  // rounding of the O(1e6) stiffness terms.
+  // rounding of the O(1e6) stiffness terms. The FE shaft "line" (3 inner nodes, clamped-clamped
+  // modes from 6.7e3 rad/s) in full, Craig–Bampton reduced to its static part (cutoff
+  // 3 × 600 rad/s: no mode kept), and reduced with modes (cutoff 3 × 6000 rad/s), whose Newton
+  // matrix has the attached-leaf pattern (TreeStructure::from_graph).
   const Model model = testing::model_from_json(kBranched);
-  TimeDomainOptions td;
-  td.excitation_angle = ExcitationAngle::kPrescribed;
-  ShaftLineSystem system(model, td, SpeedProfile{90.0, 0.0}, 600.0);
-  const int n = system.size();
-  std::vector<double> y(static_cast<std::size_t>(n)), f1(y.size()), f2(y.size());
-  for (int i = 0; i < n; ++i) y[static_cast<std::size_t>(i)] = 1e-3 * std::sin(1.0 + i);
-  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(n, n);
-  system.jacobian(0.01, y.data(), [&](int r, int c, double v) { jac(r, c) += v; });
-  const double h = 1e-6;
-  double worst = 0;
-  for (int j = 0; j < n; ++j) {
-    std::vector<double> yp = y, ym = y;
-    yp[static_cast<std::size_t>(j)] += h;
-    ym[static_cast<std::size_t>(j)] -= h;
-    system.rhs(0.01, yp.data(), f1.data());
-    system.rhs(0.01, ym.data(), f2.data());
-    for (int i = 0; i < n; ++i) {
-      const double fd =
-          (f1[static_cast<std::size_t>(i)] - f2[static_cast<std::size_t>(i)]) / (2 * h);
-      worst = std::max(worst, std::abs(fd - jac(i, j)));
-    }
+  for (const auto& [reduce, top] :
+       {std::pair{false, 600.0}, std::pair{true, 600.0}, std::pair{true, 6000.0}}) {
+    SCOPED_TRACE(::testing::Message() << "reduction " << reduce << ", ω_max " << top);
+    check_jacobian_and_newton(model, reduce, top);
   }
-  // Rounding: |f| ~ 1e3, h = 1e-6 → 1e-16·1e3/1e-6 ≈ 1e-7, relative to max |J| ≈ 1e8.
-  EXPECT_LT(worst, 1e-8 * jac.cwiseAbs().maxCoeff());
+}
 
-  // The structured Newton solve against the dense matrix I − γJ.
-  for (const double gamma : {1e-5, 3e-4}) {
-    system.newton_factor(0.0, y.data(), gamma);
-    Eigen::VectorXd b(n);
-    for (int i = 0; i < n; ++i) b[i] = std::cos(0.3 * i);
-    Eigen::VectorXd x = b;
-    system.newton_solve(x.data());
-    const Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n) - gamma * jac;
-    EXPECT_LT((a * x - b).norm(), 1e-9 * (a.norm() * x.norm()));
+TEST(TimeDomainSystem, TreeLdlWithAttachedLeavesSolvesLikeADenseFactorization) {
+  // Chain 0–1–2–3 plus coordinate 4 coupled to 1 and 2 (a CB mode between a shaft's ends):
+  // against Eigen's dense LU, and the negative pivots of A − λI against its eigenvalues below λ
+  // (Sylvester's law of inertia).
+  const auto tree = models::TreeStructure::from_graph(5, {{0, 1}, {1, 2}, {2, 3}}, 0, {{4, 1, 2}});
+  ASSERT_TRUE(tree.has_value());
+  EXPECT_EQ(tree->attached_count(), 1);
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(5, 5);
+  const double d[5] = {4.0, 5.0, 6.0, 3.0, 2.5};
+  for (int i = 0; i < 5; ++i) a(i, i) = d[i];
+  auto set = [&](int i, int j, double v) { a(i, j) = a(j, i) = v; };
+  set(0, 1, -1.0);
+  set(1, 2, -2.0);
+  set(2, 3, -0.5);
+  set(4, 1, 0.7);
+  set(4, 2, -0.9);
+  for (const double shift : {0.0, 3.3}) {
+    const Eigen::MatrixXd m = a - shift * Eigen::MatrixXd::Identity(5, 5);
+    Eigen::VectorXd diag(5), up(5), second(5);
+    for (int v = 0; v < 5; ++v) {
+      diag[v] = m(v, v);
+      up[v] = tree->parent(v) >= 0 ? m(v, tree->parent(v)) : 0.0;
+      second[v] = tree->second(v) >= 0 ? m(v, tree->second(v)) : 0.0;
+    }
+    models::TreeLdl<double> ldl(*tree);
+    const int negative = ldl.factor(diag, up, second, 0.0);
+    const Eigen::VectorXd lambda = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(m).eigenvalues();
+    EXPECT_EQ(negative, (lambda.array() < 0).count()) << "shift " << shift;
+    Eigen::VectorXd b(5), x(5);
+    for (int i = 0; i < 5; ++i) b[i] = 1.0 + i * i;
+    x = b;
+    ldl.solve(x);
+    const Eigen::VectorXd expected = m.fullPivLu().solve(b);
+    EXPECT_LT((x - expected).norm(), 1e-12 * expected.norm()) << "shift " << shift;
   }
+  // Not a forest, or the attached leaf's couplings not adjacent: refused.
+  EXPECT_FALSE(models::TreeStructure::from_graph(3, {{0, 1}, {1, 2}, {2, 0}}, 0, {}));
+  EXPECT_FALSE(models::TreeStructure::from_graph(4, {{0, 1}, {1, 2}}, 0, {{3, 0, 2}}));
+}
+
+TEST(TimeDomainSteadyState, Shaftline80ReducedAndFullAgreeWithFrequencyDomain) {
+  // Issue 4's FE benchmark model, its 70-element line shaft (69 inner nodes) Craig–Bampton
+  // reduced (default) and in full. The kept modes: the line shaft's clamped-clamped modes
+  // f_k = k·c/(2L), c = √(G/ρ) = √(80e9/7850) = 3192 m/s, L = 10 m: 159.6 Hz·k, up to the cutoff
+  // 3 × order 12 × 25 Hz = 900 Hz, so k = 1..5 (the consistent-mass FE is within 0.5 % of the
+  // closed form at k ≤ 6).
+  const Model model = testing::model_from_json(testing::read_file(bench("shaftline80.json")));
+  SimulateOptions o = steady(1500);
+  const SimulateResult reduced = run_simulate(model, o);
+  ASSERT_EQ(reduced.solver.reduced_shafts.size(), 1u);
+  const ReducedShaft& r = reduced.solver.reduced_shafts[0];
+  EXPECT_EQ(r.id, "line_shaft");
+  EXPECT_EQ(r.inner_nodes, 69);
+  EXPECT_EQ(r.modes, 5);
+  const double f1 = std::sqrt(80e9 / 7850.0) / (2.0 * 10.0);
+  EXPECT_NEAR(r.highest_kept / (2 * M_PI), 5 * f1, 5e-3 * 5 * f1);
+  EXPECT_NEAR(r.first_omitted / (2 * M_PI), 6 * f1, 5e-3 * 6 * f1);
+  EXPECT_NEAR(reduced.solver.fe_cutoff, kFeCutoffRatio * 12 * 1500 * M_PI / 30, 1e-9);
+  expect_agrees_with_forced(model, o);
+  o.time_domain.fe_reduction = false;
+  EXPECT_TRUE(run_simulate(model, o).solver.reduced_shafts.empty());
+  expect_agrees_with_forced(model, o);
 }
 
 TEST(TimeDomainSystem, UndampedFreeVibrationConservesEnergy) {
