@@ -25,3 +25,9 @@ if(TORSIM_HAVE_MPI)
   set_target_properties(torsim-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
   add_dependencies(torsim torsim-mpi)  # building torsim builds the backend `torsim sweep` uses
 endif()
+
+# The scan's hot loops have x86-64-v3 clones (engine/simd.hpp). No contraction of a·b + c into
+# fused multiply-adds: the compiler contracts a vectorized loop body and its scalar remainder
+# differently, so results would depend on buffer alignment (run to run, rank to rank) and on
+# the machine. Without it every x86-64 machine gives the same bits.
+target_compile_options(torsim_engine PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)

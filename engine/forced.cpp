@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -12,6 +13,7 @@
 #include <Eigen/SparseLU>
 
 #include "engine/modes.hpp"
+#include "engine/simd.hpp"
 #include "engine/synthesis.hpp"
 #include "models/errors.hpp"
 #include "models/tree_solver.hpp"
@@ -31,6 +33,121 @@ namespace {
 
 /// Below this many speeds per thread, starting a thread costs more than it saves.
 constexpr Eigen::Index kMinSpeedsPerThread = 32;
+
+/// Solves (K + iH + iωC − ω²M) x = b for many ω at once on a tree (TreeStructure): lane l of
+/// every array is the system at ω_l, so the same LDLᵀ recursion as models::TreeLdl (leaves
+/// first, d_p −= e_v²/d_v and b_p −= (e_v/d_v)·b_v; then x_v = (b_v − e_v·x_p)/d_v) runs
+/// element-wise over the lanes, in real arithmetic on split real and imaginary parts (no
+/// complex NaN recovery in every product; the caller checks the result is finite).
+/// coef: 8 × n, per coordinate (k, m, h, c) of the diagonal then of the coupling to the
+/// parent. b_re, b_im: lanes × n (column v = coordinate v), overwritten by x. work: 6·n·lanes.
+/// singular[l] = 1 when a pivot of lane l is zero to working precision, |d_v| ≤
+/// n·ε·max(max|a_ij|, max_v(|k_v| + ω²|m_v|)) (as TreeLdl::singular(), issue 6.4); the lane's
+/// result is then meaningless. lanes ≤ kMaxLanes.
+constexpr int kMaxLanes = 64;
+TORSIM_CLONES void tree_solve_lanes(int n, const int* __restrict order,
+                                    const int* __restrict parent, const double* __restrict coef,
+                                    const double* __restrict omega, int lanes,
+                                    double* __restrict b_re, double* __restrict b_im,
+                                    double* __restrict work, double* __restrict singular) {
+  const auto at = [lanes](int v) { return static_cast<std::ptrdiff_t>(v) * lanes; };
+  double* dr = work;
+  double* di = dr + at(n);
+  double* er = di + at(n);
+  double* ei = er + at(n);
+  double* ir = ei + at(n);  // 1/d_v
+  double* ii = ir + at(n);
+  double scale[kMaxLanes];  // max_v |k_v| + ω²|m_v|
+  double size2[kMaxLanes];  // max |a_ij|²
+  for (int l = 0; l < lanes; ++l) {
+    scale[l] = 0.0;
+    size2[l] = 0.0;
+  }
+  for (int v = 0; v < n; ++v) {
+    const double* c = coef + 8 * static_cast<std::ptrdiff_t>(v);
+    double* pdr = dr + at(v);
+    double* pdi = di + at(v);
+    double* per = er + at(v);
+    double* pei = ei + at(v);
+    for (int l = 0; l < lanes; ++l) {
+      const double w = omega[l];
+      const double w2 = w * w;
+      pdr[l] = c[0] - w2 * c[1];
+      pdi[l] = c[2] + w * c[3];
+      per[l] = c[4] - w2 * c[5];
+      pei[l] = c[6] + w * c[7];
+      const double s = std::abs(c[0]) + w2 * std::abs(c[1]);
+      scale[l] = scale[l] < s ? s : scale[l];
+      const double a = pdr[l] * pdr[l] + pdi[l] * pdi[l];
+      const double e = per[l] * per[l] + pei[l] * pei[l];
+      const double m = a < e ? e : a;
+      size2[l] = size2[l] < m ? m : size2[l];
+    }
+  }
+  const double rounding = static_cast<double>(n) * std::numeric_limits<double>::epsilon();
+  double threshold[kMaxLanes];  // on |d|²
+  for (int l = 0; l < lanes; ++l) {
+    const double size = std::sqrt(size2[l]);
+    const double negligible = rounding * (size < scale[l] ? scale[l] : size);
+    threshold[l] = negligible * negligible;
+    singular[l] = 0.0;
+  }
+  for (int i = 0; i < n; ++i) {
+    const int v = order[i];
+    const int p = parent[v];
+    double* pdr = dr + at(v);
+    double* pdi = di + at(v);
+    double* pir = ir + at(v);
+    double* pii = ii + at(v);
+    for (int l = 0; l < lanes; ++l) {
+      const double d2 = pdr[l] * pdr[l] + pdi[l] * pdi[l];
+      singular[l] = d2 <= threshold[l] ? 1.0 : singular[l];
+      const double inv = 1.0 / d2;  // 1/d = conj(d)/|d|²
+      pir[l] = pdr[l] * inv;
+      pii[l] = -pdi[l] * inv;
+    }
+    if (p < 0) continue;
+    const double* per = er + at(v);
+    const double* pei = ei + at(v);
+    double* qdr = dr + at(p);
+    double* qdi = di + at(p);
+    const double* xr = b_re + at(v);
+    const double* xi = b_im + at(v);
+    double* yr = b_re + at(p);
+    double* yi = b_im + at(p);
+    for (int l = 0; l < lanes; ++l) {
+      const double mr = per[l] * pir[l] - pei[l] * pii[l];  // l_v = e_v/d_v
+      const double mi = per[l] * pii[l] + pei[l] * pir[l];
+      qdr[l] -= per[l] * mr - pei[l] * mi;
+      qdi[l] -= per[l] * mi + pei[l] * mr;
+      yr[l] -= mr * xr[l] - mi * xi[l];
+      yi[l] -= mr * xi[l] + mi * xr[l];
+    }
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const int v = order[i];
+    const int p = parent[v];
+    double* xr = b_re + at(v);
+    double* xi = b_im + at(v);
+    const double* pir = ir + at(v);
+    const double* pii = ii + at(v);
+    if (p >= 0) {
+      const double* per = er + at(v);
+      const double* pei = ei + at(v);
+      const double* yr = b_re + at(p);
+      const double* yi = b_im + at(p);
+      for (int l = 0; l < lanes; ++l) {
+        xr[l] -= per[l] * yr[l] - pei[l] * yi[l];
+        xi[l] -= per[l] * yi[l] + pei[l] * yr[l];
+      }
+    }
+    for (int l = 0; l < lanes; ++l) {
+      const double r = xr[l];
+      xr[l] = r * pir[l] - xi[l] * pii[l];
+      xi[l] = r * pii[l] + xi[l] * pir[l];
+    }
+  }
+}
 
 /// Solves Z(ω) Θ = F for the reduced model, with the fastest method the structure allows.
 class DynamicSolver {
@@ -101,6 +218,15 @@ class DynamicSolver {
     me_ = tree_->to_parent(model.mass);
     diag_.resize(model.dof_count);
     off_.resize(model.dof_count);
+    // solve_orders(): per coordinate k, m, h, c on the diagonal and to the parent, and the
+    // parent index (the kernel's layout).
+    const Eigen::Index n = model.dof_count;
+    coefficients_.resize(8, n);
+    coefficients_ << kd_.transpose(), md_.transpose(), hd_.transpose(), cd_.transpose(),
+        ke_.transpose(), me_.transpose(), he_.transpose(), ce_.transpose();
+    parent_.resize(static_cast<std::size_t>(n));
+    for (int v = 0; v < static_cast<int>(n); ++v)
+      parent_[static_cast<std::size_t>(v)] = tree_->parent(v);
   }
 
   /// Solves in place; returns false when Z(ω) is singular.
@@ -154,6 +280,54 @@ class DynamicSolver {
     return rhs.allFinite();
   }
 
+  /// True when solve_orders() applies (a tree without the large-model modal term).
+  bool batched() const { return tree_.has_value() && low_rank_.cols() == 0; }
+
+  /// All orders of one speed at once (batched()): row k of (re, im), lanes × dof (column-major,
+  /// so one coordinate's lanes are contiguous), holds the right-hand side at ω = omegas[k]
+  /// and receives the solution. Returns the first k whose
+  /// matrix is singular to working precision, or −1.
+  Eigen::Index solve_orders(const Eigen::VectorXd& omegas, Eigen::MatrixXd& re,
+                            Eigen::MatrixXd& im) {
+    const Eigen::Index lanes = omegas.size();
+    const Eigen::Index n = kd_.size();
+    TORSIM_ASSERT(re.rows() == lanes && im.rows() == lanes && re.cols() == n && im.cols() == n);
+    work_.resize(6 * n * std::min<Eigen::Index>(lanes, kMaxLanes));
+    singular_.resize(lanes);
+    chunk_re_.resize(n * kMaxLanes);
+    chunk_im_.resize(n * kMaxLanes);
+    for (Eigen::Index first = 0; first < lanes; first += kMaxLanes) {
+      const Eigen::Index count = std::min<Eigen::Index>(kMaxLanes, lanes - first);
+      double* br = re.data();
+      double* bi = im.data();
+      if (count != lanes) {  // a block of lanes: gather it contiguous per coordinate
+        for (Eigen::Index v = 0; v < n; ++v) {
+          for (Eigen::Index l = 0; l < count; ++l) {
+            chunk_re_[v * count + l] = re(first + l, v);
+            chunk_im_[v * count + l] = im(first + l, v);
+          }
+        }
+        br = chunk_re_.data();
+        bi = chunk_im_.data();
+      }
+      tree_solve_lanes(static_cast<int>(n), tree_->order().data(), parent_.data(),
+                       coefficients_.data(), omegas.data() + first, static_cast<int>(count), br, bi,
+                       work_.data(), singular_.data() + first);
+      if (count != lanes) {
+        for (Eigen::Index v = 0; v < n; ++v) {
+          for (Eigen::Index l = 0; l < count; ++l) {
+            re(first + l, v) = chunk_re_[v * count + l];
+            im(first + l, v) = chunk_im_[v * count + l];
+          }
+        }
+      }
+    }
+    for (Eigen::Index k = 0; k < lanes; ++k) {
+      if (singular_[k] != 0.0) return k;
+    }
+    return -1;
+  }
+
   /// ½·ω²·Θᴴ C_modal Θ: power dissipated by the modal damping [W].
   double modal_power(double omega, const Eigen::VectorXcd& theta) const {
     if (low_rank_.cols() > 0)
@@ -170,6 +344,9 @@ class DynamicSolver {
   std::unique_ptr<models::TreeLdl<Complex>> ldl_;
   Eigen::VectorXd kd_, hd_, cd_, md_, ke_, he_, ce_, me_;
   Eigen::VectorXcd diag_, off_;
+  Eigen::MatrixXd coefficients_;  // solve_orders(): 8 × n (tree_solve_lanes)
+  std::vector<int> parent_;
+  Eigen::VectorXd work_, singular_, chunk_re_, chunk_im_;
   Eigen::MatrixXd low_rank_;  // V (n × r) of the large-model modal damping V Vᵀ
   Eigen::MatrixXcd y_, capacitance_;
   Eigen::VectorXcd column_;
@@ -298,6 +475,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     Eigen::MatrixXcd torque(ns, no);
     Eigen::MatrixXcd theta(ns, no);  // station angle amplitudes
     Eigen::VectorXcd rhs(model.dof_count);
+    Eigen::VectorXd omegas(no);
+    Eigen::MatrixXd lanes_re(no, model.dof_count), lanes_im(no, model.dof_count);
     // Signals for synthesis: element torques, disc angles, disc angular velocities.
     const Eigen::Index n_signals = ne + 2 * nd + ng;
     Eigen::VectorXcd wheel_torque(static_cast<Eigen::Index>(model.discs.size()));
@@ -312,31 +491,67 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
       const double speed = options.speeds[static_cast<std::size_t>(v)];
       torque.setZero();
       loads(speed, torque);
-      for (Eigen::Index k = 0; k < no; ++k) {
+      const auto singular = [&](Eigen::Index k) {
         const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
-        rhs.setZero();
-        for (Eigen::Index s = 0; s < ns; ++s) {
-          const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-          rhs[st.dof] += st.dof_factor * torque(s, k);  // generalized force: virtual work f_s·T_s
-        }
-        Eigen::VectorXcd& dofs = rhs;
-        if (!solver.solve(omega, dofs)) {
-          throw NumericalError(fmt::format(
-              "forced: the dynamic stiffness is singular at {:.6g} rpm, order {:g} ({:.6g} Hz): an "
-              "undamped natural frequency (or, near 0 Hz, the rigid-body mode of a free line) lies "
-              "exactly on this scan point; add damping or shift the speed grid",
-              units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
-              units::rad_per_s_to_hz(omega)));
-        }
+        return NumericalError(fmt::format(
+            "forced: the dynamic stiffness is singular at {:.6g} rpm, order {:g} ({:.6g} Hz): an "
+            "undamped natural frequency (or, near 0 Hz, the rigid-body mode of a free line) lies "
+            "exactly on this scan point; add damping or shift the speed grid",
+            units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
+            units::rad_per_s_to_hz(omega)));
+      };
+      // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)), summed over the stations.
+      const auto input_power = [&](Eigen::Index k, double omega) {
         double input = 0.0;
+        for (Eigen::Index s = 0; s < ns; ++s)
+          input += 0.5 * (torque(s, k) * std::conj(Complex(0.0, omega) * theta(s, k))).real();
+        return input;
+      };
+      if (solver.batched()) {
+        // All orders in one pass over the tree (lanes = orders); generalized forces by virtual
+        // work f_s·T_s, angles θ_s = f_s·q_dof.
+        for (Eigen::Index k = 0; k < no; ++k)
+          omegas[k] = options.orders[static_cast<std::size_t>(k)] * speed;
+        lanes_re.setZero();
+        lanes_im.setZero();
         for (Eigen::Index s = 0; s < ns; ++s) {
           const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-          theta(s, k) = st.dof_factor * dofs[st.dof];
-          // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)).
-          input += 0.5 * (torque(s, k) * std::conj(Complex(0.0, omega) * theta(s, k))).real();
+          for (Eigen::Index k = 0; k < no; ++k) {
+            lanes_re(k, st.dof) += st.dof_factor * torque(s, k).real();
+            lanes_im(k, st.dof) += st.dof_factor * torque(s, k).imag();
+          }
         }
-        r.input_power(v, k) = input;
-        r.dissipated_power(v, k) = solver.modal_power(omega, dofs);
+        const Eigen::Index bad = solver.solve_orders(omegas, lanes_re, lanes_im);
+        if (bad >= 0) throw singular(bad);
+        for (Eigen::Index k = 0; k < no; ++k) {
+          if (!lanes_re.row(k).allFinite() || !lanes_im.row(k).allFinite()) throw singular(k);
+        }
+        for (Eigen::Index s = 0; s < ns; ++s) {
+          const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+          for (Eigen::Index k = 0; k < no; ++k)
+            theta(s, k) = st.dof_factor * Complex(lanes_re(k, st.dof), lanes_im(k, st.dof));
+        }
+        for (Eigen::Index k = 0; k < no; ++k) {
+          r.input_power(v, k) = input_power(k, omegas[k]);
+          r.dissipated_power(v, k) = 0.0;  // no modal damping on this path
+        }
+      } else {
+        for (Eigen::Index k = 0; k < no; ++k) {
+          const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+          rhs.setZero();
+          for (Eigen::Index s = 0; s < ns; ++s) {
+            const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+            rhs[st.dof] += st.dof_factor * torque(s, k);
+          }
+          Eigen::VectorXcd& dofs = rhs;
+          if (!solver.solve(omega, dofs)) throw singular(k);
+          for (Eigen::Index s = 0; s < ns; ++s) {
+            const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+            theta(s, k) = st.dof_factor * dofs[st.dof];
+          }
+          r.input_power(v, k) = input_power(k, omega);
+          r.dissipated_power(v, k) = solver.modal_power(omega, dofs);
+        }
       }
 
       // Element torques k·(θ̂_a − θ̂_b) and their dissipation ½ω(cω + ηk)|Δθ̂|².

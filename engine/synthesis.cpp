@@ -6,6 +6,7 @@
 #include <complex>
 #include <limits>
 
+#include "engine/simd.hpp"
 #include "models/errors.hpp"
 #include "models/units.hpp"
 
@@ -20,6 +21,94 @@ constexpr double kWhole = 1e-9;
 constexpr int kNewtonSteps = 30;
 /// Newton step in the cell coordinate u ∈ [−1, 1] below which the extreme is converged.
 constexpr double kConverged = 1e-13;
+
+/// out(:, c) = basis · in(:, c) for `cols` columns (column-major; basis n × r, in r × cols with
+/// leading dimension `in_ld`, out n × cols with leading dimension n). Register-blocked: 16 rows
+/// of 2 columns stay in 8 accumulators while k runs, so each basis value loaded serves two
+/// columns. n is a multiple of 4 (Synthesis: 4 samples per period of the highest order).
+TORSIM_CLONES void sample_kernel(const double* __restrict basis, Eigen::Index n, Eigen::Index r,
+                                 const double* __restrict in, Eigen::Index in_ld,
+                                 double* __restrict out, Eigen::Index cols) {
+  Eigen::Index c = 0;
+  for (; c + 1 < cols; c += 2) {
+    const double* x0 = in + c * in_ld;
+    const double* x1 = x0 + in_ld;
+    double* o0 = out + c * n;
+    double* o1 = o0 + n;
+    Eigen::Index j = 0;
+    for (; j + 16 <= n; j += 16) {
+      Lanes4 a0 = {}, a1 = {}, a2 = {}, a3 = {}, b0 = {}, b1 = {}, b2 = {}, b3 = {};
+      for (Eigen::Index k = 0; k < r; ++k) {
+        const double* p = basis + k * n + j;
+        const double y0 = x0[k];
+        const double y1 = x1[k];
+        const Lanes4 p0 = TORSIM_LANES(p), p1 = TORSIM_LANES(p + 4), p2 = TORSIM_LANES(p + 8),
+                     p3 = TORSIM_LANES(p + 12);
+        a0 += p0 * y0;
+        a1 += p1 * y0;
+        a2 += p2 * y0;
+        a3 += p3 * y0;
+        b0 += p0 * y1;
+        b1 += p1 * y1;
+        b2 += p2 * y1;
+        b3 += p3 * y1;
+      }
+      TORSIM_LANES_OUT(o0 + j) = a0;
+      TORSIM_LANES_OUT(o0 + j + 4) = a1;
+      TORSIM_LANES_OUT(o0 + j + 8) = a2;
+      TORSIM_LANES_OUT(o0 + j + 12) = a3;
+      TORSIM_LANES_OUT(o1 + j) = b0;
+      TORSIM_LANES_OUT(o1 + j + 4) = b1;
+      TORSIM_LANES_OUT(o1 + j + 8) = b2;
+      TORSIM_LANES_OUT(o1 + j + 12) = b3;
+    }
+    for (; j < n; j += 4) {
+      Lanes4 a0 = {}, b0 = {};
+      for (Eigen::Index k = 0; k < r; ++k) {
+        const Lanes4 p0 = TORSIM_LANES(basis + k * n + j);
+        a0 += p0 * x0[k];
+        b0 += p0 * x1[k];
+      }
+      TORSIM_LANES_OUT(o0 + j) = a0;
+      TORSIM_LANES_OUT(o1 + j) = b0;
+    }
+  }
+  for (; c < cols; ++c) {
+    const double* x0 = in + c * in_ld;
+    double* o0 = out + c * n;
+    for (Eigen::Index j = 0; j < n; j += 4) {
+      Lanes4 a0 = {};
+      for (Eigen::Index k = 0; k < r; ++k) a0 += TORSIM_LANES(basis + k * n + j) * x0[k];
+      TORSIM_LANES_OUT(o0 + j) = a0;
+    }
+  }
+}
+
+/// The Taylor sums of one cell: for every order k, z_k = X̂_k e^{iq_kθ_j} from the sample's
+/// cos/sin (row j, contiguous over the orders), then sum[n] = Σ_k t_k[n]·Re z_k for even n and
+/// Σ_k t_k[n]·Im z_k for odd n. `table` holds, per block of 4 orders, kTerms rows of 4 lanes
+/// (row n = the 4 orders' (q·h/2)ⁿ/n!); the sums run in 4 lanes over the orders and the lanes
+/// are added at the end (a fixed order: the same on every run). m_padded is a multiple of 4;
+/// re_x, im_x, cos_row, sin_row are zero beyond the last order.
+inline constexpr int kTerms = kTaylorDegree + 1;
+TORSIM_CLONES void taylor_kernel(const double* __restrict re_x, const double* __restrict im_x,
+                                 const double* __restrict cos_row, const double* __restrict sin_row,
+                                 const double* __restrict table, Eigen::Index m_padded,
+                                 double* __restrict sum) {
+  Lanes4 acc[kTerms] = {};
+  for (Eigen::Index k = 0; k < m_padded; k += 4) {
+    const Lanes4 c = TORSIM_LANES(cos_row + k);
+    const Lanes4 s = TORSIM_LANES(sin_row + k);
+    const Lanes4 xr = TORSIM_LANES(re_x + k);
+    const Lanes4 xi = TORSIM_LANES(im_x + k);
+    const Lanes4 re = xr * c - xi * s;
+    const Lanes4 im = xr * s + xi * c;
+    const double* t = table + k * kTerms;
+    for (int n = 0; n < kTerms; n += 2) acc[n] += TORSIM_LANES(t + 4 * n) * re;
+    for (int n = 1; n < kTerms; n += 2) acc[n] += TORSIM_LANES(t + 4 * n) * im;
+  }
+  for (int n = 0; n < kTerms; ++n) sum[n] = (acc[n][0] + acc[n][1]) + (acc[n][2] + acc[n][3]);
+}
 }  // namespace
 
 double common_period(const std::vector<double>& orders, double minimum, double max_revolutions) {
@@ -58,27 +147,35 @@ Synthesis::Synthesis(std::vector<double> orders, double revolutions_per_cycle)
   const auto m = static_cast<Eigen::Index>(orders_.size());
   theta_.resize(static_cast<std::size_t>(n));
   half_spacing_ = units::kPi * cycle_ / n;
-  taylor_.resize(m, kTaylorDegree + 2);  // row-major: one order's powers are contiguous
+  // Blocks of 4 orders (zero-padded): per block kTerms rows of the 4 orders' (q·h/2)ⁿ/n!.
+  padded_ = (m + 3) / 4 * 4;
+  taylor_lanes_.assign(static_cast<std::size_t>(padded_ * kTerms), 0.0);
   curvature_.resize(m);
   for (Eigen::Index k = 0; k < m; ++k) {
     const double a = orders_[static_cast<std::size_t>(k)] * half_spacing_;
-    taylor_(k, 0) = 1.0;
-    for (int p = 1; p <= kTaylorDegree + 1; ++p) taylor_(k, p) = taylor_(k, p - 1) * a / p;
+    const Eigen::Index block = k / 4 * 4 * kTerms;
+    double power = 1.0;
+    for (int p = 0; p < kTerms; ++p) {
+      if (p > 0) power *= a / p;
+      taylor_lanes_[static_cast<std::size_t>(block + 4 * p + k % 4)] = power;
+    }
     curvature_[k] = 0.5 * a * a;
   }
-  re_.resize(m);
-  im_.resize(m);
-  cos_.resize(n, m);
-  sin_.resize(n, m);
+  re_x_.assign(static_cast<std::size_t>(padded_), 0.0);
+  im_x_.assign(static_cast<std::size_t>(padded_), 0.0);
+  cos_rows_.assign(static_cast<std::size_t>(n * padded_), 0.0);
+  sin_rows_.assign(static_cast<std::size_t>(n * padded_), 0.0);
   basis_.resize(n, 2 * m);
   for (int j = 0; j < n; ++j) {
     const double theta = 2.0 * units::kPi * cycle_ * j / n;
     theta_[static_cast<std::size_t>(j)] = theta;
     for (Eigen::Index k = 0; k < m; ++k) {
-      cos_(j, k) = std::cos(orders_[static_cast<std::size_t>(k)] * theta);
-      sin_(j, k) = std::sin(orders_[static_cast<std::size_t>(k)] * theta);
-      basis_(j, k) = cos_(j, k);
-      basis_(j, m + k) = -sin_(j, k);
+      const double c = std::cos(orders_[static_cast<std::size_t>(k)] * theta);
+      const double sn = std::sin(orders_[static_cast<std::size_t>(k)] * theta);
+      cos_rows_[static_cast<std::size_t>(j * padded_ + k)] = c;
+      sin_rows_[static_cast<std::size_t>(j * padded_ + k)] = sn;
+      basis_(j, k) = c;
+      basis_(j, m + k) = -sn;
     }
   }
 }
@@ -106,46 +203,21 @@ double Synthesis::value(const Eigen::VectorXcd& x, double theta) const {
   return v;
 }
 
-double Synthesis::cell_extreme(const Eigen::Ref<const Eigen::VectorXcd>& x, Eigen::Index j,
-                               double sign, double margin, double threshold) const {
+double Synthesis::cell_extreme(Eigen::Index j, double sign, double margin, double threshold) const {
   // z_q = X̂_q e^{iqθ_j} from the sample tables; a_n = Re(iⁿ Σ z_q (q·h/2)ⁿ/n!), so even n take
   // Re z, odd n take Im z, with the signs of iⁿ: +, −, −, + for n mod 4 = 0, 1, 2, 3.
-  const auto m = static_cast<Eigen::Index>(orders_.size());
-  const double* c = cos_.data() + j;  // column-major samples × orders: stride n per order
-  const double* sn = sin_.data() + j;
-  const Eigen::Index stride = cos_.rows();
-  double sum0 = 0.0;
-  double sum1 = 0.0;
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const double ck = c[k * stride];
-    const double sk = sn[k * stride];
-    const double re = x[k].real() * ck - x[k].imag() * sk;
-    const double im = x[k].real() * sk + x[k].imag() * ck;
-    re_[k] = re;
-    im_[k] = im;
-    sum0 += re;
-    sum1 += taylor_(k, 1) * im;
-  }
+  std::array<double, kTerms> sum{};
+  taylor_kernel(re_x_.data(), im_x_.data(), cos_rows_.data() + j * padded_,
+                sin_rows_.data() + j * padded_, taylor_lanes_.data(), padded_, sum.data());
   std::array<double, kTaylorDegree + 1> a{};
-  // On the cell, sign·x ≤ a_0 + |a_1| + margin (the margin bounds the second-order rest): a
-  // cell on a slope below the best value found so far is skipped after two sums.
-  a[0] = sign * sum0;
-  a[1] = -sign * sum1;
-  if (a[0] + std::abs(a[1]) + margin < threshold) return -std::numeric_limits<double>::infinity();
-  // The other coefficients in one pass over the orders (taylor_ is row-major per order).
-  std::array<double, kTaylorDegree + 1> sum{};
-  for (Eigen::Index k = 0; k < m; ++k) {
-    const double* t = taylor_.data() + k * (kTaylorDegree + 2);
-    const double re = re_[k];
-    const double im = im_[k];
-    for (int n = 2; n <= kTaylorDegree; n += 2) sum[static_cast<std::size_t>(n)] += t[n] * re;
-    for (int n = 3; n <= kTaylorDegree; n += 2) sum[static_cast<std::size_t>(n)] += t[n] * im;
-  }
-  for (int n = 2; n <= kTaylorDegree; ++n) {
-    const int r = n % 4;
+  for (int n = 0; n <= kTaylorDegree; ++n) {
     const double v = sum[static_cast<std::size_t>(n)];
+    const int r = n % 4;
     a[static_cast<std::size_t>(n)] = sign * ((r == 0 || r == 3) ? v : -v);
   }
+  // On the cell, sign·x ≤ a_0 + |a_1| + margin (the margin bounds the second-order rest): a
+  // cell on a slope below the best value found so far is not searched.
+  if (a[0] + std::abs(a[1]) + margin < threshold) return -std::numeric_limits<double>::infinity();
   auto value = [&](double u) {
     double p = a[kTaylorDegree];
     for (int n = kTaylorDegree - 1; n >= 0; --n) p = p * u + a[static_cast<std::size_t>(n)];
@@ -195,27 +267,50 @@ double Synthesis::cell_extreme(const Eigen::Ref<const Eigen::VectorXcd>& x, Eige
 std::pair<double, double> Synthesis::refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
                                             const Eigen::Ref<const Eigen::VectorXcd>& x) const {
   const auto n = static_cast<Eigen::Index>(theta_.size());
-  const double margin = this->margin(x);
-  // Only a sample within `margin` of the sampled extreme can have the true extreme in its
-  // cell; cells are searched best sample first until no remaining one can beat the result.
-  auto best = [&](double sign) {
+  const auto m = static_cast<Eigen::Index>(orders_.size());
+  TORSIM_ASSERT(samples.size() == n && x.size() == m);
+  double slack = 0.0;
+  for (Eigen::Index k = 0; k < m; ++k) {
+    re_x_[static_cast<std::size_t>(k)] = x[k].real();
+    im_x_[static_cast<std::size_t>(k)] = x[k].imag();
+    slack += curvature_[k] * std::sqrt(std::norm(x[k]));
+  }
+  const double* v = samples.data();
+  double top = v[0];
+  double bottom = v[0];
+  for (Eigen::Index j = 1; j < n; ++j) {
+    top = v[j] > top ? v[j] : top;
+    bottom = v[j] < bottom ? v[j] : bottom;
+  }
+  // Only a sample within the margin (slack) of the sampled extreme can have the true extreme
+  // in its cell: collect those for both extremes in one branch-free pass, then search the
+  // cells best sample first until no remaining one can beat the result.
+  high_.resize(static_cast<std::size_t>(n));
+  low_.resize(static_cast<std::size_t>(n));
+  std::size_t highs = 0;
+  std::size_t lows = 0;
+  const double high_floor = top - slack;
+  const double low_ceiling = bottom + slack;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    high_[highs] = j;
+    highs += v[j] >= high_floor ? 1 : 0;
+    low_[lows] = j;
+    lows += v[j] <= low_ceiling ? 1 : 0;
+  }
+  auto best = [&](double sign, const std::vector<Eigen::Index>& cells, std::size_t count) {
     candidates_.clear();
-    const double top = sign > 0 ? samples.maxCoeff() : -samples.minCoeff();
-    for (Eigen::Index j = 0; j < n; ++j) {
-      const double v = sign * samples[j];
-      if (v >= top - margin) candidates_.emplace_back(v, j);
-    }
+    for (std::size_t c = 0; c < count; ++c) candidates_.emplace_back(sign * v[cells[c]], cells[c]);
     std::sort(candidates_.begin(), candidates_.end(),
               [](const auto& l, const auto& r) { return l.first > r.first; });
     double result = -std::numeric_limits<double>::infinity();
-    for (const auto& [v, j] : candidates_) {
-      if (v + margin < result) break;
-      result = std::max(result, cell_extreme(x, j, sign, margin, result));
+    for (const auto& [value, j] : candidates_) {
+      if (value + slack < result) break;
+      result = std::max(result, cell_extreme(j, sign, slack, result));
     }
     return sign * result;
   };
-  const double hi = best(1.0);
-  const double lo = best(-1.0);
+  const double hi = best(1.0, high_, highs);
+  const double lo = best(-1.0, low_, lows);
   return {lo, hi};
 }
 
@@ -227,7 +322,9 @@ double Synthesis::margin(const Eigen::Ref<const Eigen::VectorXcd>& x) const {
 
 void Synthesis::sample(const Eigen::MatrixXd& stacked, Eigen::MatrixXd& samples) const {
   TORSIM_ASSERT(stacked.rows() == basis_.cols());
-  samples.noalias() = basis_ * stacked;
+  samples.resize(basis_.rows(), stacked.cols());
+  sample_kernel(basis_.data(), basis_.rows(), basis_.cols(), stacked.data(), stacked.rows(),
+                samples.data(), stacked.cols());
 }
 
 std::pair<double, double> Synthesis::half_range_bounds(
@@ -238,8 +335,11 @@ std::pair<double, double> Synthesis::half_range_bounds(
 }
 
 std::pair<double, double> Synthesis::extremes(const Eigen::VectorXcd& x) const {
-  const Eigen::VectorXd samples = cos_ * x.real() - sin_ * x.imag();
-  return refine(samples, x);
+  Eigen::MatrixXd stacked(2 * x.size(), 1);
+  stacked.col(0) << x.real(), x.imag();
+  Eigen::MatrixXd samples;
+  sample(stacked, samples);
+  return refine(samples.col(0), x);
 }
 
 void Synthesis::half_ranges(const Eigen::MatrixXcd& amplitudes, Eigen::VectorXd& half_range,
@@ -249,7 +349,7 @@ void Synthesis::half_ranges(const Eigen::MatrixXcd& amplitudes, Eigen::VectorXd&
   stacked_.resize(2 * m, amplitudes.cols());
   stacked_.topRows(m) = amplitudes.real();
   stacked_.bottomRows(m) = amplitudes.imag();
-  work.noalias() = basis_ * stacked_;
+  sample(stacked_, work);
   half_range.resize(amplitudes.cols());
   for (Eigen::Index s = 0; s < amplitudes.cols(); ++s) {
     const auto [lo, hi] = refine(work.col(s), amplitudes.col(s));

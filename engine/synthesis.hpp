@@ -77,8 +77,8 @@ class Synthesis {
  private:
   /// Largest value of sign·x over the cell |θ − θ_j| ≤ h/2 (to within the Taylor remainder),
   /// or −∞ when a bound shows it is below `threshold`; `margin` bounds the second-order term.
-  double cell_extreme(const Eigen::Ref<const Eigen::VectorXcd>& amplitudes, Eigen::Index j,
-                      double sign, double margin, double threshold) const;
+  /// The signal is the one last given to refine() (re_x_, im_x_).
+  double cell_extreme(Eigen::Index j, double sign, double margin, double threshold) const;
   /// e^{i q_k θ} for every order into phasors_ (by powers of e^{iθ/P} when periodic).
   void phasors(double theta) const;
   std::pair<double, double> refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
@@ -90,18 +90,19 @@ class Synthesis {
   double cycle_;
   bool periodic_ = true;
   std::vector<double> theta_;
-  Eigen::MatrixXd cos_, sin_;        // samples × orders
-  Eigen::MatrixXd basis_;            // [cos, −sin]: samples × 2·orders
-  mutable Eigen::MatrixXd stacked_;  // [Re X; Im X] scratch
-  std::vector<int> multiple_;        // periodic: q_k·P, so e^{i q_k θ} = (e^{iθ/P})^{q_k·P}
+  std::vector<double> cos_rows_, sin_rows_;  // cos, sin(q_k θ_j): samples × padded_, row-major
+  Eigen::MatrixXd basis_;                    // [cos, −sin]: samples × 2·orders
+  mutable Eigen::MatrixXd stacked_;          // [Re X; Im X] scratch
+  std::vector<int> multiple_;  // periodic: q_k·P, so e^{i q_k θ} = (e^{iθ/P})^{q_k·P}
   double q_max_ = 0.0;
-  double half_spacing_ = 0.0;  // h/2 [rad of the reference disc]
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>
-      taylor_;                       // (q_k·h/2)ⁿ/n!, orders × (K + 2)
-  Eigen::VectorXd curvature_;        // q_k²·(h/2)²/2: the margin weight per order
-  mutable Eigen::VectorXd re_, im_;  // Re, Im of X̂_q e^{iqθ_j}
+  double half_spacing_ = 0.0;         // h/2 [rad of the reference disc]
+  std::vector<double> taylor_lanes_;  // (q_k·h/2)ⁿ/n! in blocks of 4 orders (synthesis.cpp)
+  Eigen::Index padded_ = 0;           // orders rounded up to a multiple of 4
+  Eigen::VectorXd curvature_;         // q_k²·(h/2)²/2: the margin weight per order
+  mutable std::vector<double> re_x_, im_x_;  // Re, Im of the signal being refined
   mutable std::vector<std::complex<double>> powers_, phasors_;
   mutable std::vector<std::pair<double, Eigen::Index>> candidates_;
+  mutable std::vector<Eigen::Index> high_, low_;  // refine(): candidate cells of max and min
 };
 
 /// Smallest number of reference revolutions P ≤ max_revolutions in which every order

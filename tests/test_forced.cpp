@@ -274,6 +274,47 @@ TEST(Forced, MeshTorqueFromEitherWheelAgrees) {
     EXPECT_NEAR(m.gears[0].vibratory_torque[v] / m.shafts[0].vibratory_torque[v], 1.0, kExact);
 }
 
+TEST(Forced, ManyOrdersInBlocksAgainstDenseSolves) {
+  // The tree solve runs all orders of a speed at once, in blocks of at most 64 (forced.cpp,
+  // tree_solve_lanes); 150 orders make two full blocks and a part block. Reference: every
+  // order solved on its own by a dense complex LU of K + iH + iωC − ω²M; exact to rounding.
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "chain3",
+    "discs": [{"id": "a", "inertia": 1.5, "damping": 4}, {"id": "b", "inertia": 0.7},
+              {"id": "c", "inertia": 3.1}],
+    "shafts": [{"id": "ab", "from": "a", "to": "b", "stiffness": 4e5, "damping": 60},
+               {"id": "bc", "from": "b", "to": "c", "stiffness": 9e5, "damping": 25}]})");
+  std::vector<double> orders;
+  std::vector<Load> loads;
+  for (int k = 0; k < 150; ++k) {
+    orders.push_back(0.5 * (k + 1));
+    loads.push_back({k % 3, k, std::polar(100.0 + k, 0.7 * k)});
+  }
+  ForcedOptions o = options({37.0, 151.0}, orders, 2.0);
+  o.keep_orders = true;
+  const ForcedResult r = compute_forced(m, o, fixed_loads(loads));
+  const Complex i(0.0, 1.0);
+  const Eigen::MatrixXcd k = Eigen::MatrixXd(m.stiffness).cast<Complex>();
+  const Eigen::MatrixXcd h = Eigen::MatrixXd(m.hysteretic).cast<Complex>();
+  const Eigen::MatrixXcd c = Eigen::MatrixXd(m.damping).cast<Complex>();
+  const Eigen::MatrixXcd mass = Eigen::MatrixXd(m.mass).cast<Complex>();
+  for (Eigen::Index v = 0; v < 2; ++v) {
+    for (std::size_t q = 0; q < orders.size(); ++q) {
+      const double w = orders[q] * o.speeds[static_cast<std::size_t>(v)];
+      Eigen::VectorXcd f = Eigen::VectorXcd::Zero(m.dof_count);
+      const models::Station& st = m.stations[static_cast<std::size_t>(loads[q].station)];
+      f[st.dof] = st.dof_factor * loads[q].amplitude;
+      const Eigen::VectorXcd x = (k + i * h + (i * w) * c - (w * w) * mass).partialPivLu().solve(f);
+      for (std::size_t d = 0; d < 3; ++d) {
+        const models::Station& sd = m.stations[d];
+        const double expected = std::abs(sd.dof_factor * x[sd.dof]);
+        EXPECT_NEAR(r.discs[d].order_amplitude(v, static_cast<Eigen::Index>(q)), expected,
+                    kExact * x.cwiseAbs().maxCoeff())
+            << "disc " << d << ", order " << orders[q] << ", speed " << v;
+      }
+    }
+  }
+}
+
 TEST(Forced, FeShaftLargestElementAgainstEveryElementSynthesised) {
   // The scan refines only the elements of a shaft that can hold its largest half-range or
   // stress (bounds from the samples); here every element is solved independently (dense
