@@ -109,6 +109,43 @@ TORSIM_CLONES void taylor_kernel(const double* __restrict re_x, const double* __
   }
   for (int n = 0; n < kTerms; ++n) sum[n] = (acc[n][0] + acc[n][1]) + (acc[n][2] + acc[n][3]);
 }
+/// Largest and smallest of n samples (n a multiple of 4), in 4 lanes.
+using Mask4 = long __attribute__((vector_size(32)));
+TORSIM_CLONES std::pair<double, double> sample_range(const double* __restrict v, Eigen::Index n) {
+  Lanes4 top = TORSIM_LANES(v);
+  Lanes4 bottom = top;
+  for (Eigen::Index j = 4; j < n; j += 4) {
+    const Lanes4 x = TORSIM_LANES(v + j);
+    top = x > top ? x : top;
+    bottom = x < bottom ? x : bottom;
+  }
+  return {std::max(std::max(top[0], top[1]), std::max(top[2], top[3])),
+          std::min(std::min(bottom[0], bottom[1]), std::min(bottom[2], bottom[3]))};
+}
+
+/// Indices j of the samples with v_j ≥ high_floor (into high) and v_j ≤ low_ceiling (into
+/// low), in increasing j; returns both counts. Blocks of 4 samples with neither are skipped
+/// after one vector comparison (most blocks: the candidates cluster at the extremes).
+TORSIM_CLONES std::pair<std::size_t, std::size_t> near_extremes(const double* __restrict v,
+                                                                Eigen::Index n, double high_floor,
+                                                                double low_ceiling,
+                                                                Eigen::Index* __restrict high,
+                                                                Eigen::Index* __restrict low) {
+  std::size_t highs = 0;
+  std::size_t lows = 0;
+  for (Eigen::Index j = 0; j < n; j += 4) {
+    const Lanes4 x = TORSIM_LANES(v + j);
+    const Mask4 any = (x >= high_floor) | (x <= low_ceiling);
+    if ((any[0] | any[1] | any[2] | any[3]) == 0) continue;
+    for (Eigen::Index i = j; i < j + 4; ++i) {
+      high[highs] = i;
+      highs += v[i] >= high_floor ? 1 : 0;
+      low[lows] = i;
+      lows += v[i] <= low_ceiling ? 1 : 0;
+    }
+  }
+  return {highs, lows};
+}
 }  // namespace
 
 double common_period(const std::vector<double>& orders, double minimum, double max_revolutions) {
@@ -276,27 +313,14 @@ std::pair<double, double> Synthesis::refine(const Eigen::Ref<const Eigen::Vector
     slack += curvature_[k] * std::sqrt(std::norm(x[k]));
   }
   const double* v = samples.data();
-  double top = v[0];
-  double bottom = v[0];
-  for (Eigen::Index j = 1; j < n; ++j) {
-    top = v[j] > top ? v[j] : top;
-    bottom = v[j] < bottom ? v[j] : bottom;
-  }
+  const auto [top, bottom] = sample_range(v, n);
   // Only a sample within the margin (slack) of the sampled extreme can have the true extreme
-  // in its cell: collect those for both extremes in one branch-free pass, then search the
-  // cells best sample first until no remaining one can beat the result.
+  // in its cell: collect those for both extremes, then search the cells best sample first
+  // until no remaining one can beat the result.
   high_.resize(static_cast<std::size_t>(n));
   low_.resize(static_cast<std::size_t>(n));
-  std::size_t highs = 0;
-  std::size_t lows = 0;
-  const double high_floor = top - slack;
-  const double low_ceiling = bottom + slack;
-  for (Eigen::Index j = 0; j < n; ++j) {
-    high_[highs] = j;
-    highs += v[j] >= high_floor ? 1 : 0;
-    low_[lows] = j;
-    lows += v[j] <= low_ceiling ? 1 : 0;
-  }
+  const auto [highs, lows] =
+      near_extremes(v, n, top - slack, bottom + slack, high_.data(), low_.data());
   auto best = [&](double sign, const std::vector<Eigen::Index>& cells, std::size_t count) {
     candidates_.clear();
     for (std::size_t c = 0; c < count; ++c) candidates_.emplace_back(sign * v[cells[c]], cells[c]);
