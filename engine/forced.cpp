@@ -475,7 +475,9 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     Eigen::MatrixXcd torque(ns, no);
     Eigen::MatrixXcd theta(ns, no);  // station angle amplitudes
     Eigen::VectorXcd rhs(model.dof_count);
-    Eigen::VectorXd omegas(no);
+    Eigen::VectorXd omegas(no), half_omega(no), order_dissipation(no);
+    Eigen::VectorXd amplitude_sum(ne);
+    const Eigen::VectorXd ground = Eigen::VectorXd::Zero(2 * no);  // θ̂ of the ground
     Eigen::MatrixXd lanes_re(no, model.dof_count), lanes_im(no, model.dof_count);
     // Signals for synthesis: element torques, disc angles, disc angular velocities.
     const Eigen::Index n_signals = ne + 2 * nd + ng;
@@ -507,11 +509,11 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
           input += 0.5 * (torque(s, k) * std::conj(Complex(0.0, omega) * theta(s, k))).real();
         return input;
       };
+      for (Eigen::Index k = 0; k < no; ++k)
+        omegas[k] = options.orders[static_cast<std::size_t>(k)] * speed;
       if (solver.batched()) {
         // All orders in one pass over the tree (lanes = orders); generalized forces by virtual
         // work f_s·T_s, angles θ_s = f_s·q_dof.
-        for (Eigen::Index k = 0; k < no; ++k)
-          omegas[k] = options.orders[static_cast<std::size_t>(k)] * speed;
         lanes_re.setZero();
         lanes_im.setZero();
         for (Eigen::Index s = 0; s < ns; ++s) {
@@ -554,23 +556,40 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         }
       }
 
-      // Element torques k·(θ̂_a − θ̂_b) and their dissipation ½ω(cω + ηk)|Δθ̂|².
+      // The station angles split into [Re θ̂; Im θ̂] per station (orders contiguous): the element
+      // loop below and the sampling read them.
+      for (Eigen::Index st = 0; st < ns; ++st) {
+        for (Eigen::Index k = 0; k < no; ++k) {
+          stacked(k, st) = theta(st, k).real();
+          stacked(no + k, st) = theta(st, k).imag();
+        }
+      }
+      // Element torques k·(θ̂_a − θ̂_b), their Σ|T̂_q| and their dissipation ½ω(cω + ηk)|Δθ̂|².
+      for (Eigen::Index k = 0; k < no; ++k) half_omega[k] = 0.5 * omegas[k];
+      order_dissipation.setZero();
       for (Eigen::Index e = 0; e < ne; ++e) {
         const models::Element& el = model.elements[static_cast<std::size_t>(e)];
         ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
+        const double* a = stacked.col(el.a).data();
+        const double* b = el.b == models::kGround ? ground.data() : stacked.col(el.b).data();
+        Complex* amplitude = amplitudes.col(e).data();
         double power = 0.0;
+        double sum = 0.0;
         for (Eigen::Index k = 0; k < no; ++k) {
-          const Complex twist =
-              theta(el.a, k) - (el.b == models::kGround ? Complex(0.0) : theta(el.b, k));
-          amplitudes(k, e) = el.k * twist;
-          const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
-          const double p = 0.5 * omega * (el.c * omega + el.eta * el.k) * std::norm(twist);
+          const double tr = a[k] - b[k];
+          const double ti = a[no + k] - b[no + k];
+          amplitude[k] = Complex(el.k * tr, el.k * ti);
+          const double twist2 = tr * tr + ti * ti;
+          sum += std::sqrt(twist2);
+          const double p = half_omega[k] * (el.c * omegas[k] + el.eta * el.k) * twist2;
           power += p;
-          r.dissipated_power(v, k) += p;
+          order_dissipation[k] += p;
           if (options.keep_orders) shaft.order_power(v, k) += p;
         }
+        amplitude_sum[e] = std::abs(el.k) * sum;
         shaft.dissipated_power[v] += power;
       }
+      for (Eigen::Index k = 0; k < no; ++k) r.dissipated_power(v, k) += order_dissipation[k];
       for (Eigen::Index d = 0; d < nd; ++d) {
         const double c = model.discs[static_cast<std::size_t>(d)].damping;
         for (Eigen::Index k = 0; k < no; ++k) {
@@ -620,10 +639,6 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
       // torques k·(θ̂_a − θ̂_b) are linear in the angles, so their samples are k·(x_a − x_b) of
       // the angle samples (synthesis.hpp: sampling is linear).
       for (Eigen::Index k = 0; k < no; ++k) {
-        for (Eigen::Index st = 0; st < ns; ++st) {
-          stacked(k, st) = theta(st, k).real();
-          stacked(no + k, st) = theta(st, k).imag();
-        }
         for (Eigen::Index c = 0; c < nd + ng; ++c) {
           stacked(k, ns + c) = amplitudes(k, ne + nd + c).real();
           stacked(no + k, ns + c) = amplitudes(k, ne + nd + c).imag();
@@ -695,7 +710,7 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
       for (Eigen::Index e = 0; e < ne; ++e) {
         const models::Element& el = model.elements[static_cast<std::size_t>(e)];
         ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
-        const double sum = amplitudes.col(e).cwiseAbs2().cwiseSqrt().sum();
+        const double sum = amplitude_sum[e];
         if (half_range[e] >= shaft.vibratory_torque[v]) {
           shaft.vibratory_torque[v] = half_range[e];
           if (options.keep_orders)
