@@ -220,7 +220,7 @@ struct TimeDomainCli {
                     "to --fe-cutoff-ratio × the highest excitation frequency kept) or off")
         ->check(CLI::IsMember({"on", "off"}));
     sub->add_option("--fe-cutoff-ratio", fe_cutoff_ratio,
-                    "cutoff of the kept FE shaft modes / highest excitation frequency (default 3)")
+                    "cutoff of the kept FE shaft modes / highest excitation frequency (default 4)")
         ->check(CLI::Range(1.0, 1e6));
     sub->add_option("--stability-limit-detection", stald,
                     "CVODE's BDF stability limit detection: on, off or auto (default: on for "

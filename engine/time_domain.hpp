@@ -74,8 +74,10 @@ inline constexpr int kFeMaxOrder = 3;
 /// inner nodes). Measured on shaftline80 at 1500 rpm, 2 s, largest deviation of a shaft's
 /// half-range from `forced` (integration error included): unreduced 3.2e-4; ratio 2: 2.1e-4,
 /// 3: 6.3e-5, 4: 2.0e-5 (order ≤ 5); without the residual-flexibility recovery the line shaft was
-/// off by 2.6e-3 at ratio 2 and 1.6e-3 at ratio 4 (docs/time-domain.md).
-inline constexpr double kFeCutoffRatio = 3.0;
+/// off by 2.6e-3 at ratio 2 and 1.6e-3 at ratio 4. A grounded 20-element shaft whose first
+/// fixed-interface mode is 4 × its highest excitation: 4.0e-4 at ratio 3 (mode omitted), 4.2e-5
+/// at 4 (unreduced 3.7e-5, rtol 1e-6). Hence 4 (docs/time-domain.md).
+inline constexpr double kFeCutoffRatio = 4.0;
 
 /// Default step limit of one time-domain analysis: 100× the 110 k steps of genset6's 20 s at
 /// 1500 rpm, so that only a run that is going wrong (steps collapsing) reaches it.

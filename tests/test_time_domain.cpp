@@ -220,7 +220,7 @@ TEST(TimeDomainSystem, AnalyticJacobianMatchesFiniteDifferences) {
   // Prescribed excitation: the system is affine in y, so central differences are exact up to
   // rounding of the O(1e6) stiffness terms. The FE shaft "line" (3 inner nodes, clamped-clamped
   // modes from 6.7e3 rad/s) in full, Craig–Bampton reduced to its static part (cutoff
-  // 3 × 600 rad/s: no mode kept), and reduced with modes (cutoff 3 × 6000 rad/s), whose Newton
+  // 4 × 600 rad/s: no mode kept), and reduced with modes (cutoff 4 × 6000 rad/s), whose Newton
   // matrix has the attached-leaf pattern (TreeStructure::from_graph).
   const Model model = testing::model_from_json(kBranched);
   for (const auto& [reduce, top] :
@@ -274,8 +274,8 @@ TEST(TimeDomainSteadyState, Shaftline80ReducedAndFullAgreeWithFrequencyDomain) {
   // Issue 4's FE benchmark model, its 70-element line shaft (69 inner nodes) Craig–Bampton
   // reduced (default) and in full. The kept modes: the line shaft's clamped-clamped modes
   // f_k = k·c/(2L), c = √(G/ρ) = √(80e9/7850) = 3192 m/s, L = 10 m: 159.6 Hz·k, up to the cutoff
-  // 3 × order 12 × 25 Hz = 900 Hz, so k = 1..5 (the consistent-mass FE is within 0.5 % of the
-  // closed form at k ≤ 6).
+  // 4 × order 12 × 25 Hz = 1200 Hz, so k = 1..7; linear consistent-mass elements put mode k
+  // higher by (kπ/N)²/24 (N = 70 elements; dispersion of the two-node element).
   const Model model = testing::model_from_json(testing::read_file(bench("shaftline80.json")));
   SimulateOptions o = steady(1500);
   const SimulateResult reduced = run_simulate(model, o);
@@ -283,10 +283,11 @@ TEST(TimeDomainSteadyState, Shaftline80ReducedAndFullAgreeWithFrequencyDomain) {
   const ReducedShaft& r = reduced.solver.reduced_shafts[0];
   EXPECT_EQ(r.id, "line_shaft");
   EXPECT_EQ(r.inner_nodes, 69);
-  EXPECT_EQ(r.modes, 5);
+  EXPECT_EQ(r.modes, 7);
   const double f1 = std::sqrt(80e9 / 7850.0) / (2.0 * 10.0);
-  EXPECT_NEAR(r.highest_kept / (2 * M_PI), 5 * f1, 5e-3 * 5 * f1);
-  EXPECT_NEAR(r.first_omitted / (2 * M_PI), 6 * f1, 5e-3 * 6 * f1);
+  auto fe_mode = [&](int k) { return k * f1 * (1.0 + std::pow(k * M_PI / 70.0, 2) / 24.0); };
+  EXPECT_NEAR(r.highest_kept / (2 * M_PI), fe_mode(7), 1e-3 * fe_mode(7));
+  EXPECT_NEAR(r.first_omitted / (2 * M_PI), fe_mode(8), 1e-3 * fe_mode(8));
   EXPECT_NEAR(reduced.solver.fe_cutoff, kFeCutoffRatio * 12 * 1500 * M_PI / 30, 1e-9);
   expect_agrees_with_forced(model, o);
   o.time_domain.fe_reduction = false;
