@@ -24,7 +24,10 @@ namespace torsim::engine {
 /// Vector × scalar broadcasts the scalar. Loads and stores are spelt out with the macros
 /// below rather than helper functions: a function returning such a value, compiled for the
 /// baseline, would have a different ABI from the AVX clone (-Wpsabi).
-using Lanes4 = double __attribute__((vector_size(32), aligned(8), may_alias));
+/// (typedef, not `using`: Clang applies the reduced alignment only to the typedef form and
+/// would otherwise require 32-byte aligned addresses, which UBSan reports.)
+// NOLINTNEXTLINE(modernize-use-using)
+typedef double Lanes4 __attribute__((vector_size(32), aligned(8), may_alias));
 
 }  // namespace torsim::engine
 
