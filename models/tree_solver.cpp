@@ -8,6 +8,49 @@
 
 namespace torsim::models {
 
+namespace {
+
+/// Breadth-first search of the graph `adj`: from `first` (when ≥ 0 and not skipped), then from
+/// every coordinate not yet reached and not skipped (`skip` empty: none is). Sets parent (−1 at
+/// the roots) and appends the coordinates to `order` as they are visited. Returns false at the
+/// first edge that closes a loop, whose two ends it stores in `loop`.
+bool breadth_first(const std::vector<std::set<int>>& adj, int first, const std::vector<bool>& skip,
+                   std::vector<int>& parent, std::vector<int>& order, std::pair<int, int>& loop) {
+  const std::size_t n = adj.size();
+  const auto skipped = [&](std::size_t v) { return !skip.empty() && skip[v]; };
+  parent.assign(n, -1);
+  order.clear();
+  order.reserve(n);
+  std::vector<bool> seen(n, false);
+  auto start = [&](int root) {
+    std::deque<int> queue{root};
+    seen[static_cast<std::size_t>(root)] = true;
+    while (!queue.empty()) {
+      const int v = queue.front();
+      queue.pop_front();
+      order.push_back(v);
+      for (int w : adj[static_cast<std::size_t>(v)]) {
+        if (w == parent[static_cast<std::size_t>(v)]) continue;
+        if (seen[static_cast<std::size_t>(w)]) {
+          loop = {v, w};
+          return false;
+        }
+        seen[static_cast<std::size_t>(w)] = true;
+        parent[static_cast<std::size_t>(w)] = v;
+        queue.push_back(w);
+      }
+    }
+    return true;
+  };
+  if (first >= 0 && !skipped(static_cast<std::size_t>(first)) && !start(first)) return false;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!seen[v] && !skipped(v) && !start(static_cast<int>(v))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::optional<TreeStructure> TreeStructure::build(const Model& model, Pattern pattern,
                                                   int* loop_shaft) {
   const auto n = static_cast<std::size_t>(model.dof_count);
@@ -26,42 +69,21 @@ std::optional<TreeStructure> TreeStructure::build(const Model& model, Pattern pa
     }
   }
   TreeStructure t;
-  t.parent_.assign(n, -1);
-  std::vector<bool> seen(n, false);
   std::vector<int> bfs;
-  bfs.reserve(n);
-  auto start = [&](int root) {
-    std::deque<int> queue{root};
-    seen[static_cast<std::size_t>(root)] = true;
-    while (!queue.empty()) {
-      const int v = queue.front();
-      queue.pop_front();
-      bfs.push_back(v);
-      for (int w : adj[static_cast<std::size_t>(v)]) {
-        if (w == t.parent_[static_cast<std::size_t>(v)]) continue;
-        if (seen[static_cast<std::size_t>(w)]) {
-          if (loop_shaft) {
-            *loop_shaft = -1;
-            for (const Element& e : model.elements) {
-              if (e.b == kGround || *loop_shaft >= 0) continue;
-              const int da = model.stations[static_cast<std::size_t>(e.a)].dof;
-              const int db = model.stations[static_cast<std::size_t>(e.b)].dof;
-              if ((da == v && db == w) || (da == w && db == v)) *loop_shaft = e.shaft;
-            }
-          }
-          return false;
-        }
-        seen[static_cast<std::size_t>(w)] = true;
-        t.parent_[static_cast<std::size_t>(w)] = v;
-        queue.push_back(w);
+  std::pair<int, int> loop;
+  const int first = model.stations[static_cast<std::size_t>(model.reference_disc)].dof;
+  if (!breadth_first(adj, first, {}, t.parent_, bfs, loop)) {
+    if (loop_shaft) {
+      *loop_shaft = -1;
+      const auto [v, w] = loop;
+      for (const Element& e : model.elements) {
+        if (e.b == kGround || *loop_shaft >= 0) continue;
+        const int da = model.stations[static_cast<std::size_t>(e.a)].dof;
+        const int db = model.stations[static_cast<std::size_t>(e.b)].dof;
+        if ((da == v && db == w) || (da == w && db == v)) *loop_shaft = e.shaft;
       }
     }
-    return true;
-  };
-  const int first = model.stations[static_cast<std::size_t>(model.reference_disc)].dof;
-  if (!start(first)) return std::nullopt;
-  for (std::size_t v = 0; v < n; ++v) {
-    if (!seen[v] && !start(static_cast<int>(v))) return std::nullopt;
+    return std::nullopt;
   }
   t.order_.assign(bfs.rbegin(), bfs.rend());
   return t;
@@ -78,40 +100,16 @@ std::optional<TreeStructure> TreeStructure::from_graph(
     adj[static_cast<std::size_t>(b)].insert(a);
   }
   TreeStructure t;
-  t.parent_.assign(size, -1);
   t.second_.assign(size, -1);
   t.edge_.assign(size, -1);
   std::vector<bool> is_attached(size, false);
   for (const Attached& x : attached) is_attached[static_cast<std::size_t>(x.node)] = true;
-  std::vector<bool> seen(size, false);
-  std::vector<int> bfs;
-  bfs.reserve(size);
-  auto start = [&](int r) {
-    std::deque<int> queue{r};
-    seen[static_cast<std::size_t>(r)] = true;
-    while (!queue.empty()) {
-      const int v = queue.front();
-      queue.pop_front();
-      bfs.push_back(v);
-      for (int w : adj[static_cast<std::size_t>(v)]) {
-        if (w == t.parent_[static_cast<std::size_t>(v)]) continue;
-        if (seen[static_cast<std::size_t>(w)]) return false;  // a loop
-        seen[static_cast<std::size_t>(w)] = true;
-        t.parent_[static_cast<std::size_t>(w)] = v;
-        queue.push_back(w);
-      }
-    }
-    return true;
-  };
   for (std::size_t v = 0; v < size; ++v) {
     if (is_attached[v] && !adj[v].empty()) return std::nullopt;
   }
-  if (root >= 0 && !is_attached[static_cast<std::size_t>(root)] && !start(root)) {
-    return std::nullopt;
-  }
-  for (std::size_t v = 0; v < size; ++v) {
-    if (!seen[v] && !is_attached[v] && !start(static_cast<int>(v))) return std::nullopt;
-  }
+  std::vector<int> bfs;
+  std::pair<int, int> loop;
+  if (!breadth_first(adj, root, is_attached, t.parent_, bfs, loop)) return std::nullopt;
   std::vector<int> leaves;  // attached with a second coupling: they lead the order
   std::vector<int> plain;   // attached with one coupling: ordinary leaves
   for (const Attached& x : attached) {
