@@ -354,7 +354,9 @@ void Synthesis::sample(const Eigen::MatrixXd& stacked, Eigen::MatrixXd& samples)
 std::pair<double, double> Synthesis::half_range_bounds(
     const Eigen::Ref<const Eigen::VectorXd>& samples,
     const Eigen::Ref<const Eigen::VectorXcd>& x) const {
-  const double sampled = 0.5 * (samples.maxCoeff() - samples.minCoeff());
+  TORSIM_ASSERT(samples.size() == static_cast<Eigen::Index>(theta_.size()));
+  const auto [top, bottom] = sample_range(samples.data(), samples.size());
+  const double sampled = 0.5 * (top - bottom);
   return {sampled, sampled + margin(x)};
 }
 
