@@ -17,17 +17,8 @@ seconds="${1:-60}"
 
 # clang, and the libFuzzer/sanitizer runtimes (libclang-rt-14-dev is only recommended by clang,
 # so --no-install-recommends would leave it out).
-missing=()
-for p in clang libclang-rt-14-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  sudo=""
-  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-  echo "torsim fuzz: installing ${missing[*]}" >&2
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
-fi
+source cmake/packages.sh
+torsim_install fuzz clang libclang-rt-14-dev
 
 cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
   -DTORSIM_FUZZ=ON -DTORSIM_BUILD_TESTS=OFF >/dev/null

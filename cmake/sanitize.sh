@@ -12,20 +12,9 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-# The packages of `cmake/setup.sh test` (keep the two lists equal).
-packages=(cmake make g++ libeigen3-dev libsundials-dev libfmt-dev nlohmann-json3-dev
-          libgtest-dev libcli11-dev gnuplot-nox chromium fonts-dejavu-core)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  sudo=""
-  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-  echo "torsim sanitize: installing ${missing[*]}" >&2
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
-fi
+# The packages of `cmake/setup.sh test`.
+source cmake/packages.sh
+torsim_install sanitize "${torsim_build_packages[@]}" "${torsim_test_packages[@]}"
 
 started=$(date +%s)
 cmake --preset asan-ubsan >/dev/null

@@ -15,23 +15,10 @@ case "$mode" in
   *) echo "usage: bash cmake/setup.sh run|test" >&2; exit 2 ;;
 esac
 
-# Everything torsim builds with, by Debian package name (see cmake/TorsimDependencies.cmake).
-# gnuplot-nox draws the report's plots; chromium renders the report in a test (test only).
-packages=(cmake make g++ libeigen3-dev libsundials-dev libfmt-dev nlohmann-json3-dev
-          libgtest-dev libcli11-dev gnuplot-nox)
-# libopenmpi-dev and openmpi-bin: the MPI backend of `torsim sweep` and its mpirun test.
-if [ "$mode" = test ]; then packages+=(chromium fonts-dejavu-core libopenmpi-dev openmpi-bin); fi
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if ((${#missing[@]})); then
-  sudo=""
-  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-  echo "torsim set-up: installing ${missing[*]}" >&2
-  $sudo apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
-fi
+source cmake/packages.sh
+packages=("${torsim_build_packages[@]}")
+if [ "$mode" = test ]; then packages+=("${torsim_test_packages[@]}"); fi
+torsim_install set-up "${packages[@]}"
 
 cmake --preset release >/dev/null
 cmake --build --preset release
