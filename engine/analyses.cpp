@@ -80,7 +80,7 @@ SpeedGrid default_speed_grid(const models::Model& model, const char* command) {
 
 ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
                         const std::optional<std::vector<int>>& misfiring, bool keep_phasors,
-                        int threads) {
+                        int threads, bool keep_orders) {
   const excitation::LineExcitation excitation(model);
   if (!excitation.engine() && excitation.generic().empty()) {
     throw InputError(model.source_file, "/",
@@ -93,6 +93,7 @@ ForcedResult run_forced(const models::Model& model, const std::vector<double>& s
   ForcedOptions options;
   options.speeds = speeds;
   options.keep_phasors = keep_phasors;
+  options.keep_orders = keep_orders;
   options.threads = threads;
   options.orders = table.orders();
   // One working cycle: 720° of the crank for four-stroke engines (half orders), one

@@ -36,10 +36,12 @@ double rated_speed(const models::Model& model, const char* command);
 /// Forced response to the model's whole excitation (engine with its misfires, generic
 /// excitations) over the given speeds; `misfiring` overrides engine.misfire when given.
 /// `keep_phasors` keeps the complex shaft-torque harmonics (ForcedOptions::keep_phasors);
-/// `threads` as ForcedOptions::threads (0: all cores; the sweep runs each case on 1).
+/// `threads` as ForcedOptions::threads (0: all cores; the sweep runs each case on 1);
+/// `keep_orders` as ForcedOptions::keep_orders (the assessment and the report need the
+/// per-order amplitudes; `torsim forced` prints none of them and skips them).
 ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
                         const std::optional<std::vector<int>>& misfiring = std::nullopt,
-                        bool keep_phasors = false, int threads = 0);
+                        bool keep_phasors = false, int threads = 0, bool keep_orders = true);
 
 /// Campbell over the operating range, from the eigen modes.
 CampbellResult run_campbell(const models::Model& model);

@@ -555,7 +555,11 @@ int run_cli(int argc, char** argv) {
   } else if (forced->parsed()) {
     const engine::SpeedGrid grid = speeds_text.empty() ? engine::default_speed_grid(model, "forced")
                                                        : engine::parse_speed_grid(speeds_text);
-    const engine::ForcedResult result = engine::run_forced(model, grid.speeds());
+    // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
+    // genset6's 400 speeds, 6 MB for shaftline80's).
+    const engine::ForcedResult result = engine::run_forced(model, grid.speeds(), std::nullopt,
+                                                           /*keep_phasors=*/false, /*threads=*/0,
+                                                           /*keep_orders=*/false);
     if (json) {
       std::cout << engine::forced_to_json(model, result).dump(2) << '\n';
     } else {
