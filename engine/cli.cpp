@@ -561,7 +561,8 @@ int run_cli(int argc, char** argv) {
                                                            /*keep_phasors=*/false, /*threads=*/0,
                                                            /*keep_orders=*/false);
     if (json) {
-      std::cout << engine::forced_to_json(model, result).dump(2) << '\n';
+      engine::write_forced_json(std::cout, model, result);
+      std::cout << '\n';
     } else {
       print_forced(model, result);
     }

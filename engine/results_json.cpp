@@ -1,7 +1,10 @@
 #include "engine/results_json.hpp"
 
 #include <cmath>
+#include <span>
+#include <sstream>
 
+#include "engine/json_writer.hpp"
 #include "models/units.hpp"
 
 namespace torsim::engine {
@@ -90,11 +93,6 @@ Json modes_to_json(const Model& model, const ModesResult& result) {
 }
 
 namespace {
-std::vector<double> to_vector(const Eigen::VectorXd& v, double scale = 1.0) {
-  std::vector<double> out(static_cast<std::size_t>(v.size()));
-  for (Eigen::Index i = 0; i < v.size(); ++i) out[static_cast<std::size_t>(i)] = v[i] * scale;
-  return out;
-}
 std::vector<double> rpm(const std::vector<double>& speeds) {
   std::vector<double> out;
   for (double w : speeds) out.push_back(units::rad_per_s_to_rpm(w));
@@ -102,32 +100,54 @@ std::vector<double> rpm(const std::vector<double>& speeds) {
 }
 }  // namespace
 
-Json forced_to_json(const Model& model, const ForcedResult& r) {
-  Json j;
-  j["name"] = model.name;
-  j["speeds_rpm"] = rpm(r.speeds);
-  j["orders"] = r.orders;
-  j["revolutions_per_cycle"] = r.revolutions_per_cycle;
-  j["periodic"] = r.periodic;
-  Json shafts = Json::object();
+void write_forced_json(std::ostream& out, const Model& model, const ForcedResult& r) {
+  JsonWriter w(out);
+  w.begin_object();
+  w.key("name");
+  w.value(model.name);
+  w.key("speeds_rpm");
+  w.numbers(rpm(r.speeds));
+  w.key("orders");
+  w.numbers(r.orders);
+  w.key("revolutions_per_cycle");
+  w.value(r.revolutions_per_cycle);
+  w.key("periodic");
+  w.value(r.periodic);
+  const auto series = [&w](const char* name, const Eigen::VectorXd& v, double scale = 1.0) {
+    w.key(name);
+    w.numbers(std::span<const double>(v.data(), static_cast<std::size_t>(v.size())), scale);
+  };
+  w.key("shafts");
+  w.begin_object();
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     const ShaftResponse& s = r.shafts[i];
-    Json e;
-    e["vibratory_torque_nm"] = to_vector(s.vibratory_torque);
-    e["amplitude_sum_nm"] = to_vector(s.amplitude_sum);
-    if (s.stress.size() > 0) e["stress_mpa"] = to_vector(s.stress, 1e-6);
-    e["dissipated_power_w"] = to_vector(s.dissipated_power);
-    shafts[model.shafts[i].id] = e;
+    w.key(model.shafts[i].id);
+    w.begin_object();
+    series("vibratory_torque_nm", s.vibratory_torque);
+    series("amplitude_sum_nm", s.amplitude_sum);
+    if (s.stress.size() > 0) series("stress_mpa", s.stress, 1e-6);
+    series("dissipated_power_w", s.dissipated_power);
+    w.end_object();
   }
-  j["shafts"] = shafts;
-  Json discs = Json::object();
+  w.end_object();
+  w.key("discs");
+  w.begin_object();
   for (std::size_t i = 0; i < model.discs.size(); ++i) {
     const DiscResponse& d = r.discs[i];
-    discs[model.discs[i].id] = {{"amplitude_rad", to_vector(d.amplitude)},
-                                {"cyclic_irregularity", to_vector(d.cyclic_irregularity)}};
+    w.key(model.discs[i].id);
+    w.begin_object();
+    series("amplitude_rad", d.amplitude);
+    series("cyclic_irregularity", d.cyclic_irregularity);
+    w.end_object();
   }
-  j["discs"] = discs;
-  return j;
+  w.end_object();
+  w.end_object();
+}
+
+Json forced_to_json(const Model& model, const ForcedResult& r) {
+  std::ostringstream text;
+  write_forced_json(text, model, r);
+  return Json::parse(text.str());
 }
 
 Json campbell_to_json(const Model& model, const CampbellResult& r) {

@@ -2,6 +2,8 @@
 /// \file
 /// The JSON results of ../shared/CONTRACT.md ("JSON results"), with units in the keys.
 
+#include <ostream>
+
 #include <nlohmann/json.hpp>
 
 #include "engine/campbell.hpp"
@@ -21,7 +23,11 @@ Json check_to_json(const models::Model& model);
 /// `torsim modes`.
 Json modes_to_json(const models::Model& model, const ModesResult& result);
 
-/// `torsim forced`: curves over speed (rpm), torques N·m, stresses MPa, powers W.
+/// `torsim forced`: curves over speed (rpm), torques N·m, stresses MPa, powers W. The text of
+/// forced_to_json(...).dump(2) (shortest digits), written to `out` as it is produced, without
+/// building the document (tens of thousands of numbers; engine/json_writer.hpp);
+/// forced_to_json parses it.
+void write_forced_json(std::ostream& out, const models::Model& model, const ForcedResult& result);
 Json forced_to_json(const models::Model& model, const ForcedResult& result);
 
 /// `torsim campbell`: critical speeds and the diagram's lines.
