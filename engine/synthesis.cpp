@@ -20,7 +20,7 @@ constexpr double kWhole = 1e-9;
 /// 3-6 steps, the limit only guards against cycling.
 constexpr int kNewtonSteps = 30;
 /// Newton step in the cell coordinate u ∈ [−1, 1] below which the extreme is converged.
-constexpr double kConverged = 1e-13;
+constexpr double kConverged = 1e-7;
 
 /// out(:, c) = basis · in(:, c) for `cols` columns (column-major; basis n × r, in r × cols with
 /// leading dimension `in_ld`, out n × cols with leading dimension n). Register-blocked: 16 rows
@@ -255,22 +255,38 @@ double Synthesis::cell_extreme(Eigen::Index j, double sign, double margin, doubl
   // On the cell, sign·x ≤ a_0 + |a_1| + margin (the margin bounds the second-order rest): a
   // cell on a slope below the best value found so far is not searched.
   if (a[0] + std::abs(a[1]) + margin < threshold) return -std::numeric_limits<double>::infinity();
+  // p, p' and p'' by Estrin's scheme (powers u², u⁴, u⁸, pairs combined in a tree): a
+  // dependency chain of four multiply-adds instead of Horner's eleven, which bounded the
+  // speed of this loop (latency, not throughput). The coefficients of p' and p'' once.
+  static_assert(kTaylorDegree == 11, "Estrin's trees below are written for degree 11");
+  std::array<double, 12> b{};  // p'(u) = Σ b_n uⁿ, n ≤ 10
+  std::array<double, 12> c{};  // p''(u) = Σ c_n uⁿ, n ≤ 9
+  for (int n = 1; n <= kTaylorDegree; ++n)
+    b[static_cast<std::size_t>(n - 1)] = n * a[static_cast<std::size_t>(n)];
+  for (int n = 2; n <= kTaylorDegree; ++n)
+    c[static_cast<std::size_t>(n - 2)] = n * (n - 1) * a[static_cast<std::size_t>(n)];
+  // Σ_{n<12} q_n uⁿ for 12 coefficients (the unused ones zero).
+  const auto estrin = [](const std::array<double, 12>& q, double u, double u2, double u4,
+                         double u8) {
+    const double p01 = q[0] + q[1] * u, p23 = q[2] + q[3] * u, p45 = q[4] + q[5] * u,
+                 p67 = q[6] + q[7] * u, p89 = q[8] + q[9] * u, pab = q[10] + q[11] * u;
+    const double p03 = p01 + p23 * u2, p47 = p45 + p67 * u2, p8b = p89 + pab * u2;
+    return (p03 + p47 * u4) + p8b * u8;
+  };
   auto value = [&](double u) {
-    double p = a[kTaylorDegree];
-    for (int n = kTaylorDegree - 1; n >= 0; --n) p = p * u + a[static_cast<std::size_t>(n)];
-    return p;
+    const double u2 = u * u, u4 = u2 * u2;
+    return estrin(a, u, u2, u4, u4 * u4);
   };
   // Newton on p'(u) = 0 from the sample (u = 0), kept inside the cell; where p is not concave
-  // the step follows the slope to the cell edge, whose value is taken as well.
+  // the step follows the slope to the cell edge, whose value is taken as well. It stops when a
+  // step is below kConverged: convergence is quadratic, so the point is then within ~1e-14 of
+  // the extreme, where p is flat to second order (an error ~|p''|·1e-28).
   double u = 0.0;
   bool converged = false;
   for (int it = 0; it < kNewtonSteps && !converged; ++it) {
-    double d1 = kTaylorDegree * a[kTaylorDegree];
-    double d2 = kTaylorDegree * (kTaylorDegree - 1) * a[kTaylorDegree];
-    for (int n = kTaylorDegree - 1; n >= 1; --n) {
-      d1 = d1 * u + n * a[static_cast<std::size_t>(n)];
-      if (n >= 2) d2 = d2 * u + n * (n - 1) * a[static_cast<std::size_t>(n)];
-    }
+    const double u2 = u * u, u4 = u2 * u2, u8 = u4 * u4;
+    const double d1 = estrin(b, u, u2, u4, u8);
+    const double d2 = estrin(c, u, u2, u4, u8);
     const double next = std::clamp(d2 < 0.0 ? u - d1 / d2 : (d1 > 0.0 ? 1.0 : -1.0), -1.0, 1.0);
     converged = std::abs(next - u) < kConverged;
     u = next;
