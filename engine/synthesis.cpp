@@ -240,7 +240,7 @@ double Synthesis::value(const Eigen::VectorXcd& x, double theta) const {
   return v;
 }
 
-double Synthesis::cell_extreme(Eigen::Index j, double sign, double margin, double threshold) const {
+double Synthesis::cell_extreme(Eigen::Index j, double sign, double threshold) const {
   // z_q = X̂_q e^{iqθ_j} from the sample tables; a_n = Re(iⁿ Σ z_q (q·h/2)ⁿ/n!), so even n take
   // Re z, odd n take Im z, with the signs of iⁿ: +, −, −, + for n mod 4 = 0, 1, 2, 3.
   std::array<double, kTerms> sum{};
@@ -252,9 +252,16 @@ double Synthesis::cell_extreme(Eigen::Index j, double sign, double margin, doubl
     const int r = n % 4;
     a[static_cast<std::size_t>(n)] = sign * ((r == 0 || r == 3) ? v : -v);
   }
-  // On the cell, sign·x ≤ a_0 + |a_1| + margin (the margin bounds the second-order rest): a
-  // cell on a slope below the best value found so far is not searched.
-  if (a[0] + std::abs(a[1]) + margin < threshold) return -std::numeric_limits<double>::infinity();
+  // A cell whose polynomial stays below the best value found so far is not searched (its
+  // maximum would not change the result). On u ∈ [−1, 1], p ≤ max(a_0 + a_1·u + a_2·u²) +
+  // Σ_{n≥3}|a_n|: the quadratic's maximum is exact (an edge, or the vertex of a concave one),
+  // the rest is small (|a_n| ~ Σ|X̂|(q·h/2)ⁿ/n!), so this prunes the neighbours of an extreme
+  // that lies inside a cell rather than near its edge.
+  double tail = 0.0;
+  for (int n = kTaylorDegree; n >= 3; --n) tail += std::abs(a[static_cast<std::size_t>(n)]);
+  double quadratic = a[0] + std::abs(a[1]) + a[2];  // the better edge
+  if (a[2] < 0.0 && std::abs(a[1]) <= -2.0 * a[2]) quadratic = a[0] - a[1] * a[1] / (4.0 * a[2]);
+  if (quadratic + tail < threshold) return -std::numeric_limits<double>::infinity();
   // p, p' and p'' by Estrin's scheme (powers u², u⁴, u⁸, pairs combined in a tree): a
   // dependency chain of four multiply-adds instead of Horner's eleven, which bounded the
   // speed of this loop (latency, not throughput). The coefficients of p' and p'' once.
@@ -345,7 +352,7 @@ std::pair<double, double> Synthesis::refine(const Eigen::Ref<const Eigen::Vector
     double result = -std::numeric_limits<double>::infinity();
     for (const auto& [value, j] : candidates_) {
       if (value + slack < result) break;
-      result = std::max(result, cell_extreme(j, sign, slack, result));
+      result = std::max(result, cell_extreme(j, sign, result));
     }
     return sign * result;
   };

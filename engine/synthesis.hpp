@@ -76,9 +76,9 @@ class Synthesis {
 
  private:
   /// Largest value of sign·x over the cell |θ − θ_j| ≤ h/2 (to within the Taylor remainder),
-  /// or −∞ when a bound shows it is below `threshold`; `margin` bounds the second-order term.
+  /// or −∞ when a bound on the cell's polynomial shows it is below `threshold`.
   /// The signal is the one last given to refine() (re_x_, im_x_).
-  double cell_extreme(Eigen::Index j, double sign, double margin, double threshold) const;
+  double cell_extreme(Eigen::Index j, double sign, double threshold) const;
   /// e^{i q_k θ} for every order into phasors_ (by powers of e^{iθ/P} when periodic).
   void phasors(double theta) const;
   std::pair<double, double> refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
