@@ -33,6 +33,9 @@ namespace {
 
 /// Below this many speeds per thread, starting a thread costs more than it saves.
 constexpr Eigen::Index kMinSpeedsPerThread = 32;
+/// Shafts of many elements: every kPivotStride-th element is sampled, the others are bounded
+/// from these (compute_forced, scan loop).
+constexpr std::size_t kPivotStride = 8;
 
 /// Solves (K + iH + iωC − ω²M) x = b for many ω at once on a tree (TreeStructure): lane l of
 /// every array is the system at ω_l, so the same LDLᵀ recursion as models::TreeLdl (leaves
@@ -390,8 +393,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
   }
 
   // The elements of each shaft: a shaft's result is the largest of its elements', so an element
-  // that provably cannot be that largest one (its upper bound from the samples below a value
-  // already found) is not refined (scan loop).
+  // that provably cannot be that largest one (an upper bound, Σ|T̂_q| or from its samples, below
+  // a value already found) is not refined, nor even sampled (scan loop).
   std::vector<std::vector<Eigen::Index>> shaft_elements(model.shafts.size());
   for (Eigen::Index e = 0; e < ne; ++e)
     shaft_elements[static_cast<std::size_t>(model.elements[static_cast<std::size_t>(e)].shaft)]
@@ -484,11 +487,16 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     Eigen::VectorXcd wheel_torque(static_cast<Eigen::Index>(model.discs.size()));
     Eigen::MatrixXcd amplitudes(no, n_signals);
     Eigen::VectorXd half_range(n_signals);
-    // Sampled signals: station angles, disc speeds, mesh torques ([Re; Im] in `stacked`).
-    Eigen::MatrixXd stacked(2 * no, ns + nd + ng);
-    Eigen::MatrixXd samples;
+    // Station angles split into [Re θ̂; Im θ̂] (`stacked`, read by the element loop); the
+    // sampled signals: disc angles, disc speeds, mesh torques (`sampled`), and the element
+    // torques that are not differences of disc angles (`direct`, FE shaft elements).
+    Eigen::MatrixXd stacked(2 * no, ns);
+    Eigen::MatrixXd sampled(2 * no, 2 * nd + ng);
+    Eigen::MatrixXd direct(2 * no, ne);
+    Eigen::MatrixXd samples, direct_samples;
     Eigen::MatrixXd element_samples(local_synthesis.samples(), ne);
-    std::vector<std::pair<double, double>> bounds(static_cast<std::size_t>(ne));
+    std::vector<Eigen::Index> wanted, direct_elements;
+    Eigen::VectorXd upper_bound(ne);  // FE shafts: an upper bound of each element's half-range
     for (Eigen::Index v = first; v < last; ++v) {
       const double speed = options.speeds[static_cast<std::size_t>(v)];
       torque.setZero();
@@ -635,54 +643,82 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         }
       }
 
-      // Samples of the station angles, disc speeds and mesh torques in one product; the element
-      // torques k·(θ̂_a − θ̂_b) are linear in the angles, so their samples are k·(x_a − x_b) of
-      // the angle samples (synthesis.hpp: sampling is linear).
+      // Samples of the disc angles, disc speeds and mesh torques in one product. An element
+      // between discs (or a disc and the ground) needs no samples of its own: its torque
+      // k·(θ̂_a − θ̂_b) is linear in the angles, so its samples are k·(x_a − x_b) of theirs
+      // (synthesis.hpp: sampling is linear). The elements of FE shafts are sampled directly,
+      // and only those that can hold their shaft's largest value (below).
+      for (Eigen::Index d = 0; d < nd; ++d) sampled.col(d) = stacked.col(d);
       for (Eigen::Index k = 0; k < no; ++k) {
         for (Eigen::Index c = 0; c < nd + ng; ++c) {
-          stacked(k, ns + c) = amplitudes(k, ne + nd + c).real();
-          stacked(no + k, ns + c) = amplitudes(k, ne + nd + c).imag();
+          sampled(k, nd + c) = amplitudes(k, ne + nd + c).real();
+          sampled(no + k, nd + c) = amplitudes(k, ne + nd + c).imag();
         }
       }
-      local_synthesis.sample(stacked, samples);
-      for (Eigen::Index e = 0; e < ne; ++e) {
-        const models::Element& el = model.elements[static_cast<std::size_t>(e)];
-        if (el.b == models::kGround) {
-          element_samples.col(e) = el.k * samples.col(el.a);
-        } else {
-          element_samples.col(e) = el.k * (samples.col(el.a) - samples.col(el.b));
+      local_synthesis.sample(sampled, samples);
+      // Samples of the elements in `wanted` into element_samples.
+      const auto sample_elements = [&]() {
+        direct_elements.clear();
+        for (Eigen::Index e : wanted) {
+          const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+          const bool disc_b = el.b == models::kGround || el.b < nd;
+          if (el.a < nd && disc_b) {
+            if (el.b == models::kGround) {
+              element_samples.col(e) = el.k * samples.col(el.a);
+            } else {
+              element_samples.col(e) = el.k * (samples.col(el.a) - samples.col(el.b));
+            }
+            continue;
+          }
+          const auto c = static_cast<Eigen::Index>(direct_elements.size());
+          direct_elements.push_back(e);
+          for (Eigen::Index k = 0; k < no; ++k) {
+            direct(k, c) = amplitudes(k, e).real();
+            direct(no + k, c) = amplitudes(k, e).imag();
+          }
         }
-      }
+        if (direct_elements.empty()) return;
+        const auto count = static_cast<Eigen::Index>(direct_elements.size());
+        local_synthesis.sample(direct.leftCols(count), direct_samples);
+        for (Eigen::Index c = 0; c < count; ++c)
+          element_samples.col(direct_elements[static_cast<std::size_t>(c)]) = direct_samples.col(c);
+      };
       for (Eigen::Index d = 0; d < nd; ++d) {
         half_range[ne + d] = local_synthesis.half_range(samples.col(d), amplitudes.col(ne + d));
         half_range[ne + nd + d] =
-            local_synthesis.half_range(samples.col(ns + d), amplitudes.col(ne + nd + d));
+            local_synthesis.half_range(samples.col(nd + d), amplitudes.col(ne + nd + d));
       }
       for (Eigen::Index gi = 0; gi < ng; ++gi) {
         half_range[ne + 2 * nd + gi] =
-            local_synthesis.half_range(samples.col(ns + nd + gi), amplitudes.col(ne + 2 * nd + gi));
+            local_synthesis.half_range(samples.col(2 * nd + gi), amplitudes.col(ne + 2 * nd + gi));
       }
-      // Per shaft, only the elements that can hold its largest half-range or stress are refined:
-      // element e's half-range lies in [lower_e, upper_e] from its samples, so it is skipped when
-      // upper_e (and upper_e/W_p) is below a refined element's value; it then keeps lower_e,
-      // which the maxima below never pick (it is below a refined value).
+      // Per shaft, only the elements that can hold its largest half-range or stress are sampled
+      // and refined. The half-range never exceeds Σ_q|T̂_q| (amplitude_sum): the elements of
+      // largest Σ|T̂| and Σ|T̂|/W_p are refined first; then the pivots are sampled (below), and
+      // the other elements only when their bound from Σ|T̂| and the pivots reaches a refined
+      // value. A sampled element's half-range lies in [lower_e, upper_e], and it is refined only
+      // when upper_e (or upper_e/W_p) reaches a refined value. Every other element keeps a value
+      // below a refined one (its lower bound, or 0 when not even sampled), which the maxima
+      // below never pick.
       for (const std::vector<Eigen::Index>& elements : shaft_elements) {
         if (elements.size() == 1) {
           const Eigen::Index e = elements.front();
+          wanted.assign(1, e);
+          sample_elements();
           half_range[e] = local_synthesis.half_range(element_samples.col(e), amplitudes.col(e));
           continue;
         }
-        Eigen::Index by_torque = -1, by_stress = -1;
+        Eigen::Index by_torque = elements.front(), by_stress = elements.front();
         for (Eigen::Index e : elements) {
           const auto ue = static_cast<std::size_t>(e);
-          bounds[ue] = local_synthesis.half_range_bounds(element_samples.col(e), amplitudes.col(e));
-          if (by_torque < 0 || bounds[ue].first > bounds[static_cast<std::size_t>(by_torque)].first)
-            by_torque = e;
-          if (by_stress < 0 || bounds[ue].first * inverse_modulus[ue] >
-                                   bounds[static_cast<std::size_t>(by_stress)].first *
-                                       inverse_modulus[static_cast<std::size_t>(by_stress)])
+          if (amplitude_sum[e] > amplitude_sum[by_torque]) by_torque = e;
+          if (amplitude_sum[e] * inverse_modulus[ue] >
+              amplitude_sum[by_stress] * inverse_modulus[static_cast<std::size_t>(by_stress)])
             by_stress = e;
         }
+        wanted.assign(1, by_torque);
+        if (by_stress != by_torque) wanted.push_back(by_stress);
+        sample_elements();
         double top = 0.0, top_stress = 0.0;
         auto refine = [&](Eigen::Index e) {
           half_range[e] = local_synthesis.half_range(element_samples.col(e), amplitudes.col(e));
@@ -692,17 +728,64 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         };
         refine(by_torque);
         if (by_stress != by_torque) refine(by_stress);
-        for (Eigen::Index e : elements) {
-          if (e == by_torque || e == by_stress) continue;
-          const auto ue = static_cast<std::size_t>(e);
-          const double upper = bounds[ue].second;
-          if (upper >= top ||
-              (inverse_modulus[ue] > 0 && upper * inverse_modulus[ue] >= top_stress)) {
-            refine(e);
+        const auto reaches = [&](Eigen::Index e, double upper) {
+          const double w = inverse_modulus[static_cast<std::size_t>(e)];
+          return upper >= top || (w > 0 && upper * w >= top_stress);
+        };
+        // Samples, bounds and, where they reach a refined value, refinement of `wanted`;
+        // upper_bound[e] keeps the sampled upper bound.
+        const auto bound_wanted = [&]() {
+          sample_elements();
+          for (Eigen::Index e : wanted) {
+            const auto [lower, upper] =
+                local_synthesis.half_range_bounds(element_samples.col(e), amplitudes.col(e));
+            upper_bound[e] = upper;
+            if (reaches(e, upper)) {
+              refine(e);
+            } else {
+              half_range[e] = lower;
+            }
+          }
+        };
+        // Pivots: every kPivotStride-th element and the last are sampled. Any other element e
+        // then has the bound HR(T_e) ≤ HR(T_p) + HR(T_e − T_p) ≤ upper_p + Σ_q|T̂_e − T̂_p| from
+        // the pivots p on either side of it (the elements of a shaft carry nearly the same
+        // torque, differing by the inertia torques of the nodes between them), and is sampled
+        // only when that bound, or Σ|T̂_e|, reaches a refined value.
+        const auto m = elements.size();
+        wanted.clear();
+        for (std::size_t i = 0; i < m; ++i) {
+          const Eigen::Index e = elements[i];
+          upper_bound[e] = amplitude_sum[e];
+          if ((i % kPivotStride == 0 || i + 1 == m) && e != by_torque && e != by_stress)
+            wanted.push_back(e);
+        }
+        upper_bound[by_torque] = half_range[by_torque];
+        upper_bound[by_stress] = half_range[by_stress];
+        bound_wanted();
+        const auto distance = [&](Eigen::Index e, Eigen::Index p) {
+          double d = 0.0;
+          for (Eigen::Index k = 0; k < no; ++k)
+            d += std::sqrt(std::norm(amplitudes(k, e) - amplitudes(k, p)));
+          return d;
+        };
+        wanted.clear();
+        for (std::size_t i = 0; i < m; ++i) {
+          const Eigen::Index e = elements[i];
+          if (i % kPivotStride == 0 || i + 1 == m || e == by_torque || e == by_stress) continue;
+          const Eigen::Index left = elements[i / kPivotStride * kPivotStride];
+          const Eigen::Index right =
+              elements[std::min(m - 1, (i / kPivotStride + 1) * kPivotStride)];
+          double upper = amplitude_sum[e];
+          if (reaches(e, upper)) upper = std::min(upper, upper_bound[left] + distance(e, left));
+          if (reaches(e, upper)) upper = std::min(upper, upper_bound[right] + distance(e, right));
+          if (reaches(e, upper)) {
+            wanted.push_back(e);
           } else {
-            half_range[e] = bounds[ue].first;
+            half_range[e] = 0.0;
           }
         }
+        bound_wanted();
       }
       for (Eigen::Index gi = 0; gi < ng; ++gi)
         r.gears[static_cast<std::size_t>(gi)].vibratory_torque[v] = half_range[ne + 2 * nd + gi];

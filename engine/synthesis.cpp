@@ -367,10 +367,11 @@ double Synthesis::margin(const Eigen::Ref<const Eigen::VectorXcd>& x) const {
   return m;
 }
 
-void Synthesis::sample(const Eigen::MatrixXd& stacked, Eigen::MatrixXd& samples) const {
+void Synthesis::sample(const Eigen::Ref<const Eigen::MatrixXd>& stacked,
+                       Eigen::MatrixXd& samples) const {
   TORSIM_ASSERT(stacked.rows() == basis_.cols());
   samples.resize(basis_.rows(), stacked.cols());
-  sample_kernel(basis_.data(), basis_.rows(), basis_.cols(), stacked.data(), stacked.rows(),
+  sample_kernel(basis_.data(), basis_.rows(), basis_.cols(), stacked.data(), stacked.outerStride(),
                 samples.data(), stacked.cols());
 }
 

@@ -57,7 +57,7 @@ class Synthesis {
   /// of signal s; writes samples(j, s) = x_s(θ_j) (samples × signals) in one matrix product.
   /// The samples are linear in X̂: samples of a linear combination of signals are that
   /// combination of their samples.
-  void sample(const Eigen::MatrixXd& stacked, Eigen::MatrixXd& samples) const;
+  void sample(const Eigen::Ref<const Eigen::MatrixXd>& stacked, Eigen::MatrixXd& samples) const;
   /// What the samples alone prove about a signal's half-range: it lies in
   /// [sampled half-range, sampled half-range + margin] (file doc, margin = Σ q²|X̂_q|(h/2)²/2).
   std::pair<double, double> half_range_bounds(const Eigen::Ref<const Eigen::VectorXd>& samples,
