@@ -476,27 +476,31 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     const Synthesis local_synthesis = synthesis;  // its scratch buffers are per thread
     DynamicSolver solver(model);
     Eigen::MatrixXcd torque(ns, no);
-    Eigen::MatrixXcd theta(ns, no);  // station angle amplitudes
     Eigen::VectorXcd rhs(model.dof_count);
-    Eigen::VectorXd omegas(no), half_omega(no), order_dissipation(no);
+    Eigen::VectorXd omegas(no), half_omega(no), half_omega2(no), order_dissipation(no);
     Eigen::VectorXd amplitude_sum(ne);
     const Eigen::VectorXd ground = Eigen::VectorXd::Zero(2 * no);  // θ̂ of the ground
     Eigen::MatrixXd lanes_re(no, model.dof_count), lanes_im(no, model.dof_count);
-    // Signals for synthesis: element torques, disc angles, disc angular velocities.
-    const Eigen::Index n_signals = ne + 2 * nd + ng;
-    Eigen::VectorXcd wheel_torque(static_cast<Eigen::Index>(model.discs.size()));
-    Eigen::MatrixXcd amplitudes(no, n_signals);
-    Eigen::VectorXd half_range(n_signals);
-    // Station angles split into [Re θ̂; Im θ̂] (`stacked`, read by the element loop); the
-    // sampled signals: disc angles, disc speeds, mesh torques (`sampled`), and the element
-    // torques that are not differences of disc angles (`direct`, FE shaft elements).
+    // Every amplitude is split into [Re; Im] over the orders (a column of 2·no): the station
+    // angles θ̂ (`stacked`) and the synthesised signals (`signals`: disc angles, disc speeds,
+    // mesh torques, element torques, in that order, so that the first three, which are always
+    // sampled, are contiguous). The loops over orders are then real and contiguous.
+    const Eigen::Index kAngle = 0, kSpeed = nd, kMesh = 2 * nd, kElement = 2 * nd + ng;
+    const Eigen::Index n_signals = kElement + ne;
     Eigen::MatrixXd stacked(2 * no, ns);
-    Eigen::MatrixXd sampled(2 * no, 2 * nd + ng);
+    Eigen::MatrixXd signals(2 * no, n_signals);
+    Eigen::VectorXcd wheel_torque(nd);
+    Eigen::VectorXd half_range(n_signals);
+    // The element torques that are not differences of disc angles (FE shaft elements) are
+    // sampled directly from `direct`, a copy of the wanted ones.
     Eigen::MatrixXd direct(2 * no, ne);
     Eigen::MatrixXd samples, direct_samples;
     Eigen::MatrixXd element_samples(local_synthesis.samples(), ne);
     std::vector<Eigen::Index> wanted, direct_elements;
     Eigen::VectorXd upper_bound(ne);  // FE shafts: an upper bound of each element's half-range
+    const auto angle = [&](Eigen::Index s, Eigen::Index k) {
+      return Complex(stacked(k, s), stacked(no + k, s));
+    };
     for (Eigen::Index v = first; v < last; ++v) {
       const double speed = options.speeds[static_cast<std::size_t>(v)];
       torque.setZero();
@@ -510,15 +514,11 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
             units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
             units::rad_per_s_to_hz(omega)));
       };
-      // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)), summed over the stations.
-      const auto input_power = [&](Eigen::Index k, double omega) {
-        double input = 0.0;
-        for (Eigen::Index s = 0; s < ns; ++s)
-          input += 0.5 * (torque(s, k) * std::conj(Complex(0.0, omega) * theta(s, k))).real();
-        return input;
-      };
-      for (Eigen::Index k = 0; k < no; ++k)
+      for (Eigen::Index k = 0; k < no; ++k) {
         omegas[k] = options.orders[static_cast<std::size_t>(k)] * speed;
+        half_omega[k] = 0.5 * omegas[k];
+        half_omega2[k] = half_omega[k] * omegas[k];
+      }
       if (solver.batched()) {
         // All orders in one pass over the tree (lanes = orders); generalized forces by virtual
         // work f_s·T_s, angles θ_s = f_s·q_dof.
@@ -533,100 +533,119 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         }
         const Eigen::Index bad = solver.solve_orders(omegas, lanes_re, lanes_im);
         if (bad >= 0) throw singular(bad);
-        for (Eigen::Index k = 0; k < no; ++k) {
-          if (!lanes_re.row(k).allFinite() || !lanes_im.row(k).allFinite()) throw singular(k);
+        // x·0 is 0 for every finite x and NaN otherwise: one vectorized sum finds a non-finite
+        // result, and only then is the order looked for.
+        if (!std::isfinite((lanes_re.array() * 0.0).sum() + (lanes_im.array() * 0.0).sum())) {
+          for (Eigen::Index k = 0; k < no; ++k) {
+            if (!lanes_re.row(k).allFinite() || !lanes_im.row(k).allFinite()) throw singular(k);
+          }
         }
         for (Eigen::Index s = 0; s < ns; ++s) {
           const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-          for (Eigen::Index k = 0; k < no; ++k)
-            theta(s, k) = st.dof_factor * Complex(lanes_re(k, st.dof), lanes_im(k, st.dof));
+          stacked.col(s).head(no) = st.dof_factor * lanes_re.col(st.dof);
+          stacked.col(s).tail(no) = st.dof_factor * lanes_im.col(st.dof);
         }
-        for (Eigen::Index k = 0; k < no; ++k) {
-          r.input_power(v, k) = input_power(k, omegas[k]);
-          r.dissipated_power(v, k) = 0.0;  // no modal damping on this path
-        }
+        r.dissipated_power.row(v).setZero();  // no modal damping on this path
       } else {
         for (Eigen::Index k = 0; k < no; ++k) {
-          const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
           rhs.setZero();
           for (Eigen::Index s = 0; s < ns; ++s) {
             const models::Station& st = model.stations[static_cast<std::size_t>(s)];
             rhs[st.dof] += st.dof_factor * torque(s, k);
           }
           Eigen::VectorXcd& dofs = rhs;
-          if (!solver.solve(omega, dofs)) throw singular(k);
+          if (!solver.solve(omegas[k], dofs)) throw singular(k);
           for (Eigen::Index s = 0; s < ns; ++s) {
             const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-            theta(s, k) = st.dof_factor * dofs[st.dof];
+            const Complex theta = st.dof_factor * dofs[st.dof];
+            stacked(k, s) = theta.real();
+            stacked(no + k, s) = theta.imag();
           }
-          r.input_power(v, k) = input_power(k, omega);
-          r.dissipated_power(v, k) = solver.modal_power(omega, dofs);
+          r.dissipated_power(v, k) = solver.modal_power(omegas[k], dofs);
         }
+      }
+      // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)) = ½ω·(Im T̂·Re θ̂ − Re T̂·Im θ̂),
+      // summed over the stations.
+      for (Eigen::Index k = 0; k < no; ++k) {
+        double input = 0.0;
+        for (Eigen::Index s = 0; s < ns; ++s)
+          input += torque(s, k).imag() * stacked(k, s) - torque(s, k).real() * stacked(no + k, s);
+        r.input_power(v, k) = half_omega[k] * input;
       }
 
-      // The station angles split into [Re θ̂; Im θ̂] per station (orders contiguous): the element
-      // loop below and the sampling read them.
-      for (Eigen::Index st = 0; st < ns; ++st) {
-        for (Eigen::Index k = 0; k < no; ++k) {
-          stacked(k, st) = theta(st, k).real();
-          stacked(no + k, st) = theta(st, k).imag();
-        }
-      }
       // Element torques k·(θ̂_a − θ̂_b), their Σ|T̂_q| and their dissipation ½ω(cω + ηk)|Δθ̂|².
-      for (Eigen::Index k = 0; k < no; ++k) half_omega[k] = 0.5 * omegas[k];
       order_dissipation.setZero();
       for (Eigen::Index e = 0; e < ne; ++e) {
         const models::Element& el = model.elements[static_cast<std::size_t>(e)];
         ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
         const double* a = stacked.col(el.a).data();
         const double* b = el.b == models::kGround ? ground.data() : stacked.col(el.b).data();
-        Complex* amplitude = amplitudes.col(e).data();
+        double* out = signals.col(kElement + e).data();
+        const double eta_k = el.eta * el.k;
         double power = 0.0;
         double sum = 0.0;
         for (Eigen::Index k = 0; k < no; ++k) {
           const double tr = a[k] - b[k];
           const double ti = a[no + k] - b[no + k];
-          amplitude[k] = Complex(el.k * tr, el.k * ti);
+          out[k] = el.k * tr;
+          out[no + k] = el.k * ti;
           const double twist2 = tr * tr + ti * ti;
           sum += std::sqrt(twist2);
-          const double p = half_omega[k] * (el.c * omegas[k] + el.eta * el.k) * twist2;
+          const double p = (el.c * half_omega2[k] + eta_k * half_omega[k]) * twist2;
           power += p;
           order_dissipation[k] += p;
-          if (options.keep_orders) shaft.order_power(v, k) += p;
+        }
+        if (options.keep_orders) {
+          for (Eigen::Index k = 0; k < no; ++k) {
+            const double tr = a[k] - b[k];
+            const double ti = a[no + k] - b[no + k];
+            shaft.order_power(v, k) +=
+                (el.c * half_omega2[k] + eta_k * half_omega[k]) * (tr * tr + ti * ti);
+          }
         }
         amplitude_sum[e] = std::abs(el.k) * sum;
         shaft.dissipated_power[v] += power;
       }
       for (Eigen::Index k = 0; k < no; ++k) r.dissipated_power(v, k) += order_dissipation[k];
+      // Disc angles as they are; speeds iωθ̂ = −ω·Im θ̂ + iω·Re θ̂; absolute dampers ½cω²|θ̂|².
       for (Eigen::Index d = 0; d < nd; ++d) {
         const double c = model.discs[static_cast<std::size_t>(d)].damping;
+        const double* theta = stacked.col(d).data();
+        double* angle_out = signals.col(kAngle + d).data();
+        double* speed_out = signals.col(kSpeed + d).data();
+        double power = 0.0;
         for (Eigen::Index k = 0; k < no; ++k) {
-          const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
-          amplitudes(k, ne + d) = theta(d, k);
-          amplitudes(k, ne + nd + d) = Complex(0.0, omega) * theta(d, k);
-          const double p = 0.5 * c * omega * omega * std::norm(theta(d, k));
-          r.discs[static_cast<std::size_t>(d)].dissipated_power[v] += p;
+          angle_out[k] = theta[k];
+          angle_out[no + k] = theta[no + k];
+          speed_out[k] = -omegas[k] * theta[no + k];
+          speed_out[no + k] = omegas[k] * theta[k];
+          const double p =
+              c * half_omega2[k] * (theta[k] * theta[k] + theta[no + k] * theta[no + k]);
+          power += p;
           r.dissipated_power(v, k) += p;
-          if (options.keep_orders)
+        }
+        r.discs[static_cast<std::size_t>(d)].dissipated_power[v] += power;
+        if (options.keep_orders) {
+          for (Eigen::Index k = 0; k < no; ++k)
             r.discs[static_cast<std::size_t>(d)].order_amplitude(v, k) =
-                std::sqrt(std::norm(theta(d, k)));
+                std::sqrt(theta[k] * theta[k] + theta[no + k] * theta[no + k]);
         }
       }
 
       // Mesh torques (GearResponse): the residual M_w of every wheel's equilibrium, per order.
       for (Eigen::Index k = 0; k < no && ng > 0; ++k) {
-        const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+        const double omega = omegas[k];
         const double w2 = omega * omega;
         for (int w : wheels) {
           const auto wi = static_cast<Eigen::Index>(w);
           const models::DiscData& disc = model.discs[static_cast<std::size_t>(w)];
-          wheel_torque[wi] = -w2 * disc.inertia * theta(wi, k) +
-                             Complex(0.0, omega * disc.damping) * theta(wi, k) - torque(wi, k);
+          wheel_torque[wi] = -w2 * disc.inertia * angle(wi, k) +
+                             Complex(0.0, omega * disc.damping) * angle(wi, k) - torque(wi, k);
         }
         for (const auto& [element, at_a, at_b] : wheel_elements) {
           const models::Element& el = *element;
-          const Complex ta = theta(el.a, k);
-          const Complex tb = el.b == models::kGround ? Complex(0.0) : theta(el.b, k);
+          const Complex ta = angle(el.a, k);
+          const Complex tb = el.b == models::kGround ? Complex(0.0) : angle(el.b, k);
           const Complex z(el.k, el.eta * el.k + omega * el.c);
           // Element forces on its ends (Tiwari eqs. 106, 108): −Z(θa − θb) + ω²m(2θa + θb) on a,
           // +Z(θa − θb) + ω²m(θa + 2θb) on b; M_w subtracts them.
@@ -637,7 +656,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
           Complex t = 0.0;
           for (const auto& [w, ratio] : mesh_side[static_cast<std::size_t>(gi)])
             t += ratio * wheel_torque[w];
-          amplitudes(k, ne + 2 * nd + gi) = t;
+          signals(k, kMesh + gi) = t.real();
+          signals(no + k, kMesh + gi) = t.imag();
           if (options.keep_orders)
             r.gears[static_cast<std::size_t>(gi)].order_torque(v, k) = std::sqrt(std::norm(t));
         }
@@ -648,14 +668,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
       // k·(θ̂_a − θ̂_b) is linear in the angles, so its samples are k·(x_a − x_b) of theirs
       // (synthesis.hpp: sampling is linear). The elements of FE shafts are sampled directly,
       // and only those that can hold their shaft's largest value (below).
-      for (Eigen::Index d = 0; d < nd; ++d) sampled.col(d) = stacked.col(d);
-      for (Eigen::Index k = 0; k < no; ++k) {
-        for (Eigen::Index c = 0; c < nd + ng; ++c) {
-          sampled(k, nd + c) = amplitudes(k, ne + nd + c).real();
-          sampled(no + k, nd + c) = amplitudes(k, ne + nd + c).imag();
-        }
-      }
-      local_synthesis.sample(sampled, samples);
+      local_synthesis.sample(signals.leftCols(kElement), samples);
+      const auto element_signal = [&](Eigen::Index e) { return signals.col(kElement + e); };
       // Samples of the elements in `wanted` into element_samples.
       const auto sample_elements = [&]() {
         direct_elements.clear();
@@ -664,18 +678,15 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
           const bool disc_b = el.b == models::kGround || el.b < nd;
           if (el.a < nd && disc_b) {
             if (el.b == models::kGround) {
-              element_samples.col(e) = el.k * samples.col(el.a);
+              element_samples.col(e) = el.k * samples.col(kAngle + el.a);
             } else {
-              element_samples.col(e) = el.k * (samples.col(el.a) - samples.col(el.b));
+              element_samples.col(e) =
+                  el.k * (samples.col(kAngle + el.a) - samples.col(kAngle + el.b));
             }
             continue;
           }
-          const auto c = static_cast<Eigen::Index>(direct_elements.size());
+          direct.col(static_cast<Eigen::Index>(direct_elements.size())) = element_signal(e);
           direct_elements.push_back(e);
-          for (Eigen::Index k = 0; k < no; ++k) {
-            direct(k, c) = amplitudes(k, e).real();
-            direct(no + k, c) = amplitudes(k, e).imag();
-          }
         }
         if (direct_elements.empty()) return;
         const auto count = static_cast<Eigen::Index>(direct_elements.size());
@@ -683,15 +694,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         for (Eigen::Index c = 0; c < count; ++c)
           element_samples.col(direct_elements[static_cast<std::size_t>(c)]) = direct_samples.col(c);
       };
-      for (Eigen::Index d = 0; d < nd; ++d) {
-        half_range[ne + d] = local_synthesis.half_range(samples.col(d), amplitudes.col(ne + d));
-        half_range[ne + nd + d] =
-            local_synthesis.half_range(samples.col(nd + d), amplitudes.col(ne + nd + d));
-      }
-      for (Eigen::Index gi = 0; gi < ng; ++gi) {
-        half_range[ne + 2 * nd + gi] =
-            local_synthesis.half_range(samples.col(2 * nd + gi), amplitudes.col(ne + 2 * nd + gi));
-      }
+      for (Eigen::Index c = 0; c < kElement; ++c)
+        half_range[c] = local_synthesis.half_range(samples.col(c), signals.col(c));
       // Per shaft, only the elements that can hold its largest half-range or stress are sampled
       // and refined. The half-range never exceeds Σ_q|T̂_q| (amplitude_sum): the elements of
       // largest Σ|T̂| and Σ|T̂|/W_p are refined first; then the pivots are sampled (below), and
@@ -700,12 +704,14 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
       // when upper_e (or upper_e/W_p) reaches a refined value. Every other element keeps a value
       // below a refined one (its lower bound, or 0 when not even sampled), which the maxima
       // below never pick.
+      double* element_half_range = half_range.data() + kElement;
       for (const std::vector<Eigen::Index>& elements : shaft_elements) {
         if (elements.size() == 1) {
           const Eigen::Index e = elements.front();
           wanted.assign(1, e);
           sample_elements();
-          half_range[e] = local_synthesis.half_range(element_samples.col(e), amplitudes.col(e));
+          element_half_range[e] =
+              local_synthesis.half_range(element_samples.col(e), element_signal(e));
           continue;
         }
         Eigen::Index by_torque = elements.front(), by_stress = elements.front();
@@ -721,10 +727,11 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         sample_elements();
         double top = 0.0, top_stress = 0.0;
         auto refine = [&](Eigen::Index e) {
-          half_range[e] = local_synthesis.half_range(element_samples.col(e), amplitudes.col(e));
-          top = std::max(top, half_range[e]);
-          top_stress =
-              std::max(top_stress, half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+          element_half_range[e] =
+              local_synthesis.half_range(element_samples.col(e), element_signal(e));
+          top = std::max(top, element_half_range[e]);
+          top_stress = std::max(
+              top_stress, element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
         };
         refine(by_torque);
         if (by_stress != by_torque) refine(by_stress);
@@ -738,12 +745,12 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
           sample_elements();
           for (Eigen::Index e : wanted) {
             const auto [lower, upper] =
-                local_synthesis.half_range_bounds(element_samples.col(e), amplitudes.col(e));
+                local_synthesis.half_range_bounds(element_samples.col(e), element_signal(e));
             upper_bound[e] = upper;
             if (reaches(e, upper)) {
               refine(e);
             } else {
-              half_range[e] = lower;
+              element_half_range[e] = lower;
             }
           }
         };
@@ -760,13 +767,18 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
           if ((i % kPivotStride == 0 || i + 1 == m) && e != by_torque && e != by_stress)
             wanted.push_back(e);
         }
-        upper_bound[by_torque] = half_range[by_torque];
-        upper_bound[by_stress] = half_range[by_stress];
+        upper_bound[by_torque] = element_half_range[by_torque];
+        upper_bound[by_stress] = element_half_range[by_stress];
         bound_wanted();
         const auto distance = [&](Eigen::Index e, Eigen::Index p) {
+          const double* x = signals.col(kElement + e).data();
+          const double* y = signals.col(kElement + p).data();
           double d = 0.0;
-          for (Eigen::Index k = 0; k < no; ++k)
-            d += std::sqrt(std::norm(amplitudes(k, e) - amplitudes(k, p)));
+          for (Eigen::Index k = 0; k < no; ++k) {
+            const double dr = x[k] - y[k];
+            const double di = x[no + k] - y[no + k];
+            d += std::sqrt(dr * dr + di * di);
+          }
           return d;
         };
         wanted.clear();
@@ -782,37 +794,44 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
           if (reaches(e, upper)) {
             wanted.push_back(e);
           } else {
-            half_range[e] = 0.0;
+            element_half_range[e] = 0.0;
           }
         }
         bound_wanted();
       }
       for (Eigen::Index gi = 0; gi < ng; ++gi)
-        r.gears[static_cast<std::size_t>(gi)].vibratory_torque[v] = half_range[ne + 2 * nd + gi];
+        r.gears[static_cast<std::size_t>(gi)].vibratory_torque[v] = half_range[kMesh + gi];
 
       for (Eigen::Index e = 0; e < ne; ++e) {
         const models::Element& el = model.elements[static_cast<std::size_t>(e)];
         ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
         const double sum = amplitude_sum[e];
-        if (half_range[e] >= shaft.vibratory_torque[v]) {
-          shaft.vibratory_torque[v] = half_range[e];
-          if (options.keep_orders)
-            shaft.order_torque.row(v) = amplitudes.col(e).cwiseAbs2().cwiseSqrt().transpose();
-          if (options.keep_phasors) shaft.order_phasor.row(v) = amplitudes.col(e).transpose();
+        if (element_half_range[e] >= shaft.vibratory_torque[v]) {
+          shaft.vibratory_torque[v] = element_half_range[e];
+          const double* x = signals.col(kElement + e).data();
+          if (options.keep_orders) {
+            for (Eigen::Index k = 0; k < no; ++k)
+              shaft.order_torque(v, k) = std::sqrt(x[k] * x[k] + x[no + k] * x[no + k]);
+          }
+          if (options.keep_phasors) {
+            for (Eigen::Index k = 0; k < no; ++k)
+              shaft.order_phasor(v, k) = Complex(x[k], x[no + k]);
+          }
         }
         shaft.amplitude_sum[v] = std::max(shaft.amplitude_sum[v], sum);
         if (shaft.stress.size() > 0) {
-          shaft.stress[v] = std::max(shaft.stress[v],
-                                     half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+          shaft.stress[v] =
+              std::max(shaft.stress[v],
+                       element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
         }
       }
       for (Eigen::Index d = 0; d < nd; ++d) {
         DiscResponse& disc = r.discs[static_cast<std::size_t>(d)];
-        disc.amplitude[v] = half_range[ne + d];
+        disc.amplitude[v] = half_range[kAngle + d];
         // δ = (ω_max − ω_min)/ω_mean with ω = |s|Ω + θ̇ in the disc's own sense.
         const double mean =
             std::abs(model.stations[static_cast<std::size_t>(d)].speed_factor) * speed;
-        disc.cyclic_irregularity[v] = 2.0 * half_range[ne + nd + d] / mean;
+        disc.cyclic_irregularity[v] = 2.0 * half_range[kSpeed + d] / mean;
       }
     }
   };

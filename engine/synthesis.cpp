@@ -325,16 +325,15 @@ double Synthesis::cell_extreme(Eigen::Index j, double sign, double threshold) co
 }
 
 std::pair<double, double> Synthesis::refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
-                                            const Eigen::Ref<const Eigen::VectorXcd>& x) const {
+                                            const Eigen::Ref<const Eigen::VectorXd>& x) const {
   const auto n = static_cast<Eigen::Index>(theta_.size());
   const auto m = static_cast<Eigen::Index>(orders_.size());
-  TORSIM_ASSERT(samples.size() == n && x.size() == m);
-  double slack = 0.0;
+  TORSIM_ASSERT(samples.size() == n && x.size() == 2 * m);
   for (Eigen::Index k = 0; k < m; ++k) {
-    re_x_[static_cast<std::size_t>(k)] = x[k].real();
-    im_x_[static_cast<std::size_t>(k)] = x[k].imag();
-    slack += curvature_[k] * std::sqrt(std::norm(x[k]));
+    re_x_[static_cast<std::size_t>(k)] = x[k];
+    im_x_[static_cast<std::size_t>(k)] = x[m + k];
   }
+  const double slack = margin(x);
   const double* v = samples.data();
   const auto [top, bottom] = sample_range(v, n);
   // Only a sample within the margin (slack) of the sampled extreme can have the true extreme
@@ -361,10 +360,12 @@ std::pair<double, double> Synthesis::refine(const Eigen::Ref<const Eigen::Vector
   return {lo, hi};
 }
 
-double Synthesis::margin(const Eigen::Ref<const Eigen::VectorXcd>& x) const {
-  double m = 0.0;
-  for (Eigen::Index k = 0; k < x.size(); ++k) m += curvature_[k] * std::sqrt(std::norm(x[k]));
-  return m;
+double Synthesis::margin(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  const Eigen::Index m = curvature_.size();
+  double sum = 0.0;
+  for (Eigen::Index k = 0; k < m; ++k)
+    sum += curvature_[k] * std::sqrt(x[k] * x[k] + x[m + k] * x[m + k]);
+  return sum;
 }
 
 void Synthesis::sample(const Eigen::Ref<const Eigen::MatrixXd>& stacked,
@@ -377,7 +378,7 @@ void Synthesis::sample(const Eigen::Ref<const Eigen::MatrixXd>& stacked,
 
 std::pair<double, double> Synthesis::half_range_bounds(
     const Eigen::Ref<const Eigen::VectorXd>& samples,
-    const Eigen::Ref<const Eigen::VectorXcd>& x) const {
+    const Eigen::Ref<const Eigen::VectorXd>& x) const {
   TORSIM_ASSERT(samples.size() == static_cast<Eigen::Index>(theta_.size()));
   const auto [top, bottom] = sample_range(samples.data(), samples.size());
   const double sampled = 0.5 * (top - bottom);
@@ -389,7 +390,7 @@ std::pair<double, double> Synthesis::extremes(const Eigen::VectorXcd& x) const {
   stacked.col(0) << x.real(), x.imag();
   Eigen::MatrixXd samples;
   sample(stacked, samples);
-  return refine(samples.col(0), x);
+  return refine(samples.col(0), stacked.col(0));
 }
 
 void Synthesis::half_ranges(const Eigen::MatrixXcd& amplitudes, Eigen::VectorXd& half_range,
@@ -402,7 +403,7 @@ void Synthesis::half_ranges(const Eigen::MatrixXcd& amplitudes, Eigen::VectorXd&
   sample(stacked_, work);
   half_range.resize(amplitudes.cols());
   for (Eigen::Index s = 0; s < amplitudes.cols(); ++s) {
-    const auto [lo, hi] = refine(work.col(s), amplitudes.col(s));
+    const auto [lo, hi] = refine(work.col(s), stacked_.col(s));
     half_range[s] = 0.5 * (hi - lo);
   }
 }

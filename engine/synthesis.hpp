@@ -60,12 +60,13 @@ class Synthesis {
   void sample(const Eigen::Ref<const Eigen::MatrixXd>& stacked, Eigen::MatrixXd& samples) const;
   /// What the samples alone prove about a signal's half-range: it lies in
   /// [sampled half-range, sampled half-range + margin] (file doc, margin = Σ q²|X̂_q|(h/2)²/2).
+  /// `split` is the signal's [Re X̂; Im X̂] (a column of sample()'s input).
   std::pair<double, double> half_range_bounds(const Eigen::Ref<const Eigen::VectorXd>& samples,
-                                              const Eigen::Ref<const Eigen::VectorXcd>& x) const;
-  /// One signal's half-range from its samples (sample()) and amplitudes.
+                                              const Eigen::Ref<const Eigen::VectorXd>& split) const;
+  /// One signal's half-range from its samples (sample()) and split amplitudes [Re X̂; Im X̂].
   double half_range(const Eigen::Ref<const Eigen::VectorXd>& samples,
-                    const Eigen::Ref<const Eigen::VectorXcd>& x) const {
-    const auto [lo, hi] = refine(samples, x);
+                    const Eigen::Ref<const Eigen::VectorXd>& split) const {
+    const auto [lo, hi] = refine(samples, split);
     return 0.5 * (hi - lo);
   }
 
@@ -82,9 +83,9 @@ class Synthesis {
   /// e^{i q_k θ} for every order into phasors_ (by powers of e^{iθ/P} when periodic).
   void phasors(double theta) const;
   std::pair<double, double> refine(const Eigen::Ref<const Eigen::VectorXd>& samples,
-                                   const Eigen::Ref<const Eigen::VectorXcd>& amplitudes) const;
+                                   const Eigen::Ref<const Eigen::VectorXd>& split) const;
   /// Σ_q q²(h/2)²/2·|X̂_q|: the most a sample can miss the extreme in its cell by.
-  double margin(const Eigen::Ref<const Eigen::VectorXcd>& amplitudes) const;
+  double margin(const Eigen::Ref<const Eigen::VectorXd>& split) const;
 
   std::vector<double> orders_;
   double cycle_;
