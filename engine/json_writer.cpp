@@ -113,9 +113,14 @@ void JsonWriter::key(std::string_view name) {
   l.empty = false;
   l.keyed = true;
   out_.append(2 * levels_.size(), ' ');
-  value(name);  // escaped as a string (and consumes the key flag)
+  string(name);
   out_ += ": ";
-  l.keyed = true;
+}
+
+void JsonWriter::string(std::string_view s) {
+  // nlohmann's escaping for the few strings (ids and names). They come from a parsed scenario,
+  // so they are valid UTF-8 and this cannot throw once the output has begun.
+  out_ += nlohmann::json(std::string(s)).dump();
 }
 
 void JsonWriter::open(char bracket) {
@@ -153,8 +158,7 @@ void JsonWriter::value(bool b) {
 
 void JsonWriter::value(std::string_view s) {
   element();
-  // nlohmann's escaping (and its UTF-8 check) for the rare strings: ids and names.
-  out_ += nlohmann::json(std::string(s)).dump();
+  string(s);
 }
 
 void JsonWriter::numbers(std::span<const double> x, double scale) {

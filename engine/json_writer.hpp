@@ -47,6 +47,8 @@ class JsonWriter {
   /// Separator and indentation before a value in the current container.
   void element();
   void number(double x);
+  /// A JSON string, escaped.
+  void string(std::string_view s);
   /// With a sink: hands over the buffer when it is full, or always when `all`.
   void drain(bool all);
 
