@@ -1,12 +1,14 @@
 #include "engine/forced.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <memory>
 #include <optional>
 #include <thread>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <Eigen/LU>
@@ -33,6 +35,8 @@ namespace {
 
 /// Below this many speeds per thread, starting a thread costs more than it saves.
 constexpr Eigen::Index kMinSpeedsPerThread = 32;
+/// Speeds handed to a scan thread at a time (compute_forced).
+constexpr Eigen::Index kSpeedBlock = 8;
 /// Shafts of many elements: every kPivotStride-th element is sampled, the others are bounded
 /// from these (compute_forced, scan loop).
 constexpr std::size_t kPivotStride = 8;
@@ -469,10 +473,14 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
   r.input_power.setZero(nv, no);
   r.dissipated_power.setZero(nv, no);
 
-  // Speeds are independent: contiguous blocks of them run on `threads` threads, each with its
-  // own solver and synthesis scratch, writing only its own speeds' entries of r. The result
-  // does not depend on the number of threads; an error is the one at the lowest speed.
-  auto scan = [&](Eigen::Index first, Eigen::Index last) {
+  // Speeds are independent: blocks of kSpeedBlock speeds are handed out in increasing order to
+  // `threads` workers as they become free (so a core shared with other work slows only its own
+  // blocks), each with its own solver and synthesis scratch, writing only its own speeds'
+  // entries of r. The result does not depend on the number of threads; an error is the one at
+  // the lowest speed (every block below it was handed out earlier and ran, or failed lower).
+  // `next` gives the next block [first, last) (empty when none is left); `current` is the speed
+  // being computed, for the error.
+  auto scan = [&](const auto& next, Eigen::Index& current) {
     const Synthesis local_synthesis = synthesis;  // its scratch buffers are per thread
     DynamicSolver solver(model);
     Eigen::MatrixXcd torque(ns, no);
@@ -501,337 +509,341 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     const auto angle = [&](Eigen::Index s, Eigen::Index k) {
       return Complex(stacked(k, s), stacked(no + k, s));
     };
-    for (Eigen::Index v = first; v < last; ++v) {
-      const double speed = options.speeds[static_cast<std::size_t>(v)];
-      torque.setZero();
-      loads(speed, torque);
-      const auto singular = [&](Eigen::Index k) {
-        const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
-        return NumericalError(fmt::format(
-            "forced: the dynamic stiffness is singular at {:.6g} rpm, order {:g} ({:.6g} Hz): an "
-            "undamped natural frequency (or, near 0 Hz, the rigid-body mode of a free line) lies "
-            "exactly on this scan point; add damping or shift the speed grid",
-            units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
-            units::rad_per_s_to_hz(omega)));
-      };
-      for (Eigen::Index k = 0; k < no; ++k) {
-        omegas[k] = options.orders[static_cast<std::size_t>(k)] * speed;
-        half_omega[k] = 0.5 * omegas[k];
-        half_omega2[k] = half_omega[k] * omegas[k];
-      }
-      if (solver.batched()) {
-        // All orders in one pass over the tree (lanes = orders); generalized forces by virtual
-        // work f_s·T_s, angles θ_s = f_s·q_dof.
-        lanes_re.setZero();
-        lanes_im.setZero();
-        for (Eigen::Index s = 0; s < ns; ++s) {
-          const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-          for (Eigen::Index k = 0; k < no; ++k) {
-            lanes_re(k, st.dof) += st.dof_factor * torque(s, k).real();
-            lanes_im(k, st.dof) += st.dof_factor * torque(s, k).imag();
-          }
-        }
-        const Eigen::Index bad = solver.solve_orders(omegas, lanes_re, lanes_im);
-        if (bad >= 0) throw singular(bad);
-        // x·0 is 0 for every finite x and NaN otherwise: one vectorized sum finds a non-finite
-        // result, and only then is the order looked for.
-        if (!std::isfinite((lanes_re.array() * 0.0).sum() + (lanes_im.array() * 0.0).sum())) {
-          for (Eigen::Index k = 0; k < no; ++k) {
-            if (!lanes_re.row(k).allFinite() || !lanes_im.row(k).allFinite()) throw singular(k);
-          }
-        }
-        for (Eigen::Index s = 0; s < ns; ++s) {
-          const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-          stacked.col(s).head(no) = st.dof_factor * lanes_re.col(st.dof);
-          stacked.col(s).tail(no) = st.dof_factor * lanes_im.col(st.dof);
-        }
-        r.dissipated_power.row(v).setZero();  // no modal damping on this path
-      } else {
+    for (auto [first, last] = next(); first < last; std::tie(first, last) = next()) {
+      for (Eigen::Index v = first; v < last; ++v) {
+        current = v;
+        const double speed = options.speeds[static_cast<std::size_t>(v)];
+        torque.setZero();
+        loads(speed, torque);
+        const auto singular = [&](Eigen::Index k) {
+          const double omega = options.orders[static_cast<std::size_t>(k)] * speed;
+          return NumericalError(fmt::format(
+              "forced: the dynamic stiffness is singular at {:.6g} rpm, order {:g} ({:.6g} Hz): an "
+              "undamped natural frequency (or, near 0 Hz, the rigid-body mode of a free line) lies "
+              "exactly on this scan point; add damping or shift the speed grid",
+              units::rad_per_s_to_rpm(speed), options.orders[static_cast<std::size_t>(k)],
+              units::rad_per_s_to_hz(omega)));
+        };
         for (Eigen::Index k = 0; k < no; ++k) {
-          rhs.setZero();
-          for (Eigen::Index s = 0; s < ns; ++s) {
-            const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-            rhs[st.dof] += st.dof_factor * torque(s, k);
-          }
-          Eigen::VectorXcd& dofs = rhs;
-          if (!solver.solve(omegas[k], dofs)) throw singular(k);
-          for (Eigen::Index s = 0; s < ns; ++s) {
-            const models::Station& st = model.stations[static_cast<std::size_t>(s)];
-            const Complex theta = st.dof_factor * dofs[st.dof];
-            stacked(k, s) = theta.real();
-            stacked(no + k, s) = theta.imag();
-          }
-          r.dissipated_power(v, k) = solver.modal_power(omegas[k], dofs);
+          omegas[k] = options.orders[static_cast<std::size_t>(k)] * speed;
+          half_omega[k] = 0.5 * omegas[k];
+          half_omega2[k] = half_omega[k] * omegas[k];
         }
-      }
-      // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)) = ½ω·(Im T̂·Re θ̂ − Re T̂·Im θ̂),
-      // summed over the stations.
-      for (Eigen::Index k = 0; k < no; ++k) {
-        double input = 0.0;
-        for (Eigen::Index s = 0; s < ns; ++s)
-          input += torque(s, k).imag() * stacked(k, s) - torque(s, k).real() * stacked(no + k, s);
-        r.input_power(v, k) = half_omega[k] * input;
-      }
+        if (solver.batched()) {
+          // All orders in one pass over the tree (lanes = orders); generalized forces by virtual
+          // work f_s·T_s, angles θ_s = f_s·q_dof.
+          lanes_re.setZero();
+          lanes_im.setZero();
+          for (Eigen::Index s = 0; s < ns; ++s) {
+            const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+            for (Eigen::Index k = 0; k < no; ++k) {
+              lanes_re(k, st.dof) += st.dof_factor * torque(s, k).real();
+              lanes_im(k, st.dof) += st.dof_factor * torque(s, k).imag();
+            }
+          }
+          const Eigen::Index bad = solver.solve_orders(omegas, lanes_re, lanes_im);
+          if (bad >= 0) throw singular(bad);
+          // x·0 is 0 for every finite x and NaN otherwise: one vectorized sum finds a non-finite
+          // result, and only then is the order looked for.
+          if (!std::isfinite((lanes_re.array() * 0.0).sum() + (lanes_im.array() * 0.0).sum())) {
+            for (Eigen::Index k = 0; k < no; ++k) {
+              if (!lanes_re.row(k).allFinite() || !lanes_im.row(k).allFinite()) throw singular(k);
+            }
+          }
+          for (Eigen::Index s = 0; s < ns; ++s) {
+            const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+            stacked.col(s).head(no) = st.dof_factor * lanes_re.col(st.dof);
+            stacked.col(s).tail(no) = st.dof_factor * lanes_im.col(st.dof);
+          }
+          r.dissipated_power.row(v).setZero();  // no modal damping on this path
+        } else {
+          for (Eigen::Index k = 0; k < no; ++k) {
+            rhs.setZero();
+            for (Eigen::Index s = 0; s < ns; ++s) {
+              const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+              rhs[st.dof] += st.dof_factor * torque(s, k);
+            }
+            Eigen::VectorXcd& dofs = rhs;
+            if (!solver.solve(omegas[k], dofs)) throw singular(k);
+            for (Eigen::Index s = 0; s < ns; ++s) {
+              const models::Station& st = model.stations[static_cast<std::size_t>(s)];
+              const Complex theta = st.dof_factor * dofs[st.dof];
+              stacked(k, s) = theta.real();
+              stacked(no + k, s) = theta.imag();
+            }
+            r.dissipated_power(v, k) = solver.modal_power(omegas[k], dofs);
+          }
+        }
+        // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)) = ½ω·(Im T̂·Re θ̂ − Re T̂·Im θ̂),
+        // summed over the stations.
+        for (Eigen::Index k = 0; k < no; ++k) {
+          double input = 0.0;
+          for (Eigen::Index s = 0; s < ns; ++s)
+            input += torque(s, k).imag() * stacked(k, s) - torque(s, k).real() * stacked(no + k, s);
+          r.input_power(v, k) = half_omega[k] * input;
+        }
 
-      // Element torques k·(θ̂_a − θ̂_b), their Σ|T̂_q| and their dissipation ½ω(cω + ηk)|Δθ̂|².
-      order_dissipation.setZero();
-      for (Eigen::Index e = 0; e < ne; ++e) {
-        const models::Element& el = model.elements[static_cast<std::size_t>(e)];
-        ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
-        const double* a = stacked.col(el.a).data();
-        const double* b = el.b == models::kGround ? ground.data() : stacked.col(el.b).data();
-        double* out = signals.col(kElement + e).data();
-        const double eta_k = el.eta * el.k;
-        double power = 0.0;
-        double sum = 0.0;
-        for (Eigen::Index k = 0; k < no; ++k) {
-          const double tr = a[k] - b[k];
-          const double ti = a[no + k] - b[no + k];
-          out[k] = el.k * tr;
-          out[no + k] = el.k * ti;
-          const double twist2 = tr * tr + ti * ti;
-          sum += std::sqrt(twist2);
-          const double p = (el.c * half_omega2[k] + eta_k * half_omega[k]) * twist2;
-          power += p;
-          order_dissipation[k] += p;
-        }
-        if (options.keep_orders) {
+        // Element torques k·(θ̂_a − θ̂_b), their Σ|T̂_q| and their dissipation ½ω(cω + ηk)|Δθ̂|².
+        order_dissipation.setZero();
+        for (Eigen::Index e = 0; e < ne; ++e) {
+          const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+          ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
+          const double* a = stacked.col(el.a).data();
+          const double* b = el.b == models::kGround ? ground.data() : stacked.col(el.b).data();
+          double* out = signals.col(kElement + e).data();
+          const double eta_k = el.eta * el.k;
+          double power = 0.0;
+          double sum = 0.0;
           for (Eigen::Index k = 0; k < no; ++k) {
             const double tr = a[k] - b[k];
             const double ti = a[no + k] - b[no + k];
-            shaft.order_power(v, k) +=
-                (el.c * half_omega2[k] + eta_k * half_omega[k]) * (tr * tr + ti * ti);
+            out[k] = el.k * tr;
+            out[no + k] = el.k * ti;
+            const double twist2 = tr * tr + ti * ti;
+            sum += std::sqrt(twist2);
+            const double p = (el.c * half_omega2[k] + eta_k * half_omega[k]) * twist2;
+            power += p;
+            order_dissipation[k] += p;
           }
-        }
-        amplitude_sum[e] = std::abs(el.k) * sum;
-        shaft.dissipated_power[v] += power;
-      }
-      for (Eigen::Index k = 0; k < no; ++k) r.dissipated_power(v, k) += order_dissipation[k];
-      // Disc angles as they are; speeds iωθ̂ = −ω·Im θ̂ + iω·Re θ̂; absolute dampers ½cω²|θ̂|².
-      for (Eigen::Index d = 0; d < nd; ++d) {
-        const double c = model.discs[static_cast<std::size_t>(d)].damping;
-        const double* theta = stacked.col(d).data();
-        double* angle_out = signals.col(kAngle + d).data();
-        double* speed_out = signals.col(kSpeed + d).data();
-        double power = 0.0;
-        for (Eigen::Index k = 0; k < no; ++k) {
-          angle_out[k] = theta[k];
-          angle_out[no + k] = theta[no + k];
-          speed_out[k] = -omegas[k] * theta[no + k];
-          speed_out[no + k] = omegas[k] * theta[k];
-          const double p =
-              c * half_omega2[k] * (theta[k] * theta[k] + theta[no + k] * theta[no + k]);
-          power += p;
-          r.dissipated_power(v, k) += p;
-        }
-        r.discs[static_cast<std::size_t>(d)].dissipated_power[v] += power;
-        if (options.keep_orders) {
-          for (Eigen::Index k = 0; k < no; ++k)
-            r.discs[static_cast<std::size_t>(d)].order_amplitude(v, k) =
-                std::sqrt(theta[k] * theta[k] + theta[no + k] * theta[no + k]);
-        }
-      }
-
-      // Mesh torques (GearResponse): the residual M_w of every wheel's equilibrium, per order.
-      for (Eigen::Index k = 0; k < no && ng > 0; ++k) {
-        const double omega = omegas[k];
-        const double w2 = omega * omega;
-        for (int w : wheels) {
-          const auto wi = static_cast<Eigen::Index>(w);
-          const models::DiscData& disc = model.discs[static_cast<std::size_t>(w)];
-          wheel_torque[wi] = -w2 * disc.inertia * angle(wi, k) +
-                             Complex(0.0, omega * disc.damping) * angle(wi, k) - torque(wi, k);
-        }
-        for (const auto& [element, at_a, at_b] : wheel_elements) {
-          const models::Element& el = *element;
-          const Complex ta = angle(el.a, k);
-          const Complex tb = el.b == models::kGround ? Complex(0.0) : angle(el.b, k);
-          const Complex z(el.k, el.eta * el.k + omega * el.c);
-          // Element forces on its ends (Tiwari eqs. 106, 108): −Z(θa − θb) + ω²m(2θa + θb) on a,
-          // +Z(θa − θb) + ω²m(θa + 2θb) on b; M_w subtracts them.
-          if (at_a) wheel_torque[el.a] -= -z * (ta - tb) + w2 * el.m * (2.0 * ta + tb);
-          if (at_b) wheel_torque[el.b] -= z * (ta - tb) + w2 * el.m * (ta + 2.0 * tb);
-        }
-        for (Eigen::Index gi = 0; gi < ng; ++gi) {
-          Complex t = 0.0;
-          for (const auto& [w, ratio] : mesh_side[static_cast<std::size_t>(gi)])
-            t += ratio * wheel_torque[w];
-          signals(k, kMesh + gi) = t.real();
-          signals(no + k, kMesh + gi) = t.imag();
-          if (options.keep_orders)
-            r.gears[static_cast<std::size_t>(gi)].order_torque(v, k) = std::sqrt(std::norm(t));
-        }
-      }
-
-      // Samples of the disc angles, disc speeds and mesh torques in one product. An element
-      // between discs (or a disc and the ground) needs no samples of its own: its torque
-      // k·(θ̂_a − θ̂_b) is linear in the angles, so its samples are k·(x_a − x_b) of theirs
-      // (synthesis.hpp: sampling is linear). The elements of FE shafts are sampled directly,
-      // and only those that can hold their shaft's largest value (below).
-      local_synthesis.sample(signals.leftCols(kElement), samples);
-      const auto element_signal = [&](Eigen::Index e) { return signals.col(kElement + e); };
-      // Samples of the elements in `wanted` into element_samples.
-      const auto sample_elements = [&]() {
-        direct_elements.clear();
-        for (Eigen::Index e : wanted) {
-          const models::Element& el = model.elements[static_cast<std::size_t>(e)];
-          const bool disc_b = el.b == models::kGround || el.b < nd;
-          if (el.a < nd && disc_b) {
-            if (el.b == models::kGround) {
-              element_samples.col(e) = el.k * samples.col(kAngle + el.a);
-            } else {
-              element_samples.col(e) =
-                  el.k * (samples.col(kAngle + el.a) - samples.col(kAngle + el.b));
-            }
-            continue;
-          }
-          direct.col(static_cast<Eigen::Index>(direct_elements.size())) = element_signal(e);
-          direct_elements.push_back(e);
-        }
-        if (direct_elements.empty()) return;
-        const auto count = static_cast<Eigen::Index>(direct_elements.size());
-        local_synthesis.sample(direct.leftCols(count), direct_samples);
-        for (Eigen::Index c = 0; c < count; ++c)
-          element_samples.col(direct_elements[static_cast<std::size_t>(c)]) = direct_samples.col(c);
-      };
-      for (Eigen::Index c = 0; c < kElement; ++c)
-        half_range[c] = local_synthesis.half_range(samples.col(c), signals.col(c));
-      // Per shaft, only the elements that can hold its largest half-range or stress are sampled
-      // and refined. The half-range never exceeds Σ_q|T̂_q| (amplitude_sum): the elements of
-      // largest Σ|T̂| and Σ|T̂|/W_p are refined first; then the pivots are sampled (below), and
-      // the other elements only when their bound from Σ|T̂| and the pivots reaches a refined
-      // value. A sampled element's half-range lies in [lower_e, upper_e], and it is refined only
-      // when upper_e (or upper_e/W_p) reaches a refined value. Every other element keeps a value
-      // below a refined one (its lower bound, or 0 when not even sampled), which the maxima
-      // below never pick.
-      double* element_half_range = half_range.data() + kElement;
-      for (const std::vector<Eigen::Index>& elements : shaft_elements) {
-        if (elements.size() == 1) {
-          const Eigen::Index e = elements.front();
-          wanted.assign(1, e);
-          sample_elements();
-          element_half_range[e] =
-              local_synthesis.half_range(element_samples.col(e), element_signal(e));
-          continue;
-        }
-        Eigen::Index by_torque = elements.front(), by_stress = elements.front();
-        for (Eigen::Index e : elements) {
-          const auto ue = static_cast<std::size_t>(e);
-          if (amplitude_sum[e] > amplitude_sum[by_torque]) by_torque = e;
-          if (amplitude_sum[e] * inverse_modulus[ue] >
-              amplitude_sum[by_stress] * inverse_modulus[static_cast<std::size_t>(by_stress)])
-            by_stress = e;
-        }
-        wanted.assign(1, by_torque);
-        if (by_stress != by_torque) wanted.push_back(by_stress);
-        sample_elements();
-        double top = 0.0, top_stress = 0.0;
-        auto refine = [&](Eigen::Index e) {
-          element_half_range[e] =
-              local_synthesis.half_range(element_samples.col(e), element_signal(e));
-          top = std::max(top, element_half_range[e]);
-          top_stress = std::max(
-              top_stress, element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
-        };
-        refine(by_torque);
-        if (by_stress != by_torque) refine(by_stress);
-        const auto reaches = [&](Eigen::Index e, double upper) {
-          const double w = inverse_modulus[static_cast<std::size_t>(e)];
-          return upper >= top || (w > 0 && upper * w >= top_stress);
-        };
-        // Samples, bounds and, where they reach a refined value, refinement of `wanted`;
-        // upper_bound[e] keeps the sampled upper bound.
-        const auto bound_wanted = [&]() {
-          sample_elements();
-          for (Eigen::Index e : wanted) {
-            const auto [lower, upper] =
-                local_synthesis.half_range_bounds(element_samples.col(e), element_signal(e));
-            upper_bound[e] = upper;
-            if (reaches(e, upper)) {
-              refine(e);
-            } else {
-              element_half_range[e] = lower;
+          if (options.keep_orders) {
+            for (Eigen::Index k = 0; k < no; ++k) {
+              const double tr = a[k] - b[k];
+              const double ti = a[no + k] - b[no + k];
+              shaft.order_power(v, k) +=
+                  (el.c * half_omega2[k] + eta_k * half_omega[k]) * (tr * tr + ti * ti);
             }
           }
-        };
-        // Pivots: every kPivotStride-th element and the last are sampled. Any other element e
-        // then has the bound HR(T_e) ≤ HR(T_p) + HR(T_e − T_p) ≤ upper_p + Σ_q|T̂_e − T̂_p| from
-        // the pivots p on either side of it (the elements of a shaft carry nearly the same
-        // torque, differing by the inertia torques of the nodes between them), and is sampled
-        // only when that bound, or Σ|T̂_e|, reaches a refined value.
-        const auto m = elements.size();
-        wanted.clear();
-        for (std::size_t i = 0; i < m; ++i) {
-          const Eigen::Index e = elements[i];
-          upper_bound[e] = amplitude_sum[e];
-          if ((i % kPivotStride == 0 || i + 1 == m) && e != by_torque && e != by_stress)
-            wanted.push_back(e);
+          amplitude_sum[e] = std::abs(el.k) * sum;
+          shaft.dissipated_power[v] += power;
         }
-        upper_bound[by_torque] = element_half_range[by_torque];
-        upper_bound[by_stress] = element_half_range[by_stress];
-        bound_wanted();
-        const auto distance = [&](Eigen::Index e, Eigen::Index p) {
-          const double* x = signals.col(kElement + e).data();
-          const double* y = signals.col(kElement + p).data();
-          double d = 0.0;
+        for (Eigen::Index k = 0; k < no; ++k) r.dissipated_power(v, k) += order_dissipation[k];
+        // Disc angles as they are; speeds iωθ̂ = −ω·Im θ̂ + iω·Re θ̂; absolute dampers ½cω²|θ̂|².
+        for (Eigen::Index d = 0; d < nd; ++d) {
+          const double c = model.discs[static_cast<std::size_t>(d)].damping;
+          const double* theta = stacked.col(d).data();
+          double* angle_out = signals.col(kAngle + d).data();
+          double* speed_out = signals.col(kSpeed + d).data();
+          double power = 0.0;
           for (Eigen::Index k = 0; k < no; ++k) {
-            const double dr = x[k] - y[k];
-            const double di = x[no + k] - y[no + k];
-            d += std::sqrt(dr * dr + di * di);
+            angle_out[k] = theta[k];
+            angle_out[no + k] = theta[no + k];
+            speed_out[k] = -omegas[k] * theta[no + k];
+            speed_out[no + k] = omegas[k] * theta[k];
+            const double p =
+                c * half_omega2[k] * (theta[k] * theta[k] + theta[no + k] * theta[no + k]);
+            power += p;
+            r.dissipated_power(v, k) += p;
           }
-          return d;
-        };
-        wanted.clear();
-        for (std::size_t i = 0; i < m; ++i) {
-          const Eigen::Index e = elements[i];
-          if (i % kPivotStride == 0 || i + 1 == m || e == by_torque || e == by_stress) continue;
-          const Eigen::Index left = elements[i / kPivotStride * kPivotStride];
-          const Eigen::Index right =
-              elements[std::min(m - 1, (i / kPivotStride + 1) * kPivotStride)];
-          double upper = amplitude_sum[e];
-          if (reaches(e, upper)) upper = std::min(upper, upper_bound[left] + distance(e, left));
-          if (reaches(e, upper)) upper = std::min(upper, upper_bound[right] + distance(e, right));
-          if (reaches(e, upper)) {
-            wanted.push_back(e);
-          } else {
-            element_half_range[e] = 0.0;
-          }
-        }
-        bound_wanted();
-      }
-      for (Eigen::Index gi = 0; gi < ng; ++gi)
-        r.gears[static_cast<std::size_t>(gi)].vibratory_torque[v] = half_range[kMesh + gi];
-
-      for (Eigen::Index e = 0; e < ne; ++e) {
-        const models::Element& el = model.elements[static_cast<std::size_t>(e)];
-        ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
-        const double sum = amplitude_sum[e];
-        if (element_half_range[e] >= shaft.vibratory_torque[v]) {
-          shaft.vibratory_torque[v] = element_half_range[e];
-          const double* x = signals.col(kElement + e).data();
+          r.discs[static_cast<std::size_t>(d)].dissipated_power[v] += power;
           if (options.keep_orders) {
             for (Eigen::Index k = 0; k < no; ++k)
-              shaft.order_torque(v, k) = std::sqrt(x[k] * x[k] + x[no + k] * x[no + k]);
-          }
-          if (options.keep_phasors) {
-            for (Eigen::Index k = 0; k < no; ++k)
-              shaft.order_phasor(v, k) = Complex(x[k], x[no + k]);
+              r.discs[static_cast<std::size_t>(d)].order_amplitude(v, k) =
+                  std::sqrt(theta[k] * theta[k] + theta[no + k] * theta[no + k]);
           }
         }
-        shaft.amplitude_sum[v] = std::max(shaft.amplitude_sum[v], sum);
-        if (shaft.stress.size() > 0) {
-          shaft.stress[v] =
-              std::max(shaft.stress[v],
-                       element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+
+        // Mesh torques (GearResponse): the residual M_w of every wheel's equilibrium, per order.
+        for (Eigen::Index k = 0; k < no && ng > 0; ++k) {
+          const double omega = omegas[k];
+          const double w2 = omega * omega;
+          for (int w : wheels) {
+            const auto wi = static_cast<Eigen::Index>(w);
+            const models::DiscData& disc = model.discs[static_cast<std::size_t>(w)];
+            wheel_torque[wi] = -w2 * disc.inertia * angle(wi, k) +
+                               Complex(0.0, omega * disc.damping) * angle(wi, k) - torque(wi, k);
+          }
+          for (const auto& [element, at_a, at_b] : wheel_elements) {
+            const models::Element& el = *element;
+            const Complex ta = angle(el.a, k);
+            const Complex tb = el.b == models::kGround ? Complex(0.0) : angle(el.b, k);
+            const Complex z(el.k, el.eta * el.k + omega * el.c);
+            // Element forces on its ends (Tiwari eqs. 106, 108): −Z(θa − θb) + ω²m(2θa + θb) on a,
+            // +Z(θa − θb) + ω²m(θa + 2θb) on b; M_w subtracts them.
+            if (at_a) wheel_torque[el.a] -= -z * (ta - tb) + w2 * el.m * (2.0 * ta + tb);
+            if (at_b) wheel_torque[el.b] -= z * (ta - tb) + w2 * el.m * (ta + 2.0 * tb);
+          }
+          for (Eigen::Index gi = 0; gi < ng; ++gi) {
+            Complex t = 0.0;
+            for (const auto& [w, ratio] : mesh_side[static_cast<std::size_t>(gi)])
+              t += ratio * wheel_torque[w];
+            signals(k, kMesh + gi) = t.real();
+            signals(no + k, kMesh + gi) = t.imag();
+            if (options.keep_orders)
+              r.gears[static_cast<std::size_t>(gi)].order_torque(v, k) = std::sqrt(std::norm(t));
+          }
         }
-      }
-      for (Eigen::Index d = 0; d < nd; ++d) {
-        DiscResponse& disc = r.discs[static_cast<std::size_t>(d)];
-        disc.amplitude[v] = half_range[kAngle + d];
-        // δ = (ω_max − ω_min)/ω_mean with ω = |s|Ω + θ̇ in the disc's own sense.
-        const double mean =
-            std::abs(model.stations[static_cast<std::size_t>(d)].speed_factor) * speed;
-        disc.cyclic_irregularity[v] = 2.0 * half_range[kSpeed + d] / mean;
+
+        // Samples of the disc angles, disc speeds and mesh torques in one product. An element
+        // between discs (or a disc and the ground) needs no samples of its own: its torque
+        // k·(θ̂_a − θ̂_b) is linear in the angles, so its samples are k·(x_a − x_b) of theirs
+        // (synthesis.hpp: sampling is linear). The elements of FE shafts are sampled directly,
+        // and only those that can hold their shaft's largest value (below).
+        local_synthesis.sample(signals.leftCols(kElement), samples);
+        const auto element_signal = [&](Eigen::Index e) { return signals.col(kElement + e); };
+        // Samples of the elements in `wanted` into element_samples.
+        const auto sample_elements = [&]() {
+          direct_elements.clear();
+          for (Eigen::Index e : wanted) {
+            const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+            const bool disc_b = el.b == models::kGround || el.b < nd;
+            if (el.a < nd && disc_b) {
+              if (el.b == models::kGround) {
+                element_samples.col(e) = el.k * samples.col(kAngle + el.a);
+              } else {
+                element_samples.col(e) =
+                    el.k * (samples.col(kAngle + el.a) - samples.col(kAngle + el.b));
+              }
+              continue;
+            }
+            direct.col(static_cast<Eigen::Index>(direct_elements.size())) = element_signal(e);
+            direct_elements.push_back(e);
+          }
+          if (direct_elements.empty()) return;
+          const auto count = static_cast<Eigen::Index>(direct_elements.size());
+          local_synthesis.sample(direct.leftCols(count), direct_samples);
+          for (Eigen::Index c = 0; c < count; ++c)
+            element_samples.col(direct_elements[static_cast<std::size_t>(c)]) =
+                direct_samples.col(c);
+        };
+        for (Eigen::Index c = 0; c < kElement; ++c)
+          half_range[c] = local_synthesis.half_range(samples.col(c), signals.col(c));
+        // Per shaft, only the elements that can hold its largest half-range or stress are sampled
+        // and refined. The half-range never exceeds Σ_q|T̂_q| (amplitude_sum): the elements of
+        // largest Σ|T̂| and Σ|T̂|/W_p are refined first; then the pivots are sampled (below), and
+        // the other elements only when their bound from Σ|T̂| and the pivots reaches a refined
+        // value. A sampled element's half-range lies in [lower_e, upper_e], and it is refined only
+        // when upper_e (or upper_e/W_p) reaches a refined value. Every other element keeps a value
+        // below a refined one (its lower bound, or 0 when not even sampled), which the maxima
+        // below never pick.
+        double* element_half_range = half_range.data() + kElement;
+        for (const std::vector<Eigen::Index>& elements : shaft_elements) {
+          if (elements.size() == 1) {
+            const Eigen::Index e = elements.front();
+            wanted.assign(1, e);
+            sample_elements();
+            element_half_range[e] =
+                local_synthesis.half_range(element_samples.col(e), element_signal(e));
+            continue;
+          }
+          Eigen::Index by_torque = elements.front(), by_stress = elements.front();
+          for (Eigen::Index e : elements) {
+            const auto ue = static_cast<std::size_t>(e);
+            if (amplitude_sum[e] > amplitude_sum[by_torque]) by_torque = e;
+            if (amplitude_sum[e] * inverse_modulus[ue] >
+                amplitude_sum[by_stress] * inverse_modulus[static_cast<std::size_t>(by_stress)])
+              by_stress = e;
+          }
+          wanted.assign(1, by_torque);
+          if (by_stress != by_torque) wanted.push_back(by_stress);
+          sample_elements();
+          double top = 0.0, top_stress = 0.0;
+          auto refine = [&](Eigen::Index e) {
+            element_half_range[e] =
+                local_synthesis.half_range(element_samples.col(e), element_signal(e));
+            top = std::max(top, element_half_range[e]);
+            top_stress = std::max(
+                top_stress, element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+          };
+          refine(by_torque);
+          if (by_stress != by_torque) refine(by_stress);
+          const auto reaches = [&](Eigen::Index e, double upper) {
+            const double w = inverse_modulus[static_cast<std::size_t>(e)];
+            return upper >= top || (w > 0 && upper * w >= top_stress);
+          };
+          // Samples, bounds and, where they reach a refined value, refinement of `wanted`;
+          // upper_bound[e] keeps the sampled upper bound.
+          const auto bound_wanted = [&]() {
+            sample_elements();
+            for (Eigen::Index e : wanted) {
+              const auto [lower, upper] =
+                  local_synthesis.half_range_bounds(element_samples.col(e), element_signal(e));
+              upper_bound[e] = upper;
+              if (reaches(e, upper)) {
+                refine(e);
+              } else {
+                element_half_range[e] = lower;
+              }
+            }
+          };
+          // Pivots: every kPivotStride-th element and the last are sampled. Any other element e
+          // then has the bound HR(T_e) ≤ HR(T_p) + HR(T_e − T_p) ≤ upper_p + Σ_q|T̂_e − T̂_p| from
+          // the pivots p on either side of it (the elements of a shaft carry nearly the same
+          // torque, differing by the inertia torques of the nodes between them), and is sampled
+          // only when that bound, or Σ|T̂_e|, reaches a refined value.
+          const auto m = elements.size();
+          wanted.clear();
+          for (std::size_t i = 0; i < m; ++i) {
+            const Eigen::Index e = elements[i];
+            upper_bound[e] = amplitude_sum[e];
+            if ((i % kPivotStride == 0 || i + 1 == m) && e != by_torque && e != by_stress)
+              wanted.push_back(e);
+          }
+          upper_bound[by_torque] = element_half_range[by_torque];
+          upper_bound[by_stress] = element_half_range[by_stress];
+          bound_wanted();
+          const auto distance = [&](Eigen::Index e, Eigen::Index p) {
+            const double* x = signals.col(kElement + e).data();
+            const double* y = signals.col(kElement + p).data();
+            double d = 0.0;
+            for (Eigen::Index k = 0; k < no; ++k) {
+              const double dr = x[k] - y[k];
+              const double di = x[no + k] - y[no + k];
+              d += std::sqrt(dr * dr + di * di);
+            }
+            return d;
+          };
+          wanted.clear();
+          for (std::size_t i = 0; i < m; ++i) {
+            const Eigen::Index e = elements[i];
+            if (i % kPivotStride == 0 || i + 1 == m || e == by_torque || e == by_stress) continue;
+            const Eigen::Index left = elements[i / kPivotStride * kPivotStride];
+            const Eigen::Index right =
+                elements[std::min(m - 1, (i / kPivotStride + 1) * kPivotStride)];
+            double upper = amplitude_sum[e];
+            if (reaches(e, upper)) upper = std::min(upper, upper_bound[left] + distance(e, left));
+            if (reaches(e, upper)) upper = std::min(upper, upper_bound[right] + distance(e, right));
+            if (reaches(e, upper)) {
+              wanted.push_back(e);
+            } else {
+              element_half_range[e] = 0.0;
+            }
+          }
+          bound_wanted();
+        }
+        for (Eigen::Index gi = 0; gi < ng; ++gi)
+          r.gears[static_cast<std::size_t>(gi)].vibratory_torque[v] = half_range[kMesh + gi];
+
+        for (Eigen::Index e = 0; e < ne; ++e) {
+          const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+          ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(el.shaft)];
+          const double sum = amplitude_sum[e];
+          if (element_half_range[e] >= shaft.vibratory_torque[v]) {
+            shaft.vibratory_torque[v] = element_half_range[e];
+            const double* x = signals.col(kElement + e).data();
+            if (options.keep_orders) {
+              for (Eigen::Index k = 0; k < no; ++k)
+                shaft.order_torque(v, k) = std::sqrt(x[k] * x[k] + x[no + k] * x[no + k]);
+            }
+            if (options.keep_phasors) {
+              for (Eigen::Index k = 0; k < no; ++k)
+                shaft.order_phasor(v, k) = Complex(x[k], x[no + k]);
+            }
+          }
+          shaft.amplitude_sum[v] = std::max(shaft.amplitude_sum[v], sum);
+          if (shaft.stress.size() > 0) {
+            shaft.stress[v] =
+                std::max(shaft.stress[v],
+                         element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+          }
+        }
+        for (Eigen::Index d = 0; d < nd; ++d) {
+          DiscResponse& disc = r.discs[static_cast<std::size_t>(d)];
+          disc.amplitude[v] = half_range[kAngle + d];
+          // δ = (ω_max − ω_min)/ω_mean with ω = |s|Ω + θ̇ in the disc's own sense.
+          const double mean =
+              std::abs(model.stations[static_cast<std::size_t>(d)].speed_factor) * speed;
+          disc.cyclic_irregularity[v] = 2.0 * half_range[kSpeed + d] / mean;
+        }
       }
     }
   };
@@ -839,26 +851,40 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
       options.threads > 0 ? options.threads : std::thread::hardware_concurrency(), 1,
       std::max<Eigen::Index>(1, nv / kMinSpeedsPerThread)));
   if (threads == 1) {
-    scan(0, nv);
+    bool given = false;
+    const auto all = [&] {
+      const Eigen::Index last = given ? 0 : nv;
+      given = true;
+      return std::pair<Eigen::Index, Eigen::Index>(0, last);
+    };
+    Eigen::Index current = 0;
+    scan(all, current);
     return r;
   }
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  std::atomic<Eigen::Index> next_block{0};
+  const auto block = [&] {
+    const Eigen::Index first = std::min(nv, kSpeedBlock * next_block.fetch_add(1));
+    return std::pair<Eigen::Index, Eigen::Index>(first, std::min(nv, first + kSpeedBlock));
+  };
+  // Per worker: the speed of its error (if any) and the error.
+  std::vector<std::pair<Eigen::Index, std::exception_ptr>> errors(static_cast<std::size_t>(threads),
+                                                                  {nv, nullptr});
+  const auto worker = [&](int t) {
+    Eigen::Index current = 0;
+    try {
+      scan(block, current);
+    } catch (...) {
+      errors[static_cast<std::size_t>(t)] = {current, std::current_exception()};
+    }
+  };
   {
     std::vector<std::jthread> pool;
-    for (int t = 0; t < threads; ++t) {
-      const Eigen::Index first = nv * t / threads;
-      const Eigen::Index last = nv * (t + 1) / threads;
-      pool.emplace_back([&, t, first, last] {
-        try {
-          scan(first, last);
-        } catch (...) {
-          errors[static_cast<std::size_t>(t)] = std::current_exception();
-        }
-      });
-    }
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+    worker(0);  // the calling thread is worker 0
   }
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  const auto lowest = std::min_element(
+      errors.begin(), errors.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (lowest->second) std::rethrow_exception(lowest->second);
   return r;
 }
 

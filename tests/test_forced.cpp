@@ -103,6 +103,35 @@ TEST(Forced, SingularUndampedResonanceIsReported) {
                NumericalError);
 }
 
+TEST(Forced, ErrorOfAParallelScanIsTheOneAtTheLowestSpeed) {
+  // The same undamped SDOF (ω_n = 2 rad/s) over 200 speeds, handed out in blocks to 1, 2 and 4
+  // threads: two scan points are singular, speed index 37 (at ω_n/2, for order 2) and 170 (at
+  // ω_n, for order 1); every other point stays clear of ω_n for both orders. Whichever thread
+  // meets which first, the reported error is the lowest speed's, and it is the same for every
+  // number of threads.
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "undamped",
+    "discs": [{"id": "d", "inertia": 1}], "shafts": [{"id": "s", "from": "d", "to": "ground", "stiffness": 4}]})");
+  for (const bool order_two_first : {true, false}) {
+    std::vector<double> speeds;
+    for (int i = 0; i < 200; ++i)
+      speeds.push_back(1.4 * (1.0 + 0.001 * i));  // ω = 1.4…1.68, 2.8…3.4
+    speeds[37] = order_two_first ? 1.0 : 2.0;
+    speeds[170] = order_two_first ? 2.0 : 1.0;
+    for (const int threads : {1, 2, 4}) {
+      ForcedOptions o = options(speeds, {1.0, 2.0});
+      o.threads = threads;
+      try {
+        compute_forced(m, o, fixed_loads({{0, 0, 1.0}, {0, 1, 1.0}}));
+        ADD_FAILURE() << "no error with " << threads << " threads";
+      } catch (const NumericalError& e) {
+        const std::string expected = order_two_first ? "order 2" : "order 1";
+        EXPECT_NE(std::string(e.what()).find(expected), std::string::npos)
+            << threads << " threads: " << e.what();
+      }
+    }
+  }
+}
+
 TEST(Forced, EnergyBalanceOnTheBenchGenset) {
   // Steady state: mean input power of every order equals the power dissipated by all
   // dampers (viscous absolute and relative), at resonance and away from it. Loads at the
