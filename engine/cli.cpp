@@ -211,16 +211,18 @@ struct TimeDomainCli {
   int max_order = 0;   // 0: the default of TimeDomainOptions::max_order
   long max_steps = 0;  // 0: analyses.time_domain_max_steps, else TimeDomainOptions' default
   std::string stald = "auto";
-  std::string fe_reduction = "on";
-  double fe_cutoff_ratio = engine::kFeCutoffRatio;
+  std::string fe_reduction;    // empty: analyses.fe_reduction
+  double fe_cutoff_ratio = 0;  // 0: analyses.fe_cutoff_ratio
 
   void add(CLI::App* sub) {
     sub->add_option("--fe-reduction", fe_reduction,
-                    "Craig-Bampton reduction of FE shafts: on (default: fixed-interface modes up "
-                    "to --fe-cutoff-ratio × the highest excitation frequency kept) or off")
+                    "Craig-Bampton reduction of FE shafts: on (fixed-interface modes up to "
+                    "--fe-cutoff-ratio × the highest excitation frequency kept) or off (default: "
+                    "analyses.fe_reduction, else on)")
         ->check(CLI::IsMember({"on", "off"}));
     sub->add_option("--fe-cutoff-ratio", fe_cutoff_ratio,
-                    "cutoff of the kept FE shaft modes / highest excitation frequency (default 4)")
+                    "cutoff of the kept FE shaft modes / highest excitation frequency (default: "
+                    "analyses.fe_cutoff_ratio, else 4)")
         ->check(CLI::Range(1.0, 1e6));
     sub->add_option("--stability-limit-detection", stald,
                     "CVODE's BDF stability limit detection: on, off or auto (default: on for "
@@ -269,8 +271,8 @@ struct TimeDomainCli {
     o.excitation_angle = angle == "prescribed" ? engine::ExcitationAngle::kPrescribed
                                                : engine::ExcitationAngle::kActual;
     o.hysteretic_frequency = 2.0 * units::kPi * hysteretic_hz;
-    o.fe_reduction = fe_reduction == "on";
-    o.fe_cutoff_ratio = fe_cutoff_ratio;
+    o.fe_reduction = fe_reduction.empty() ? model.analyses.fe_reduction : fe_reduction == "on";
+    o.fe_cutoff_ratio = fe_cutoff_ratio > 0 ? fe_cutoff_ratio : model.analyses.fe_cutoff_ratio;
     return o;
   }
 };

@@ -643,6 +643,17 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
         "evaluations.</p>\n",
         html_escape(st.linear_solver), st.relative_tolerance, st.counts.steps,
         st.counts.rhs_evaluations);
+    // The time domain integrates a reduced model when FE shafts are reduced: say so, with what
+    // was kept (docs/time-domain.md "Reduced FE shafts"; analyses.fe_reduction turns it off).
+    for (const ReducedShaft& rs : st.reduced_shafts) {
+      h += fmt::format(
+          "<p>FE shaft {} reduced in the time domain (Craig–Bampton, scenario key "
+          "analyses.fe_reduction): {} inner nodes → {} fixed-interface modes up to {:.5g} Hz "
+          "(cutoff {:.5g} Hz, first omitted {:.5g} Hz); the omitted modes enter by their static "
+          "part and the inner nodes are recovered with their residual flexibility.</p>\n",
+          html_escape(rs.id), rs.inner_nodes, rs.modes, units::rad_per_s_to_hz(rs.highest_kept),
+          units::rad_per_s_to_hz(st.fe_cutoff), units::rad_per_s_to_hz(rs.first_omitted));
+    }
   }
   if (r.runup) {
     h += fmt::format(

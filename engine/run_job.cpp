@@ -217,6 +217,8 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
   before_time_domain = true;
   if (time_domain) {
     TimeDomainOptions td;
+    td.fe_reduction = model.analyses.fe_reduction;
+    td.fe_cutoff_ratio = model.analyses.fe_cutoff_ratio;
     if (model.analyses.time_domain_max_steps > 0) {
       td.max_steps = model.analyses.time_domain_max_steps;
       td.max_steps_source = "analyses.time_domain_max_steps";

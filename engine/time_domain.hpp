@@ -78,6 +78,8 @@ inline constexpr int kFeMaxOrder = 3;
 /// fixed-interface mode is 4 × its highest excitation: 4.0e-4 at ratio 3 (mode omitted), 4.2e-5
 /// at 4 (unreduced 3.7e-5, rtol 1e-6). Hence 4 (docs/time-domain.md).
 inline constexpr double kFeCutoffRatio = 4.0;
+static_assert(kFeCutoffRatio == models::AnalysesSpec{}.fe_cutoff_ratio,
+              "the scenario key analyses.fe_cutoff_ratio defaults to kFeCutoffRatio");
 
 /// Default step limit of one time-domain analysis: 100× the 110 k steps of genset6's 20 s at
 /// 1500 rpm, so that only a run that is going wrong (steps collapsing) reaches it.

@@ -202,6 +202,10 @@ struct AnalysesSpec {
   double runup_rate = 0;          ///< run: run-up rate [rad/s²]; 0: the range in 20 s.
   int time_domain_max_steps = 0;  ///< CVODE steps per time-domain analysis; 0: the default.
   double barred_speed_margin = 0.03;  ///< widening of barred ranges, fraction of their edges.
+  /// Time domain: Craig–Bampton reduction of FE shafts (engine::TimeDomainOptions::fe_reduction;
+  /// `--fe-reduction` overrides) and its cutoff ratio (engine::kFeCutoffRatio is the default).
+  bool fe_reduction = true;
+  double fe_cutoff_ratio = 4.0;
 };
 
 struct Scenario {

@@ -39,6 +39,32 @@ TEST(Cli, CheckJsonHasContractKeys) {
   EXPECT_NEAR(j["total_inertia"].get<double>(), 73.6, 1e-12);
 }
 
+TEST(Cli, FeReductionFollowsTheScenarioKeyUnlessTheOptionIsGiven) {
+  // shaftline80 with analyses.fe_reduction false and fe_cutoff_ratio 3: `simulate` integrates
+  // the full model (no solver.fe_reduction in its JSON); --fe-reduction on reduces again, at
+  // the scenario's ratio: cutoff = 3 × the highest excitation frequency, order 12 at 1500 rpm
+  // (12 · 25 Hz = 300 Hz → 900 Hz); --fe-cutoff-ratio overrides the ratio (4 → 1200 Hz).
+  std::ifstream in(bench("shaftline80.json"));
+  nlohmann::json j = nlohmann::json::parse(in);
+  j["analyses"]["fe_reduction"] = false;
+  j["analyses"]["fe_cutoff_ratio"] = 3;
+  const std::string file =
+      ::testing::TempDir() + "torsim_fe_" + std::to_string(::getpid()) + ".json";
+  std::ofstream(file) << j.dump();
+  const std::string base = "simulate " + file + " --speed-rpm 1500 --duration 0.08 --json";
+  const CommandResult full = run(base);
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  EXPECT_FALSE(nlohmann::json::parse(full.out)["solver"].contains("fe_reduction"));
+  const CommandResult on = run(base + " --fe-reduction on");
+  ASSERT_EQ(on.exit_code, 0) << on.err;
+  EXPECT_NEAR(nlohmann::json::parse(on.out)["solver"]["fe_reduction"]["cutoff_hz"].get<double>(),
+              900.0, 1e-9);
+  const CommandResult ratio = run(base + " --fe-reduction on --fe-cutoff-ratio 4");
+  ASSERT_EQ(ratio.exit_code, 0) << ratio.err;
+  EXPECT_NEAR(nlohmann::json::parse(ratio.out)["solver"]["fe_reduction"]["cutoff_hz"].get<double>(),
+              1200.0, 1e-9);
+}
+
 TEST(Cli, ModesJsonEigenAndHolzerAgree) {
   const CommandResult e = run("modes " + bench("shaftline80.json") + " --json --count 8");
   const CommandResult h =

@@ -197,6 +197,37 @@ TEST(RunJobDeterminism, ResultsJsonIsByteIdenticalRunAfterRun) {
   }
 }
 
+TEST(RunJobFeReduction, ScenarioKeyDecidesAndTheReportSaysSo) {
+  // shaftline80's FE line shaft: by default the run's time domain reduces it (Craig–Bampton,
+  // docs/time-domain.md) and results.json (simulate.solver.fe_reduction) and the report say
+  // so; with analyses.fe_reduction false the run integrates every node and says nothing of it.
+  const std::string text =
+      testing::read_file(testing::source_dir() + "/../shared/bench/shaftline80.json");
+  for (const bool reduce : {true, false}) {
+    nlohmann::json j = nlohmann::json::parse(text);
+    if (!reduce) j["analyses"]["fe_reduction"] = false;
+    const models::Model model = testing::model_from_json(j.dump());
+    const fs::path dir =
+        fs::temp_directory_path() /
+        ("torsim_fe_run_" + std::to_string(::getpid()) + (reduce ? "_on" : "_off"));
+    fs::remove_all(dir);
+    RunJobOptions o;
+    o.out_dir = dir.string();
+    o.plots = false;
+    (void)run_job(model, o);
+    const auto results = nlohmann::json::parse(slurp(dir / "results.json"));
+    const nlohmann::json& solver = results.at("simulate").at("solver");
+    EXPECT_EQ(solver.contains("fe_reduction"), reduce) << solver.dump();
+    if (reduce) {
+      EXPECT_EQ(solver["fe_reduction"]["shafts"][0]["shaft"], "line_shaft");
+    }
+    const std::string html = slurp(dir / "report.html");
+    EXPECT_EQ(html.find("FE shaft line_shaft reduced in the time domain") != std::string::npos,
+              reduce);
+    fs::remove_all(dir);
+  }
+}
+
 TEST(RunJobInterrupt, SignalKeepsFinishedResultsMarkedIncomplete) {
   // A SIGINT recorded before the job starts stops it after its first stage (the modes):
   // results.json holds the modes with "complete": false, no report, Interrupted is thrown

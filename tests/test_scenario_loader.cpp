@@ -136,6 +136,32 @@ TEST(ScenarioLoader, RunOptionsAndDamperLimits) {
   EXPECT_TRUE(d.analyses.time_domain);
   EXPECT_EQ(d.analyses.runup_rate, 0.0);
   EXPECT_DOUBLE_EQ(d.analyses.barred_speed_margin, 0.03);
+  // Time-domain FE reduction (docs/scenario-format.md "analyses"): on, ratio 4 by default.
+  EXPECT_TRUE(d.analyses.fe_reduction);
+  EXPECT_EQ(d.analyses.fe_cutoff_ratio, 4.0);
+  const Scenario fe = testing::scenario_from_json(R"({"torsim": 1, "name": "fe",
+    "discs": [{"id": "a", "inertia": 1}], "shafts": [{"id": "s", "from": "a", "to": "ground", "stiffness": 1}],
+    "analyses": {"fe_reduction": false, "fe_cutoff_ratio": 2.5}})");
+  EXPECT_FALSE(fe.analyses.fe_reduction);
+  EXPECT_EQ(fe.analyses.fe_cutoff_ratio, 2.5);
+}
+
+TEST(ScenarioLoader, FeReductionKeysAreChecked) {
+  // A ratio below 1 would drop modes inside the excitation band; a non-boolean switch is a typo.
+  for (const auto& [analyses, path] :
+       {std::pair<const char*, const char*>{R"("fe_cutoff_ratio": 0.5)",
+                                            "/analyses/fe_cutoff_ratio"},
+        {R"("fe_cutoff_ratio": "4")", "/analyses/fe_cutoff_ratio"},
+        {R"("fe_reduction": "off")", "/analyses/fe_reduction"}}) {
+    try {
+      (void)testing::scenario_from_json(std::string(R"({"torsim": 1, "name": "bad",
+        "discs": [{"id": "a", "inertia": 1}], "shafts": [{"id": "s", "from": "a", "to": "ground", "stiffness": 1}],
+        "analyses": {)") + analyses + "}}");
+      ADD_FAILURE() << "accepted " << analyses;
+    } catch (const torsim::InputError& e) {
+      EXPECT_EQ(e.json_path(), path) << analyses;
+    }
+  }
 }
 
 TEST(ScenarioLoader, DamperLimitOfAnUnknownElementIsRejected) {
