@@ -137,13 +137,21 @@ std::optional<TreeStructure> TreeStructure::from_graph(
   return t;
 }
 
-Eigen::VectorXd TreeStructure::to_second(const Eigen::SparseMatrix<double>& a) const {
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(size());
-  for (int v = 0; v < size(); ++v) {
-    const int w = second(v);
+namespace {
+/// e_v = a(v, other(v)) for every coordinate v with other(v) ≥ 0, else 0.
+template <class Other>
+Eigen::VectorXd couplings(const Eigen::SparseMatrix<double>& a, int size, Other other) {
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(size);
+  for (int v = 0; v < size; ++v) {
+    const int w = other(v);
     if (w >= 0) e[v] = a.coeff(v, w);
   }
   return e;
+}
+}  // namespace
+
+Eigen::VectorXd TreeStructure::to_second(const Eigen::SparseMatrix<double>& a) const {
+  return couplings(a, size(), [this](int v) { return second(v); });
 }
 
 Eigen::VectorXd TreeStructure::diagonal(const Eigen::SparseMatrix<double>& a) const {
@@ -153,12 +161,7 @@ Eigen::VectorXd TreeStructure::diagonal(const Eigen::SparseMatrix<double>& a) co
 }
 
 Eigen::VectorXd TreeStructure::to_parent(const Eigen::SparseMatrix<double>& a) const {
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(size());
-  for (int v = 0; v < size(); ++v) {
-    const int p = parent(v);
-    if (p >= 0) e[v] = a.coeff(v, p);
-  }
-  return e;
+  return couplings(a, size(), [this](int v) { return parent(v); });
 }
 
 }  // namespace torsim::models
