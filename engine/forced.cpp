@@ -604,14 +604,7 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
             const double p = (el.c * half_omega2[k] + eta_k * half_omega[k]) * twist2;
             power += p;
             order_dissipation[k] += p;
-          }
-          if (options.keep_orders) {
-            for (Eigen::Index k = 0; k < no; ++k) {
-              const double tr = a[k] - b[k];
-              const double ti = a[no + k] - b[no + k];
-              shaft.order_power(v, k) +=
-                  (el.c * half_omega2[k] + eta_k * half_omega[k]) * (tr * tr + ti * ti);
-            }
+            if (options.keep_orders) shaft.order_power(v, k) += p;
           }
           amplitude_sum[e] = std::abs(el.k) * sum;
           shaft.dissipated_power[v] += power;
