@@ -13,7 +13,7 @@ foreach(part IN LISTS torsim_bench_parts)
   include(${part})
 endforeach()
 
-# bench_sweep: torsim sweep on threads and MPI ranks (issue 7).
+# bench_sweep: torsim sweep on threads and MPI ranks.
 add_executable(bench_sweep bench_sweep.cpp)
 target_include_directories(bench_sweep PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_sweep PRIVATE fmt::fmt nlohmann_json::nlohmann_json torsim_warnings)

@@ -1,8 +1,8 @@
 /// \file
-/// Benchmark of the frequency-domain forced scan (issue 3): not a test, run by hand with
+/// Benchmark of the frequency-domain forced scan: not a test, run by hand with
 /// `build/release/bench/bench_forced [repetitions]`.
 ///
-///  1. Whole process: `torsim forced FILE --json` on ../shared/bench/genset6.json and
+///  1. Whole process: `torsim forced FILE --json` on bench/models/genset6.json and
 ///     shaftline80.json (400 speeds × 24 orders, synthesis of every shaft torque, disc angle
 ///     and disc speed included), spawned `repetitions` times; the spawn of /bin/true is the
 ///     process floor of this machine. Medians, because the machine is shared and noisy.
@@ -36,7 +36,7 @@ using torsim::bench::spawn_stats;
 int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::max(3, std::atoi(argv[1])) : 21;
   const std::string exe = TORSIM_EXE;
-  const std::string bench = std::string(TORSIM_SOURCE_DIR) + "/../shared/bench/";
+  const std::string bench = std::string(TORSIM_SOURCE_DIR) + "/bench/models/";
 
   fmt::print("torsim forced scan benchmark: medians of {} runs (2 shared cores, noisy)\n\n",
              repetitions);

@@ -1,8 +1,8 @@
 /// \file
-/// Benchmark of `torsim sweep` (issue 7): not a test, run by hand with
+/// Benchmark of `torsim sweep`: not a test, run by hand with
 /// `build/release/bench/bench_sweep [repetitions] [genset6 cases] [shaftline80 cases]`.
 ///
-/// For ../shared/bench/genset6.json and shaftline80.json a grid sweep of the flexible coupling's
+/// For bench/models/genset6.json and shaftline80.json a grid sweep of the flexible coupling's
 /// stiffness (factors 0.8 … 1.2) is written to a temporary directory and run as whole processes:
 /// `torsim sweep --threads 1` and `--threads 2`, and (when built with MPI) `mpirun -np 1` and
 /// `-np 2`, each `repetitions` times into a fresh output directory (no resume). Reported: median
@@ -110,7 +110,7 @@ int main(int argc, char** argv) {
       {"genset6", argc > 2 ? std::atoi(argv[2]) : 48},
       {"shaftline80", argc > 3 ? std::atoi(argv[3]) : 16}};
   const std::string exe = TORSIM_EXE;
-  const std::string bench = std::string(TORSIM_SOURCE_DIR) + "/../shared/bench/";
+  const std::string bench = std::string(TORSIM_SOURCE_DIR) + "/bench/models/";
   const fs::path tmp =
       fs::temp_directory_path() / ("torsim_bench_sweep_" + std::to_string(getpid()));
   fs::create_directories(tmp);

@@ -1,5 +1,5 @@
 /// \file
-/// Benchmark of the time domain (issue 4): not a test, run by hand with
+/// Benchmark of the time domain: not a test, run by hand with
 /// `build/release/bench/bench_time_domain [repetitions]`.
 ///
 ///  1. Whole process: `torsim simulate genset6.json --speed-rpm 1500 --duration 20
@@ -86,7 +86,7 @@ double deviation(const models::Model& model, const engine::SimulateResult& r) {
 int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 7;
   const std::string exe = TORSIM_EXE;
-  const std::string shared = std::string(TORSIM_SOURCE_DIR) + "/../shared/bench/";
+  const std::string shared = std::string(TORSIM_SOURCE_DIR) + "/bench/models/";
   const std::string genset = shared + "genset6.json", line = shared + "shaftline80.json";
 
   fmt::print("whole process, median of {} ({}):\n", repetitions, exe);

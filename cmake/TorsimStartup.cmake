@@ -1,4 +1,4 @@
-# Start-up cost of the torsim executable (issue 3: whole-process goals of a few ms).
+# Start-up cost of the torsim executable (whole-process goals of a few ms).
 #
 # torsim is linked as a static position-independent executable (-static-pie: glibc's libc.a,
 # libstdc++.a, libgcc.a, SUNDIALS' static archives and fmt header-only): no shared library to

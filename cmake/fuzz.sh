@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fuzz torsim's input boundaries (issue 6.1): builds tests/fuzz with clang, libFuzzer, ASan and
+# Fuzz torsim's input boundaries: builds tests/fuzz with clang, libFuzzer, ASan and
 # UBSan in build/fuzz, then runs
 #   fuzz_scenario  the scenario loader and model builder, for 2/3 of SECONDS (default 60), on a
 #                  seed corpus of every scenario file of the repository, the malformed corpus and
@@ -30,7 +30,7 @@ cli_seconds=$((seconds - scenario_seconds))
 corpus=build/fuzz/corpus
 mkdir -p "$corpus" build/fuzz/findings
 cp scenarios/*.json tests/malformed/*.json "$corpus"/
-if [ -d ../shared/bench ]; then cp ../shared/bench/*.json "$corpus"/; fi
+cp bench/models/*.json "$corpus"/
 ASAN_OPTIONS=detect_leaks=1 build/fuzz/tests/fuzz/fuzz_scenario "$corpus" \
   -max_total_time="$scenario_seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
   -artifact_prefix=build/fuzz/findings/ -print_final_stats=1

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The whole test suite under AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer
-# (issue 6.2): installs the Debian packages the tests need (as cmake/setup.sh test; g++ brings
+#: installs the Debian packages the tests need (as cmake/setup.sh test; g++ brings
 # libasan and libubsan), builds the asan-ubsan preset (-O1, assertions on, bench/ left out) in
 # build/asan-ubsan and runs every test there, two at a time. Any sanitizer report fails the test
 # that triggered it (-fno-sanitize-recover, halt_on_error), hence the job.

@@ -19,8 +19,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// M68 speed-ratio breakpoints (standards.md §1.3): the (3 − 2λ²) branch ends at 0.9, the rule's
-/// range at 1.05, τ_T is defined up to 0.8.
+/// M68 speed-ratio breakpoints (docs/references.md §1.3): the (3 − 2λ²) branch ends at 0.9, the
+/// rule's range at 1.05, τ_T is defined up to 0.8.
 constexpr double kM68PlateauStart = 0.9;
 constexpr double kM68RuleEnd = 1.05;
 constexpr double kM68TransientEnd = 0.8;
@@ -94,13 +94,13 @@ void check_optional(const std::vector<double>& v, std::size_t n, const std::stri
 // ---------------------------------------------------------------------------------------------
 
 double m68_size_factor(double diameter) {
-  // standards.md §1.3 [SRC S2]: C_D = 0.35 + 0.93·d^(−0.2), d in mm.
+  // docs/references.md §1.3 [SRC S2]: C_D = 0.35 + 0.93·d^(−0.2), d in mm.
   const double d_mm = diameter / units::kMmToM;
   return 0.35 + 0.93 * std::pow(d_mm, -0.2);
 }
 
 double m68_continuous_limit(const M68Shaft& shaft, double lambda) {
-  // standards.md §1.3 [SRC S5]: τ_C = (σ_B + 160)/18 · C_K · C_D · (3 − 2λ²) for λ < 0.9,
+  // docs/references.md §1.3 [SRC S5]: τ_C = (σ_B + 160)/18 · C_K · C_D · (3 − 2λ²) for λ < 0.9,
   // · 1.38 for 0.9 <= λ <= 1.05 (σ_B and τ in N/mm²); plateau kept above 1.05 (header).
   const double sigma_b_mpa = shaft.tensile_strength / units::kMpaToPa;
   const double base = (sigma_b_mpa + 160.0) / 18.0 * shaft.ck * m68_size_factor(shaft.diameter);
@@ -109,7 +109,7 @@ double m68_continuous_limit(const M68Shaft& shaft, double lambda) {
 }
 
 double m68_transient_limit(const M68Shaft& shaft, double lambda) {
-  // standards.md §1.3 [SRC S5]: τ_T = 1.7·τ_C/√C_K for λ <= 0.8.
+  // docs/references.md §1.3 [SRC S5]: τ_T = 1.7·τ_C/√C_K for λ <= 0.8.
   if (lambda > kM68TransientEnd) return kNaN;
   return 1.7 * m68_continuous_limit(shaft, lambda) / std::sqrt(shaft.ck);
 }
@@ -127,14 +127,14 @@ LimitCurves m68_limit_curves(const M68Shaft& shaft, std::span<const double> spee
 }
 
 double nominal_shear_stress(double torque, double diameter, double inner_diameter) {
-  // standards.md §1.3 and §8: τ = 16·T·d/(π(d⁴ − dᵢ⁴)).
+  // docs/references.md §1.3 and §8: τ = 16·T·d/(π(d⁴ − dᵢ⁴)).
   const double d4 = std::pow(diameter, 4);
   const double di4 = std::pow(inner_diameter, 4);
   return 16.0 * torque * diameter / (units::kPi * (d4 - di4));
 }
 
 double coupling_permissible_vibratory_torque(double tkw, double frequency) {
-  // standards.md §2.4 [MEM]: T_KW(f) = T_KW·√(10 Hz/f) above 10 Hz.
+  // docs/references.md §2.4 [MEM]: T_KW(f) = T_KW·√(10 Hz/f) above 10 Hz.
   if (frequency <= kCouplingReferenceFrequency) return tkw;
   return tkw * std::sqrt(kCouplingReferenceFrequency / frequency);
 }
@@ -587,7 +587,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     }
     RatioSeries r{"gear_hammering", id, {}, true, g.note};
     for (std::size_t v = 0; v < nv; ++v) {
-      // standards.md §2.3 [MEM]: no tooth separation while T_vib,mesh < T_mean,mesh.
+      // docs/references.md §2.3 [MEM]: no tooth separation while T_vib,mesh < T_mean,mesh.
       const double vib = g.vibratory_torque[v];
       const double mean = std::abs(g.mean_torque[v]);
       r.ratio.push_back(vib == 0 ? 0.0 : mean == 0 ? kInf : vib / mean);
@@ -611,7 +611,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
       require_size(d.amplitude, nv, path + "/max_electrical_deg", "angle amplitude");
       RatioSeries r{"electrical_angle", id, {}, true, {}};
       for (std::size_t v = 0; v < nv; ++v) {
-        // standards.md §2.5 [MEM]: electrical angle = mechanical angle × pole pairs p.
+        // docs/references.md §2.5 [MEM]: electrical angle = mechanical angle × pole pairs p.
         r.ratio.push_back(d.amplitude[v] * *l.pole_pairs / *l.max_electrical_angle);
       }
       series.push_back(std::move(r));
@@ -692,7 +692,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     out.checks.push_back(std::move(c));
   }
 
-  // No barred range above λ_max (standards.md §1.7 [MEM]: none above 0.8 on M68 shafts).
+  // No barred range above λ_max (docs/references.md §1.7 [MEM]: none above 0.8 on M68 shafts).
   for (const auto& [id, ranges] : element_ranges) {
     if (ranges.empty()) continue;
     const bool m68 = m68_elements.count(id) > 0;
@@ -720,16 +720,17 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   }
 
   out.assumptions.push_back(fmt::format(
-      "barred speed ranges widened by +/-{:.1f} % of their edge speeds (standards.md §1.7, "
+      "barred speed ranges widened by +/-{:.1f} % of their edge speeds (docs/references.md §1.7, "
       "[MEM] unverified: tolerance of 2-3 % of the critical speed)",
       100.0 * options.barred_margin));
   if (!m68_elements.empty()) {
     out.assumptions.push_back(fmt::format(
-        "no barred range above lambda = {} on IACS UR M68 shafts (standards.md §1.7, [MEM] "
+        "no barred range above lambda = {} on IACS UR M68 shafts (docs/references.md §1.7, [MEM] "
         "unverified wording)",
         options.max_barred_lambda_m68));
     out.assumptions.push_back(
-        "IACS UR M68 tau_C, tau_T and C_D as standards.md §1.3 (SRC S2, S5); C_K as given; for "
+        "IACS UR M68 tau_C, tau_T and C_D as docs/references.md §1.3 (SRC S2, S5); C_K as given; "
+        "for "
         "propeller shafts sigma_B is not capped at 600 N/mm2 ([MEM], give it in "
         "tensile_strength_mpa)");
     if (extrapolated) {
@@ -748,17 +749,18 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   if (!limits.couplings.empty()) {
     out.assumptions.push_back(
         "coupling T_KW(f) = T_KW*sqrt(10 Hz/f) above 10 Hz, T_Kmax against |mean| + vibratory, "
-        "P_KW against the dissipated power (standards.md §2.4, [MEM] unverified)");
+        "P_KW against the dissipated power (docs/references.md §2.4, [MEM] unverified)");
   }
   if (!limits.gears.empty()) {
     out.assumptions.push_back(
         "gear hammering: vibratory mesh torque < mean mesh torque over the continuous range "
-        "(standards.md §2.3, [MEM] unverified)");
+        "(docs/references.md §2.3, [MEM] unverified)");
   }
   if (!limits.discs.empty()) {
     out.assumptions.push_back(
         "generator: electrical angle = mechanical half-range x pole pairs; cyclic irregularity "
-        "(w_max - w_min)/w_mean; limits as given (standards.md §2.5, §3.1, [MEM] unverified)");
+        "(w_max - w_min)/w_mean; limits as given (docs/references.md §2.5, §3.1, [MEM] "
+        "unverified)");
   }
   return out;
 }

@@ -1,12 +1,12 @@
 #pragma once
 /// \file
-/// Assessment of computed results against the scenario's `limits` (../shared/CONTRACT.md,
+/// Assessment of computed results against the scenario's `limits` (docs/scenario-format.md,
 /// "assessment"; docs/assessment.md). Pure functions over results already computed: the
 /// per-speed series of a forced scan (AssessmentInput, built from a ForcedResult by
 /// make_assessment_input()) go in, checks {kind, element, pass, worst_ratio, at_speed},
 /// barred speed ranges and the M68 limit curves come out.
 ///
-/// Limits split into two kinds (standards.md §1.7, §2.3–2.5):
+/// Limits split into two kinds (docs/references.md §1.7, §2.3–2.5):
 ///  - continuous limits (M68 τ_C, coupling T_KW(f) and P_KW, gear hammering, generator cyclic
 ///    irregularity and electrical angle, damper heat): the speeds where one is exceeded form
 ///    barred speed ranges, widened by AssessmentOptions::barred_margin and merged; the
@@ -14,7 +14,7 @@
 ///    (one that stays below λ_max), so exceedances that cannot be barred fail it;
 ///  - limits that hold at every speed, barred ranges included (M68 τ_T for λ <= 0.8, coupling
 ///    T_Kmax, allowable stress or torque of a shaft: the engine maker's crankshaft limit holds
-///    "including barred-range passage", standards.md §2.2).
+///    "including barred-range passage", docs/references.md §2.2).
 /// A barred range reaching above λ = 0.8 is a failure (check "barred_range"; M68, §1.7).
 
 #include <limits>
@@ -36,9 +36,9 @@
 namespace torsim::engine {
 
 // ----------------------------------------------------------------------------------------------
-// IACS UR M68 (standards.md §1.3)
+// IACS UR M68 (docs/references.md §1.3)
 
-/// Size factor C_D = 0.35 + 0.93·d^(−0.2), d in mm (standards.md §1.3, [SRC S2]).
+/// Size factor C_D = 0.35 + 0.93·d^(−0.2), d in mm (docs/references.md §1.3, [SRC S2]).
 /// \param diameter minimum outer diameter d [m]; > 0.
 double m68_size_factor(double diameter);
 
@@ -49,7 +49,7 @@ struct M68Shaft {
   double diameter = 0;          ///< minimum outer diameter d [m]; > 0.
 };
 
-/// Permissible continuous stress amplitude τ_C(λ) [Pa] (standards.md §1.3, [SRC S5]):
+/// Permissible continuous stress amplitude τ_C(λ) [Pa] (docs/references.md §1.3, [SRC S5]):
 ///   (σ_B + 160)/18 · C_K · C_D · (3 − 2λ²)   for λ < 0.9,
 ///   (σ_B + 160)/18 · C_K · C_D · 1.38        for 0.9 <= λ <= 1.05   (σ_B in N/mm²).
 /// Continuous at λ = 0.9 (3 − 2·0.81 = 1.38). The rule stops at λ = 1.05; above it torsim keeps
@@ -57,11 +57,11 @@ struct M68Shaft {
 /// \param lambda speed ratio n/n_rated; >= 0.
 double m68_continuous_limit(const M68Shaft& shaft, double lambda);
 
-/// Permissible transient stress amplitude τ_T = 1.7·τ_C/√C_K [Pa] for λ <= 0.8 (standards.md
+/// Permissible transient stress amplitude τ_T = 1.7·τ_C/√C_K [Pa] for λ <= 0.8 (docs/references.md
 /// §1.3, [SRC S5]); quiet NaN for λ > 0.8, where no barred range is permitted (§1.7).
 double m68_transient_limit(const M68Shaft& shaft, double lambda);
 
-/// M68 limit curves over speed (CONTRACT.md "limit_curves").
+/// M68 limit curves over speed (docs/scenario-format.md "limit_curves").
 struct LimitCurves {
   std::vector<double> speeds;  ///< [rad/s] of the reference disc.
   std::vector<double> tau_c;   ///< τ_C [Pa] per speed.
@@ -74,23 +74,23 @@ LimitCurves m68_limit_curves(const M68Shaft& shaft, std::span<const double> spee
                              double rated_speed);
 
 /// Nominal torsional stress of a plain section τ = 16·T·d/(π(d⁴ − dᵢ⁴)) [Pa]
-/// (standards.md §1.3 and §8). \param torque [N·m]; \param diameter d [m] > 0;
+/// (docs/references.md §1.3 and §8). \param torque [N·m]; \param diameter d [m] > 0;
 /// \param inner_diameter dᵢ [m], 0 <= dᵢ < d.
 double nominal_shear_stress(double torque, double diameter, double inner_diameter);
 
 // ----------------------------------------------------------------------------------------------
-// Elastic couplings (standards.md §2.4, [MEM] DIN 740-2 / catalogue notation)
+// Elastic couplings (docs/references.md §2.4, [MEM] DIN 740-2 / catalogue notation)
 
 /// Frequency of the catalogue value T_KW [Hz].
 inline constexpr double kCouplingReferenceFrequency = 10.0;
 
 /// Permissible continuous vibratory torque at frequency f [N·m]:
-///   T_KW(f) = T_KW·√(10 Hz/f) for f > 10 Hz, T_KW for f <= 10 Hz (standards.md §2.4 [MEM]).
+///   T_KW(f) = T_KW·√(10 Hz/f) for f > 10 Hz, T_KW for f <= 10 Hz (docs/references.md §2.4 [MEM]).
 /// \param tkw T_KW at 10 Hz [N·m]; \param frequency f [Hz]; >= 0.
 double coupling_permissible_vibratory_torque(double tkw, double frequency);
 
 // ----------------------------------------------------------------------------------------------
-// Barred speed ranges (standards.md §1.7)
+// Barred speed ranges (docs/references.md §1.7)
 
 struct SpeedRange {
   double from = 0;  ///< [rad/s]
@@ -207,16 +207,16 @@ using DamperLimits = std::map<std::string, DamperLimit>;
 struct AssessmentOptions {
   /// Barred ranges are widened by this fraction of their edge speeds on both sides [-]; >= 0.
   /// Default 0.03: the upper end of the "±(2–3) % of the critical speed" tolerance for
-  /// tachometer inaccuracy, standards.md §1.7 [MEM] unverified.
+  /// tachometer inaccuracy, docs/references.md §1.7 [MEM] unverified.
   double barred_margin = 0.03;
-  /// No barred range may reach above this λ on an M68 shaft: 0.8 (standards.md §1.7 [MEM]).
+  /// No barred range may reach above this λ on an M68 shaft: 0.8 (docs/references.md §1.7 [MEM]).
   double max_barred_lambda_m68 = 0.8;
   /// The same for every other element's barred ranges: 0.8, torsim's choice (mirrors M68; no
   /// rule read for couplings, gears, generators, dampers). Set > the scan's λ to disable.
   double max_barred_lambda_other = 0.8;
 };
 
-/// One check (CONTRACT.md assessment "checks").
+/// One check (docs/scenario-format.md assessment "checks").
 struct Check {
   std::string kind;  ///< e.g. "m68_continuous" (docs/assessment.md lists every kind).
   std::string element;
@@ -260,7 +260,7 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
 Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
                   const AssessmentInput& input, const AssessmentOptions& options = {});
 
-/// The contract's `assessment` object (CONTRACT.md "run"): {"checks": [{"kind", "element",
+/// The contract's `assessment` object (docs/run.md "run"): {"checks": [{"kind", "element",
 /// "pass", "worst_ratio", "at_rpm", "peak_ratio", "peak_at_rpm", "note"}],
 /// "barred_speed_ranges_rpm": [[from, to]], "limit_curves": {"<shaft id>": {"speeds_rpm",
 /// "tau_c_mpa", "tau_t_mpa"}}, "assumptions": [...]}; speeds in rpm, stresses in MPa, every

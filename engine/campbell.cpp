@@ -60,7 +60,8 @@ CampbellResult compute_campbell(const models::Model& model, const ModesResult& m
       if (l.disc >= 0) {
         c.relative_excitation = std::abs(mode.shape[l.disc]);
       } else {
-        // Vector sum over the throws, engine order q per crank revolution (standards §4.6).
+        // Vector sum over the throws, engine order q per crank revolution (docs/references.md
+        // §4.6).
         std::complex<double> sum = 0.0, phases = 0.0;
         for (std::size_t j = 0; j < model.throw_discs.size(); ++j) {
           const std::complex<double> e =

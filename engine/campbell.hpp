@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Campbell diagram and critical speeds (standards.md §4.6): natural frequency f_m meets
+/// Campbell diagram and critical speeds (docs/references.md §4.6): natural frequency f_m meets
 /// excitation order q at the reference-disc speed n = 60·f_m/q. The strength of the meeting
 /// is the relative excitation, the phase vector sum of the mode-shape amplitudes at the
 /// throws, |Σ_j a_{j,m}·e^{−i q δ_j}| (δ_j the firing angle of cylinder j after cylinder 1);

@@ -278,7 +278,7 @@ struct TimeDomainCli {
 };
 
 /// A --csv file of simulate or runup: streamed to PATH.tmp, renamed to PATH when the command
-/// finishes (issue 6.5: never a half-written file under its name). When the command stops
+/// finishes (never a half-written file under its name). When the command stops
 /// early (a signal, a numerical failure), what was written is kept as PATH.incomplete.
 class StreamedFile {
  public:
@@ -323,7 +323,7 @@ int run_cli(int argc, char** argv) {
     sub->add_flag("--json", json, "machine-readable result on stdout, nothing else");
   };
   // Every subcommand is declared (name and description: `torsim --help` lists them), but only
-  // the subcommands named by a word of argv get their options (issue 3: the options of all
+  // the subcommands named by a word of argv get their options (the options of all
   // nine cost 0.9 M of the 3.4 M instructions of a whole `torsim check`). CLI11 matches a
   // subcommand by its exact name and consults its options only when it is invoked, so parsing,
   // `CMD --help` and every error message are those of the full set-up (docs/cli.md).
@@ -598,7 +598,7 @@ int run_cli(int argc, char** argv) {
     options.samples_per_cycle = samples_per_cycle;
     StreamedFile csv(csv_path);
     options.csv_path = csv.temporary();
-    // SIGINT/SIGTERM stop the run-up after the working cycle in progress (issue 6.5).
+    // SIGINT/SIGTERM stop the run-up after the working cycle in progress.
     install_interrupt_handlers();
     // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).
     constexpr auto kProgressAfter = std::chrono::seconds(2);

@@ -49,7 +49,7 @@ constexpr std::size_t kPivotStride = 8;
 /// coef: 8 × n, per coordinate (k, m, h, c) of the diagonal then of the coupling to the
 /// parent. b_re, b_im: lanes × n (column v = coordinate v), overwritten by x. work: 6·n·lanes.
 /// singular[l] = 1 when a pivot of lane l is zero to working precision, |d_v| ≤
-/// n·ε·max(max|a_ij|, max_v(|k_v| + ω²|m_v|)) (as TreeLdl::singular(), issue 6.4); the lane's
+/// n·ε·max(max|a_ij|, max_v(|k_v| + ω²|m_v|)) (as TreeLdl::singular()); the lane's
 /// result is then meaningless. lanes ≤ kMaxLanes.
 constexpr int kMaxLanes = 64;
 TORSIM_CLONES void tree_solve_lanes(int n, const int* __restrict order,
@@ -186,7 +186,8 @@ class DynamicSolver {
       return;
     }
     if (model.modal_damping_ratio > 0) {
-      // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes, Φ mass-normalised (CONTRACT.md).
+      // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes, Φ mass-normalised
+      // (docs/scenario-format.md).
       const ModalBasis basis = compute_modal_basis(model);
       const Eigen::MatrixXd m = Eigen::MatrixXd(model.mass);
       Eigen::MatrixXd mphi = m * basis.vectors;
@@ -256,7 +257,7 @@ class DynamicSolver {
         scale = std::max(scale, std::abs(kd_[v]) + w2 * std::abs(md_[v]));
       }
       ldl_->factor(diag_, off_, scale);
-      if (ldl_->singular()) return false;  // zero to working precision (issue 6.4)
+      if (ldl_->singular()) return false;  // zero to working precision
       ldl_->solve(rhs);
       if (low_rank_.cols() > 0) {
         // (Z₀ + iω V Vᵀ)⁻¹F = y − Y·S⁻¹·(iω Vᵀy), y = Z₀⁻¹F, Y = Z₀⁻¹V, S = I + iω VᵀY

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// SIGINT/SIGTERM during long commands (issue 6, "nothing lost"): the handler only records the
+/// SIGINT/SIGTERM during long commands ("nothing lost"): the handler only records the
 /// signal; the job checks between its stages (and the run-up after each working cycle), writes
 /// what it finished with results.json marked `"complete": false`, and stops with Interrupted,
 /// which main() reports on stderr with exit code 130 (128 + SIGINT, the shell convention).

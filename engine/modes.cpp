@@ -201,7 +201,7 @@ ModesResult compute_modes(const Model& model, const ModesOptions& options) {
     const bool rigid = i < model.rigid_body_modes;
     const double lambda = basis.omega_squared[i];
     if (!rigid && !(lambda > 0 && std::isfinite(lambda))) {
-      // Never print inf or NaN (issue 6.4): say what is wrong with the number instead.
+      // Never print inf or NaN: say what is wrong with the number instead.
       throw NumericalError(fmt::format(
           "modes (eigen): elastic mode {} has ω² {}: the model is too ill-conditioned for the "
           "dense solver (stiffness or inertia ratios near 1e16?); try --method holzer",

@@ -20,7 +20,7 @@ namespace torsim::engine {
 enum class ModesMethod { kEigen, kHolzer };
 
 /// Above this many dynamic coordinates `--method eigen` solves the lowest modes of a tree model
-/// by the structured Sturm-bisection solver instead of the dense one (issue 6, large models).
+/// by the structured Sturm-bisection solver instead of the dense one (large models).
 inline constexpr int kDenseEigenLimit = 2000;
 /// Modes computed for such a model when no count is given.
 inline constexpr int kLargeModelModes = 30;

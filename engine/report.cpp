@@ -685,9 +685,10 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
   for (const std::string& a : r.assessment.assumptions) h += "<li>" + html_escape(a) + "</li>\n";
   for (const std::string& n : r.notes) h += "<li>" + html_escape(n) + "</li>\n";
   for (const std::string& n : out.notes) h += "<li>" + html_escape(n) + "</li>\n";
-  h += "<li>Rules: IACS UR M68 τ_C(λ), τ_T(λ) with C_D and C_K (standards.md §1.3); coupling, "
-       "generator and damper limits as given in the scenario's <code>limits</code> "
-       "(docs/assessment.md lists formulas, sources and the values marked unverified).</li>\n";
+  h +=
+      "<li>Rules: IACS UR M68 τ_C(λ), τ_T(λ) with C_D and C_K (docs/references.md §1.3); coupling, "
+      "generator and damper limits as given in the scenario's <code>limits</code> "
+      "(docs/assessment.md lists formulas, sources and the values marked unverified).</li>\n";
   h += "</ul>\n<p>Data of every curve: the CSV files next to this report.</p>\n</body></html>\n";
   w.file("report.html", h);
   out.files = w.files();

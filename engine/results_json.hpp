@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The JSON results of ../shared/CONTRACT.md ("JSON results"), with units in the keys.
+/// The JSON results of docs/cli.md ("JSON results"), with units in the keys.
 
 #include <ostream>
 
@@ -36,10 +36,10 @@ Json campbell_to_json(const models::Model& model, const CampbellResult& result);
 /// `torsim excitation`: one cylinder's harmonics (amplitudes per cylinder) at one speed.
 Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engine_torque);
 
-/// `torsim simulate`: the last working cycle of the time-domain steady state (CONTRACT.md).
+/// `torsim simulate`: the last working cycle of the time-domain steady state (docs/cli.md).
 Json simulate_to_json(const models::Model& model, const SimulateResult& result);
 
-/// `torsim runup`: per working cycle vs its mean speed, peaks per shaft (CONTRACT.md).
+/// `torsim runup`: per working cycle vs its mean speed, peaks per shaft (docs/cli.md).
 Json runup_to_json(const models::Model& model, const RunupResult& result);
 
 }  // namespace torsim::engine

@@ -146,7 +146,7 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   try {
     run_stages(model, options, r, before_time_domain);
   } catch (const NumericalError& e) {
-    // Keep what was finished (issue 6): the partial results, marked incomplete, then report the
+    // Keep what was finished: the partial results, marked incomplete, then report the
     // failure as usual (exit 3 in main).
     r.notes.push_back(std::string("stopped by a numerical failure: ") + e.what());
     if (before_time_domain) {

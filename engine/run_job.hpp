@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// `torsim run SCENARIO --out DIR`, the main job (CONTRACT.md "run"; docs/run.md): modes,
+/// `torsim run SCENARIO --out DIR`, the main job (docs/run.md "run"; docs/run.md): modes,
 /// Campbell, forced scan over the operating range (with the misfire cases when asked), steady
 /// state at rated speed in the time domain, run-up over the range, assessment against `limits`;
 /// writes results.json, a CSV file per curve and report.html (self-contained, gnuplot SVGs).

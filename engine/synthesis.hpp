@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Phase-correct synthesis of harmonic orders and its half-range (standards.md §4.6, §1.3):
+/// Phase-correct synthesis of harmonic orders and its half-range (docs/references.md §4.6, §1.3):
 ///
 ///   x(θ) = Σ_q Re(X̂_q e^{i q θ}),  θ ∈ [0, 2π·P),   half-range = (max x − min x)/2,
 ///

@@ -499,7 +499,8 @@ struct ShaftLineSystem::Impl {
       c_dense = Eigen::MatrixXd(damping);
       k_dense = Eigen::MatrixXd(stiffness);
       if (m.modal_damping_ratio > 0) {
-        // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes (CONTRACT.md), as forced.cpp.
+        // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes (docs/scenario-format.md), as
+        // forced.cpp.
         const ModalBasis basis = compute_modal_basis(m);
         const Eigen::MatrixXd mphi = Eigen::MatrixXd(m.mass) * basis.vectors;
         Eigen::VectorXd weights = Eigen::VectorXd::Zero(basis.omega_squared.size());
@@ -779,8 +780,8 @@ struct ShaftLineSystem::Impl {
         if (has_trace) {
           torque = cylinder->gas_torque(theta, scale, th.misfire);
         } else if (!th.misfire) {
-          // Σ_m Re(T̂_m e^{imθ/P}) (CONTRACT: p_q·A_p·r·cos(qθ + φ_q), q = m/P), by the
-          // recurrence of e^{iθ/P} in real arithmetic: one sin/cos per throw.
+          // Σ_m Re(T̂_m e^{imθ/P}) (docs/scenario-format.md: p_q·A_p·r·cos(qθ + φ_q), q = m/P), by
+          // the recurrence of e^{iθ/P} in real arithmetic: one sin/cos per throw.
           const double x = theta / cycle_revolutions;
           const double c1 = std::cos(x), s1 = std::sin(x);
           double c = 1.0, sn = 0.0;
@@ -1105,7 +1106,7 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
         size = std::max(size, std::abs(s.kd[i]) + w * w * std::abs(s.md[i]));
       }
       ldl->factor(diag, off, second, size);
-      // A pivot zero to working precision (as in the forced response, issue 6.4): solving on
+      // A pivot zero to working precision (as in the forced response): solving on
       // would print an amplitude of 1e18 instead of saying that the resonance is undamped.
       singular = ldl->singular();
       if (!singular) ldl->solve(rhs);

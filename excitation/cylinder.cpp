@@ -97,7 +97,8 @@ Cylinder::Cylinder(const models::EngineSpec& engine, const std::string& file)
     std::vector<double> firing(n);
     std::vector<double> motoring(n);
     for (int j = 0; j < n; ++j) {
-      const double theta = cycle_angle_ * j / n;  // standards §4.5 step 1: endpoint excluded
+      const double theta =
+          cycle_angle_ * j / n;  // docs/references.md §4.5 step 1: endpoint excluded
       firing[j] = unscaled_gas_torque(theta, false);
       motoring[j] = unscaled_gas_torque(theta, true);
     }
@@ -113,7 +114,7 @@ Cylinder::Cylinder(const models::EngineSpec& engine, const std::string& file)
   std::vector<double> inertia(n);
   for (int j = 0; j < n; ++j) {
     const double theta = 2.0 * kPi * j / n;
-    // standards §4.1: T_i = F_i·dx/dθ = −m_rec ω² (d²x/dθ²)(dx/dθ), here per unit ω².
+    // docs/references.md §4.1: T_i = F_i·dx/dθ = −m_rec ω² (d²x/dθ²)(dx/dθ), here per unit ω².
     const SliderCrank::Ratios k = crank_.ratios(theta);
     inertia[j] = -reciprocating_mass_ * k.acceleration * k.velocity;
   }
@@ -264,7 +265,7 @@ double Cylinder::cylinder_pressure(double theta, double gas_scale, bool misfire)
 
 double Cylinder::unscaled_gas_torque(double theta, bool misfire) const {
   const double p = misfire ? motoring_pressure(theta) : trace_pressure(theta);
-  // standards §4.1: F_g = (p − p_cc)·A_p, T_g = F_g·dx/dθ
+  // docs/references.md §4.1: F_g = (p − p_cc)·A_p, T_g = F_g·dx/dθ
   return (p - crankcase_pressure_) * piston_area_ * crank_.velocity_ratio(theta);
 }
 
@@ -274,14 +275,14 @@ double Cylinder::gas_torque(double theta, double gas_scale, bool misfire) const 
   double t = 0;
   const double force_arm = piston_area_ * crank_.crank_radius();
   for (const auto& h : harmonics_) {
-    // CONTRACT: torque = p·A_p·r; T_q(θ) = p_q A_p r cos(qθ + φ_q)
+    // docs/scenario-format.md: torque = p·A_p·r; T_q(θ) = p_q A_p r cos(qθ + φ_q)
     t += h.amplitude * force_arm * std::cos(h.order * theta + h.phase);
   }
   return t;
 }
 
 double Cylinder::inertia_torque(double theta, double crank_speed) const {
-  // standards §4.1: T_i = −m_rec ω² (d²x/dθ²)(dx/dθ), exact at constant ω
+  // docs/references.md §4.1: T_i = −m_rec ω² (d²x/dθ²)(dx/dθ), exact at constant ω
   return -reciprocating_mass_ * crank_speed * crank_speed * crank_.acceleration_ratio(theta) *
          crank_.velocity_ratio(theta);
 }
@@ -312,7 +313,7 @@ std::complex<double> Cylinder::inertia_amplitude(double order, double crank_spee
 
 double Cylinder::mean_gas_torque(double gas_scale, bool misfire) const {
   if (!has_trace()) {
-    // Tangential harmonics: T_mean = W_i/(cycle angle) = p_mi·V_s/(2π·P) (standards §4.4);
+    // Tangential harmonics: T_mean = W_i/(cycle angle) = p_mi·V_s/(2π·P) (docs/references.md §4.4);
     // a misfiring cylinder has no gas torque in this representation (file doc).
     return misfire ? 0.0 : mean_indicated_pressure_ * swept_volume() / cycle_angle_;
   }

@@ -2,15 +2,17 @@
 /// \file
 /// Torque of one cylinder over one working cycle: gas torque, reciprocating inertia torque,
 /// and the motoring (misfire) curve, as functions of the crank angle θ measured from that
-/// cylinder's firing TDC, plus their harmonic content (standards.md §4.1–§4.5).
+/// cylinder's firing TDC, plus their harmonic content (docs/references.md §4.1–§4.5).
 ///
 /// Governing equations (SI):
 ///
-///   gas torque      T_g(θ) = (p(θ) − p_cc)·A_p·dx/dθ                       (standards §4.1)
-///   or, from tangential-pressure harmonics,
-///                   T_g(θ) = Σ_q p_q·A_p·r·cos(q θ + φ_q)            (CONTRACT: torque = p·A_p·r)
-///   inertia torque  T_i(θ) = −m_rec ω² d²x/dθ² · dx/dθ       (standards §4.1, exact at constant ω)
-///   harmonics       T(θ) = T_mean + Σ_q Re(T̂_q e^{i q θ}),  q per crank revolution (§4.4, §4.5)
+///   gas torque      T_g(θ) = (p(θ) − p_cc)·A_p·dx/dθ                       (docs/references.md
+///   §4.1) or, from tangential-pressure harmonics,
+///                   T_g(θ) = Σ_q p_q·A_p·r·cos(q θ + φ_q)            (scenario format: torque =
+///                   p·A_p·r)
+///   inertia torque  T_i(θ) = −m_rec ω² d²x/dθ² · dx/dθ       (docs/references.md §4.1, exact at
+///   constant ω) harmonics       T(θ) = T_mean + Σ_q Re(T̂_q e^{i q θ}),  q per crank revolution
+///   (§4.4, §4.5)
 ///
 /// Peak-pressure scaling (gas_pressure.peak_pressure_bar_vs_speed). The trace is scaled about
 /// the crankcase pressure:
@@ -23,9 +25,9 @@
 /// the net force stays zero where the cylinder is at crankcase pressure. Scaling the absolute
 /// trace instead would add a spurious −(s − 1)·p_cc·A_p·dx/dθ term, mostly orders 1 and 2. The
 /// whole cycle is scaled, compression included, which models a load change that raises boost
-/// and peak pressure together (the linear load law of standards §4.4).
+/// and peak pressure together (the linear load law of docs/references.md §4.4).
 ///
-/// Misfire (standards §4.6: "replace cylinder k's harmonics with the motoring curve").
+/// Misfire (docs/references.md §4.6: "replace cylinder k's harmonics with the motoring curve").
 ///  - With a trace: a polytrope p·V^n = C, V(θ) = V_c + A_p·x(θ), is fitted by least squares in
 ///    ln p to the trace over the compression window θ ∈ [−100°, −30°] before firing TDC. That
 ///    window starts after inlet-valve closing (typically 20–60° after BDC, i.e. 120–160° before

@@ -193,8 +193,8 @@ LoadTable EngineExcitation::load_table(std::span<const int> misfiring, double ma
     const bool misfire = contains(misfiring, static_cast<int>(j) + 1);
     const double factor = speed_factors_[j];
     for (double order : q) {
-      // standards §4.6: cylinder j's order-q torque is T̂_q e^{−i q δ_j}; its crank turns at
-      // ω = |s_j|·Ω, so the inertia torque ω²·T̂_i,q = Ω²·(s_j²·T̂_i,q).
+      // docs/references.md §4.6: cylinder j's order-q torque is T̂_q e^{−i q δ_j}; its crank turns
+      // at ω = |s_j|·Ω, so the inertia torque ω²·T̂_i,q = Ω²·(s_j²·T̂_i,q).
       const std::complex<double> phase = sign(factor) * std::polar(1.0, -order * firing_angles_[j]);
       const std::complex<double> gas = cylinder_.gas_amplitude(order, 1.0, misfire) * phase;
       const std::complex<double> inertia =
@@ -237,7 +237,7 @@ void EngineExcitation::evaluate(double reference_angle, double reference_speed,
 double GenericExcitation::amplitude_at(double speed) const {
   if (!speed_squared) return amplitude;
   const double ratio = speed / reference_speed;
-  return amplitude * ratio * ratio;  // CONTRACT: "speed_squared": A·(n/reference_speed)²
+  return amplitude * ratio * ratio;  // scenario format: "speed_squared": A·(n/reference_speed)²
 }
 
 std::complex<double> GenericExcitation::complex_amplitude(double speed) const {

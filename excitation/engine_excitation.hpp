@@ -14,7 +14,8 @@
 /// where the reference disc is a throw). Cylinder j fires δ_j after cylinder 1
 /// (EngineSpec::firing_angles), so its angle from its own firing TDC is φ − δ_j and
 ///
-///   T̂_{q,j} = sign(s_j) · T̂_q · e^{−i q δ_j}          (standards §4.6; engine order q per crank
+///   T̂_{q,j} = sign(s_j) · T̂_q · e^{−i q δ_j}          (docs/references.md §4.6; engine order q per
+///   crank
 ///                                                    revolution, reference order q·|s_j|)
 ///
 /// The factor sign(s_j) turns the torque "in the sense of rotation" into the common sense for a
@@ -73,8 +74,8 @@ struct OrderLoad {
 ///   T̂_{q,d}(Ω) = s(Ω)·gas_{q,d} + Ω²·square_{q,d} + constant_{q,d}
 ///
 /// s(Ω) the peak-pressure scale of a gas-pressure trace (Cylinder::gas_scale; tangential
-/// harmonics are constant), square the inertia torques (∝ ω² = s_j²Ω², standards §4.1) and the
-/// "speed_squared" generic excitations (A/Ω_ref²), constant the rest. The firing phases
+/// harmonics are constant), square the inertia torques (∝ ω² = s_j²Ω², docs/references.md §4.1) and
+/// the "speed_squared" generic excitations (A/Ω_ref²), constant the rest. The firing phases
 /// e^{−iqδ_j} and the merging of equal orders are done once, when the table is built.
 /// harmonic_loads() is this table evaluated, so both give identical numbers.
 class LoadTable {

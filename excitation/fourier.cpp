@@ -47,7 +47,7 @@ std::vector<std::complex<double>> compute_fourier_coefficients(std::span<const d
   fft(data);
   const std::size_t n = data.size();
   data.resize(n / 2);
-  const double scale = 2.0 / static_cast<double>(n);  // standards §4.5: A_k = (2/N) Σ ...
+  const double scale = 2.0 / static_cast<double>(n);  // docs/references.md §4.5: A_k = (2/N) Σ ...
   for (auto& c : data) c *= scale;
   return data;
 }

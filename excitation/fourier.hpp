@@ -1,11 +1,11 @@
 #pragma once
 /// \file
-/// Harmonic analysis of one period of a sampled signal (standards.md §4.5).
+/// Harmonic analysis of one period of a sampled signal (docs/references.md §4.5).
 ///
 /// Convention used everywhere in torsim::excitation: a signal f over one period P, sampled at
 /// N equally spaced points t_j = j·P/N (endpoint excluded), has the coefficients
 ///
-///   c_k = (2/N) Σ_j f_j e^{−i 2π k j/N}                         (standards §4.5, step 3)
+///   c_k = (2/N) Σ_j f_j e^{−i 2π k j/N}                         (docs/references.md §4.5, step 3)
 ///
 /// so that f(t) = c_0/2 + Σ_{k≥1} Re(c_k e^{i 2π k t/P}): the mean is c_0/2 and |c_k| is the
 /// amplitude of harmonic k, arg c_k its phase (cosine phase).

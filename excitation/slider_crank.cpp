@@ -13,7 +13,7 @@ SliderCrank::SliderCrank(double crank_radius, double conrod_length)
 
 double SliderCrank::displacement(double theta) const {
   const double s = std::sin(theta);
-  // standards §4.1: x = r(1 − cos θ) + l(1 − sqrt(1 − λ² sin²θ))
+  // docs/references.md §4.1: x = r(1 − cos θ) + l(1 − sqrt(1 − λ² sin²θ))
   return r_ * (1.0 - std::cos(theta)) + l_ * (1.0 - std::sqrt(1.0 - lambda_ * lambda_ * s * s));
 }
 
@@ -21,7 +21,8 @@ double SliderCrank::velocity_ratio(double theta) const {
   const double s = std::sin(theta);
   const double c = std::cos(theta);
   const double root = std::sqrt(1.0 - lambda_ * lambda_ * s * s);
-  // standards §4.1: dx/dθ = r [sin θ + λ sin θ cos θ / sqrt(1 − λ² sin²θ)] = r sin(θ+β)/cos β
+  // docs/references.md §4.1: dx/dθ = r [sin θ + λ sin θ cos θ / sqrt(1 − λ² sin²θ)] = r
+  // sin(θ+β)/cos β
   return r_ * (s + lambda_ * s * c / root);
 }
 

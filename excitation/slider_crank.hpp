@@ -1,16 +1,16 @@
 #pragma once
 /// \file
-/// Exact slider-crank kinematics of one cylinder (standards.md §4.1), no truncated series.
+/// Exact slider-crank kinematics of one cylinder (docs/references.md §4.1), no truncated series.
 ///
 /// With θ the crank angle from the cylinder's TDC, r the crank radius, l the con-rod length,
 /// λ = r/l and the con-rod obliquity β (sin β = λ sin θ), the piston travel from TDC is
 ///
-///   x(θ)      = r(1 − cos θ) + l(1 − sqrt(1 − λ² sin²θ))                 (standards §4.1)
+///   x(θ)      = r(1 − cos θ) + l(1 − sqrt(1 − λ² sin²θ))                 (docs/references.md §4.1)
 ///   dx/dθ     = r [sin θ + λ sin θ cos θ / S] = r sin(θ + β)/cos β,   S = sqrt(1 − λ² sin²θ)
 ///   d²x/dθ²   = r [cos θ + λ (cos 2θ + λ² sin⁴θ)/S³]                  (derivative of dx/dθ)
 ///
 /// dx/dθ is the velocity ratio: a piston force F gives the crank torque F·dx/dθ
-/// (virtual work; standards §4.1, T_g = F_g·r·sin(θ+β)/cos β).
+/// (virtual work; docs/references.md §4.1, T_g = F_g·r·sin(θ+β)/cos β).
 
 namespace torsim::excitation {
 

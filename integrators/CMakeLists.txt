@@ -1,4 +1,4 @@
-# The CVODE layer (issue 4): a small RAII wrapper over SUNDIALS CVODE (BDF + Newton), with
+# The CVODE layer: a small RAII wrapper over SUNDIALS CVODE (BDF + Newton), with
 # dense, band and structured (system-provided) linear solvers. Depends on models (errors).
 # SUNDIALS' static archives (libsundials-dev ships both): six shared libraries fewer to load
 # and relocate at every start of torsim (cmake/TorsimStartup.cmake).

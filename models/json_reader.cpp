@@ -111,7 +111,7 @@ namespace {
 
 /// `text` with every byte that is not part of a well-formed UTF-8 sequence (RFC 3629: no
 /// overlong forms, no surrogates, at most U+10FFFF) written as \xNN: nlohmann's message quotes
-/// the bytes it last read, and an error message must itself be valid text (issue 6.3).
+/// the bytes it last read, and an error message must itself be valid text.
 std::string printable_utf8(const std::string& text) {
   std::string out;
   std::size_t i = 0;
@@ -155,9 +155,9 @@ std::string printable_utf8(const std::string& text) {
 /// being parsed, so that syntax errors, duplicate keys and too deep nesting can name where they
 /// are, and hands every event, once it passed these checks, to nlohmann's own DOM builder (the
 /// handler of Json::parse without a callback), so one pass reads the text and builds the
-/// document (issue 3: the former second pass, a plain Json::parse, was 0.49 M of the 2.7 M
+/// document (the former second pass, a plain Json::parse, was 0.49 M of the 2.7 M
 /// instructions of `torsim check genset6`). Not nlohmann's callback parser: it scans the parent
-/// container at every object end, O(n²) for an array of n objects (issue 6.3: 200 000 discs
+/// container at every object end, O(n²) for an array of n objects (200 000 discs
 /// took 74 s); this pass is linear.
 class PathTracker {
  public:
@@ -274,7 +274,7 @@ double Value::number(const Bound& bound) const {
   if (!std::isfinite(v)) fail(bound.describe("a finite number"));
   if (!bound.contains(v)) fail(bound.describe());
   // A subnormal number (0 < |v| < 2.2e-308) is no physical quantity and overflows what it
-  // divides (a subnormal inertia gives ω² = inf): issue 6.3/6.4.
+  // divides (a subnormal inertia gives ω² = inf).
   if (v != 0 && std::abs(v) < std::numeric_limits<double>::min()) {
     fail(bound.describe("a number") + " of magnitude 0 or >= 2.2e-308 (not subnormal)");
   }

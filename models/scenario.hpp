@@ -2,7 +2,7 @@
 /// \file
 /// The scenario as the user described it, after validation and conversion to SI
 /// (STYLE.md 4). Nothing here is derived: build_model() derives stiffnesses, inertias
-/// and the assembled matrices. Every key of ../shared/CONTRACT.md has a field here;
+/// and the assembled matrices. Every key of docs/scenario-format.md has a field here;
 /// docs/scenario-format.md documents them one by one.
 
 #include <map>
@@ -21,7 +21,7 @@ struct ShaftSection {
 
 enum class CrankThrowFormula { kCarter, kKerWilson };
 
-/// Crank-throw geometry for the equivalent-length formulas (standards.md §6). Lengths [m].
+/// Crank-throw geometry for the equivalent-length formulas (docs/references.md §6). Lengths [m].
 struct CrankThrowGeometry {
   CrankThrowFormula formula = CrankThrowFormula::kCarter;
   double journal_diameter = 0;  ///< D_j [m]; > 0.
@@ -118,7 +118,7 @@ struct EngineSpec {
   std::optional<GasPressureTrace> gas_pressure;
   std::vector<TangentialHarmonic> tangential_harmonics;  ///< alternative to gas_pressure.
   /// p_mi [Pa] with tangential_harmonics: the mean (order-0) gas torque p_mi·V_s/(2π·P), P the
-  /// revolutions per cycle (standards §4.4, W_i = p_mi·V_s); absent: mean torque 0.
+  /// revolutions per cycle (docs/references.md §4.4, W_i = p_mi·V_s); absent: mean torque 0.
   std::optional<double> mean_indicated_pressure;
   std::vector<int> misfire;  ///< cylinder numbers without combustion.
 };

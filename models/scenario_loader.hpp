@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Reading a scenario file (../shared/CONTRACT.md, docs/scenario-format.md).
+/// Reading a scenario file (docs/scenario-format.md, docs/scenario-format.md).
 
 #include <string>
 

@@ -1,5 +1,5 @@
 /// Verification of the assessment (engine/assessment.hpp) against hand calculations: IACS UR M68
-/// τ_C, τ_T and C_D (standards.md §1.3), barred speed ranges (§1.7), couplings (§2.4), gear
+/// τ_C, τ_T and C_D (docs/references.md §1.3), barred speed ranges (§1.7), couplings (§2.4), gear
 /// hammering (§2.3), generators (§2.5, §3.1), damper heat, and the static mean torques.
 /// Every expected value is worked out in the comment next to it.
 // ctest-label: verification
@@ -48,7 +48,7 @@ const Check& find_check(const Assessment& a, const std::string& kind, const std:
 // ---- IACS UR M68 ------------------------------------------------------------------------------
 
 TEST(AssessmentM68, SizeFactor) {
-  // C_D = 0.35 + 0.93·d^(−0.2), d in mm (standards.md §1.3):
+  // C_D = 0.35 + 0.93·d^(−0.2), d in mm (docs/references.md §1.3):
   // d = 340 mm: 340^(−0.2) = exp(−0.2·ln 340) = exp(−0.2·5.8289456) = exp(−1.1657891)
   //   = 0.31167661; C_D = 0.35 + 0.93·0.31167661 = 0.63985925.
   expect_rel(m68_size_factor(0.340), 0.63985925, kHand);
@@ -60,7 +60,7 @@ TEST(AssessmentM68, SizeFactor) {
 }
 
 TEST(AssessmentM68, ContinuousAndTransientLimits) {
-  // Intermediate shaft σ_B = 800 N/mm², C_K = 1, d = 340 mm (CONTRACT.md example):
+  // Intermediate shaft σ_B = 800 N/mm², C_K = 1, d = 340 mm (docs/scenario-format.md example):
   // (σ_B + 160)/18 = 960/18 = 53.333333; × C_D 0.63985925 = 34.125827 N/mm² (= "base").
   const M68Shaft shaft{800e6, 1.0, 0.340};
   // λ = 0.3: 3 − 2·0.09 = 2.82 → τ_C = 34.125827·2.82 = 96.234831 N/mm².
@@ -71,8 +71,8 @@ TEST(AssessmentM68, ContinuousAndTransientLimits) {
   expect_rel(m68_continuous_limit(shaft, 0.9), 47.093641e6, kHand);
   expect_rel(m68_continuous_limit(shaft, 1.0), 47.093641e6, kHand);
   expect_rel(m68_continuous_limit(shaft, 1.05), 47.093641e6, kHand);
-  // Continuity at λ = 0.9 (standards.md §1.3): 3 − 2·0.9² = 1.38, so the (3 − 2λ²) branch just
-  // below 0.9 meets the plateau: at λ = 0.9 − 1e-9 the shape differs by 4·0.9·1e-9 = 3.6e-9.
+  // Continuity at λ = 0.9 (docs/references.md §1.3): 3 − 2·0.9² = 1.38, so the (3 − 2λ²) branch
+  // just below 0.9 meets the plateau: at λ = 0.9 − 1e-9 the shape differs by 4·0.9·1e-9 = 3.6e-9.
   expect_rel(m68_continuous_limit(shaft, 0.9 - 1e-9), 47.093641e6, kHand);
   // τ_T = 1.7·τ_C/√C_K: λ = 0.3: 1.7·96.234831 = 163.59921 N/mm²; λ = 0.8: 1.7·58.696422 =
   // 99.783917 N/mm².
@@ -113,7 +113,7 @@ TEST(AssessmentM68, NominalStress) {
 // ---- Couplings ------------------------------------------------------------------------------
 
 TEST(AssessmentCoupling, FrequencyCorrection) {
-  // T_KW = 2500 N·m at 10 Hz (standards.md §2.4): no correction at or below 10 Hz,
+  // T_KW = 2500 N·m at 10 Hz (docs/references.md §2.4): no correction at or below 10 Hz,
   // 40 Hz: 2500·√(10/40) = 2500·0.5 = 1250 N·m; 90 Hz: 2500·√(1/9) = 833.33333 N·m.
   expect_rel(coupling_permissible_vibratory_torque(2500, 5.0), 2500, kExact);
   expect_rel(coupling_permissible_vibratory_torque(2500, 10.0), 2500, kExact);
@@ -338,7 +338,7 @@ TEST(AssessmentShaft, AllowableTorqueBoundary) {
   in.speeds = {10, 20};
   in.rated_speed = 20;
   in.shafts["s3"].vibratory_torque = {4000, 5000};
-  // 5000/5000 = 1 exactly: passes (> 1 fails, CONTRACT.md).
+  // 5000/5000 = 1 exactly: passes (> 1 fails, docs/scenario-format.md).
   const Assessment exact = assess(limits, {}, in);
   const Check& at = find_check(exact, "allowable_torque", "s3");
   EXPECT_EQ(at.worst_ratio, 1.0);
@@ -570,7 +570,7 @@ TEST(AssessmentMeanTorque, EngineThrowsSumToTheEngineMeanTorque) {
 
 /// The measured MWM 6-cylinder pressure trace, "crank angle [deg]; pressure [MPa]" per line.
 models::GasPressureTrace mwm6_trace() {
-  std::ifstream in(testing::source_dir() + "/../shared/reference/data/mwm6_pressure.csv");
+  std::ifstream in(testing::source_dir() + "/scenarios/data/mwm6_pressure.csv");
   if (!in) throw std::runtime_error("cannot read mwm6_pressure.csv");
   models::GasPressureTrace g;
   std::string line;
@@ -593,7 +593,7 @@ TEST(AssessmentMeanTorque, GensetChainCarriesTheEngineTorqueToTheGenerator) {
   // whole engine mean torque; throw12 (cyl1 → cyl2) one cylinder's share (1/6 when all fire);
   // crank_nose and the damper, upstream of cyl1, carry none.
   // Its engine is given by tangential harmonics, which carry no mean torque: the measured MWM
-  // pressure trace (../shared/reference/data/mwm6_pressure.csv, as in test_excitation) replaces
+  // pressure trace (scenarios/data/mwm6_pressure.csv, as in test_excitation) replaces
   // them.
   models::Scenario sc = testing::scenario_from_json(
       testing::read_file(testing::source_dir() + "/scenarios/genset_6l.json"));

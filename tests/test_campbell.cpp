@@ -1,5 +1,6 @@
 /// Verification of the Campbell analysis (engine/campbell.hpp): critical speeds n = ω/q,
-/// relative excitation as the phase vector sum at the throws, major orders (standards.md §4.6).
+/// relative excitation as the phase vector sum at the throws, major orders (docs/references.md
+/// §4.6).
 // ctest-label: verification
 
 #include <cmath>

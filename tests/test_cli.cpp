@@ -1,5 +1,5 @@
 /// Regression tests of the torsim command: exit codes, --json output, error messages
-/// (CONTRACT.md "Command line"; docs/cli.md).
+/// (docs/cli.md "Command line"; docs/cli.md).
 // ctest-label: regression
 
 #include <sys/wait.h>
@@ -25,7 +25,7 @@ CommandResult run(const std::string& args) {
 }
 
 std::string bench(const char* name) {
-  return testing::source_dir() + "/../shared/bench/" + name;
+  return testing::source_dir() + "/bench/models/" + name;
 }
 
 TEST(Cli, CheckJsonHasContractKeys) {
@@ -78,7 +78,7 @@ TEST(Cli, ModesJsonEigenAndHolzerAgree) {
   for (std::size_t i = 1; i < 8; ++i) {
     const double fe = je["modes"][i]["frequency_hz"].get<double>();
     const double fh = jh["modes"][i]["frequency_hz"].get<double>();
-    EXPECT_NEAR(fe / fh, 1.0, 1e-6) << "mode " << i + 1;  // issue 2: agree to 1e-6
+    EXPECT_NEAR(fe / fh, 1.0, 1e-6) << "mode " << i + 1;  // the two methods agree to 1e-6
     double largest = 0;
     for (const auto& [id, a] : je["modes"][i]["shape"].items())
       largest = std::max(largest, std::abs(a.get<double>()));

@@ -1,6 +1,6 @@
 /// \file
 /// Unit tests of the engine excitation library (excitation/): slider-crank kinematics, inertia
-/// and gas torque harmonics, firing phasing, misfire, generic excitations (standards.md §4).
+/// and gas torque harmonics, firing phasing, misfire, generic excitations (docs/references.md §4).
 /// Models are built by hand (no JSON), so every input is visible in the test.
 
 #include <algorithm>
@@ -32,7 +32,7 @@ using cplx = std::complex<double>;
 constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = units::kDegToRad;
 
-// MWM 6-cylinder diesel of openTorsion's ICE example (standards.md §4.3, source S6).
+// MWM 6-cylinder diesel of openTorsion's ICE example (docs/references.md §4.3, source S6).
 constexpr double kMwmBore = 0.105;           // [m]
 constexpr double kMwmStroke = 2 * 0.0685;    // [m]
 constexpr double kMwmConrod = 0.207;         // [m]
@@ -83,11 +83,11 @@ models::Model engine_model(const models::EngineSpec& engine) {
   return m;
 }
 
-/// The MWM trace (shared/reference/data/mwm6_pressure.csv: "crank angle deg; pressure MPa",
+/// The MWM trace (scenarios/data/mwm6_pressure.csv: "crank angle deg; pressure MPa",
 /// firing TDC at 360°), converted to SI.
 models::GasPressureTrace mwm6_trace() {
-  const std::filesystem::path path = std::filesystem::path(testing::source_dir()) / ".." /
-                                     "shared" / "reference" / "data" / "mwm6_pressure.csv";
+  const std::filesystem::path path =
+      std::filesystem::path(testing::source_dir()) / "scenarios" / "data" / "mwm6_pressure.csv";
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path.string());
   models::GasPressureTrace g;
@@ -126,10 +126,10 @@ cplx vector_sum(const std::vector<OrderLoad>& loads, double order, const models:
 }
 
 // ---------------------------------------------------------------------------------------------
-// Slider-crank kinematics (standards §4.1)
+// Slider-crank kinematics (docs/references.md §4.1)
 
 TEST(SliderCrank, EndPointsOfTheStroke) {
-  // x(0) = 0 at TDC and x(π) = 2r at BDC, from the closed form of standards §4.1.
+  // x(0) = 0 at TDC and x(π) = 2r at BDC, from the closed form of docs/references.md §4.1.
   constexpr double kRounding = 1e-15;  // [m], a few ulps of 0.137 m
   const SliderCrank sc(0.0685, 0.207);
   EXPECT_NEAR(sc.displacement(0.0), 0.0, kRounding);
@@ -153,7 +153,7 @@ TEST(SliderCrank, DerivativesMatchCentralFiniteDifferences) {
       const double fd_v =
           (sc.velocity_ratio(theta + kStep) - sc.velocity_ratio(theta - kStep)) / (2 * kStep);
       EXPECT_NEAR(sc.acceleration_ratio(theta), fd_v, kDerivativeTol) << "λ=" << lambda;
-      // dx/dθ = r sin(θ+β)/cos β, sin β = λ sin θ (standards §4.1): the second form.
+      // dx/dθ = r sin(θ+β)/cos β, sin β = λ sin θ (docs/references.md §4.1): the second form.
       const double beta = std::asin(lambda * std::sin(theta));
       EXPECT_NEAR(sc.velocity_ratio(theta), r * std::sin(theta + beta) / std::cos(beta), 1e-15);
     }
@@ -163,7 +163,7 @@ TEST(SliderCrank, DerivativesMatchCentralFiniteDifferences) {
 TEST(SliderCrank, RatiosAreBitForBitTheSingleFunctions) {
   // ratios() (one sin/cos for both, used to sample the inertia torque) must give exactly the
   // values of velocity_ratio and acceleration_ratio: the inertia spectrum may not move by a
-  // rounding error when it is computed the cheaper way (issue 3).
+  // rounding error when it is computed the cheaper way.
   for (double lambda : {0.25, 0.30, 0.45}) {
     const SliderCrank sc(0.0685, 0.0685 / lambda);
     for (int j = 0; j < kSamplesPerCycle; ++j) {
@@ -176,10 +176,10 @@ TEST(SliderCrank, RatiosAreBitForBitTheSingleFunctions) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Fourier convention (standards §4.5)
+// Fourier convention (docs/references.md §4.5)
 
 /// The radix-2 FFT with the twiddles e^{−i 2π k/len} computed per stage, as torsim did before
-/// the twiddle table (issue 3): the reference of FftTwiddleTableIsBitForBitTheDirectTwiddles.
+/// the twiddle table: the reference of FftTwiddleTableIsBitForBitTheDirectTwiddles.
 void fft_direct_twiddles(std::vector<cplx>& data) {
   const std::size_t n = data.size();
   for (std::size_t i = 1, j = 0; i < n; ++i) {
@@ -241,7 +241,7 @@ TEST(Fourier, CoefficientsOfAKnownSignal) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Inertia torque (standards §4.2)
+// Inertia torque (docs/references.md §4.2)
 
 struct InertiaRow {
   double lambda;
@@ -249,7 +249,8 @@ struct InertiaRow {
 };
 
 TEST(InertiaTorque, HarmonicsMatchExactTableOfStandards) {
-  // standards §4.2 "Exact coefficients (FFT of the exact expression)", printed to 6 decimals.
+  // docs/references.md §4.2 "Exact coefficients (FFT of the exact expression)", printed to 6
+  // decimals.
   constexpr double kTableRounding = 1e-6;  // half a unit of the 6th decimal, with margin
   // The torque has no cosine terms (odd function of θ): Re T̂ vanishes to rounding.
   constexpr double kNoCosine = 1e-12;
@@ -271,25 +272,25 @@ TEST(InertiaTorque, HarmonicsMatchExactTableOfStandards) {
       EXPECT_NEAR(-t.imag(), row.b[q - 1], kTableRounding) << "λ=" << row.lambda << " q=" << q;
       EXPECT_NEAR(t.real(), 0.0, kNoCosine);
     }
-    // Integer orders only, also in a four-stroke cycle (standards §4.2).
+    // Integer orders only, also in a four-stroke cycle (docs/references.md §4.2).
     EXPECT_EQ(cyl.inertia_amplitude(0.5, omega), cplx(0.0));
     EXPECT_EQ(cyl.inertia_amplitude(2.5, omega), cplx(0.0));
   }
 }
 
 TEST(InertiaTorque, WithoutReciprocatingMassEveryHarmonicIsExactlyZero) {
-  // m_rec = 0: T_i = −m_rec ω² (d²x/dθ²)(dx/dθ) = 0 (standards §4.1), so the cylinder skips the
-  // sampling and FFT; every order, integer or not, and the mean must be exactly 0.
+  // m_rec = 0: T_i = −m_rec ω² (d²x/dθ²)(dx/dθ) = 0 (docs/references.md §4.1), so the cylinder
+  // skips the sampling and FFT; every order, integer or not, and the mean must be exactly 0.
   const Cylinder c(base_engine(1), "test.json");
   for (int k = 1; k <= 48; ++k) EXPECT_EQ(c.inertia_amplitude(0.5 * k, 150.0), cplx(0.0));
   for (int j = 0; j < 16; ++j) EXPECT_EQ(c.inertia_torque(j * 0.4, 150.0), 0.0);
 }
 
 TEST(InertiaTorque, LeadingLambdaSeries) {
-  // standards §4.2 leading series: b1 = λ/4 + λ³/16, b2 = −1/2, b3 = −(3λ/4 + 9λ³/32),
+  // docs/references.md §4.2 leading series: b1 = λ/4 + λ³/16, b2 = −1/2, b3 = −(3λ/4 + 9λ³/32),
   // b4 = −λ²/4. The series is truncated: the tolerance is the order of the first omitted
   // term, λ⁵ for b1 and b3, λ⁴ for b2 and b4 (coefficients of the omitted terms are < 1; the
-  // table of standards §4.2 shows the differences 1e-6…5e-4 at λ = 0.25–0.30).
+  // table of docs/references.md §4.2 shows the differences 1e-6…5e-4 at λ = 0.25–0.30).
   for (double lambda : {0.1, 0.25, 0.30}) {
     models::EngineSpec e = base_engine(1);
     e.stroke = 0.2;
@@ -307,7 +308,7 @@ TEST(InertiaTorque, LeadingLambdaSeries) {
 }
 
 TEST(InertiaTorque, ScalesWithSpeedSquaredAndHasZeroMean) {
-  // T_i ∝ ω² (standards §4.2); its mean is 0 because T_i = −(mω²/2)·d/dθ[(dx/dθ)²] (§4.1).
+  // T_i ∝ ω² (docs/references.md §4.2); its mean is 0 because T_i = −(mω²/2)·d/dθ[(dx/dθ)²] (§4.1).
   constexpr double kRelative = 1e-12;  // rounding of the products
   const Cylinder cyl(mwm6_engine(), "test.json");
   for (int q = 1; q <= 6; ++q) {
@@ -324,7 +325,7 @@ TEST(InertiaTorque, ScalesWithSpeedSquaredAndHasZeroMean) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Tangential harmonics (CONTRACT: torque = p·A_piston·r)
+// Tangential harmonics (docs/scenario-format.md: torque = p·A_piston·r)
 
 TEST(TangentialHarmonics, PureSineReproducesAmplitudeAndPhase) {
   // Input p_q = 2 bar at q = 1.5, phase 30°, and 5 bar at q = 3, phase −60°. Expected
@@ -347,8 +348,8 @@ TEST(TangentialHarmonics, PureSineReproducesAmplitudeAndPhase) {
   }
   EXPECT_EQ(h.mean_torque, 0.0);
 
-  // Through the phasing: throw j carries T̂_q·e^{−iqδ_j} (standards §4.6), and the time domain
-  // is the synthesis Σ Re(T̂_{q,j} e^{iqφ}).
+  // Through the phasing: throw j carries T̂_q·e^{−iqδ_j} (docs/references.md §4.6), and the time
+  // domain is the synthesis Σ Re(T̂_{q,j} e^{iqφ}).
   const auto loads = engine.harmonic_loads(150.0);
   std::vector<double> torque(m.discs.size());
   for (double phi : {0.0, 0.3, 2.0, 7.5}) {
@@ -460,12 +461,12 @@ TEST(GasTorque, PeakPressureScalingAboutCrankcasePressure) {
 }
 
 TEST(GasTorque, MeanTorqueEqualsIndicatedWorkOver4Pi) {
-  // standards §4.4: T_mean = W_i/(4π) for a four-stroke cylinder, W_i = ∮ p dV (the crankcase
-  // pressure does no net work over a cycle). W_i is computed here independently of dx/dθ: the
-  // trapezoid rule in V over 720·200 steps, V = A_p·x(θ).
-  // Tolerance: the library's mean is the rectangle rule of T_g on 4096 samples; the trace has
-  // slope kinks at its ~70 points, each contributing O(h²·Δp'·A·r) with h = 0.18°; measured
-  // 4e-6 relative. 2e-4 leaves margin for traces with sharper kinks.
+  // docs/references.md §4.4: T_mean = W_i/(4π) for a four-stroke cylinder, W_i = ∮ p dV (the
+  // crankcase pressure does no net work over a cycle). W_i is computed here independently of dx/dθ:
+  // the trapezoid rule in V over 720·200 steps, V = A_p·x(θ). Tolerance: the library's mean is the
+  // rectangle rule of T_g on 4096 samples; the trace has slope kinks at its ~70 points, each
+  // contributing O(h²·Δp'·A·r) with h = 0.18°; measured 4e-6 relative. 2e-4 leaves margin for
+  // traces with sharper kinks.
   constexpr double kRelative = 2e-4;
   const Cylinder cyl(mwm6_engine(), "test.json");
   const SliderCrank& sc = cyl.slider_crank();
@@ -490,14 +491,14 @@ TEST(GasTorque, MeanTorqueEqualsIndicatedWorkOver4Pi) {
 }
 
 TEST(GasTorque, Mwm6PeakPressureTableScalesTheTrace) {
-  // shared/reference/data/mwm6_peak_pressure.csv ("rpm; peak MPa"): 14.06–15.15 MPa from 1000
+  // scenarios/data/mwm6_peak_pressure.csv ("rpm; peak MPa"): 14.06–15.15 MPa from 1000
   // to 2200 rpm, then the governor breakaway (13.5, 11.8, 5.9 MPa at 2300–2550 rpm). The trace
   // peak is 15.20 MPa (at 367.7°), above every entry, so s = (p_table − 1 bar)/(151.99 bar −
   // 1 bar) is in (0, 1) throughout and > 0.92 up to 2200 rpm; the mean torque follows s exactly
   // (cylinder.hpp).
   constexpr double kRelative = 1e-12;
-  const std::filesystem::path path = std::filesystem::path(testing::source_dir()) / ".." /
-                                     "shared" / "reference" / "data" / "mwm6_peak_pressure.csv";
+  const std::filesystem::path path = std::filesystem::path(testing::source_dir()) / "scenarios" /
+                                     "data" / "mwm6_peak_pressure.csv";
   std::ifstream in(path);
   ASSERT_TRUE(in) << path;
   models::PeakPressureTable table;
@@ -527,13 +528,13 @@ TEST(GasTorque, Mwm6PeakPressureTableScalesTheTrace) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Multi-cylinder phasing (standards §4.6)
+// Multi-cylinder phasing (docs/references.md §4.6)
 
 TEST(Phasing, SixCylinderMajorOrdersAddAndMinorOrdersCancel) {
   // δ_j for 1-5-3-6-2-4 are {0, 480, 240, 600, 120, 360}° = all multiples p·120°, p = 0..5, so
   //   Σ_j e^{−iqδ_j} = Σ_p e^{−i q p 120°} = 6 when q·120° ≡ 0 (mod 360°), i.e. q = 3, 6, 9, 12
-  //   (the major orders z/2·k, standards §4.6), and otherwise (1 − e^{−i q 720°})/(1 − e^{−i q
-  //   120°}) = 0 because q·720° is a whole number of turns for every half order.
+  //   (the major orders z/2·k, docs/references.md §4.6), and otherwise (1 − e^{−i q 720°})/(1 −
+  //   e^{−i q 120°}) = 0 because q·720° is a whole number of turns for every half order.
   // Equal amplitudes per cylinder (all cylinders firing): the resultant is 6·T̂_q or 0.
   constexpr double kCancel = 1e-9;  // relative to |T̂_q|, rounding of six unit phasors
   const models::Model m = engine_model(mwm6_engine());
@@ -607,7 +608,7 @@ TEST(Misfire, PolytropeFitRecoversASyntheticCompressionCurve) {
 }
 
 TEST(Misfire, OneCylinderRaisesHalfAndFirstOrderResultant) {
-  // standards §4.6: misfire of cylinder k adds (T̂_q,motoring − T̂_q,firing)·e^{−iqδ_k} at
+  // docs/references.md §4.6: misfire of cylinder k adds (T̂_q,motoring − T̂_q,firing)·e^{−iqδ_k} at
   // cylinder k. With all six firing the 0.5 and 1st order resultants are 0 (test above), so
   // with cylinder 1 misfiring (δ_1 = 0) the resultant is exactly the single-cylinder change,
   // and with cylinder 3 (δ_3 = 240°) that change turned by e^{−iq·240°}.

@@ -148,7 +148,7 @@ TEST(FeConvergence, FreeEndDiscsOfZeroInertiaAreHeldByTheConsistentMass) {
   }
 }
 
-// Tiwari, FE part, eqs. (122)-(125) (transcript lines 3454-3604, pp. 69-70): a fixed-free
+// Tiwari, FE part, eqs. (122)-(125) (pp. 69-70): a fixed-free
 // uniform shaft of two consistent-mass elements, l = L/2, a = GJ/l, b = ρJl/6, gives
 // 7b²ω⁴ − 10abω² + a² = 0, so ω² = (a/b)(5 ± 3√2)/7, i.e. ωL/c = 1.61141568 and 5.62930313
 // (docs/validation-tiwari-examples.md; exact continuum π/2 and 3π/2). Both roots are positive and

@@ -69,7 +69,7 @@ TEST(Forced, SingleDiscOnSpringViscous) {
 
 TEST(Forced, SingleDiscOnSpringHysteretic) {
   // Complex stiffness k(1 + iη): |θ̂| = T₀/|k(1 + iη) − Jω²|; at resonance the dynamic
-  // magnifier is 1/η (standards.md §7).
+  // magnifier is 1/η (docs/references.md §7).
   const Model m = testing::model_from_json(R"({"torsim": 1, "name": "sdof-eta",
     "discs": [{"id": "d", "inertia": 2.0}],
     "shafts": [{"id": "s", "from": "d", "to": "ground", "stiffness": 8e5, "loss_factor": 0.05}]})");
@@ -137,7 +137,7 @@ TEST(Forced, EnergyBalanceOnTheBenchGenset) {
   // dampers (viscous absolute and relative), at resonance and away from it. Loads at the
   // throws with phases; the balance is exact up to rounding.
   const Model m = testing::model_from_json(
-      testing::read_file(testing::source_dir() + "/../shared/bench/genset6.json"));
+      testing::read_file(testing::source_dir() + "/bench/models/genset6.json"));
   std::vector<Load> loads;
   for (int c = 0; c < 6; ++c) {
     loads.push_back({m.throw_discs[static_cast<std::size_t>(c)], 0, std::polar(900.0, 0.7 * c)});
@@ -353,7 +353,7 @@ TEST(Forced, FeShaftLargestElementAgainstEveryElementSynthesised) {
   // orders of scattered phases; speeds near and between resonances. Both sides are exact
   // to the synthesis bound 1.1e-10·Σ|X̂| plus rounding: 1e-9 relative.
   const Model m = testing::model_from_json(
-      testing::read_file(testing::source_dir() + "/../shared/bench/shaftline80.json"));
+      testing::read_file(testing::source_dir() + "/bench/models/shaftline80.json"));
   std::vector<double> orders;
   for (int k = 1; k <= 24; ++k) orders.push_back(0.5 * k);
   std::vector<Load> loads;
@@ -442,7 +442,7 @@ TEST(Synthesis, HalfRangeAgainstBruteForceSampling) {
   EXPECT_NEAR(lo, blo, 1e-7 * (bhi - blo));
   EXPECT_GE(hi, bhi - 1e-15);  // polished extremes are never inside the sampled range
   EXPECT_LE(lo, blo + 1e-15);
-  // The synthesis is well below the sum of amplitudes (standards.md §4.6).
+  // The synthesis is well below the sum of amplitudes (docs/references.md §4.6).
   EXPECT_LT(0.5 * (hi - lo), x.cwiseAbs().sum());
   Eigen::VectorXd half;
   Eigen::MatrixXd work;

@@ -1,4 +1,4 @@
-/// The malformed-scenario corpus (issue 6.3): every tests/malformed/NAME.json is rejected with
+/// The malformed-scenario corpus: every tests/malformed/NAME.json is rejected with
 /// exactly the message in NAME.expected (the loader's or model builder's InputError, as
 /// `torsim check` prints it after "torsim: error: "), in-process and through the command (exit
 /// code 2, nothing on stdout). Plus generated hostile inputs: every prefix of a real scenario,

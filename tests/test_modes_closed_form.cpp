@@ -219,7 +219,7 @@ TEST(ModesClosedForm, BenchModelsAgree) {
   for (const char* name : {"genset6.json", "shaftline80.json"}) {
     SCOPED_TRACE(name);
     expect_methods_agree(testing::model_from_json(
-        testing::read_file(testing::source_dir() + "/../shared/bench/" + std::string(name))));
+        testing::read_file(testing::source_dir() + "/bench/models/" + std::string(name))));
   }
 }
 

@@ -1,4 +1,4 @@
-/// Numerical faults of the time domain (issue 6 item 4): a CVODE failure is reported with the
+/// Numerical faults of the time domain: a CVODE failure is reported with the
 /// simulated time, the speed, the state component that dominates the weighted local error (by
 /// its scenario id) and a hint, exit 3; `torsim run` keeps what was finished (results.json with
 /// "complete": false and the earlier stages, their CSVs complete).
@@ -38,7 +38,7 @@ CommandResult run(const std::string& args) {
 }
 
 std::string bench(const char* name) {
-  return testing::source_dir() + "/../shared/bench/" + name;
+  return testing::source_dir() + "/bench/models/" + name;
 }
 
 /// The number after `key` in `text` (e.g. "t = 0.0123 s"), NaN when absent.

@@ -1,4 +1,4 @@
-/// The report seen as a person sees it (issue 5): report.html of the default genset is rendered
+/// The report seen as a person sees it: report.html of the default genset is rendered
 /// by headless Chromium (Debian `chromium`, --headless --no-sandbox --disable-gpu) to a PNG, and
 /// so is an empty page of the same size. A blank or broken report renders to a PNG about as
 /// small as the empty page (uniform colour compresses to ~15 kB at 1000×3000); the report with

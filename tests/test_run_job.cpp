@@ -1,5 +1,5 @@
 /// Regression tests of the main job (engine/run_job.hpp, `torsim run`): the files it writes,
-/// the contract keys of results.json (CONTRACT.md "run"), the consistency of the CSV files with
+/// the contract keys of results.json (docs/run.md "run"), the consistency of the CSV files with
 /// the JSON, and the report (self-contained, with the plots when gnuplot is installed).
 // ctest-label: regression
 
@@ -202,7 +202,7 @@ TEST(RunJobFeReduction, ScenarioKeyDecidesAndTheReportSaysSo) {
   // docs/time-domain.md) and results.json (simulate.solver.fe_reduction) and the report say
   // so; with analyses.fe_reduction false the run integrates every node and says nothing of it.
   const std::string text =
-      testing::read_file(testing::source_dir() + "/../shared/bench/shaftline80.json");
+      testing::read_file(testing::source_dir() + "/bench/models/shaftline80.json");
   for (const bool reduce : {true, false}) {
     nlohmann::json j = nlohmann::json::parse(text);
     if (!reduce) j["analyses"]["fe_reduction"] = false;

@@ -1,6 +1,6 @@
 /// Verification of the speed ramp (engine/time_domain.hpp, run_runup) on a single-degree-of-
 /// freedom line: passage through resonance against the undamped asymptote of
-/// ../shared/reference/standards.md §5 (run-up and run-down), and a damped passage against an
+/// docs/references.md §5 (run-up and run-down), and a damped passage against an
 /// independent fixed-step RK4 integration of the same equation.
 // ctest-label: verification
 

@@ -1,7 +1,7 @@
 /// \file
 /// Bad input to the scenario loader (models/scenario_loader.cpp, models/json_reader.cpp) and to
 /// the model builder (models/assembly.cpp). Every expected value below comes from the loader's
-/// contract, ../shared/CONTRACT.md: "Bad input of any kind (malformed JSON, unknown or missing
+/// contract, docs/scenario-format.md: "Bad input of any kind (malformed JSON, unknown or missing
 /// key, wrong type, value out of range, reference to an unknown id, a model that is not
 /// connected, a gear loop that is inconsistent) is rejected ... with one message naming the
 /// file, the JSON path, what was expected and what was found", and from the valid ranges the

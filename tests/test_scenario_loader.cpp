@@ -1,5 +1,5 @@
 /// Unit tests of the scenario loader on valid input: units converted at the boundary,
-/// defaults, derived firing angles (models/scenario_loader.cpp, CONTRACT.md).
+/// defaults, derived firing angles (models/scenario_loader.cpp, docs/scenario-format.md).
 
 #include <cmath>
 #include <numbers>
@@ -17,7 +17,7 @@ constexpr double kRoundoff = 1e-12;  ///< unit conversions are single multiplica
 constexpr double kPi = std::numbers::pi;
 
 TEST(ScenarioLoader, ReadsBenchGenset) {
-  const Scenario sc = load_scenario(testing::source_dir() + "/../shared/bench/genset6.json");
+  const Scenario sc = load_scenario(testing::source_dir() + "/bench/models/genset6.json");
   EXPECT_EQ(sc.name, "genset6");
   ASSERT_EQ(sc.discs.size(), 10u);
   ASSERT_EQ(sc.shafts.size(), 9u);
@@ -34,7 +34,7 @@ TEST(ScenarioLoader, ReadsBenchGenset) {
   EXPECT_DOUBLE_EQ(e.tangential_harmonics[0].order, 0.5);
   EXPECT_NEAR(e.tangential_harmonics[0].amplitude, 2.2e5, 1e-9);  // 2.2 bar
   // Firing order 1-5-3-6-2-4, even 120° intervals: cylinder 5 fires 120° after 1, 3 at 240°,
-  // 6 at 360°, 2 at 480°, 4 at 600° (CONTRACT.md's firing_angles_deg example).
+  // 6 at 360°, 2 at 480°, 4 at 600° (docs/scenario-format.md's firing_angles_deg example).
   const double expected_deg[] = {0, 480, 240, 600, 120, 360};
   for (int c = 0; c < 6; ++c)
     EXPECT_NEAR(e.firing_angles[static_cast<std::size_t>(c)], expected_deg[c] * kPi / 180, 1e-12);
@@ -44,7 +44,7 @@ TEST(ScenarioLoader, ReadsBenchGenset) {
 }
 
 TEST(ScenarioLoader, ReadsShaftGeometryAndDefaults) {
-  const Scenario sc = load_scenario(testing::source_dir() + "/../shared/bench/shaftline80.json");
+  const Scenario sc = load_scenario(testing::source_dir() + "/bench/models/shaftline80.json");
   const ShaftSpec& line = sc.shafts.back();
   EXPECT_EQ(line.id, "line_shaft");
   ASSERT_EQ(line.sections.size(), 1u);

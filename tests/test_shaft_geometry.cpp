@@ -39,8 +39,8 @@ TEST(ShaftGeometry, SeriesStiffnessOfSteppedShaft) {
       kRoundoff);
 }
 
-/// The crank throw of the CONTRACT.md example: D_j 150, L_j 90, D_p 130, L_p 80, h 40, B 220,
-/// R 105 mm; G = 80e9 Pa.
+/// The crank throw of the docs/scenario-format.md example: D_j 150, L_j 90, D_p 130, L_p 80, h 40,
+/// B 220, R 105 mm; G = 80e9 Pa.
 CrankThrowGeometry contract_throw(CrankThrowFormula f) {
   CrankThrowGeometry g;
   g.formula = f;
@@ -55,7 +55,7 @@ CrankThrowGeometry contract_throw(CrankThrowFormula f) {
 }
 
 TEST(ShaftGeometry, CarterEquivalentLength) {
-  // standards.md §6, Carter: L_e = D_j⁴[(L_j + 0.8h)/D_j⁴ + 0.75 L_p/D_p⁴ + 1.5 R/(h B³)],
+  // docs/references.md §6, Carter: L_e = D_j⁴[(L_j + 0.8h)/D_j⁴ + 0.75 L_p/D_p⁴ + 1.5 R/(h B³)],
   // evaluated by hand (python): 0.41555636847533 m; k = Gπ D_j⁴/(32 L_e) = 9568083.9083 N·m/rad.
   const CrankThrowGeometry g = contract_throw(CrankThrowFormula::kCarter);
   EXPECT_NEAR(crank_throw_equivalent_length(g) / 0.41555636847533163, 1.0, kRoundoff);
@@ -72,7 +72,7 @@ TEST(ShaftGeometry, CarterWithBores) {
 }
 
 TEST(ShaftGeometry, KerWilsonEquivalentLength) {
-  // standards.md §6, Ker Wilson: L_e = D_j⁴[(L_j + 0.4D_j)/D_j⁴ + (L_p + 0.4D_p)/D_p⁴
+  // docs/references.md §6, Ker Wilson: L_e = D_j⁴[(L_j + 0.4D_j)/D_j⁴ + (L_p + 0.4D_p)/D_p⁴
   //   + (R − 0.2(D_j + D_p))/(h B³)] = 0.44221447129562 m; k = 8991289.2053 N·m/rad.
   // The two formulas differ by 6 % here, inside their known ±10-20 % scatter.
   const CrankThrowGeometry g = contract_throw(CrankThrowFormula::kKerWilson);

@@ -35,7 +35,7 @@ constexpr double kAgreement = 1e-3;
 constexpr double kTightRtol = 1e-7;
 
 std::string bench(const std::string& name) {
-  return testing::source_dir() + "/../shared/bench/" + name;
+  return testing::source_dir() + "/bench/models/" + name;
 }
 
 /// A geared, branched line with a zero-inertia coupling hub, a consistent-mass FE shaft and

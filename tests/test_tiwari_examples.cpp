@@ -1,8 +1,7 @@
 /// Validation against the worked Examples 1-6 of R. Tiwari, "Torsional Vibrations of Rotor
 /// Systems", QIP short-course notes, IIT Guwahati 2008
-/// (../shared/reference/000_9a8e933789e1cffa.txt; "line N" below is the line of that transcript,
-/// "p. N" the slide number printed in its footer; slides before 29 carry no number in the
-/// transcript).
+/// (docs/references.md, Part A; "p. N" below is the slide number printed in the notes' footer,
+/// slides before 29 carry no number).
 ///
 /// Every example is modelled through scenario JSON, with geometry (d, l, G = 0.8e11 Pa) where the
 /// notes give geometry, so the stiffness derivation k = G·π·d⁴/(32·l) is exercised too. The
@@ -42,8 +41,8 @@ using models::Model;
 /// (shape ratios to 7), so they are good to 5e-7 relative at worst; the solvers are good to
 /// ~1e-12. 1e-6 relative separates "right" from "any modelling or derivation error".
 constexpr double kRecomputed = 1e-6;
-/// Eigen and Holzer are independent solvers of the same model (engine/modes.hpp); issue 2
-/// requires them to agree to 1e-6 relative on frequencies and (max-normalised) shapes.
+/// Eigen and Holzer are independent solvers of the same model (engine/modes.hpp); they
+/// must agree to 1e-6 relative on frequencies and (max-normalised) shapes.
 constexpr double kMethodsAgree = 1e-6;
 /// Node positions [m] from linear interpolation of the twist along a massless shaft: exact up
 /// to rounding; 1 µm is far below any length the notes print (0.1 mm at best).
@@ -148,7 +147,7 @@ void expect_methods_agree(const Model& m) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Example 1 (line 500, Fig. 10; closed form and transfer matrix, slides before p. 29): two discs
+// Example 1 (Fig. 10; closed form and transfer matrix, slides before p. 29): two discs
 // Ip1 = 22.6 and Ip2 = 5.66 kg·m² on a free-free shaft d = 0.1 m, l = 0.6 m.
 // Ip1 is the disc at station 1, as the printed t11 = 1 − 1.73e-5 ω² = 1 − Ip1 ω²/k shows.
 //
@@ -197,7 +196,7 @@ TEST(TiwariExamples, Example1TwoDiscFreeFree) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Example 2 (line 688, Figs. 11-13, slides before p. 29): fixed end B, shaft d = 10 mm,
+// Example 2 (Figs. 11-13, slides before p. 29): fixed end B, shaft d = 10 mm,
 // B–D1 = 50 mm, D1–D2 = 75 mm, Ip1 = 0.08, Ip2 = 0.2 kg·m².
 //
 // Wrong in the notes: the printed stiffnesses k1 = 1878 and k2 = 523.598 ("N/m"; they are N·m/rad)
@@ -270,7 +269,7 @@ TEST(TiwariExamples, Example2FromGeometry) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Example 3 (line 1046, Fig. 16, pp. ≈28-36): geared two-disc system. Shaft A: d = 0.05 m,
+// Example 3 (Fig. 16, pp. ≈28-36): geared two-disc system. Shaft A: d = 0.05 m,
 // l = 0.75 m, disc I_A = 24/9.81 kg·m² (given as weight × radius² in "N·m²"); shaft B: d = 0.04 m,
 // l = 1.0 m, I_B = 10/9.81 kg·m²; massless gears, the 20 cm wheel on shaft A, the 10 cm wheel on
 // shaft B, so n = ω_B/ω_A = 2: B is the reference and runs twice as fast as A. In torsim the
@@ -371,7 +370,7 @@ void expect_shape(const Model& m, const Mode& mode, const std::vector<double>& a
   EXPECT_NEAR(ratio(m, mode, "D", "B"), -0.25, kRounding) << what;
 }
 
-// Example 4 (line 1700, Fig. 26, pp. 40-43): the branched system by TMM with massless gears,
+// Example 4 (Fig. 26, pp. 40-43): the branched system by TMM with massless gears,
 // I_B = I_C = I_D = 0. Stiffnesses k1 = 2.01061930e8, k2 = 12566370.6, k3 = 785398.163 N·m/rad.
 //
 // Wrong in the notes: the third critical speed "51387 rad/s" is 0.11 % high; the exact value is
@@ -416,7 +415,7 @@ TEST(TiwariExamples, Example4BranchedMasslessGears) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Example 5 (line 3606, Fig. 5 of the FE part, pp. 70-74): two discs on one massless shaft
+// Example 5 (Fig. 5 of the FE part, pp. 70-74): two discs on one massless shaft
 // element, K = k[1 −1; −1 1] (eq. 108), M = diag(Ip1, Ip2). The notes print no numbers (Figure 5
 // is an image; the result is symbolic: ω = 0 and sqrt(k(Ip1 + Ip2)/(Ip1 Ip2))), so the data of
 // Example 1 are used: the FE route must give Example 1's 0 and 537.765527 rad/s.
@@ -469,7 +468,7 @@ TEST(TiwariExamples, Example5SingleElementFE) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Example 6 (line 4112, Fig. 8 of the FE part, pp. 90-95): the Example 4 system by FE with geared
+// Example 6 (Fig. 8 of the FE part, pp. 90-95): the Example 4 system by FE with geared
 // elements (eqs. 132-137). The text repeats I_B = I_C = I_D = 0, but Figure 8 labels the gear
 // wheels I_PB = 0.005, I_PC = 0.006, I_PD = 0.006 kg·m², and the printed mass matrix has
 // M22 = 0.0007167, which matches neither.

@@ -1,6 +1,6 @@
 /// Verification of the whole frequency-domain chain on an engine excited by a measured cylinder
 /// pressure trace: scenarios/genset_mwm6_trace.json (the MWM trace of
-/// ../shared/reference/data/mwm6_pressure.csv in bar, scaled by mwm6_peak_pressure.csv), loaded
+/// scenarios/data/mwm6_pressure.csv in bar, scaled by mwm6_peak_pressure.csv), loaded
 /// through the scenario loader, then excitation, forced response and Campbell.
 // ctest-label: verification
 
@@ -35,8 +35,8 @@ double rpm(double n) {
 }
 
 TEST(TraceEngine, MeanTorqueIsTheIndicatedWorkOfTheRawTrace) {
-  // standards.md §4.4: a four-stroke cylinder's mean torque is W_i/(4π), W_i = ∮(p − p_cc) dV.
-  // Reference: W_i by the trapezoidal rule on the CSV itself (MPa), V(θ) = A·x(θ) with the
+  // docs/references.md §4.4: a four-stroke cylinder's mean torque is W_i/(4π), W_i = ∮(p − p_cc)
+  // dV. Reference: W_i by the trapezoidal rule on the CSV itself (MPa), V(θ) = A·x(θ) with the
   // exact piston stroke x = r(1 − cos θ) + l(1 − √(1 − (r/l)² sin² θ)), the crankcase term
   // integrating to zero over the cycle; the loader's trace is scaled by the peak-pressure table
   // (the part above the crankcase pressure), recomputed below from the table.
@@ -46,7 +46,7 @@ TEST(TraceEngine, MeanTorqueIsTheIndicatedWorkOfTheRawTrace) {
   const double p_cc = 1e5;
   const double bore = 0.105, r = 0.137 / 2, l = 0.207, area = kPi * bore * bore / 4;
   std::istringstream csv(
-      testing::read_file(testing::source_dir() + "/../shared/reference/data/mwm6_pressure.csv"));
+      testing::read_file(testing::source_dir() + "/scenarios/data/mwm6_pressure.csv"));
   std::vector<double> angle, pressure;
   for (std::string row; std::getline(csv, row);) {
     const auto semi = row.find(';');
@@ -74,8 +74,8 @@ TEST(TraceEngine, MeanTorqueIsTheIndicatedWorkOfTheRawTrace) {
   // The loader scales the part above p_cc by s = (p_peak,table(n) − p_cc)/(max p − p_cc)
   // (excitation/cylinder.hpp), p_peak,table linear in n between the rows of
   // mwm6_peak_pressure.csv (MPa): recomputed here from the CSV, then T_mean = s·W_i/(4π).
-  std::istringstream table(testing::read_file(testing::source_dir() +
-                                              "/../shared/reference/data/mwm6_peak_pressure.csv"));
+  std::istringstream table(
+      testing::read_file(testing::source_dir() + "/scenarios/data/mwm6_peak_pressure.csv"));
   std::vector<double> table_rpm, table_peak;
   for (std::string row; std::getline(table, row);) {
     const auto semi = row.find(';');
@@ -101,8 +101,9 @@ TEST(TraceEngine, MeanTorqueIsTheIndicatedWorkOfTheRawTrace) {
 TEST(TraceEngine, ForcedEnergyBalanceAndMisfireOrders) {
   // Energy balance per order (input power of the harmonic torques = power dissipated by every
   // damper and loss factor) holds for any linear steady state; misfire of cylinder 1 raises the
-  // 0.5th and 1st order torque in the crankshaft (standards.md §4.6: those orders cancel in the
-  // vector sum of a 6-cylinder four-stroke engine with even firing, a missing cylinder does not).
+  // 0.5th and 1st order torque in the crankshaft (docs/references.md §4.6: those orders cancel in
+  // the vector sum of a 6-cylinder four-stroke engine with even firing, a missing cylinder does
+  // not).
   const models::Model model = trace_model();
   const std::vector<double> speeds = {rpm(1200), rpm(1500)};
   const ForcedResult firing = run_forced(model, speeds);
@@ -134,7 +135,7 @@ TEST(TraceEngine, ForcedEnergyBalanceAndMisfireOrders) {
 }
 
 TEST(TraceEngine, SixthOrderIsAMajorCriticalOfTheEngineMode) {
-  // standards.md §4.6: for a 6-cylinder four-stroke engine with firing order 1-5-3-6-2-4 the
+  // docs/references.md §4.6: for a 6-cylinder four-stroke engine with firing order 1-5-3-6-2-4 the
   // orders 3, 6, 9, 12 are major (all throws in phase). The engine mode (mode 4 of the eigen
   // solution, the first with its node in the crankshaft) crosses the 6th order at n = f·60/6.
   const models::Model model = trace_model();
@@ -155,7 +156,7 @@ TEST(TraceEngine, SixthOrderIsAMajorCriticalOfTheEngineMode) {
 TEST(HarmonicsEngine, MeanTorqueFromTheMeanIndicatedPressure) {
   // scenarios/genset_6l.json: bore 170 mm, stroke 210 mm, p_mi = 22 bar, four-stroke:
   // V_s = π/4·0.17²·0.21 = 4.76674e-3 m³, W_i = p_mi·V_s = 10486.8 J per cycle,
-  // T_mean = W_i/(4π) = 834.488 N·m per cylinder (standards.md §4.4), 6 cylinders.
+  // T_mean = W_i/(4π) = 834.488 N·m per cylinder (docs/references.md §4.4), 6 cylinders.
   const models::Model model = models::build_model(
       models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json"));
   const excitation::LineExcitation line(model);

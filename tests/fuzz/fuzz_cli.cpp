@@ -1,4 +1,4 @@
-/// libFuzzer target (issue 6.1): any byte string as a torsim command line. The input is split on
+/// libFuzzer target: any byte string as a torsim command line. The input is split on
 /// NUL bytes into argv[1..] and given to the command's entry point, engine::run_cli, exactly as
 /// main() does. Allowed outcomes: an exit code, InputError (exit 2), NumericalError (exit 3) and
 /// Interrupted (exit 130, see the budget below); anything else (another exception, a crash, a

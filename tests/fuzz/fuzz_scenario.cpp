@@ -1,4 +1,4 @@
-/// libFuzzer target (issue 6): any byte string as a scenario file. The loader and the model
+/// libFuzzer target: any byte string as a scenario file. The loader and the model
 /// builder must either accept it or reject it with an InputError (exit code 2 in the command);
 /// any other exception, a crash, a hang, a leak or undefined behaviour is a finding. Built and
 /// run by cmake/fuzz.sh (clang, -fsanitize=fuzzer,address,undefined).

@@ -25,7 +25,8 @@ std::string uniform_chain(int n, double j, double k, bool grounded);
 
 /// Whole file as text.
 std::string read_file(const std::string& path);
-/// Path of the source tree; ../shared beside it holds the benchmark models.
+/// Path of the source tree (bench/models/ holds the benchmark models, scenarios/data/ measured
+/// data).
 std::string source_dir();
 /// Path of the built torsim executable.
 std::string torsim_exe();
