@@ -48,6 +48,7 @@ struct RatioSeries {
   std::vector<double> ratio;
   bool continuous = true;  ///< exceedances form barred ranges.
   std::string note;
+  std::vector<std::string> section;  ///< per speed, the governing stress section; empty: none.
 };
 
 bool inside(const std::vector<SpeedRange>& ranges, double speed) {
@@ -124,13 +125,6 @@ LimitCurves m68_limit_curves(const M68Shaft& shaft, std::span<const double> spee
     c.tau_t.push_back(m68_transient_limit(shaft, lambda));
   }
   return c;
-}
-
-double nominal_shear_stress(double torque, double diameter, double inner_diameter) {
-  // docs/references.md §1.3 and §8: τ = 16·T·d/(π(d⁴ − dᵢ⁴)).
-  const double d4 = std::pow(diameter, 4);
-  const double di4 = std::pow(inner_diameter, 4);
-  return 16.0 * torque * diameter / (units::kPi * (d4 - di4));
 }
 
 double coupling_permissible_vibratory_torque(double tkw, double frequency) {
@@ -385,6 +379,14 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
     ShaftSeries s;
     s.vibratory_torque = to_std(r.vibratory_torque);
     s.dissipated_power = to_std(r.dissipated_power);
+    for (const StressSection& where : stress_sections(model, static_cast<int>(i))) {
+      const auto c = static_cast<Eigen::Index>(where.section);
+      SectionSeries x;
+      x.where = where;
+      x.vibratory_torque =
+          c < r.section_torque.cols() ? to_std(r.section_torque.col(c)) : s.vibratory_torque;
+      s.sections.push_back(std::move(x));
+    }
     for (Eigen::Index v = 0; v < nvi; ++v) {
       Eigen::Index k = 0;
       const double largest = noi > 0 ? r.order_torque.row(v).maxCoeff(&k) : 0.0;
@@ -501,37 +503,98 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   for (const auto& [id, l] : limits.shafts) {
     const std::string path = "/limits/shafts/" + id;
     const ShaftSeries& s = shaft_series(input, id, path);
-    if (l.rule == models::ShaftRule::kIacsM68) {
-      const M68Shaft m{l.tensile_strength, l.ck, l.diameter};
-      m68_elements.insert(id);
-      RatioSeries c{"m68_continuous", id, {}, true, {}};
-      RatioSeries t{"m68_transient", id, {}, false, {}};
+    // The sections checked: the limit's own diameter, or every section of the shaft with its
+    // own geometry and torque (engine/section_stress.hpp).
+    std::vector<SectionSeries> own;
+    if (l.diameter > 0) {
+      SectionSeries x;
+      x.where = limit_section(l.diameter, l.inner_diameter);
+      x.vibratory_torque = s.vibratory_torque;
+      own.push_back(std::move(x));
+    }
+    const std::vector<SectionSeries>& sections = l.diameter > 0 ? own : s.sections;
+    const bool stress_limit = l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress;
+    if (stress_limit && sections.empty()) {
+      throw InputError("", path, "a diameter_mm or a shaft with sections for the nominal stress",
+                       "neither");
+    }
+    for (const SectionSeries& x : sections) require_size(x.vibratory_torque, nv, path, "torque");
+    // τ of section x at speed v.
+    const auto tau = [&](const SectionSeries& x, std::size_t v) {
+      return nominal_shear_stress(x.vibratory_torque[v], x.where.outer_diameter,
+                                  x.where.inner_diameter);
+    };
+    // Per speed, the largest of `ratio(x, v)` over the sections, and which one (NaN ignored).
+    const auto governing = [&](RatioSeries& r, const auto& ratio) {
       for (std::size_t v = 0; v < nv; ++v) {
-        const double tau =
-            nominal_shear_stress(s.vibratory_torque[v], l.diameter, l.inner_diameter);
-        c.ratio.push_back(tau / m68_continuous_limit(m, lambda(v)));
-        t.ratio.push_back(tau / m68_transient_limit(m, lambda(v)));  // NaN above λ = 0.8
-        if (lambda(v) > kM68RuleEnd) extrapolated = true;
+        double worst = kNaN;
+        std::string where;
+        for (const SectionSeries& x : sections) {
+          const double q = ratio(x, v);
+          if (!std::isnan(q) && !(q <= worst)) {
+            worst = q;
+            where = x.where.label;
+          }
+        }
+        r.ratio.push_back(worst);
+        r.section.push_back(where);
       }
+    };
+    if (l.rule == models::ShaftRule::kIacsM68) {
+      m68_elements.insert(id);
+      const auto shaft = [&](const SectionSeries& x) {
+        return M68Shaft{l.tensile_strength, l.ck, x.where.outer_diameter};
+      };
+      RatioSeries c{"m68_continuous", id, {}, true, {}, {}};
+      RatioSeries t{"m68_transient", id, {}, false, {}, {}};
+      // Each section against its own τ_C and τ_T (its own C_D); NaN τ_T above λ = 0.8.
+      governing(c, [&](const SectionSeries& x, std::size_t v) {
+        return tau(x, v) / m68_continuous_limit(shaft(x), lambda(v));
+      });
+      governing(t, [&](const SectionSeries& x, std::size_t v) {
+        return tau(x, v) / m68_transient_limit(shaft(x), lambda(v));
+      });
+      for (std::size_t v = 0; v < nv; ++v) extrapolated = extrapolated || lambda(v) > kM68RuleEnd;
       if (extrapolated) c.note = "tau_C above lambda = 1.05 extrapolated (1.38 plateau)";
       t.note =
           "checked at every speed with lambda <= 0.8 (outside barred ranges tau <= tau_C < "
           "tau_T)";
+      // Plotted: the section of the largest continuous ratio, with its own limit curves.
+      const SectionSeries* g = &sections.front();
+      double top = -1;
+      for (const SectionSeries& x : sections) {
+        for (std::size_t v = 0; v < nv; ++v) {
+          const double q = tau(x, v) / m68_continuous_limit(shaft(x), lambda(v));
+          if (q > top) {
+            top = q;
+            g = &x;
+          }
+        }
+      }
+      out.limit_curves.emplace(id, m68_limit_curves(shaft(*g), speeds, input.rated_speed));
+      SectionStressSeries& plotted = out.section_stress[id];
+      plotted.section = g->where.label;
+      for (std::size_t v = 0; v < nv; ++v) plotted.stress.push_back(tau(*g, v));
       series.push_back(std::move(c));
       series.push_back(std::move(t));
-      out.limit_curves.emplace(id, m68_limit_curves(m, speeds, input.rated_speed));
     }
     if (l.allowable_stress) {
-      RatioSeries a{"allowable_stress", id, {}, false, {}};
-      for (std::size_t v = 0; v < nv; ++v) {
-        a.ratio.push_back(
-            nominal_shear_stress(s.vibratory_torque[v], l.diameter, l.inner_diameter) /
-            *l.allowable_stress);
+      RatioSeries a{"allowable_stress", id, {}, false, {}, {}};
+      governing(a, [&](const SectionSeries& x, std::size_t v) {
+        return tau(x, v) / *l.allowable_stress;
+      });
+      if (l.rule != models::ShaftRule::kIacsM68) {
+        // Plotted: the largest stress over the sections at each speed.
+        SectionStressSeries& plotted = out.section_stress[id];
+        for (std::size_t v = 0; v < nv; ++v)
+          plotted.stress.push_back(a.ratio[v] * *l.allowable_stress);
+        plotted.section = sections.size() == 1 ? sections.front().where.label
+                                               : "the most stressed section at each speed";
       }
       series.push_back(std::move(a));
     }
     if (l.allowable_torque) {
-      RatioSeries a{"allowable_torque", id, {}, false, {}};
+      RatioSeries a{"allowable_torque", id, {}, false, {}, {}};
       for (std::size_t v = 0; v < nv; ++v)
         a.ratio.push_back(s.vibratory_torque[v] / *l.allowable_torque);
       series.push_back(std::move(a));
@@ -544,7 +607,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     check_optional(s.mean_torque, nv, path, "mean torque");
     if (l.tkw) {
       require_size(s.frequency, nv, path + "/tkw_nm", "dominant frequency");
-      RatioSeries r{"coupling_vibratory_torque", id, {}, true, {}};
+      RatioSeries r{"coupling_vibratory_torque", id, {}, true, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
         r.ratio.push_back(s.vibratory_torque[v] /
                           coupling_permissible_vibratory_torque(*l.tkw, s.frequency[v]));
@@ -554,12 +617,12 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     }
     if (l.pkw) {
       require_size(s.dissipated_power, nv, path + "/pkw_w", "dissipated power");
-      RatioSeries r{"coupling_power", id, {}, true, {}};
+      RatioSeries r{"coupling_power", id, {}, true, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) r.ratio.push_back(s.dissipated_power[v] / *l.pkw);
       series.push_back(std::move(r));
     }
     if (l.tkmax) {
-      RatioSeries r{"coupling_max_torque", id, {}, false, {}};
+      RatioSeries r{"coupling_max_torque", id, {}, false, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
         r.ratio.push_back((std::abs(value_or_zero(s.mean_torque, v)) + s.vibratory_torque[v]) /
                           *l.tkmax);
@@ -585,7 +648,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
                        g.note.empty() ? std::string("none") : g.note,
                        "the mesh torque is found at a wheel with one mesh and one shaft");
     }
-    RatioSeries r{"gear_hammering", id, {}, true, g.note};
+    RatioSeries r{"gear_hammering", id, {}, true, g.note, {}};
     for (std::size_t v = 0; v < nv; ++v) {
       // docs/references.md §2.3 [MEM]: no tooth separation while T_vib,mesh < T_mean,mesh.
       const double vib = g.vibratory_torque[v];
@@ -601,7 +664,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     if (l.max_cyclic_irregularity) {
       require_size(d.cyclic_irregularity, nv, path + "/max_cyclic_irregularity",
                    "cyclic irregularity");
-      RatioSeries r{"cyclic_irregularity", id, {}, true, {}};
+      RatioSeries r{"cyclic_irregularity", id, {}, true, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
         r.ratio.push_back(d.cyclic_irregularity[v] / *l.max_cyclic_irregularity);
       }
@@ -609,7 +672,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     }
     if (l.max_electrical_angle && l.pole_pairs) {
       require_size(d.amplitude, nv, path + "/max_electrical_deg", "angle amplitude");
-      RatioSeries r{"electrical_angle", id, {}, true, {}};
+      RatioSeries r{"electrical_angle", id, {}, true, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
         // docs/references.md §2.5 [MEM]: electrical angle = mechanical angle × pole pairs p.
         r.ratio.push_back(d.amplitude[v] * *l.pole_pairs / *l.max_electrical_angle);
@@ -629,7 +692,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
       throw InputError("", path, fmt::format("results for shaft or disc \"{}\"", id), "none");
     }
     require_size(*power, nv, path, "dissipated power");
-    RatioSeries r{"damper_power", id, {}, true, {}};
+    RatioSeries r{"damper_power", id, {}, true, {}, {}};
     for (std::size_t v = 0; v < nv; ++v) r.ratio.push_back((*power)[v] / l.max_power);
     series.push_back(std::move(r));
   }
@@ -680,6 +743,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
       if (!any || r.ratio[v] > c.worst_ratio) {
         c.worst_ratio = r.ratio[v];
         c.at_speed = speeds[v];
+        if (!r.section.empty()) c.section = r.section[v];
         any = true;
       }
     }
@@ -779,6 +843,7 @@ nlohmann::ordered_json assessment_to_json(const Assessment& a) {
     j["at_rpm"] = rpm(c.at_speed);
     j["peak_ratio"] = number(c.peak_ratio);
     j["peak_at_rpm"] = rpm(c.peak_at_speed);
+    if (!c.section.empty()) j["section"] = c.section;
     j["note"] = c.note;
     checks.push_back(std::move(j));
   }
@@ -794,6 +859,8 @@ nlohmann::ordered_json assessment_to_json(const Assessment& a) {
       tau_t.push_back(number(c.tau_t[i] / units::kMpaToPa));
     }
     curves[id] = {{"speeds_rpm", speeds}, {"tau_c_mpa", tau_c}, {"tau_t_mpa", tau_t}};
+    const auto stress = a.section_stress.find(id);
+    if (stress != a.section_stress.end()) curves[id]["section"] = stress->second.section;
   }
   ordered_json out;
   out["checks"] = std::move(checks);

@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/forced.hpp"
+#include "engine/section_stress.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/model.hpp"
 #include "models/scenario.hpp"
@@ -46,7 +47,7 @@ double m68_size_factor(double diameter);
 struct M68Shaft {
   double tensile_strength = 0;  ///< σ_B [Pa]; > 0.
   double ck = 1;                ///< C_K [-]; in (0, 1].
-  double diameter = 0;          ///< minimum outer diameter d [m]; > 0.
+  double diameter = 0;          ///< outer diameter d of the section checked [m]; > 0.
 };
 
 /// Permissible continuous stress amplitude τ_C(λ) [Pa] (docs/references.md §1.3, [SRC S5]):
@@ -72,11 +73,6 @@ struct LimitCurves {
 /// \param rated_speed n_rated [rad/s]; > 0.
 LimitCurves m68_limit_curves(const M68Shaft& shaft, std::span<const double> speeds,
                              double rated_speed);
-
-/// Nominal torsional stress of a plain section τ = 16·T·d/(π(d⁴ − dᵢ⁴)) [Pa]
-/// (docs/references.md §1.3 and §8). \param torque [N·m]; \param diameter d [m] > 0;
-/// \param inner_diameter dᵢ [m], 0 <= dᵢ < d.
-double nominal_shear_stress(double torque, double diameter, double inner_diameter);
 
 // ----------------------------------------------------------------------------------------------
 // Elastic couplings (docs/references.md §2.4, [MEM] DIN 740-2 / catalogue notation)
@@ -165,12 +161,21 @@ std::vector<MeanTorques> compute_mean_torques(
 // ----------------------------------------------------------------------------------------------
 // Inputs and results
 
+/// The torque of one section of a shaft over speed (its stress: nominal_shear_stress).
+struct SectionSeries {
+  StressSection where;
+  std::vector<double> vibratory_torque;  ///< half-range per speed [N·m]; >= 0.
+};
+
 /// Per-speed results of one shaft (all vectors per speed of AssessmentInput::speeds).
 struct ShaftSeries {
   std::vector<double> vibratory_torque;  ///< half-range of the synthesis [N·m]; >= 0.
   std::vector<double> mean_torque;       ///< [N·m], sign free (|·| is used); empty: 0.
   std::vector<double> dissipated_power;  ///< [W]; empty: not available.
   std::vector<double> frequency;  ///< dominant vibration frequency [Hz]; empty: not available.
+  /// Each section of the shaft with its own torque (make_assessment_input: from
+  /// ShaftResponse::section_torque); empty without geometry. Stress limits check every one.
+  std::vector<SectionSeries> sections;
 };
 
 /// Per-speed results of one disc.
@@ -228,12 +233,23 @@ struct Check {
   double peak_ratio = 0;
   double peak_at_speed = std::numeric_limits<double>::quiet_NaN();  ///< [rad/s]
   std::string note;  ///< approximations or assumptions that apply to this check.
+  /// Stress checks: the section where the ratio is worst (StressSection::label); else empty.
+  std::string section;
+};
+
+/// The stress a stress limit compared, over speed: for M68 that of the section with the largest
+/// continuous ratio (whose limit curves Assessment::limit_curves holds), for an allowable stress
+/// the largest over the sections at each speed.
+struct SectionStressSeries {
+  std::string section;         ///< StressSection::label, or a phrase when it varies with speed.
+  std::vector<double> stress;  ///< nominal τ per speed [Pa].
 };
 
 struct Assessment {
   std::vector<Check> checks;
   std::vector<SpeedRange> barred_ranges;            ///< all elements, merged.
-  std::map<std::string, LimitCurves> limit_curves;  ///< per M68 shaft.
+  std::map<std::string, LimitCurves> limit_curves;  ///< per M68 shaft (its governing section).
+  std::map<std::string, SectionStressSeries> section_stress;  ///< per stress-limited shaft.
   std::vector<std::string> assumptions;  ///< [MEM] values and choices used, for the report.
   /// Every check passes.
   bool pass() const;

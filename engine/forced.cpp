@@ -15,6 +15,7 @@
 #include <Eigen/SparseLU>
 
 #include "engine/modes.hpp"
+#include "engine/section_stress.hpp"
 #include "engine/simd.hpp"
 #include "engine/synthesis.hpp"
 #include "models/errors.hpp"
@@ -25,11 +26,6 @@ namespace torsim::engine {
 
 using models::Model;
 using Complex = std::complex<double>;
-
-double section_modulus(const models::ShaftSection& s) {
-  const double d4 = std::pow(s.outer_diameter, 4) - std::pow(s.inner_diameter, 4);
-  return units::kPi * d4 / (16.0 * s.outer_diameter);
-}
 
 namespace {
 
@@ -380,37 +376,39 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
   const Synthesis synthesis(options.orders, options.revolutions_per_cycle);
   r.periodic = synthesis.is_periodic();
 
-  // Stress factor 1/W_p per element: its own section (FE), or the weakest section.
-  std::vector<double> inverse_modulus(static_cast<std::size_t>(ne), 0.0);
-  for (Eigen::Index e = 0; e < ne; ++e) {
-    const models::Element& el = model.elements[static_cast<std::size_t>(e)];
-    const models::ShaftData& shaft = model.shafts[static_cast<std::size_t>(el.shaft)];
-    if (!shaft.has_geometry()) continue;
-    if (el.section >= 0) {
-      inverse_modulus[static_cast<std::size_t>(e)] =
-          1.0 / section_modulus(shaft.sections[static_cast<std::size_t>(el.section)]);
-    } else {
-      for (const models::ShaftSection& s : shaft.sections) {
-        inverse_modulus[static_cast<std::size_t>(e)] =
-            std::max(inverse_modulus[static_cast<std::size_t>(e)], 1.0 / section_modulus(s));
+  // Stress factor per element: max 1/W_p over the sections it spans (engine/section_stress.hpp).
+  const std::vector<double> inverse_modulus = element_stress_factors(model);
+
+  // The elements of each shaft, FE shafts of several sections one group per section: a group's
+  // result is the largest of its elements' (a shaft's the largest of its groups', a section's
+  // torque that of its group), so an element that provably cannot be its group's largest one
+  // (an upper bound, Σ|T̂_q| or from its samples, below a value already found) is not refined,
+  // nor even sampled (scan loop).
+  std::vector<std::vector<Eigen::Index>> shaft_elements;
+  {
+    std::vector<std::vector<int>> group(model.shafts.size());
+    for (Eigen::Index e = 0; e < ne; ++e) {
+      const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+      std::vector<int>& g = group[static_cast<std::size_t>(el.shaft)];
+      const auto key = static_cast<std::size_t>(std::max(0, el.section));
+      if (g.size() <= key) g.resize(key + 1, -1);
+      if (g[key] < 0) {
+        g[key] = static_cast<int>(shaft_elements.size());
+        shaft_elements.emplace_back();
       }
+      shaft_elements[static_cast<std::size_t>(g[key])].push_back(e);
     }
   }
-
-  // The elements of each shaft: a shaft's result is the largest of its elements', so an element
-  // that provably cannot be that largest one (an upper bound, Σ|T̂_q| or from its samples, below
-  // a value already found) is not refined, nor even sampled (scan loop).
-  std::vector<std::vector<Eigen::Index>> shaft_elements(model.shafts.size());
-  for (Eigen::Index e = 0; e < ne; ++e)
-    shaft_elements[static_cast<std::size_t>(model.elements[static_cast<std::size_t>(e)].shaft)]
-        .push_back(e);
 
   r.shafts.resize(model.shafts.size());
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     ShaftResponse& s = r.shafts[i];
     s.vibratory_torque.setZero(nv);
     s.amplitude_sum.setZero(nv);
-    if (model.shafts[i].has_geometry()) s.stress.setZero(nv);
+    if (model.shafts[i].has_geometry()) {
+      s.stress.setZero(nv);
+      s.section_torque.setZero(nv, static_cast<Eigen::Index>(model.shafts[i].sections.size()));
+    }
     s.dissipated_power.setZero(nv);
     if (options.keep_orders) {
       s.order_torque.setZero(nv, no);
@@ -828,6 +826,11 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
             shaft.stress[v] =
                 std::max(shaft.stress[v],
                          element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+            for (Eigen::Index c = 0; c < shaft.section_torque.cols(); ++c) {
+              if (element_spans_section(model, static_cast<int>(e), static_cast<int>(c)))
+                shaft.section_torque(v, c) =
+                    std::max(shaft.section_torque(v, c), element_half_range[e]);
+            }
           }
         }
         for (Eigen::Index d = 0; d < nd; ++d) {

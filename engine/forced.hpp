@@ -39,7 +39,12 @@ struct ShaftResponse {
   Eigen::VectorXd
       vibratory_torque;           ///< half-range of the synthesis (max over the shaft's elements)
   Eigen::VectorXd amplitude_sum;  ///< Σ_q |T̂_q|, an upper bound of the half-range
-  Eigen::VectorXd stress;  ///< nominal τ = 16·T·d/(π(d⁴ − dᵢ⁴)), empty without geometry
+  Eigen::VectorXd stress;  ///< largest nominal τ = T/W_p over its sections (section_stress.hpp),
+                           ///< empty without geometry
+  /// Half-range of the torque in each section (speeds × sections; a lumped shaft's one torque
+  /// in every section, an FE shaft's largest over the section's elements); empty without
+  /// geometry.
+  Eigen::MatrixXd section_torque;
   Eigen::VectorXd dissipated_power;  ///< Σ_q ½·ω·(c·ω + η·k)·|Δθ̂|² over its elements
   Eigen::MatrixXd order_torque;  ///< |T̂_q| (speeds × orders) at the element of largest torque
   Eigen::MatrixXd order_power;   ///< dissipated power per order (speeds × orders)
@@ -81,8 +86,5 @@ struct ForcedResult {
 ///         exactly on a scan point) or the solution is not finite.
 ForcedResult compute_forced(const models::Model& model, const ForcedOptions& options,
                             const LoadFunction& loads);
-
-/// Polar section modulus W_p = π(d⁴ − dᵢ⁴)/(16·d) [m³]; τ = T/W_p.
-double section_modulus(const models::ShaftSection& s);
 
 }  // namespace torsim::engine

@@ -95,14 +95,11 @@ std::vector<ShaftPlot> shaft_plots(const models::Model& model, const RunJobResul
     const Eigen::VectorXd& torque = r.forced.shafts[s].vibratory_torque;
     ShaftPlot p;
     p.id = id;
-    const bool stress = l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress;
-    if (stress && l.diameter > 0) {
-      p.quantity = "vibratory stress [MPa]";
-      for (std::size_t v = 0; v < nv; ++v) {
-        p.actual.push_back(nominal_shear_stress(torque[static_cast<Eigen::Index>(v)], l.diameter,
-                                                l.inner_diameter) /
-                           1e6);
-      }
+    // The stress the assessment compared (its section, engine/section_stress.hpp).
+    const auto checked = r.assessment.section_stress.find(id);
+    if (checked != r.assessment.section_stress.end()) {
+      p.quantity = "vibratory stress [MPa], " + checked->second.section;
+      for (double x : checked->second.stress) p.actual.push_back(x / 1e6);
       const auto curves = r.assessment.limit_curves.find(id);
       if (curves != r.assessment.limit_curves.end()) {
         std::vector<double> c, t;

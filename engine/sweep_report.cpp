@@ -242,13 +242,15 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
     p.id = id;
     const auto k = std::find(layout.stress_shafts.begin(), layout.stress_shafts.end(), si);
     const bool stress = (l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress) &&
-                        l.diameter > 0 && k != layout.stress_shafts.end();
+                        k != layout.stress_shafts.end();
     if (stress) {
       p.kind = "stress";
-      p.quantity = "vibratory stress [MPa]";
       p.curve = static_cast<std::size_t>(k - layout.stress_shafts.begin());
+      const StressSection& where = layout.stress_section[p.curve];
+      p.quantity = fmt::format("vibratory stress [MPa], {}", where.label);
       if (l.rule == models::ShaftRule::kIacsM68) {
-        const LimitCurves lc = m68_limit_curves({l.tensile_strength, l.ck, l.diameter},
+        // The limit curves of the section shown (its own C_D).
+        const LimitCurves lc = m68_limit_curves({l.tensile_strength, l.ck, where.outer_diameter},
                                                 layout.speeds, layout.rated_speed);
         std::vector<double> c, t;
         for (double x : lc.tau_c) c.push_back(x / 1e6);

@@ -152,16 +152,39 @@ SweepLayout sweep_layout(const models::Model& base) {
   l.speeds = default_speed_grid(base, "sweep").speeds();
   l.rated_speed = rated_speed(base, "sweep");
   for (const models::ShaftData& s : base.shafts) l.shafts.push_back(s.id);
-  for (std::size_t s = 0; s < base.shafts.size(); ++s) {
+  const auto limited = [&](std::size_t s) {
     const auto it = base.limits.shafts.find(base.shafts[s].id);
-    if (it != base.limits.shafts.end() && it->second.diameter > 0) l.stress_shafts.push_back(s);
+    return it != base.limits.shafts.end() &&
+                   (it->second.diameter > 0 || base.shafts[s].has_geometry())
+               ? &it->second
+               : nullptr;
+  };
+  for (std::size_t s = 0; s < base.shafts.size(); ++s) {
+    if (const models::ShaftLimit* lim = limited(s)) {
+      l.stress_shafts.push_back(s);
+      l.stress_section.push_back(sweep_section(base, static_cast<int>(s), *lim));
+    }
   }
   for (std::size_t s = 0; s < base.shafts.size(); ++s) {
-    const auto it = base.limits.shafts.find(base.shafts[s].id);
-    const bool limited = it != base.limits.shafts.end() && it->second.diameter > 0;
-    if (!limited && !base.shafts[s].sections.empty()) l.stress_shafts.push_back(s);
+    if (limited(s) == nullptr && base.shafts[s].has_geometry()) {
+      l.stress_shafts.push_back(s);
+      l.stress_section.push_back({"largest over the sections", 0, 0, -2});
+    }
   }
   return l;
+}
+
+StressSection sweep_section(const models::Model& model, int shaft,
+                            const models::ShaftLimit& limit) {
+  if (limit.diameter > 0) return limit_section(limit.diameter, limit.inner_diameter);
+  const std::vector<StressSection> sections = stress_sections(model, shaft);
+  const auto weight = [&](const StressSection& x) {
+    const double w = section_modulus(x.outer_diameter, x.inner_diameter);
+    return limit.rule == models::ShaftRule::kIacsM68 ? w * m68_size_factor(x.outer_diameter) : w;
+  };
+  return *std::min_element(
+      sections.begin(), sections.end(),
+      [&](const StressSection& a, const StressSection& b) { return weight(a) < weight(b); });
 }
 
 CaseResult compute_case(const SweepPlan& plan, const SweepLayout& layout, std::size_t index) {
@@ -188,17 +211,21 @@ CaseResult compute_case(const SweepPlan& plan, const SweepLayout& layout, std::s
     r.checks.push_back({k.kind, k.element, k.worst_ratio, k.at_speed, k.pass});
   }
   for (const ShaftResponse& s : forced.shafts) r.torque.push_back(to_vector(s.vibratory_torque));
-  for (std::size_t s : layout.stress_shafts) {
-    const auto it = model.limits.shafts.find(model.shafts[s].id);
-    if (it != model.limits.shafts.end() && it->second.diameter > 0) {
-      // The stress the assessment checks: nominal τ at the limit's diameter.
-      std::vector<double> tau;
-      for (double t : r.torque[s])
-        tau.push_back(nominal_shear_stress(t, it->second.diameter, it->second.inner_diameter));
-      r.stress.push_back(std::move(tau));
-    } else {
+  for (std::size_t k = 0; k < layout.stress_shafts.size(); ++k) {
+    const std::size_t s = layout.stress_shafts[k];
+    const StressSection& where = layout.stress_section[k];
+    if (where.section == -2) {
       r.stress.push_back(to_vector(forced.shafts[s].stress));
+      continue;
     }
+    // The stress of the shown section: its torque (the limit's diameter: the shaft's torque).
+    const Eigen::VectorXd& torque =
+        where.section >= 0 ? Eigen::VectorXd(forced.shafts[s].section_torque.col(where.section))
+                           : forced.shafts[s].vibratory_torque;
+    std::vector<double> tau;
+    for (Eigen::Index v = 0; v < torque.size(); ++v)
+      tau.push_back(nominal_shear_stress(torque[v], where.outer_diameter, where.inner_diameter));
+    r.stress.push_back(std::move(tau));
   }
   return r;
 }

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/section_stress.hpp"
 #include "engine/sweep_plan.hpp"
 
 namespace torsim::engine {
@@ -49,10 +50,19 @@ struct SweepLayout {
   std::vector<double> speeds;  ///< [rad/s]
   double rated_speed = 0;      ///< [rad/s]
   std::vector<std::string> shafts;
-  /// Shafts with a nominal stress: those with a limit diameter (limits.shafts.<id>, the stress
-  /// the assessment checks), then those with geometry (sections).
+  /// Shafts with a nominal stress: those with limits (limits.shafts.<id>) and a diameter_mm or
+  /// sections, then the other shafts with sections.
   std::vector<std::size_t> stress_shafts;
+  /// Per stress shaft with limits, the section whose stress the sweep shows (sweep_section());
+  /// for the other shafts section −2: the shaft's largest stress (ShaftResponse::stress).
+  std::vector<StressSection> stress_section;
 };
+
+/// The section of a limited shaft whose stress a sweep shows: the limit's diameter_mm, else the
+/// section of the largest stress per unit torque relative to its limit (M68: smallest W_p·C_D,
+/// an allowable stress: smallest W_p). It is the governing section whenever all sections carry
+/// the same torque (every lumped shaft); the checks of each case cover every section anyway.
+StressSection sweep_section(const models::Model& model, int shaft, const models::ShaftLimit& limit);
 SweepLayout sweep_layout(const models::Model& base);
 
 /// Runs one case: load, forced scan on one thread (engine/analyses.hpp run_forced, threads =

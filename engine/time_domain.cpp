@@ -8,6 +8,7 @@
 #include <cmath>
 #include <complex>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <tuple>
 
@@ -18,6 +19,7 @@
 
 #include "engine/forced.hpp"
 #include "engine/modes.hpp"
+#include "engine/section_stress.hpp"
 #include "engine/synthesis.hpp"
 #include "models/errors.hpp"
 #include "models/tree_solver.hpp"
@@ -1264,22 +1266,6 @@ RunSetup run_setup(const Model& model, double speed, const char* command) {
   return r;
 }
 
-std::vector<double> inverse_moduli(const Model& model) {
-  std::vector<double> out(model.elements.size(), 0.0);
-  for (std::size_t e = 0; e < model.elements.size(); ++e) {
-    const models::Element& el = model.elements[e];
-    const models::ShaftData& shaft = model.shafts[static_cast<std::size_t>(el.shaft)];
-    if (!shaft.has_geometry()) continue;
-    if (el.section >= 0) {
-      out[e] = 1.0 / section_modulus(shaft.sections[static_cast<std::size_t>(el.section)]);
-    } else {
-      for (const models::ShaftSection& s : shaft.sections)
-        out[e] = std::max(out[e], 1.0 / section_modulus(s));
-    }
-  }
-  return out;
-}
-
 integrators::IntegratorOptions integrator_options(const ShaftLineSystem& system,
                                                   const TimeDomainOptions& td,
                                                   const std::vector<double>& scale) {
@@ -1321,6 +1307,44 @@ SolverStatistics statistics(const integrators::Integrator& integrator,
   s.fe_cutoff = system.fe_cutoff();
   return s;
 }
+
+/// Max and min of each of n signals sampled at equal steps over a whole run, streamed: an
+/// interior extreme is refined by the parabola through it and its two neighbours, as in
+/// refined_extremes() (error O(h⁴) for a smooth signal); the end samples count as they are.
+class RunningExtremes {
+ public:
+  explicit RunningExtremes(std::size_t n)
+      : high_(n, -std::numeric_limits<double>::infinity()),
+        low_(n, std::numeric_limits<double>::infinity()),
+        before_(n),
+        last_(n) {}
+
+  /// The next sample of every signal (size n).
+  void add(const std::vector<double>& x) {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (count_ >= 2) {
+        const double ym = before_[i], y0 = last_[i], yp = x[i];
+        if ((y0 >= ym && y0 >= yp) || (y0 <= ym && y0 <= yp)) {
+          const double den = ym - 2.0 * y0 + yp;
+          const double vertex = den == 0 ? y0 : y0 - 0.125 * (ym - yp) * (ym - yp) / den;
+          high_[i] = std::max(high_[i], vertex);
+          low_[i] = std::min(low_[i], vertex);
+        }
+      }
+      high_[i] = std::max(high_[i], x[i]);
+      low_[i] = std::min(low_[i], x[i]);
+      before_[i] = last_[i];
+      last_[i] = x[i];
+    }
+    ++count_;
+  }
+  /// (max − min)/2 of signal i over the samples so far.
+  double half_range(std::size_t i) const { return 0.5 * (high_[i] - low_[i]); }
+
+ private:
+  std::vector<double> high_, low_, before_, last_;
+  long count_ = 0;
+};
 
 /// Max and min of equally spaced samples, each refined by the parabola through the extreme
 /// sample and its neighbours (error O(h⁴) for a smooth signal).
@@ -1389,73 +1413,81 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   result.speed = speed;
   result.revolutions_per_cycle = setup.revolutions;
   const bool fixed = options.duration > 0;
-  const int total_cycles =
-      fixed ? static_cast<int>(std::floor(options.duration / cycle_time)) : options.max_cycles;
-  const double end_time = fixed ? options.duration : options.max_cycles * cycle_time;
-  // Cycles end at end_time − k·T (so that the last one ends exactly at the duration).
-  const double first_start = end_time - total_cycles * cycle_time;
-  if (first_start > 0) integrator.advance_to(first_start);
-  double cycle_start = first_start;
-  for (int c = 0; c < total_cycles; ++c) {
-    const bool sample_this = !fixed || history || c == total_cycles - 1;
-    if (!sample_this) {
-      integrator.advance_to(cycle_start + cycle_time);
-      cycle_start += cycle_time;
-      continue;
+  // One sample at time tk: the signals into row `row` of the cycle's samples (row < 0: none),
+  // the peaks, the CSV row, and (fixed duration) the whole run's extremes.
+  std::vector<double> signal(nsig);
+  RunningExtremes extremes(fixed ? nsig : 0);
+  auto sample = [&](double tk, int row) {
+    integrator.state_at(tk, y);
+    system.outputs(tk, y.data(), torque, velocity, angle);
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto sh = static_cast<std::size_t>(model.elements[e].shaft);
+      peak[sh] = std::max(peak[sh], std::abs(torque[e]));
+      signal[e] = torque[e];
     }
-    int k = 0;
-    const double stop = cycle_start + cycle_time;
-    while (k < ns) {
-      const double tk = cycle_start + cycle_time * k / ns;
-      if (integrator.time() < tk) {
-        integrator.step(stop);
-        continue;
-      }
-      integrator.state_at(tk, y);
-      system.outputs(tk, y.data(), torque, velocity, angle);
-      for (std::size_t e = 0; e < ne; ++e) {
-        samples(k, static_cast<Eigen::Index>(e)) = torque[e];
-        const auto sh = static_cast<std::size_t>(model.elements[e].shaft);
-        peak[sh] = std::max(peak[sh], std::abs(torque[e]));
-      }
-      if (csv.is_open()) {
-        csv << fmt::format("{:.9g}", tk);
-        for (const models::ShaftData& sd : model.shafts) {
-          csv << fmt::format(",{:.6g}", torque[static_cast<std::size_t>(sd.first_element)]);
-        }
-        for (std::size_t d = 0; d < nd; ++d) {
-          const double own = std::abs(model.stations[d].speed_factor) * speed +
-                             sign_of(model.stations[d].speed_factor) * velocity[d];
-          csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
-        }
-        csv << '\n';
+    for (std::size_t d = 0; d < nd; ++d) {
+      signal[ne + d] = angle[d];
+      signal[ne + nd + d] = velocity[d];
+    }
+    if (row >= 0) {
+      for (std::size_t i = 0; i < nsig; ++i) samples(row, static_cast<Eigen::Index>(i)) = signal[i];
+    }
+    if (fixed) extremes.add(signal);
+    if (csv.is_open()) {
+      csv << fmt::format("{:.9g}", tk);
+      for (const models::ShaftData& sd : model.shafts) {
+        csv << fmt::format(",{:.6g}", torque[static_cast<std::size_t>(sd.first_element)]);
       }
       for (std::size_t d = 0; d < nd; ++d) {
-        samples(k, static_cast<Eigen::Index>(ne + d)) = angle[d];
-        samples(k, static_cast<Eigen::Index>(ne + nd + d)) = velocity[d];
+        const double own = std::abs(model.stations[d].speed_factor) * speed +
+                           sign_of(model.stations[d].speed_factor) * velocity[d];
+        csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
       }
-      ++k;
+      csv << '\n';
     }
-    if (integrator.time() < stop) integrator.advance_to(stop);
-    cycle_start = stop;
-    result.cycles = c + 1;
-    if (fixed) break;
-    // Convergence: half-ranges of the element torques, relative to the largest.
-    double top = 0, change = 0;
-    for (std::size_t e = 0; e < ne; ++e) {
-      const auto col = samples.col(static_cast<Eigen::Index>(e));
-      current[e] = 0.5 * (col.maxCoeff() - col.minCoeff());
-      top = std::max(top, current[e]);
+  };
+  // Advances the integrator to tk by whole steps (dense output in between), then samples.
+  auto step_to_and_sample = [&](double tk, double stop, int row) {
+    while (integrator.time() < tk) integrator.step(stop);
+    sample(tk, row);
+  };
+  if (fixed) {
+    // The whole duration on one uniform grid of ns samples per working cycle that ends at the
+    // duration: t_k = D − k·h, k = K … 0, the first sample in [0, h). The leading partial cycle
+    // is sampled like the others; the last full cycle [D − T, D) also fills the DFT samples.
+    const double h = cycle_time / ns;
+    const auto count = static_cast<long>(std::floor(options.duration / h * (1.0 + 1e-12)));
+    for (long k = count; k >= 0; --k) {
+      const double tk = std::max(0.0, options.duration - static_cast<double>(k) * h);
+      const int row = k >= 1 && k <= ns ? ns - static_cast<int>(k) : -1;
+      step_to_and_sample(tk, options.duration, row);
     }
-    for (std::size_t e = 0; e < ne; ++e) {
-      change = std::max(change, previous[e] < 0 ? 1.0 : std::abs(current[e] - previous[e]));
+    // Working cycles sampled: the whole ones and a leading partial one.
+    result.cycles = static_cast<int>(std::ceil(options.duration / cycle_time * (1.0 - 1e-12)));
+  } else {
+    for (int c = 0; c < options.max_cycles; ++c) {
+      const double cycle_start = c * cycle_time, stop = cycle_start + cycle_time;
+      for (int k = 0; k < ns; ++k) step_to_and_sample(cycle_start + cycle_time * k / ns, stop, k);
+      if (integrator.time() < stop) integrator.advance_to(stop);
+      result.cycles = c + 1;
+      result.duration = stop;
+      // Convergence: half-ranges of the element torques, relative to the largest.
+      double top = 0, change = 0;
+      for (std::size_t e = 0; e < ne; ++e) {
+        const auto col = samples.col(static_cast<Eigen::Index>(e));
+        current[e] = 0.5 * (col.maxCoeff() - col.minCoeff());
+        top = std::max(top, current[e]);
+      }
+      for (std::size_t e = 0; e < ne; ++e) {
+        change = std::max(change, previous[e] < 0 ? 1.0 : std::abs(current[e] - previous[e]));
+      }
+      result.cycle_change = top > 0 ? change / top : 0.0;
+      if (c > 0 && result.cycle_change < options.cycle_tolerance) break;
+      previous = current;
+      if (c == options.max_cycles - 1) result.converged = false;
     }
-    result.cycle_change = top > 0 ? change / top : 0.0;
-    if (c > 0 && result.cycle_change < options.cycle_tolerance) break;
-    previous = current;
-    if (c == total_cycles - 1) result.converged = false;
   }
-  result.duration = fixed ? options.duration : cycle_start;
+  if (fixed) result.duration = options.duration;
 
   // Harmonics of the last cycle (DFT), then the phase-correct synthesis of their extremes.
   const int top_harmonic = ns / 2 - 1;
@@ -1479,8 +1511,14 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   Eigen::VectorXd half_range;
   Eigen::MatrixXd work;
   synthesis.half_ranges(amplitudes, half_range, work);
+  if (fixed) {
+    // A fixed duration (events, a start from rest): the half-ranges of the whole run.
+    for (std::size_t i = 0; i < nsig; ++i) {
+      half_range[static_cast<Eigen::Index>(i)] = extremes.half_range(i);
+    }
+  }
 
-  const std::vector<double> inverse_modulus = inverse_moduli(model);
+  const std::vector<double> inverse_modulus = element_stress_factors(model);
   result.shafts.resize(model.shafts.size());
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     if (model.shafts[i].has_geometry()) result.shafts[i].stress = 0;
@@ -1504,7 +1542,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
     result.discs[d].cyclic_irregularity =
         2.0 * half_range[static_cast<Eigen::Index>(ne + nd + d)] / mean_speed;
   }
-  if (history) {
+  if (fixed || history) {
     for (std::size_t i = 0; i < model.shafts.size(); ++i) result.shafts[i].peak_torque = peak[i];
   }
   result.solver = statistics(integrator, system, options.time_domain);
@@ -1548,7 +1586,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
 
   const std::size_t ne = model.elements.size(), nd = model.discs.size();
   const int ns = options.samples_per_cycle;
-  const std::vector<double> inverse_modulus = inverse_moduli(model);
+  const std::vector<double> inverse_modulus = element_stress_factors(model);
 
   RunupResult result;
   result.revolutions_per_cycle = setup.revolutions;

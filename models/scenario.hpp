@@ -158,10 +158,10 @@ enum class ShaftRule { kNone, kIacsM68 };
 
 struct ShaftLimit {
   ShaftRule rule = ShaftRule::kNone;
-  double tensile_strength = 0;             ///< σ_B [Pa] (M68); > 0.
-  double ck = 1;                           ///< C_K [-] (M68); > 0, <= 1.
-  double diameter = 0;                     ///< d [m] (M68); > 0.
-  double inner_diameter = 0;               ///< d_i [m] (M68); >= 0, < d.
+  double tensile_strength = 0;  ///< σ_B [Pa] (M68); > 0.
+  double ck = 1;                ///< C_K [-] (M68); > 0, <= 1.
+  double diameter = 0;          ///< d [m] of diameter_mm; 0: each section of the shaft is checked.
+  double inner_diameter = 0;    ///< d_i [m] of inner_diameter_mm; >= 0, < d.
   std::optional<double> allowable_stress;  ///< [Pa]; > 0.
   std::optional<double> allowable_torque;  ///< [N·m]; > 0.
 };

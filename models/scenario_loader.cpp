@@ -561,21 +561,15 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
     l.allowable_stress = so.optional_number("allowable_stress_mpa", json::positive());
     if (l.allowable_stress) *l.allowable_stress *= units::kMpaToPa;
     l.allowable_torque = so.optional_number("allowable_torque_nm", json::positive());
-    // Diameter for the nominal stress: given here, or the smallest section of the shaft.
+    // Diameter for the nominal stress: given here, else every section of the shaft is checked
+    // with its own geometry (engine/section_stress.hpp).
     if (const auto d = so.optional("diameter_mm")) {
       l.diameter = d->number(json::positive()) * kMm;
       l.inner_diameter =
           so.number_or("inner_diameter_mm", 0.0, json::half_open(0.0, l.diameter / kMm)) * kMm;
     } else if (so.has("inner_diameter_mm")) {
       so.fail_key("inner_diameter_mm", "no inner_diameter_mm without diameter_mm");
-    } else if (!shaft.sections.empty()) {
-      const auto smallest = std::min_element(shaft.sections.begin(), shaft.sections.end(),
-                                             [](const ShaftSection& a, const ShaftSection& b) {
-                                               return a.outer_diameter < b.outer_diameter;
-                                             });
-      l.diameter = smallest->outer_diameter;
-      l.inner_diameter = smallest->inner_diameter;
-    } else if (!l.allowable_torque) {
+    } else if (shaft.sections.empty() && !l.allowable_torque) {
       so.fail_key("diameter_mm", "the shaft diameter (or \"sections\" on the shaft)",
                   "the nominal stress τ = 16·T·d/(π(d⁴ − dᵢ⁴)) needs it");
     }

@@ -10,9 +10,11 @@
 
 #include <gtest/gtest.h>
 #include <Eigen/LU>
+#include <nlohmann/json.hpp>
 
 #include "engine/forced.hpp"
 #include "engine/modes.hpp"
+#include "engine/section_stress.hpp"
 #include "engine/synthesis.hpp"
 #include "models/errors.hpp"
 #include "tests/support/sample_models.hpp"
@@ -344,16 +346,14 @@ TEST(Forced, ManyOrdersInBlocksAgainstDenseSolves) {
   }
 }
 
-TEST(Forced, FeShaftLargestElementAgainstEveryElementSynthesised) {
-  // The scan refines only the elements of a shaft that can hold its largest half-range or
-  // stress (bounds from the samples); here every element is solved independently (dense
-  // complex LU of K + iH + iωC − ω²M on the reduced coordinates, θ_s = f_s·q_dof) and
-  // synthesised one by one (Synthesis::extremes, tested against brute force below). The bench
-  // shaft line has a 70-element FE line shaft with geometry; throws loaded with 24 half
-  // orders of scattered phases; speeds near and between resonances. Both sides are exact
-  // to the synthesis bound 1.1e-10·Σ|X̂| plus rounding: 1e-9 relative.
-  const Model m = testing::model_from_json(
-      testing::read_file(testing::source_dir() + "/bench/models/shaftline80.json"));
+/// The scan refines only the elements of a shaft (of a section, for FE shafts of several
+/// sections) that can hold its largest half-range or stress (bounds from the samples); here every
+/// element is solved independently (dense complex LU of K + iH + iωC − ω²M on the reduced
+/// coordinates, θ_s = f_s·q_dof) and synthesised one by one (Synthesis::extremes, tested against
+/// brute force below): the shaft's largest torque, its stress and each section's torque. Throws
+/// loaded with 24 half orders of scattered phases; speeds near and between resonances. Both
+/// sides are exact to the synthesis bound 1.1e-10·Σ|X̂| plus rounding: 1e-9 relative.
+void expect_fe_scan_matches_every_element(const Model& m) {
   std::vector<double> orders;
   for (int k = 1; k <= 24; ++k) orders.push_back(0.5 * k);
   std::vector<Load> loads;
@@ -396,6 +396,7 @@ TEST(Forced, FeShaftLargestElementAgainstEveryElementSynthesised) {
     }
     for (std::size_t s = 0; s < m.shafts.size(); ++s) {
       double largest = 0.0, stress = 0.0, bound = 0.0;
+      std::vector<double> section_largest(m.shafts[s].sections.size(), 0.0);
       for (Eigen::Index e = 0; e < ne; ++e) {
         const models::Element& el = m.elements[static_cast<std::size_t>(e)];
         if (el.shaft != static_cast<int>(s)) continue;
@@ -405,8 +406,17 @@ TEST(Forced, FeShaftLargestElementAgainstEveryElementSynthesised) {
         bound = std::max(bound, x.cwiseAbs().sum());
         if (m.shafts[s].has_geometry()) {
           const auto& sec = m.shafts[s].sections[static_cast<std::size_t>(el.section)];
-          stress = std::max(stress, 0.5 * (hi - lo) / section_modulus(sec));
+          stress = std::max(
+              stress, 0.5 * (hi - lo) / section_modulus(sec.outer_diameter, sec.inner_diameter));
+          double& own = section_largest[static_cast<std::size_t>(el.section)];
+          own = std::max(own, 0.5 * (hi - lo));
         }
+      }
+      for (std::size_t sec = 0; sec < section_largest.size(); ++sec) {
+        EXPECT_NEAR(r.shafts[s].section_torque(static_cast<Eigen::Index>(v),
+                                               static_cast<Eigen::Index>(sec)),
+                    section_largest[sec], 1e-9 * bound)
+            << m.shafts[s].id << " section " << sec + 1 << " at " << speeds[v] << " rad/s";
       }
       EXPECT_NEAR(r.shafts[s].vibratory_torque[static_cast<Eigen::Index>(v)], largest, 1e-9 * bound)
           << m.shafts[s].id << " at " << speeds[v] << " rad/s";
@@ -416,6 +426,26 @@ TEST(Forced, FeShaftLargestElementAgainstEveryElementSynthesised) {
       }
     }
   }
+}
+
+TEST(Forced, FeShaftLargestElementAgainstEveryElementSynthesised) {
+  // The bench shaft line: a 70-element FE line shaft of one section.
+  expect_fe_scan_matches_every_element(testing::model_from_json(
+      testing::read_file(testing::source_dir() + "/bench/models/shaftline80.json")));
+}
+
+TEST(Forced, FeShaftOfTwoSectionsPerSectionTorquesAgainstEveryElementSynthesised) {
+  // The same line shaft as 6 m of Ø200 solid and 4 m of Ø220/150 hollow: the elements are
+  // grouped per section, each section's torque is the largest of its own elements'.
+  nlohmann::json j = nlohmann::json::parse(
+      testing::read_file(testing::source_dir() + "/bench/models/shaftline80.json"));
+  for (nlohmann::json& shaft : j["shafts"]) {
+    if (!shaft.contains("sections")) continue;
+    shaft["sections"] = nlohmann::json::array(
+        {{{"length_mm", 6000.0}, {"outer_diameter_mm", 200.0}},
+         {{"length_mm", 4000.0}, {"outer_diameter_mm", 220.0}, {"inner_diameter_mm", 150.0}}});
+  }
+  expect_fe_scan_matches_every_element(testing::model_from_json(j.dump()));
 }
 
 TEST(Synthesis, HalfRangeAgainstBruteForceSampling) {

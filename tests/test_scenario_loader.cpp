@@ -103,7 +103,8 @@ TEST(ScenarioLoader, ConvertsGasTraceLimitsAndExcitations) {
   EXPECT_NEAR(g.peak_pressure_vs_speed->speed[1], 2000 * kPi / 30, 1e-9);
   EXPECT_NEAR(sc.excitations[0].reference_speed, 1500 * kPi / 30, 1e-9);
   EXPECT_NEAR(*sc.limits.shafts.at("s").allowable_stress, 30e6, 1e-6);  // MPa -> Pa
-  EXPECT_NEAR(sc.limits.shafts.at("s").diameter, 0.1, kRoundoff);       // from the section
+  // No diameter_mm: none is derived, every section is checked (engine/section_stress.hpp).
+  EXPECT_EQ(sc.limits.shafts.at("s").diameter, 0.0);
   EXPECT_NEAR(*sc.limits.discs.at("gen").max_electrical_angle, 3.5 * kPi / 180, 1e-12);
   EXPECT_EQ(sc.analyses.mode_count, 3);
   EXPECT_FALSE(sc.discs[0].inertia.has_value());  // derived from crank_inertia

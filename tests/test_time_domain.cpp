@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -129,6 +130,113 @@ TEST(TimeDomainSteadyState, FixedDurationEndsExactlyAndCountsSteps) {
   EXPECT_EQ(r.solver.linear_solver, "structured");
   o.duration = 1e-3;  // shorter than one revolution (66.7 ms at 900 rpm)
   EXPECT_THROW(run_simulate(model, o), InputError);
+}
+
+/// genset6 (bench/models/) with a short torque pulse at the generator rotor after 1 s: −20 kN·m,
+/// ramped in and out over 1 ms, held 10 ms (a load-rejection / short-circuit-like transient).
+Model genset6_with_pulse() {
+  nlohmann::json j = nlohmann::json::parse(testing::read_file(bench("genset6.json")));
+  j["events"] = nlohmann::json::array({{{"disc", "generator_rotor"},
+                                        {"start_s", 1.0},
+                                        {"time_s", {0.0, 1e-3, 11e-3, 12e-3}},
+                                        {"torque_nm", {0.0, -2e4, -2e4, 0.0}}}});
+  return testing::model_from_json(j.dump());
+}
+
+/// Rows of a simulate CSV: time and the columns.
+std::vector<std::vector<double>> read_csv_rows(const std::string& path) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(testing::read_file(path));
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(TimeDomainFixedDuration, WholeDurationIsIntegratedAndSampled) {
+  // 2 s at 1500 rpm: working cycle T = 2 rev / 25 rev/s = 80 ms, so exactly 25 cycles, sampled
+  // on one grid of 256 samples per cycle that ends at the duration (6400 steps of 0.3125 ms,
+  // 6401 samples). Before, the run stopped sampling after the first cycle (CSV up to 0.08 s,
+  // cycles 1, the pulse at 1 s never seen).
+  const Model model = genset6_with_pulse();
+  SimulateOptions o = steady(1500);
+  o.duration = 2.0;
+  o.csv_path = ::testing::TempDir() + "pulse.csv";
+  const SimulateResult r = run_simulate(model, o);
+  EXPECT_DOUBLE_EQ(r.duration, 2.0);
+  EXPECT_EQ(r.cycles, 25);
+  const std::vector<std::vector<double>> rows = read_csv_rows(o.csv_path);
+  ASSERT_EQ(rows.size(), 6401u);
+  const double h = 0.08 / 256;
+  EXPECT_NEAR(rows.front()[0], 0.0, 1e-12);
+  EXPECT_NEAR(rows.back()[0], 2.0, 1e-12);
+  for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_NEAR(rows[k][0] - rows[k - 1][0], h, 1e-9);
+
+  // The pulse: the coupling's largest |torque| lies after 1 s and exceeds the steady state's;
+  // peak_torque_nm is the largest |value| of the CSV column (the CSV's 6 digits: 1e-5).
+  int coupling = -1;  // the flexible coupling flywheel → generator_rotor
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    if (model.shafts[i].to == model.disc_index("generator_rotor")) coupling = static_cast<int>(i);
+  }
+  ASSERT_GE(coupling, 0);
+  const auto column = static_cast<std::size_t>(1 + coupling);
+  double largest = 0, at = 0, before = 0;
+  for (const std::vector<double>& row : rows) {
+    if (std::abs(row[column]) > largest) {
+      largest = std::abs(row[column]);
+      at = row[0];
+    }
+    if (row[0] < 1.0) before = std::max(before, std::abs(row[column]));
+  }
+  EXPECT_GT(at, 1.0);
+  EXPECT_GT(largest, 1.5 * before);
+  const double peak = r.shafts[static_cast<std::size_t>(coupling)].peak_torque;
+  EXPECT_NEAR(peak, largest, 1e-5 * largest);
+  // The half-range is that of the whole run (the pulse included), not of the last cycle.
+  EXPECT_GT(r.shafts[static_cast<std::size_t>(coupling)].vibratory_torque,
+            0.5 * (largest + before) * 0.99);
+}
+
+TEST(TimeDomainFixedDuration, WholeRunHalfRangesOfASteadyRunAreTheSynthesisOnes) {
+  // Started at the steady state, with no events, every cycle is the same: the half-ranges over
+  // the whole run (sampled extremes refined by parabolas, 256 samples per cycle) must equal the
+  // phase-correct synthesis of the frequency domain. Tolerance: kAgreement, the time domain's
+  // own agreement with forced at rtol 1e-6; the parabolic refinement adds < 1e-5 here (the
+  // 12th order is sampled 21 times per period: error ≈ (2π/21)⁴/24 · 12-order share).
+  const Model model = testing::model_from_json(testing::read_file(bench("genset6.json")));
+  SimulateOptions o = steady(1500);
+  o.duration = 0.8;
+  const SimulateResult td = run_simulate(model, o);
+  const ForcedResult fd = run_forced(model, {o.speed});
+  EXPECT_EQ(td.cycles, 10);
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const double expected = fd.shafts[i].vibratory_torque[0];
+    EXPECT_NEAR(td.shafts[i].vibratory_torque, expected, kAgreement * expected)
+        << model.shafts[i].id;
+    EXPECT_GE(td.shafts[i].peak_torque, td.shafts[i].vibratory_torque);
+  }
+}
+
+TEST(TimeDomainFixedDuration, LeadingPartialCycleIsSampledAndCounted) {
+  // 0.5 s at 900 rpm (T = 1/15 s: 7.5 cycles): 7 whole cycles ending at 0.5 s and the leading
+  // half cycle, 8 in all; the CSV starts within one sample step of t = 0.
+  const Model model = testing::model_from_json(kBranched);
+  SimulateOptions o = steady(900);
+  o.duration = 0.5;
+  o.csv_path = ::testing::TempDir() + "partial.csv";
+  const SimulateResult r = run_simulate(model, o);
+  EXPECT_EQ(r.cycles, 8);
+  const std::vector<std::vector<double>> rows = read_csv_rows(o.csv_path);
+  const double h = (1.0 / 15) / 256;
+  EXPECT_LT(rows.front()[0], h);
+  EXPECT_GE(rows.front()[0], 0.0);
+  EXPECT_NEAR(rows.back()[0], 0.5, 1e-12);
+  EXPECT_EQ(rows.size(), static_cast<std::size_t>(std::floor(0.5 / h * (1 + 1e-12))) + 1);
 }
 
 /// The analytic Jacobian against central differences of the right-hand side, and the
