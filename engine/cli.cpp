@@ -167,10 +167,12 @@ void print_solver(const engine::SolverStatistics& s) {
 }
 
 void print_simulate(const models::Model& m, const engine::SimulateResult& r) {
-  fmt::print(
-      "model: {} — time domain at {:.1f} rpm, {} working cycles ({:.6g} s), last cycle{}\n\n",
-      m.name, units::rad_per_s_to_rpm(r.speed), r.cycles, r.duration,
-      r.converged ? "" : fmt::format(" (NOT converged: change {:.3g})", r.cycle_change));
+  fmt::print("model: {} — time domain at {:.1f} rpm, {} working cycles ({:.6g} s), {}{}\n\n",
+             m.name, units::rad_per_s_to_rpm(r.speed), r.cycles, r.duration,
+             r.sample_interval > 0
+                 ? fmt::format("whole run (sampled every {:.4g} s)", r.sample_interval)
+                 : "last cycle",
+             r.converged ? "" : fmt::format(" (NOT converged: change {:.3g})", r.cycle_change));
   const bool peaks = !r.shafts.empty() && r.shafts.front().peak_torque >= 0;
   fmt::print("  {:<28} {:>16} {:>16} {:>12}{}\n", "shaft", "vib. torque N·m", "mean torque N·m",
              "stress MPa", peaks ? fmt::format(" {:>16}", "peak |T| N·m") : "");
@@ -250,7 +252,8 @@ struct TimeDomainCli {
                     "lowest elastic natural frequency)")
         ->check(CLI::PositiveNumber);
     sub->add_flag("--from-rest", from_rest,
-                  "start from q = q̇ = 0 instead of the frequency-domain steady state");
+                  "start from q = q̇ = 0 instead of the frequency-domain steady state (or the "
+                  "scenario's \"initial\")");
   }
   engine::TimeDomainOptions options(const models::Model& model) const {
     engine::TimeDomainOptions o;
@@ -570,13 +573,17 @@ int run_cli(int argc, char** argv) {
     }
   } else if (simulate->parsed()) {
     engine::SimulateOptions options;
+    // A line driven by events only may stand still: without --speed-rpm it does.
+    const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
     options.speed = speed_rpm > 0 ? units::rpm_to_rad_per_s(speed_rpm)
+                    : event_only  ? 0.0
                                   : engine::rated_speed(model, "simulate without --speed-rpm");
     options.duration = duration;
     options.cycle_tolerance = cycle_tolerance;
     options.max_cycles = max_cycles;
-    options.initial =
-        simulate_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
+    options.initial = simulate_td.from_rest ? engine::InitialState::kRest
+                      : model.initial       ? engine::InitialState::kScenario
+                                            : engine::InitialState::kSteadyState;
     options.time_domain = simulate_td.options(model);
     StreamedFile csv(simulate_csv);
     options.csv_path = csv.temporary();
@@ -592,8 +599,9 @@ int run_cli(int argc, char** argv) {
     options.from = units::rpm_to_rad_per_s(from_rpm);
     options.to = units::rpm_to_rad_per_s(to_rpm);
     options.rate = units::rpm_to_rad_per_s(rate_rpm);
-    options.initial =
-        runup_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
+    options.initial = runup_td.from_rest ? engine::InitialState::kRest
+                      : model.initial    ? engine::InitialState::kScenario
+                                         : engine::InitialState::kSteadyState;
     options.time_domain = runup_td.options(model);
     options.samples_per_cycle = samples_per_cycle;
     StreamedFile csv(csv_path);

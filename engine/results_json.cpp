@@ -242,6 +242,7 @@ Json simulate_to_json(const Model& model, const SimulateResult& r) {
   j["speed_rpm"] = units::rad_per_s_to_rpm(r.speed);
   j["duration_s"] = r.duration;
   j["cycles"] = r.cycles;
+  if (r.sample_interval > 0) j["sample_interval_s"] = r.sample_interval;
   j["revolutions_per_cycle"] = r.revolutions_per_cycle;
   j["converged"] = r.converged;
   j["cycle_change"] = r.cycle_change;

@@ -41,6 +41,13 @@ constexpr double kScaleFloor = 1e-3;
 /// Samples per working cycle of the steady-state analysis (orders up to N/(2P) resolved;
 /// the synthesis then finds the extremes of the resolved signal exactly).
 constexpr int kSteadySamples = 256;
+/// Event-only runs (no working cycle): samples per period of the highest natural frequency, so
+/// that the fastest mode's extremes, refined by parabolas, are within ≈ (2π/32)⁴/24 ≈ 6e-5 of
+/// its amplitude.
+constexpr double kEventSamplesPerPeriod = 32;
+/// ... and at most this many samples per run (a stiff FE model over a long duration); the
+/// interval used is in the result (sample_interval_s).
+constexpr double kMaxEventSamples = 1e6;
 /// Shift μ of K + μM for the static twist of free-free lines, relative to the largest K_dd/M_dd:
 /// it only moves the (unloaded) rigid-body component; the elastic part is off by μ/ω_r².
 constexpr double kStaticShift = 1e-12;
@@ -637,10 +644,14 @@ struct ShaftLineSystem::Impl {
     load_dof = coordinate(load.dof);
     load_factor = load.dof_factor;
     load_speed = load.speed_factor;
-    if (o.excitation_angle == ExcitationAngle::kActual && m.rigid_body_modes > 0) {
+    if (o.excitation_angle == ExcitationAngle::kActual && m.rigid_body_modes > 0 &&
+        m.events.empty()) {
       // With the excitation at the actual crank angles, its mean over a cycle differs from T̄ at
       // second order in the vibration, and the rigid-body mode would drift. A weak governor pulls
       // it back: ω_g = kGovernorRatio × the lowest excitation frequency, critically damped.
+      // Not with events: a transient's response must not depend on a numerical device (a net
+      // event torque changes the mean speed as it would without a governor; the slow second-
+      // order drift is then left as it is, docs/time-domain.md).
       double lowest = 0;
       for (const excitation::OrderLoad& l :
            line->harmonic_loads(p.initial_speed, m.analyses.max_order)) {
@@ -1184,6 +1195,62 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
   }
 }
 
+void ShaftLineSystem::initial_state(std::vector<double>& y0, std::vector<double>& scale) const {
+  const Impl& s = *impl_;
+  const Model& m = s.model;
+  y0.assign(static_cast<std::size_t>(2 * s.n), 0.0);
+  if (!m.initial) return;
+  const int nd = m.dof_count;
+  for (const bool speeds : {false, true}) {
+    const std::map<std::string, double>& given = speeds ? m.initial->speed : m.initial->angle;
+    // Model coordinates: q_dof = θ_disc / f_disc for a named disc; the other discs with inertia
+    // at rest; the rest (FE inner nodes, unnamed zero-inertia discs) free.
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(nd);
+    std::vector<int> fixed(static_cast<std::size_t>(nd), 0);  // 2: named, 1: at rest
+    for (std::size_t d = 0; d < m.discs.size(); ++d) {
+      const models::Station& st = m.stations[d];
+      const auto dof = static_cast<std::size_t>(st.dof);
+      const auto it = given.find(m.discs[d].id);
+      if (it == given.end()) {
+        if (m.discs[d].inertia > 0 && fixed[dof] == 0) fixed[dof] = 1;
+        continue;
+      }
+      // Gear-connected discs share the coordinate; build_model() checked that their values agree.
+      const double value = it->second / st.dof_factor;
+      q[st.dof] = value;
+      fixed[dof] = 2;
+    }
+    std::vector<int> free;
+    for (int i = 0; i < nd; ++i) {
+      if (fixed[static_cast<std::size_t>(i)] == 0) free.push_back(i);
+    }
+    if (!free.empty()) {
+      // Static completion: K_ff q_f = −K_fc q_c (dense; the free coordinates are few or the
+      // model is small enough for its modes, which the time domain computes anyway).
+      const Eigen::MatrixXd k(m.stiffness);
+      const auto nf = static_cast<Eigen::Index>(free.size());
+      Eigen::MatrixXd kff(nf, nf);
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
+      for (Eigen::Index a = 0; a < nf; ++a) {
+        for (Eigen::Index b = 0; b < nf; ++b) kff(a, b) = k(free[a], free[b]);
+        for (int c = 0; c < nd; ++c) {
+          if (fixed[static_cast<std::size_t>(c)] != 0) rhs[a] -= k(free[a], c) * q[c];
+        }
+      }
+      const Eigen::VectorXd qf = kff.ldlt().solve(rhs);
+      for (Eigen::Index a = 0; a < nf; ++a) q[free[a]] = qf[a];
+    }
+    for (int i = 0; i < nd; ++i) {
+      // Reduced FE shafts: inner nodes are no coordinates (their modal coordinates stay 0).
+      const int c = s.cb ? s.cb->index[static_cast<std::size_t>(i)] : i;
+      if (c < 0) continue;
+      const auto slot = static_cast<std::size_t>(2 * c + (speeds ? 1 : 0));
+      y0[slot] = q[i];
+      scale[slot] = std::max(scale[slot], std::abs(q[i]));
+    }
+  }
+}
+
 void ShaftLineSystem::outputs(double t, const double* yr, std::span<double> element_torque,
                               std::span<double> disc_velocity, std::span<double> disc_angle) const {
   const Model& m = impl_->model;
@@ -1308,6 +1375,28 @@ SolverStatistics statistics(const integrators::Integrator& integrator,
   return s;
 }
 
+/// An upper bound of the highest natural frequency [rad/s]: Gershgorin's bound on M_d⁻¹K over
+/// the coordinates with inertia, max_i Σ_j |K_ij| / M_ii (M's diagonal only, which for
+/// consistent-mass FE elements is 2/3 of the row sum, so the bound only grows).
+double highest_frequency_bound(const Model& model) {
+  double top = 0;
+  for (int i = 0; i < model.dof_count; ++i) {
+    const double mi = model.mass.coeff(i, i);
+    if (!(mi > 0)) continue;
+    double row = 0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(model.stiffness, i); it; ++it)
+      row += std::abs(it.value());
+    top = std::max(top, row / mi);
+  }
+  if (!(top > 0)) {
+    throw InputError(model.source_file, "/shafts",
+                     "an elastic element for an event-only run (its sampling follows the highest "
+                     "natural frequency)",
+                     "none with stiffness");
+  }
+  return std::sqrt(top);
+}
+
 /// Max and min of each of n signals sampled at equal steps over a whole run, streamed: an
 /// interior extreme is refined by the parabola through it and its two neighbours, as in
 /// refined_extremes() (error O(h⁴) for a smooth signal); the end samples count as they are.
@@ -1317,7 +1406,8 @@ class RunningExtremes {
       : high_(n, -std::numeric_limits<double>::infinity()),
         low_(n, std::numeric_limits<double>::infinity()),
         before_(n),
-        last_(n) {}
+        last_(n),
+        sum_(n, 0.0) {}
 
   /// The next sample of every signal (size n).
   void add(const std::vector<double>& x) {
@@ -1333,6 +1423,7 @@ class RunningExtremes {
       }
       high_[i] = std::max(high_[i], x[i]);
       low_[i] = std::min(low_[i], x[i]);
+      sum_[i] += x[i];
       before_[i] = last_[i];
       last_[i] = x[i];
     }
@@ -1340,9 +1431,15 @@ class RunningExtremes {
   }
   /// (max − min)/2 of signal i over the samples so far.
   double half_range(std::size_t i) const { return 0.5 * (high_[i] - low_[i]); }
+  double high(std::size_t i) const { return high_[i]; }  ///< max of signal i so far
+  double low(std::size_t i) const { return low_[i]; }    ///< min of signal i so far
+  /// Mean of signal i over the samples so far.
+  double mean(std::size_t i) const {
+    return count_ > 0 ? sum_[i] / static_cast<double>(count_) : 0.0;
+  }
 
  private:
-  std::vector<double> high_, low_, before_, last_;
+  std::vector<double> high_, low_, before_, last_, sum_;
   long count_ = 0;
 };
 
@@ -1370,8 +1467,16 @@ std::pair<double, double> refined_extremes(const double* x, int count, int strid
 
 SimulateResult run_simulate(const Model& model, const SimulateOptions& options) {
   const double speed = options.speed;
-  const RunSetup setup = run_setup(model, speed, "simulate");
-  const double cycle_time = 2.0 * units::kPi * setup.revolutions / speed;
+  // A line driven by events only (no engine, no excitations) has no working cycle and may stand
+  // still: the duration is sampled at kEventSamplesPerPeriod per period of the highest natural
+  // frequency (a bound), and the system's highest frequency is that bound.
+  const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
+  if (event_only && options.duration <= 0) {
+    throw InputError("command line", "--duration",
+                     "a duration (the scenario is driven by \"events\" only)", "none");
+  }
+  const RunSetup setup = event_only ? RunSetup{} : run_setup(model, speed, "simulate");
+  const double cycle_time = event_only ? 0.0 : 2.0 * units::kPi * setup.revolutions / speed;
   if (options.duration > 0 && options.duration < cycle_time) {
     throw InputError("command line", "--duration",
                      fmt::format("at least one working cycle ({:.6g} s at {:.6g} rpm)", cycle_time,
@@ -1384,11 +1489,14 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
                      "a duration (the scenario has \"events\": the response is not periodic)",
                      "none");
   }
+  const double max_frequency =
+      event_only ? highest_frequency_bound(model) : setup.max_order * speed;
   const SpeedProfile profile{speed, 0.0};
-  ShaftLineSystem system(model, options.time_domain, profile, setup.max_order * speed);
+  ShaftLineSystem system(model, options.time_domain, profile, max_frequency);
   std::vector<double> y0, scale;
   system.steady_state(y0, scale);
   if (options.initial == InitialState::kRest) std::fill(y0.begin(), y0.end(), 0.0);
+  if (options.initial == InitialState::kScenario) system.initial_state(y0, scale);
   integrators::Integrator integrator(system, 0.0, y0,
                                      integrator_options(system, options.time_domain, scale));
 
@@ -1455,15 +1563,20 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
     // The whole duration on one uniform grid of ns samples per working cycle that ends at the
     // duration: t_k = D − k·h, k = K … 0, the first sample in [0, h). The leading partial cycle
     // is sampled like the others; the last full cycle [D − T, D) also fills the DFT samples.
-    const double h = cycle_time / ns;
+    double h =
+        event_only ? 2.0 * units::kPi / (kEventSamplesPerPeriod * max_frequency) : cycle_time / ns;
+    if (event_only && options.duration / h > kMaxEventSamples)
+      h = options.duration / kMaxEventSamples;
+    result.sample_interval = h;
     const auto count = static_cast<long>(std::floor(options.duration / h * (1.0 + 1e-12)));
     for (long k = count; k >= 0; --k) {
       const double tk = std::max(0.0, options.duration - static_cast<double>(k) * h);
-      const int row = k >= 1 && k <= ns ? ns - static_cast<int>(k) : -1;
+      const int row = !event_only && k >= 1 && k <= ns ? ns - static_cast<int>(k) : -1;
       step_to_and_sample(tk, options.duration, row);
     }
-    // Working cycles sampled: the whole ones and a leading partial one.
-    result.cycles = static_cast<int>(std::ceil(options.duration / cycle_time * (1.0 - 1e-12)));
+    // Working cycles sampled: the whole ones and a leading partial one (none without a cycle).
+    result.cycles =
+        event_only ? 0 : static_cast<int>(std::ceil(options.duration / cycle_time * (1.0 - 1e-12)));
   } else {
     for (int c = 0; c < options.max_cycles; ++c) {
       const double cycle_start = c * cycle_time, stop = cycle_start + cycle_time;
@@ -1489,33 +1602,43 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   }
   if (fixed) result.duration = options.duration;
 
-  // Harmonics of the last cycle (DFT), then the phase-correct synthesis of their extremes.
-  const int top_harmonic = ns / 2 - 1;
-  std::vector<double> orders;
-  for (int h = 1; h <= top_harmonic; ++h) orders.push_back(h / setup.revolutions);
-  // X̂_h = (2/N) Σ_k x_k e^{−2πihk/N}, real and imaginary parts by two real products (the
-  // samples are real: a complex product would cost twice as much).
-  Eigen::MatrixXd cosine(top_harmonic, ns), sine(top_harmonic, ns);
-  for (int h = 1; h <= top_harmonic; ++h) {
-    for (int k = 0; k < ns; ++k) {
-      const Complex b = std::polar(2.0 / ns, -2.0 * units::kPi * h * k / ns);
-      cosine(h - 1, k) = b.real();
-      sine(h - 1, k) = b.imag();
-    }
-  }
-  Eigen::MatrixXcd amplitudes(top_harmonic, static_cast<Eigen::Index>(nsig));
-  amplitudes.real().noalias() = cosine * samples;
-  amplitudes.imag().noalias() = sine * samples;
-  const Eigen::VectorXd means = samples.colwise().mean();
-  const Synthesis synthesis(orders, setup.revolutions);
-  Eigen::VectorXd half_range;
-  Eigen::MatrixXd work;
-  synthesis.half_ranges(amplitudes, half_range, work);
+  Eigen::VectorXd half_range(static_cast<Eigen::Index>(nsig)), means(half_range.size());
   if (fixed) {
-    // A fixed duration (events, a start from rest): the half-ranges of the whole run.
-    for (std::size_t i = 0; i < nsig; ++i) {
-      half_range[static_cast<Eigen::Index>(i)] = extremes.half_range(i);
+    // Peaks of the whole run from the refined extremes (the samples alone miss up to
+    // 1 − cos(π/16) of a fast mode's peak at 32 samples per period).
+    for (std::size_t e = 0; e < ne; ++e) {
+      double& p = peak[static_cast<std::size_t>(model.elements[e].shaft)];
+      p = std::max({p, extremes.high(e), -extremes.low(e)});
     }
+    // A fixed duration (events, a start from rest): the half-ranges of the whole run; the means
+    // of the last whole working cycle (without a cycle: of the whole run).
+    for (std::size_t i = 0; i < nsig; ++i) {
+      const auto ii = static_cast<Eigen::Index>(i);
+      half_range[ii] = extremes.half_range(i);
+      means[ii] = event_only ? extremes.mean(i) : samples.col(ii).mean();
+    }
+  } else {
+    // Harmonics of the last cycle (DFT), then the phase-correct synthesis of their extremes.
+    const int top_harmonic = ns / 2 - 1;
+    std::vector<double> orders;
+    for (int h = 1; h <= top_harmonic; ++h) orders.push_back(h / setup.revolutions);
+    // X̂_h = (2/N) Σ_k x_k e^{−2πihk/N}, real and imaginary parts by two real products (the
+    // samples are real: a complex product would cost twice as much).
+    Eigen::MatrixXd cosine(top_harmonic, ns), sine(top_harmonic, ns);
+    for (int h = 1; h <= top_harmonic; ++h) {
+      for (int k = 0; k < ns; ++k) {
+        const Complex b = std::polar(2.0 / ns, -2.0 * units::kPi * h * k / ns);
+        cosine(h - 1, k) = b.real();
+        sine(h - 1, k) = b.imag();
+      }
+    }
+    Eigen::MatrixXcd amplitudes(top_harmonic, static_cast<Eigen::Index>(nsig));
+    amplitudes.real().noalias() = cosine * samples;
+    amplitudes.imag().noalias() = sine * samples;
+    means = samples.colwise().mean();
+    const Synthesis synthesis(orders, setup.revolutions);
+    Eigen::MatrixXd work;
+    synthesis.half_ranges(amplitudes, half_range, work);
   }
 
   const std::vector<double> inverse_modulus = element_stress_factors(model);
@@ -1539,8 +1662,10 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   for (std::size_t d = 0; d < nd; ++d) {
     const double mean_speed = std::abs(model.stations[d].speed_factor) * speed;
     result.discs[d].amplitude = half_range[static_cast<Eigen::Index>(ne + d)];
+    // (ω_max − ω_min)/ω_mean: undefined without rotation (an event-only run at rest).
     result.discs[d].cyclic_irregularity =
-        2.0 * half_range[static_cast<Eigen::Index>(ne + nd + d)] / mean_speed;
+        mean_speed > 0 ? 2.0 * half_range[static_cast<Eigen::Index>(ne + nd + d)] / mean_speed
+                       : std::numeric_limits<double>::quiet_NaN();
   }
   if (fixed || history) {
     for (std::size_t i = 0; i < model.shafts.size(); ++i) result.shafts[i].peak_torque = peak[i];
@@ -1581,6 +1706,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   std::vector<double> y0, scale;
   system.steady_state(y0, scale);
   if (options.initial == InitialState::kRest) std::fill(y0.begin(), y0.end(), 0.0);
+  if (options.initial == InitialState::kScenario) system.initial_state(y0, scale);
   integrators::Integrator integrator(system, 0.0, y0,
                                      integrator_options(system, options.time_domain, scale));
 

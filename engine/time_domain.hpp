@@ -155,6 +155,7 @@ struct SolverStatistics {
 enum class InitialState {
   kSteadyState,  ///< frequency-domain steady state of (1) at Ω₀ (harmonics + static twist).
   kRest,         ///< q = q̇ = 0.
+  kScenario,     ///< the scenario's `initial` (ShaftLineSystem::initial_state).
 };
 
 struct SimulateOptions {
@@ -184,10 +185,12 @@ struct DiscSteady {
 struct SimulateResult {
   double speed = 0;                  ///< [rad/s]
   double revolutions_per_cycle = 1;  ///< P of the working cycle.
-  int cycles = 0;                    ///< working cycles integrated.
-  double duration = 0;               ///< [s]
-  bool converged = true;             ///< consecutive cycles agreed (always true with duration).
-  double cycle_change = 0;           ///< relative change in the last cycle comparison.
+  int cycles = 0;              ///< working cycles sampled (with a duration: a leading partial one
+                               ///< included; 0 for an event-only run, which has no working cycle).
+  double sample_interval = 0;  ///< [s] of the whole-run samples (with a duration), else 0.
+  double duration = 0;         ///< [s]
+  bool converged = true;       ///< consecutive cycles agreed (always true with duration).
+  double cycle_change = 0;     ///< relative change in the last cycle comparison.
   std::vector<ShaftSteady> shafts;
   std::vector<DiscSteady> discs;
   SolverStatistics solver;
@@ -263,6 +266,12 @@ class ShaftLineSystem : public integrators::OdeSystem {
   /// angles, harmonic orders up to analyses.max_order, plus the static twist of the mean
   /// torques); also returns per-state amplitude scales for the absolute tolerances.
   void steady_state(std::vector<double>& y0, std::vector<double>& scale) const;
+  /// The scenario's initial state (models::InitialSpec) as the state y0: named discs at their
+  /// values (in their own coordinates), other discs with inertia at rest, FE inner nodes and
+  /// unnamed zero-inertia discs at their static positions between them (K_ff q_f = −K_fc q_c;
+  /// reduced FE shafts: their modal coordinates 0, the same static shapes). Raises each state's
+  /// tolerance scale to at least its initial magnitude.
+  void initial_state(std::vector<double>& y0, std::vector<double>& scale) const;
   /// Elastic torque k·Δθ of every element [N·m] and vibratory velocity of every disc [rad/s]
   /// (own coordinates) from a state at time t, and (when given) every disc's vibratory angle
   /// [rad]. With reduced FE shafts the inner nodes are recovered as q = T q_r + R_a q̈_r + R_v q̇_r

@@ -509,6 +509,29 @@ Model build_model(const Scenario& sc) {
   m.engine = sc.engine;
   m.excitations = sc.excitations;
   m.events = sc.events;
+  m.initial = sc.initial;
+  if (m.initial) {
+    // Discs that turn together through gears share one coordinate: their initial values must be
+    // the same coordinate value (θ_disc / f_disc).
+    for (const auto& [key, given] : {std::pair{"angles_rad", &m.initial->angle},
+                                     std::pair{"speeds_rad_s", &m.initial->speed}}) {
+      std::map<int, std::pair<std::string, double>> seen;  // dof → (disc, coordinate value)
+      for (const auto& [id, value] : *given) {
+        const Station& st = m.stations[static_cast<std::size_t>(m.disc_index(id))];
+        const double q = value / st.dof_factor;
+        const auto [it, fresh] = seen.emplace(st.dof, std::pair{id, q});
+        if (!fresh && std::abs(q - it->second.second) > 1e-12 * std::abs(q)) {
+          const std::string& other = it->second.first;
+          throw InputError(
+              sc.source_file, json::child_path(json::child_path("/initial", key), id),
+              fmt::format("{:.9g} (\"{}\" turns with \"{}\" through gears: its "
+                          "value {:.9g} times their speed ratio)",
+                          it->second.second * st.dof_factor, id, other, given->at(other)),
+              fmt::format("{:.9g}", value));
+        }
+      }
+    }
+  }
   m.operating = sc.operating;
   m.limits = sc.limits;
   m.analyses = sc.analyses;

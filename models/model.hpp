@@ -115,7 +115,8 @@ struct Model {
   double modal_damping_ratio = 0;
   std::optional<EngineSpec> engine;
   std::vector<ExcitationSpec> excitations;
-  std::vector<EventSpec> events;  ///< transient torques (time domain).
+  std::vector<EventSpec> events;       ///< transient torques (time domain).
+  std::optional<InitialSpec> initial;  ///< time-domain initial state (InitialSpec).
   std::optional<OperatingSpec> operating;
   LimitsSpec limits;
   AnalysesSpec analyses;

@@ -145,6 +145,15 @@ struct EventSpec {
   std::vector<double> torque;  ///< [N·m] in the line's common positive sense; torque[0] = 0.
 };
 
+/// Initial state of a time-domain run other than rest or the steady state (`initial`): the
+/// vibratory angles and speeds of discs about the prescribed rotation, in each disc's own
+/// coordinates (docs/notation.md). Discs not named start at rest; FE inner nodes and zero-inertia
+/// discs not named take their static positions between the named ones.
+struct InitialSpec {
+  std::map<std::string, double> angle;  ///< by disc id [rad]; finite.
+  std::map<std::string, double> speed;  ///< by disc id [rad/s]; finite.
+};
+
 struct OperatingSpec {
   std::string reference_disc;  ///< speeds in inputs and outputs are this disc's speed.
   double speed_min = 0;        ///< [rad/s]; > 0.
@@ -218,7 +227,8 @@ struct Scenario {
   double modal_damping_ratio = 0;  ///< ζ [-]; >= 0, < 1.
   std::optional<EngineSpec> engine;
   std::vector<ExcitationSpec> excitations;
-  std::vector<EventSpec> events;  ///< transient torques (time domain).
+  std::vector<EventSpec> events;       ///< transient torques (time domain).
+  std::optional<InitialSpec> initial;  ///< time domain's initial state; none: rest or steady.
   std::optional<OperatingSpec> operating;
   LimitsSpec limits;
   AnalysesSpec analyses;

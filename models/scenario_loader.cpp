@@ -274,6 +274,29 @@ EventSpec read_event(const Value& v, const IdTable& ids) {
   return e;
 }
 
+InitialSpec read_initial(const Value& v, const IdTable& ids) {
+  const Object o(v, {"angles_rad", "speeds_rad_s"});
+  InitialSpec init;
+  for (const auto& [key, target] :
+       {std::pair{"angles_rad", &init.angle}, std::pair{"speeds_rad_s", &init.speed}}) {
+    const auto m = o.optional(key);
+    if (!m) continue;
+    const Object mo(*m);
+    for (const auto& item : m->json().items()) {
+      const Value entry = mo.required(item.key());
+      if (!ids.is(item.key(), IdKind::kDisc)) {
+        throw InputError(v.file(), entry.path(),
+                         std::string("a key that is ") + IdTable::expected(IdKind::kDisc, false),
+                         fmt::format("\"{}\"", item.key()),
+                         ids.hint_for(item.key(), IdKind::kDisc));
+      }
+      (*target)[item.key()] = entry.number(json::any_number());
+    }
+  }
+  o.finish();
+  return init;
+}
+
 GearSpec read_gear(const Value& v, IdTable& ids) {
   const Object o(v, {"id", "from", "to", "speed_ratio"});
   GearSpec g;
@@ -661,7 +684,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   const Value root(doc, "", file);
   const Object o(
       root, {"torsim", "name", "description", "discs", "shafts", "gears", "modal_damping_ratio",
-             "engine", "excitations", "events", "operating", "limits", "analyses"});
+             "engine", "excitations", "events", "initial", "operating", "limits", "analyses"});
   Scenario sc;
   sc.source_file = file;
 
@@ -727,6 +750,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   if (const auto ev = o.optional("events")) {
     for (const Value& item : ev->array()) sc.events.push_back(read_event(item, ids));
   }
+  if (const auto in = o.optional("initial")) sc.initial = read_initial(*in, ids);
   if (const auto op = o.optional("operating")) sc.operating = read_operating(*op, ids);
   if (const auto lim = o.optional("limits")) sc.limits = read_limits(*lim, sc, ids);
   if (const auto an = o.optional("analyses")) sc.analyses = read_analyses(*an);

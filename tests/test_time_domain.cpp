@@ -178,7 +178,9 @@ TEST(TimeDomainFixedDuration, WholeDurationIsIntegratedAndSampled) {
   for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_NEAR(rows[k][0] - rows[k - 1][0], h, 1e-9);
 
   // The pulse: the coupling's largest |torque| lies after 1 s and exceeds the steady state's;
-  // peak_torque_nm is the largest |value| of the CSV column (the CSV's 6 digits: 1e-5).
+  // peak_torque_nm is the parabola-refined extreme of the samples the CSV holds: at least its
+  // largest |value| (6 digits: 1e-5) and above it by at most what samples miss of the fastest
+  // content, 1 − cos(π f h) = 1.1e-3 for the 6th order (150 Hz) at h = 0.3125 ms.
   int coupling = -1;  // the flexible coupling flywheel → generator_rotor
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     if (model.shafts[i].to == model.disc_index("generator_rotor")) coupling = static_cast<int>(i);
@@ -196,7 +198,8 @@ TEST(TimeDomainFixedDuration, WholeDurationIsIntegratedAndSampled) {
   EXPECT_GT(at, 1.0);
   EXPECT_GT(largest, 1.5 * before);
   const double peak = r.shafts[static_cast<std::size_t>(coupling)].peak_torque;
-  EXPECT_NEAR(peak, largest, 1e-5 * largest);
+  EXPECT_GE(peak, largest * (1 - 1e-5));
+  EXPECT_LE(peak, largest * (1 + 1.1e-3));
   // The half-range is that of the whole run (the pulse included), not of the last cycle.
   EXPECT_GT(r.shafts[static_cast<std::size_t>(coupling)].vibratory_torque,
             0.5 * (largest + before) * 0.99);
