@@ -56,7 +56,8 @@ TEST(EventTransient, StepResponseOfAnOscillatorWithoutSpeed) {
   EXPECT_EQ(r.cycles, 0);
   EXPECT_DOUBLE_EQ(r.duration, 0.2);
   const double zeta = 10.0 / (2.0 * std::sqrt(1e4));
-  const double expected = 500.0 * (1.0 + std::exp(-zeta * std::numbers::pi / std::sqrt(1 - zeta * zeta)));
+  const double expected =
+      500.0 * (1.0 + std::exp(-zeta * std::numbers::pi / std::sqrt(1 - zeta * zeta)));
   EXPECT_NEAR(expected, 927.2339, 1e-4);
   EXPECT_NEAR(r.shafts[0].peak_torque, expected, kPeak * expected);
   // 32 samples per period of ω_n (the exact highest frequency of one disc).
@@ -150,7 +151,7 @@ models::Model geared_sine_train() {
     "gears": [{"id": "gear", "from": "j1", "to": "j2", "speed_ratio": 0.1}],
     "excitations": [{"disc": "j1", "order": 1, "amplitude": 1e-6}],
     "events": [{"disc": "j1", "start_s": 0, "time_s": [)" +
-                                   times + "], \"torque_nm\": [" + torques + R"(]}],
+                                  times + "], \"torque_nm\": [" + torques + R"(]}],
     "operating": {"reference_disc": "j1", "speed_min_rpm": 100, "speed_max_rpm": 1000,
                   "rated_speed_rpm": 600}})");
 }
