@@ -152,10 +152,7 @@ void print_solver(const engine::SolverStatistics& s) {
       "evaluations, {} Newton iterations ({} convergence failures), {} error-test failures\n",
       s.linear_solver, s.relative_tolerance, c.steps, c.rhs_evaluations, c.jacobian_evaluations,
       c.nonlinear_iterations, c.nonlinear_convergence_failures, c.error_test_failures);
-  if (s.hysteretic_frequency > 0) {
-    fmt::print("  loss factors as equivalent viscous damping η·k/ω_eq at {:.6g} Hz\n",
-               units::rad_per_s_to_hz(s.hysteretic_frequency));
-  }
+  if (!s.loss_factor_model.empty()) fmt::print("  loss factors: {}\n", s.loss_factor_model);
   for (const engine::ReducedShaft& r : s.reduced_shafts) {
     fmt::print(
         "  FE shaft \"{}\" reduced (Craig-Bampton; --fe-reduction off: full model): {} inner "
@@ -246,8 +243,8 @@ struct TimeDomainCli {
                     "mean rotation, as the frequency domain)")
         ->check(CLI::IsMember({"actual", "prescribed"}));
     sub->add_option("--hysteretic-frequency-hz", hysteretic_hz,
-                    "frequency of the equivalent viscous damping of loss factors (default: the "
-                    "lowest elastic natural frequency)")
+                    "loss factors as the equivalent viscous damping c = η·k/ω_eq at this "
+                    "frequency (default: their modal representation, docs/time-domain.md)")
         ->check(CLI::PositiveNumber);
     sub->add_flag("--from-rest", from_rest,
                   "start from q = q̇ = 0 instead of the frequency-domain steady state");

@@ -14,6 +14,7 @@
 #include <Eigen/LU>
 #include <Eigen/SparseLU>
 
+#include "engine/damping_representation.hpp"
 #include "engine/modes.hpp"
 #include "engine/simd.hpp"
 #include "engine/synthesis.hpp"
@@ -186,20 +187,11 @@ class DynamicSolver {
       return;
     }
     if (model.modal_damping_ratio > 0) {
-      // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes, Φ mass-normalised (CONTRACT.md).
-      const ModalBasis basis = compute_modal_basis(model);
-      const Eigen::MatrixXd m = Eigen::MatrixXd(model.mass);
-      Eigen::MatrixXd mphi = m * basis.vectors;
-      Eigen::VectorXd weights = Eigen::VectorXd::Zero(basis.omega_squared.size());
-      for (Eigen::Index i = model.rigid_body_modes; i < weights.size(); ++i) {
-        weights[i] =
-            2.0 * model.modal_damping_ratio * std::sqrt(std::max(0.0, basis.omega_squared[i]));
-      }
-      modal_ = mphi * weights.asDiagonal() * mphi.transpose();
+      modal_ = compute_modal_damping_matrix(model, compute_modal_basis(model));
       k_ = Eigen::MatrixXd(model.stiffness);
       h_ = Eigen::MatrixXd(model.hysteretic);
       c_ = Eigen::MatrixXd(model.damping) + *modal_;
-      m_ = m;
+      m_ = Eigen::MatrixXd(model.mass);
       return;
     }
     tree_ = models::TreeStructure::build(model, models::TreeStructure::Pattern::kDamped);

@@ -221,6 +221,7 @@ Json solver_to_json(const SolverStatistics& s) {
   if (s.hysteretic_frequency > 0) {
     j["hysteretic_equivalent_frequency_hz"] = units::rad_per_s_to_hz(s.hysteretic_frequency);
   }
+  if (!s.loss_factor_model.empty()) j["loss_factor_model"] = s.loss_factor_model;
   if (!s.reduced_shafts.empty()) {  // Craig–Bampton reduced FE shafts (docs/time-domain.md)
     Json reduced = Json::array();
     for (const ReducedShaft& r : s.reduced_shafts) {

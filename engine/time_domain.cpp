@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
+#include "engine/damping_representation.hpp"
 #include "engine/forced.hpp"
 #include "engine/modes.hpp"
 #include "engine/synthesis.hpp"
@@ -294,6 +295,15 @@ struct ShaftLineSystem::Impl {
   double omega_eq = 0;
   double gamma = 0;
 
+  // Loss factors (engine/damping_representation.hpp): the local part is in C; the modal part is
+  // −U(K_r Uᵀ(q − q̄(t)) + C_r Uᵀq̇), U = TᵀV in the integrated coordinates (rank r, 0 without).
+  LossFactorModel loss;
+  Eigen::MatrixXd lr_u, lr_c, lr_k;
+  Eigen::VectorXd lr_static_gas, lr_static_acceleration;  // K_r Uᵀq̄ per unit gas scale, per α
+  Eigen::VectorXd lr_a, lr_b;                             // scratch, size r
+  LowRankSolver<double> newton_lr;
+  Eigen::Index rank() const { return lr_u.cols(); }
+
   // Rigid-body mode u (dof speed factors) and M·u.
   Eigen::VectorXd u, mu;
   double total_inertia = 0;
@@ -415,29 +425,13 @@ struct ShaftLineSystem::Impl {
 
   Impl(const Model& m, const TimeDomainOptions& o, const SpeedProfile& p, double max_frequency)
       : model(m), options(o), profile(p), n(m.dof_count) {
-    // Hysteretic loss factors → equivalent viscous damping (2).
-    bool hysteretic = false;
-    for (const models::Element& e : m.elements) hysteretic = hysteretic || e.eta > 0;
-    if (hysteretic) {
-      omega_eq = o.hysteretic_frequency;
-      if (omega_eq <= 0) {
-        const ModalBasis basis = compute_modal_basis(m);
-        for (Eigen::Index i = 0; i < basis.omega_squared.size(); ++i) {
-          if (i >= m.rigid_body_modes && basis.omega_squared[i] > 0) {
-            omega_eq = std::sqrt(basis.omega_squared[i]);
-            break;
-          }
-        }
-      }
-      if (!(omega_eq > 0)) {
-        throw NumericalError(
-            "time domain: no elastic natural frequency for the equivalent viscous damping of the "
-            "loss factors; give --hysteretic-frequency-hz");
-      }
-    }
+    // Loss factors (2): the modal representation, or c_eq = η·k/ω_eq with
+    // --hysteretic-frequency-hz; its element-local part goes into C, the rank-r part below.
+    loss = compute_loss_factor_model(m, max_frequency, o.hysteretic_frequency);
+    omega_eq = loss.equivalent_frequency;
     Eigen::SparseMatrix<double> mass = m.mass;
     Eigen::SparseMatrix<double> damping = m.damping;
-    if (hysteretic) damping += m.hysteretic * (1.0 / omega_eq);  // c_eq = η·k/ω_eq (2)
+    if (loss.kind != LossFactorModel::Kind::kNone) damping += loss.local_damping;
     // Zero-inertia coordinates: regularising inertia ε_d = K_dd/Ω_reg² (file doc of the header).
     const double omega_reg = kRegularisationRatio * max_frequency;
     for (int d : m.massless_dofs) {
@@ -499,20 +493,20 @@ struct ShaftLineSystem::Impl {
       c_dense = Eigen::MatrixXd(damping);
       k_dense = Eigen::MatrixXd(stiffness);
       if (m.modal_damping_ratio > 0) {
-        // C_modal = M Φ diag(2ζω_i) Φᵀ M over the elastic modes (CONTRACT.md), as forced.cpp.
-        const ModalBasis basis = compute_modal_basis(m);
-        const Eigen::MatrixXd mphi = Eigen::MatrixXd(m.mass) * basis.vectors;
-        Eigen::VectorXd weights = Eigen::VectorXd::Zero(basis.omega_squared.size());
-        for (Eigen::Index i = m.rigid_body_modes; i < weights.size(); ++i) {
-          weights[i] =
-              2.0 * m.modal_damping_ratio * std::sqrt(std::max(0.0, basis.omega_squared[i]));
-        }
-        c_dense += mphi * weights.asDiagonal() * mphi.transpose();
+        c_dense += compute_modal_damping_matrix(m, compute_modal_basis(m));  // as forced.cpp
       }
       mass_llt.compute(m_dense);
       if (mass_llt.info() != Eigen::Success) {
         throw NumericalError("time domain: the mass matrix is not positive definite");
       }
+    }
+
+    if (loss.rank() > 0) {
+      lr_u = cb ? Eigen::MatrixXd(cb->transform.transpose() * loss.basis) : loss.basis;
+      lr_c = loss.damping;
+      lr_k = loss.stiffness;
+      lr_a.setZero(rank());
+      lr_b.setZero(rank());
     }
 
     // Rigid-body mode: u_d = s_s/f_s for a station s on coordinate d.
@@ -647,6 +641,43 @@ struct ShaftLineSystem::Impl {
       governor_stiffness = total_inertia * omega_g * omega_g;
       governor_damping = 2.0 * total_inertia * omega_g;
     }
+    if (rank() > 0) set_up_loss_factor_statics();
+  }
+
+  /// The stiffness term (L2) of the loss factors acts on the vibration about the static twist:
+  /// K_r Uᵀq̄ of the static solutions q̄ = K⁺f̄ of the mean loads of (1) per unit gas scale (the
+  /// cylinders' mean torques and the load's share of (3)) and per unit α (−Mu and the load's
+  /// J_tot share), subtracted in rhs(), so that the mean twist and torques are those of K.
+  void set_up_loss_factor_statics() {
+    Eigen::VectorXd gas = Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd acceleration = -mu;
+    for (const Throw& t : throws) {
+      gas[t.dof] += t.factor * t.sense * (t.misfire ? mean_misfire : mean_firing);
+    }
+    gas[load_dof] -= load_factor * mean_unit / load_speed;
+    acceleration[load_dof] += load_factor * total_inertia / load_speed;
+    double shift = 0;  // free lines: the loads are balanced; the shift makes K regular
+    if (model.rigid_body_modes > 0) {
+      double top = 0;
+      for (int i = 0; i < n; ++i) {
+        const double mi = tree ? md[i] : m_dense(i, i);
+        const double ki = tree ? kd[i] : k_dense(i, i);
+        if (mi > 0) top = std::max(top, ki / mi);
+      }
+      shift = kStaticShift * top;
+    }
+    if (tree) {
+      models::TreeLdl<double> st(*tree);
+      st.factor(kd + shift * md, ke + shift * me, kx + shift * mx, 0.0);
+      st.solve(gas);
+      st.solve(acceleration);
+    } else {
+      const Eigen::PartialPivLU<Eigen::MatrixXd> lu(k_dense + shift * m_dense);
+      gas = lu.solve(gas).eval();
+      acceleration = lu.solve(acceleration).eval();
+    }
+    lr_static_gas = lr_k * (lr_u.transpose() * gas);
+    lr_static_acceleration = lr_k * (lr_u.transpose() * acceleration);
   }
 
   /// Replaces the model's matrices by TᵀAT of the CB reduction and the model's tree by the
@@ -847,6 +878,16 @@ struct ShaftLineSystem::Impl {
       f.noalias() -= k_dense * q;
       f.noalias() -= c_dense * v;
     }
+    if (rank() > 0) {
+      // Loss factors' rank-r part: −U(K_r Uᵀ(q − q̄(t)) + C_r Uᵀq̇).
+      lr_a.noalias() = lr_u.transpose() * q;
+      lr_b.noalias() = lr_k * lr_a;
+      lr_a.noalias() = lr_u.transpose() * v;
+      lr_b.noalias() += lr_c * lr_a;
+      lr_b -= gas_scale(profile.speed(t)) * lr_static_gas +
+              profile.acceleration * lr_static_acceleration;
+      f.noalias() -= lr_u * lr_b;
+    }
     // Nonlinear shafts: the elastic torque T(Δθ) instead of k·Δθ (virtual work: −T·f_a on a,
     // +T·f_b on b).
     for (const Nonlinear& e : nonlinear) {
@@ -888,6 +929,9 @@ struct ShaftLineSystem::Impl {
         } else {
           r.noalias() = (pass == 0 ? k_dense_t : c_dense) * w;
         }
+        if (rank() > 0) {  // the loss factors' U K_r Uᵀ, U C_r Uᵀ
+          r.noalias() += lr_u * ((pass == 0 ? lr_k : lr_c) * lr_u.row(j).transpose());
+        }
         solve_mass(r);
         // ∂q̈/∂q = −M⁻¹K, ∂q̈/∂q̇ = −M⁻¹C
         for (int i = 0; i < n; ++i) {
@@ -913,6 +957,11 @@ struct ShaftLineSystem::Impl {
       throw NumericalError(fmt::format(
           "time domain: the Newton matrix M + γC + γ²K is singular at γ = {:.6g} s", g));
     }
+    if (rank() > 0) {
+      // + U(γC_r + γ²K_r)Uᵀ of the loss factors, by Sherman–Morrison–Woodbury (O(n·r)).
+      newton_lr.factor(lr_u, g * lr_c + (g * g) * lr_k,
+                       [this](Eigen::VectorXd& x) { newton_ldl->solve(x); });
+    }
   }
 
   void newton_solve(double* b) {
@@ -927,7 +976,13 @@ struct ShaftLineSystem::Impl {
       f[a] -= kx[a] * w[sc] + negative_mx[a] * v[sc];
       f[sc] -= kx[a] * w[a] + negative_mx[a] * v[a];
     }
+    if (rank() > 0) {  // − γ U K_r Uᵀ b_q
+      lr_a.noalias() = lr_u.transpose() * w;
+      lr_b.noalias() = lr_k * lr_a;
+      f.noalias() -= lr_u * lr_b;
+    }
     newton_ldl->solve(f);
+    if (rank() > 0) newton_lr.correct(f);
     for (int i = 0; i < n; ++i) {
       b[2 * i] = q[i] + gamma * f[i];
       b[2 * i + 1] = f[i];
@@ -1046,6 +1101,10 @@ double ShaftLineSystem::hysteretic_frequency() const {
   return impl_->omega_eq;
 }
 
+const LossFactorModel& ShaftLineSystem::loss_factor_model() const {
+  return impl_->loss;
+}
+
 integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested) const {
   using K = integrators::LinearSolverKind;
   switch (requested) {
@@ -1063,6 +1122,13 @@ integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested)
     case TimeSolver::kDense:
       return K::kDense;
     case TimeSolver::kBand:
+      if (impl_->rank() > 0) {
+        throw InputError(impl_->model.source_file, "--linear-solver",
+                         "a banded Newton matrix for the band solver",
+                         "loss factors (their modal representation couples every coordinate)",
+                         "use --linear-solver structured or dense, or --hysteretic-frequency-hz "
+                         "for the equivalent viscous model");
+      }
       if (!impl_->lumped || !impl_->tree) {
         throw InputError(impl_->model.source_file, "--linear-solver",
                          "lumped (diagonal) masses and a tree for the band solver",
@@ -1109,10 +1175,20 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
       // would print an amplitude of 1e18 instead of saying that the resonance is undamped.
       singular = ldl->singular();
       if (!singular) ldl->solve(rhs);
+      if (!singular && s.rank() > 0) {  // + U(K_r + iωC_r)Uᵀ of the loss factors
+        LowRankSolver<Complex> low_rank;
+        low_rank.factor(s.lr_u, s.lr_k.cast<Complex>() + Complex(0.0, w) * s.lr_c.cast<Complex>(),
+                        [&](Eigen::VectorXcd& x) { ldl->solve(x); });
+        low_rank.correct(rhs);
+      }
     } else {
-      const Eigen::MatrixXcd z = s.k_dense.cast<Complex>() -
-                                 Complex(w * w) * s.m_dense.cast<Complex>() +
-                                 Complex(0.0, w) * s.c_dense.cast<Complex>();
+      Eigen::MatrixXcd z = s.k_dense.cast<Complex>() - Complex(w * w) * s.m_dense.cast<Complex>() +
+                           Complex(0.0, w) * s.c_dense.cast<Complex>();
+      if (s.rank() > 0) {
+        z += s.lr_u.cast<Complex>() *
+             (s.lr_k.cast<Complex>() + Complex(0.0, w) * s.lr_c.cast<Complex>()) *
+             s.lr_u.transpose().cast<Complex>();
+      }
       rhs = Eigen::PartialPivLU<Eigen::MatrixXcd>(z).solve(rhs).eval();
     }
     if (singular || !rhs.allFinite()) {
@@ -1316,6 +1392,7 @@ SolverStatistics statistics(const integrators::Integrator& integrator,
   s.counts = integrator.statistics();
   s.relative_tolerance = td.relative_tolerance;
   s.hysteretic_frequency = system.hysteretic_frequency();
+  s.loss_factor_model = system.loss_factor_model().describe();
   s.reduced_shafts = system.reduced_shafts();
   s.fe_cutoff = system.fe_cutoff();
   return s;

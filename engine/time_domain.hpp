@@ -39,6 +39,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/damping_representation.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "integrators/cvode_integrator.hpp"
 #include "models/model.hpp"
@@ -149,7 +150,8 @@ struct SolverStatistics {
   double fe_cutoff = 0;                      ///< [rad/s] cutoff of the kept modes (with reduction).
   integrators::IntegratorStatistics counts;
   double relative_tolerance = 0;
-  double hysteretic_frequency = 0;  ///< ω_eq used [rad/s] (0 when no loss factors).
+  double hysteretic_frequency = 0;  ///< ω_eq used [rad/s] (0 unless the equivalent viscous model).
+  std::string loss_factor_model;    ///< LossFactorModel::describe() (empty: no loss factors).
 };
 
 enum class InitialState {
@@ -257,8 +259,10 @@ class ShaftLineSystem : public integrators::OdeSystem {
   /// \throws InputError when band is requested for a model it cannot serve.
   integrators::LinearSolverKind solver_kind(TimeSolver requested) const;
   const models::Model& model() const;
-  /// ω_eq of (2) used [rad/s] (0 without loss factors).
+  /// ω_eq of (2) used [rad/s] (0 unless the equivalent viscous model is asked for).
   double hysteretic_frequency() const;
+  /// The time-domain representation of the loss factors (engine/damping_representation.hpp).
+  const LossFactorModel& loss_factor_model() const;
   /// Frequency-domain steady state of (1) at the profile's initial speed (linear, prescribed
   /// angles, harmonic orders up to analyses.max_order, plus the static twist of the mean
   /// torques); also returns per-state amplitude scales for the absolute tolerances.
