@@ -55,9 +55,13 @@ std::vector<double> shaft_half_ranges(const models::Model& m, excitation::LineEx
   const MatrixXd k = MatrixXd(m.stiffness), mm = MatrixXd(m.mass), c = MatrixXd(m.damping);
   std::vector<double> orders;
   for (const auto& l : loads) orders.push_back(l.order);
-  double cycle = 1;
-  for (double q : orders)
-    if (std::abs(q * 2 - std::round(q * 2)) < 1e-9 && std::abs(q - std::round(q)) > 1e-9) cycle = 2;
+  double cycle = 1;  // the common period of all orders (blade orders of geared lines: 0.8, 1.6)
+  for (int p = 1; p <= 64; ++p) {
+    cycle = p;
+    if (std::all_of(orders.begin(), orders.end(),
+                    [p](double q) { return std::abs(q * p - std::round(q * p)) < 1e-9; }))
+      break;
+  }
   const int ne = static_cast<int>(m.elements.size());
   MatrixXcd amp(orders.size(), ne);
   for (std::size_t o = 0; o < loads.size(); ++o) {

@@ -37,12 +37,12 @@ namespace torsim::engine {
 
 /// Modes up to kLossFactorCutoffRatio × the highest excitation frequency of a run get the modal
 /// representation (L1, L2) of their loss factors; the modes above respond quasi-statically to
-/// everything excited (their dynamic amplification is ≤ 1/(1 − 1/16²)), where the damping changes
+/// everything excited (dynamic amplification ≤ 1/(1 − 1/4²) = 1.07), where the damping changes
 /// the response by O(η·ω/ω_r) in phase and O(η²) in magnitude, and keep the element-local H/ω_c.
-/// 16 keeps every mode of the three shipped scenarios (13 coordinates at most); on the marine
-/// scenario a ratio of 4 (7 of its 11 modes) moved the worst shaft from 2.13 % to 2.25 % of
-/// `forced` (bench/bench_hysteretic_design).
-inline constexpr double kLossFactorCutoffRatio = 16.0;
+/// 4, as kFeCutoffRatio: on the marine scenario (7 of its 11 modes kept) the worst deviation from
+/// `forced` over 131 speeds is the same as with every mode (3.557 %,
+/// bench/bench_hysteretic_design); genset_6l and the trace engine keep all their modes.
+inline constexpr double kLossFactorCutoffRatio = 4.0;
 
 /// C_modal = MΦ diag(2ζω_i) ΦᵀM over the elastic modes of `basis` (mass-normalised; the first
 /// model.rigid_body_modes columns are rigid-body modes and get none), ζ = model.modal_damping_ratio
