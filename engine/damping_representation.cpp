@@ -34,7 +34,8 @@ std::string LossFactorModel::describe() const {
       const double top = omega.size() > 0 ? loss_factor.maxCoeff() : 0.0;
       return fmt::format(
           "modal strain energy with couplings and stiffness term on {} of {} elastic modes (up to "
-          "{:.5g} Hz, cutoff {:.5g} Hz; modal loss factors up to {:.3g}), H/ω_c above",
+          "{:.5g} Hz, cutoff {:.5g} Hz; modal loss factors up to {:.3g}; element-local H/ω_c "
+          "for the modes above)",
           omega.size(), elastic_modes,
           omega.size() > 0 ? units::rad_per_s_to_hz(omega[omega.size() - 1]) : 0.0,
           units::rad_per_s_to_hz(cutoff), top);

@@ -638,6 +638,26 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
     }
     h += "</table>\n";
     const SolverStatistics& st = r.simulate->solver;
+    if (!st.loss_factor_model.empty()) {
+      // Issue 13.1: the loss factors' time-domain model and its measured deviation at rated
+      // speed (the largest of the table above; docs/time-domain.md has it per scenario).
+      double worst = 0;
+      std::size_t at = 0;
+      for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+        const double fd = r.rated.shafts[s].vibratory_torque[0];
+        const double d = fd > 0 ? std::abs(r.simulate->shafts[s].vibratory_torque - fd) / fd : 0;
+        if (d > worst) {
+          worst = d;
+          at = s;
+        }
+      }
+      h += fmt::format(
+          "<p>Loss factors in the time domain: {}. Largest difference of a shaft's vibratory "
+          "torque from the frequency domain at {:.0f} rpm: {:.3f} % ({}), excitation at the "
+          "actual crank angles included (docs/time-domain.md).</p>\n",
+          html_escape(st.loss_factor_model), rpm(r.simulate->speed), 100 * worst,
+          html_escape(model.shafts[at].id));
+    }
     h += fmt::format(
         "<p>CVODE (BDF, Newton, {} linear solver, rtol {:g}): {} steps, {} RHS "
         "evaluations.</p>\n",

@@ -9,8 +9,8 @@
 ///
 ///   M q̈ + C q̇ + K q = T_exc(t, q, q̇) + e_L·T_L(t) − M u α                               (1)
 ///
-/// with M, C, K the model's reduced matrices (models/model.hpp), C including the equivalent
-/// viscous form η·k/ω_eq of each hysteretic loss factor (2), T_exc the engine's cylinder torques
+/// with M, C, K the model's reduced matrices (models/model.hpp), C and K including the
+/// representation (2) of the hysteretic loss factors, T_exc the engine's cylinder torques
 /// at each throw's instantaneous crank angle and speed plus the generic excitations, and T_L the
 /// torque of the load disc that balances the mean torque on the rigid-body mode u:
 ///
@@ -21,9 +21,9 @@
 /// the first-order system y = (q₀, q̇₀, q₁, q̇₁, …) (interleaved, so that chains are banded).
 ///
 /// Hysteretic damping (2): k(1 + iη) has no causal time-domain form at all frequencies; the
-/// element gets c_eq = η·k/ω_eq, exact at ω = ω_eq (default: the lowest elastic natural
-/// frequency, where passage through resonance matters) and with dissipation ω/ω_eq times the
-/// hysteretic one at other frequencies.
+/// modal representation of engine/damping_representation.hpp (modal strain energy with the
+/// couplings and a stiffness term, exact in magnitude at each resonance) replaces it, or, with
+/// TimeDomainOptions::hysteretic_frequency, the equivalent viscous c_eq = η·k/ω_eq.
 ///
 /// Zero-inertia coordinates (gear wheels, coupling halves) have no time-domain dynamics; each
 /// gets the small regularising inertia ε_d = K_dd/Ω_reg² with Ω_reg = kRegularisationRatio × the
@@ -101,7 +101,9 @@ struct TimeDomainOptions {
                                      ///< steady-state amplitude scale of each state.
   TimeSolver solver = TimeSolver::kAuto;
   ExcitationAngle excitation_angle = ExcitationAngle::kActual;
-  double hysteretic_frequency = 0;  ///< ω_eq [rad/s] of (2); 0: lowest elastic natural frequency.
+  /// ω_eq [rad/s] > 0: loss factors as c = η·k/ω_eq (the former model); 0: their modal
+  /// representation (engine/damping_representation.hpp).
+  double hysteretic_frequency = 0;
   /// Highest BDF order; nullopt: kFeMaxOrder for models with FE shafts integrated in full, 5
   /// otherwise (reduced FE shafts included).
   std::optional<int> max_order;
