@@ -37,12 +37,12 @@ namespace torsim::engine {
 
 /// Modes up to kLossFactorCutoffRatio × the highest excitation frequency of a run get the modal
 /// representation (L1, L2) of their loss factors; the modes above respond quasi-statically to
-/// everything excited (dynamic amplification ≤ 1/(1 − 1/4²) = 1.07), where the damping changes
-/// the response by O(η·ω/ω_r) in phase and O(η²) in magnitude, and keep the element-local H/ω_c.
-/// 4, as kFeCutoffRatio: on the marine scenario (7 of its 11 modes kept) the worst deviation from
-/// `forced` over 131 speeds is the same as with every mode (3.557 %,
-/// bench/bench_hysteretic_design); genset_6l and the trace engine keep all their modes.
-inline constexpr double kLossFactorCutoffRatio = 4.0;
+/// everything excited (dynamic amplification ≤ 1/(1 − 1/16²)) and keep the element-local H/ω_c.
+/// 16 keeps every mode of the three shipped scenarios. With 4 (7 of the marine scenario's 11
+/// modes) the frequency-domain deviation was the same (3.557 %, bench/bench_hysteretic_design),
+/// but `simulate` at 350 rpm never passed the cycle test (10⁷ steps): the cut form
+/// H/ω_c + V(C̃ − H̃/ω_c)Vᵀ is not positive semi-definite by construction. Left to check.
+inline constexpr double kLossFactorCutoffRatio = 16.0;
 
 /// C_modal = MΦ diag(2ζω_i) ΦᵀM over the elastic modes of `basis` (mass-normalised; the first
 /// model.rigid_body_modes columns are rigid-body modes and get none), ζ = model.modal_damping_ratio

@@ -110,7 +110,7 @@ TEST(LossFactorModel, NonProportionalLineIsPassiveAndExactOnEachModeDiagonal) {
     "discs": [{"id": "a", "inertia": 1.0}, {"id": "b", "inertia": 2.0}, {"id": "c", "inertia": 1.5}],
     "shafts": [{"id": "s1", "from": "a", "to": "b", "stiffness": 1e5, "loss_factor": 0.2},
                {"id": "s2", "from": "b", "to": "c", "stiffness": 3e5}]})");
-  const LossFactorModel lf = compute_loss_factor_model(model, 100.0, 0.0);
+  const LossFactorModel lf = compute_loss_factor_model(model, 1e4, 0.0);  // every mode below ω_c
   ASSERT_EQ(lf.rank(), 2);
   const ModalBasis basis = compute_modal_basis(model);
   const Eigen::MatrixXd h = Eigen::MatrixXd(model.hysteretic);

@@ -186,8 +186,9 @@ std::string hysteretic_sdof(double eta) {
 }
 
 TEST(TimeDomainHysteretic, EquivalentViscousDampingIsExactAtItsFrequencyOnly) {
-  // ω_n = sqrt(k/J) = 100 rad/s, η = 0.1, ω_eq = ω_n (the default: the lowest natural
-  // frequency). Closed forms of the torque amplitude k·|x| with x = A/(k − Jω² + i·D):
+  // ω_n = sqrt(k/J) = 100 rad/s, η = 0.1, ω_eq = ω_n (--hysteretic-frequency-hz: the former
+  // default, the lowest natural frequency). Closed forms of the torque amplitude k·|x| with x =
+  // A/(k − Jω² + i·D):
   //   frequency domain   D = η·k            (hysteretic)
   //   time domain        D = (η·k/ω_eq)·ω   (equivalent viscous)
   const double k = 1e4, eta = 0.1, a = 100.0, wn = 100.0;
@@ -198,6 +199,7 @@ TEST(TimeDomainHysteretic, EquivalentViscousDampingIsExactAtItsFrequencyOnly) {
     o.speed = w;
     o.cycle_tolerance = 1e-8;
     o.time_domain.relative_tolerance = kTightRtol;
+    o.time_domain.hysteretic_frequency = wn;
     o.time_domain.excitation_angle = ExcitationAngle::kPrescribed;  // the linear closed form
     const SimulateResult r = run_simulate(model, o);
     EXPECT_NEAR(r.solver.hysteretic_frequency, wn, 1e-9 * wn);
