@@ -216,6 +216,15 @@ struct AssessmentOptions {
   double max_barred_lambda_other = 0.8;
 };
 
+/// The options a scenario's `analyses` set (barred_speed_margin, max_barred_lambda; the M68
+/// λ_max stays the rule's 0.8).
+inline AssessmentOptions assessment_options(const models::AnalysesSpec& analyses) {
+  AssessmentOptions o;
+  o.barred_margin = analyses.barred_speed_margin;
+  o.max_barred_lambda_other = analyses.max_barred_lambda;
+  return o;
+}
+
 /// One check (CONTRACT.md assessment "checks").
 struct Check {
   std::string kind;  ///< e.g. "m68_continuous" (docs/assessment.md lists every kind).

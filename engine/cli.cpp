@@ -28,6 +28,7 @@
 #include "excitation/engine_excitation.hpp"
 #include "models/errors.hpp"
 #include "models/model.hpp"
+#include "models/plausibility.hpp"
 #include "models/scenario_loader.hpp"
 #include "models/units.hpp"
 
@@ -405,6 +406,7 @@ int run_cli(int argc, char** argv) {
   double from_rpm = 0, to_rpm = 0, rate_rpm = 0;
   std::string csv_path;
   int samples_per_cycle = 720;
+  double window_revolutions = 0;
   if (named(runup)) {
     add_common(runup);
     runup_td.add(runup);
@@ -421,8 +423,13 @@ int run_cli(int argc, char** argv) {
                       "write the time history (shaft torques, disc speeds) here");
     runup
         ->add_option("--samples-per-cycle", samples_per_cycle,
-                     "samples per working cycle for the half-ranges (default 720)")
+                     "samples per window for the half-ranges (default 720)")
         ->check(CLI::Range(16, 100000));
+    runup
+        ->add_option("--window-revolutions", window_revolutions,
+                     "window of the half-ranges [reference revolutions] (default: the engine's "
+                     "working cycle, one revolution without an engine)")
+        ->check(CLI::PositiveNumber);
   }
 
   CLI::App* run = app.add_subcommand(
@@ -523,6 +530,19 @@ int run_cli(int argc, char** argv) {
 
   const models::Scenario scenario = models::load_scenario(scenario_path);
   const models::Model model = models::build_model(scenario);
+  // Valid input that looks like a unit slip: warnings on stderr, never fatal (docs/cli.md).
+  std::vector<std::string> warnings = models::plausibility_warnings(scenario);
+  auto speed_option = [&](const char* option, double rpm) {
+    if (rpm <= 0) return;
+    if (auto w = models::speed_warning(scenario, option, units::rpm_to_rad_per_s(rpm)))
+      warnings.push_back(*w);
+  };
+  if (excitation_cmd->parsed() || simulate->parsed()) speed_option("--speed-rpm", speed_rpm);
+  if (runup->parsed()) {
+    speed_option("--from", from_rpm);
+    speed_option("--to", to_rpm);
+  }
+  for (const std::string& w : warnings) fmt::print(stderr, "torsim: warning: {}\n", w);
 
   if (check->parsed()) {
     if (json) {
@@ -596,6 +616,8 @@ int run_cli(int argc, char** argv) {
         runup_td.from_rest ? engine::InitialState::kRest : engine::InitialState::kSteadyState;
     options.time_domain = runup_td.options(model);
     options.samples_per_cycle = samples_per_cycle;
+    options.window_revolutions =
+        window_revolutions > 0 ? window_revolutions : model.analyses.runup_window_revolutions;
     StreamedFile csv(csv_path);
     options.csv_path = csv.temporary();
     // SIGINT/SIGTERM stop the run-up after the working cycle in progress (issue 6.5).
@@ -629,6 +651,7 @@ int run_cli(int argc, char** argv) {
     const engine::RunupResult result = engine::run_runup(model, options);
     csv.commit();
     if (shown) std::fprintf(stderr, "\n");
+    for (const std::string& w : result.warnings) fmt::print(stderr, "torsim: warning: {}\n", w);
     if (json) {
       std::cout << engine::runup_to_json(model, result).dump(2) << '\n';
     } else {
@@ -643,29 +666,32 @@ int run_cli(int argc, char** argv) {
     o.plots = !no_plots;
     o.runup_rate = units::rpm_to_rad_per_s(runup_rate_rpm);
     o.threads = threads;
+    o.warnings = warnings;
     const RunJobResults r = run_job(model, o);
-    const bool pass = r.assessment.pass();
+    // The stages' warnings (the input's are on stderr already).
+    for (std::size_t i = o.warnings.size(); i < r.warnings.size(); ++i)
+      fmt::print(stderr, "torsim: warning: {}\n", r.warnings[i]);
+    // The verdict of every case the job computed (normal firing and misfire cases).
+    const bool pass = r.verdict.pass();
     if (json) {
       nlohmann::ordered_json j;
       j["out"] = out_dir;
       j["pass"] = pass;
+      j["verdict"] = r.verdict.status_name();
       j["files"] = r.files;
       j["notes"] = r.notes;
       std::cout << j.dump(2) << '\n';
     } else {
-      std::size_t failed = 0;
-      for (const Check& c : r.assessment.checks) failed += c.pass ? 0 : 1;
       fmt::print("model: {} — run written to {} ({} files)\n", model.name, out_dir, r.files.size());
-      fmt::print("  assessment: {} of {} checks pass{}\n", r.assessment.checks.size() - failed,
-                 r.assessment.checks.size(), pass ? "" : " — LIMITS EXCEEDED");
-      for (const Check& c : r.assessment.checks) {
-        if (!c.pass) {
-          // An infinite ratio (a limit of 0, e.g. hammering without mean torque) is "unbounded".
-          fmt::print("    FAIL {} {}: ratio {} at {:.1f} rpm\n", c.kind, c.element,
-                     std::isfinite(c.worst_ratio) ? fmt::format("{:.3g}", c.worst_ratio)
-                                                  : std::string("unbounded"),
-                     units::rad_per_s_to_rpm(c.at_speed));
-        }
+      fmt::print("  assessment: {}\n", r.verdict.headline());
+      for (const engine::VerdictFailure& f : r.verdict.failures) {
+        // An infinite ratio (a limit of 0, e.g. hammering without mean torque) is "unbounded".
+        fmt::print("    FAIL {} {} ({}): ratio {}{}\n", f.kind, f.element, f.case_name,
+                   std::isfinite(f.worst_ratio) ? fmt::format("{:.3g}", f.worst_ratio)
+                                                : std::string("unbounded"),
+                   std::isfinite(f.at_speed)
+                       ? fmt::format(" at {:.1f} rpm", units::rad_per_s_to_rpm(f.at_speed))
+                       : std::string());
       }
       for (const std::string& n : r.notes) fmt::print("  note: {}\n", n);
       fmt::print("  report: {}/report.html\n", out_dir);

@@ -489,14 +489,30 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
 
   // ---- report.html ----
   std::string h;
-  const bool pass = r.assessment.pass();
   h += html_head(model.name + " — torsional vibration report");
   h += "<h1>" + html_escape(model.name) + "</h1>\n<p>Torsional vibration calculation by torsim " +
        std::string("0.1.0") + " from <code>" + html_escape(model.source_file) + "</code>.</p>\n";
   if (!model.description.empty()) h += "<p>" + html_escape(model.description) + "</p>\n";
-  h += fmt::format("<p class=\"verdict {}\">Assessment: {} ({} checks)</p>\n",
-                   pass ? "pass" : "fail", pass ? "every check passes" : "limits exceeded",
-                   r.assessment.checks.size());
+  // Warnings first (unit slips, windows too long for the run-up): never fatal, never hidden.
+  if (!r.warnings.empty()) {
+    h += "<div class=\"warnings\"><p><b>Warnings</b> (the input was used as given):</p><ul>\n";
+    for (const std::string& warning : r.warnings) h += "<li>" + html_escape(warning) + "</li>\n";
+    h += "</ul></div>\n";
+  }
+  // The verdict of every computed case (engine/verdict.hpp), or none for an incomplete job.
+  h += fmt::format("<p class=\"verdict {}\">Assessment: {}</p>\n",
+                   r.verdict.pass() ? "pass" : "fail", html_escape(r.verdict.headline()));
+  if (!r.verdict.failures.empty()) {
+    h += "<ul class=\"failures\">\n";
+    for (const VerdictFailure& f : r.verdict.failures) {
+      h += fmt::format("<li class=fail>{}: {} {}, ratio {} at {}</li>\n", html_escape(f.case_name),
+                       html_escape(f.kind), html_escape(f.element),
+                       std::isfinite(f.worst_ratio) ? fmt::format("{:.3f}", f.worst_ratio) : "∞",
+                       std::isfinite(f.at_speed) ? fmt::format("{:.1f} rpm", rpm(f.at_speed))
+                                                 : std::string("–"));
+    }
+    h += "</ul>\n";
+  }
 
   h += "<h2>1. Model</h2>\n<table><tr><th class=l>disc</th><th>inertia kg·m²</th><th>damping "
        "N·m·s/rad</th><th>speed ×ref</th></tr>\n";

@@ -271,6 +271,7 @@ Json runup_to_json(const Model& model, const RunupResult& r) {
   j["speeds_rpm"] = speeds;
   j["duration_s"] = r.duration;
   j["revolutions_per_cycle"] = r.revolutions_per_cycle;
+  j["warnings"] = r.warnings;
   Json shafts = Json::object();
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     const RunupResult::Shaft& s = r.shafts[i];

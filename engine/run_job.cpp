@@ -44,17 +44,29 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 
 namespace {
 
-/// Worst misfire case per check of the base assessment: the largest ratio over the cylinders
-/// and the cylinder that gives it.
+/// Worst misfire case per check: the largest ratio over the cylinders and the cylinder that
+/// gives it, for every check of any misfire case (the base assessment's order first, then the
+/// checks that only misfire produces, e.g. a barred range that normal firing does not have).
 std::vector<MisfireCase> worst_misfire_cases(const RunJobResults& r) {
+  std::vector<std::pair<std::string, std::string>> keys;
+  auto add = [&](const Check& c) {
+    for (const auto& k : keys) {
+      if (k.first == c.kind && k.second == c.element) return;
+    }
+    keys.emplace_back(c.kind, c.element);
+  };
+  for (const Check& c : r.assessment.checks) add(c);
+  for (const auto& [cylinder, a] : r.misfire) {
+    for (const Check& c : a.checks) add(c);
+  }
   std::vector<MisfireCase> cases;
-  for (const Check& base : r.assessment.checks) {
-    MisfireCase m{base.kind, base.element,
-                  true,      -std::numeric_limits<double>::infinity(),
-                  0,         std::numeric_limits<double>::quiet_NaN()};
+  for (const auto& [kind, element] : keys) {
+    MisfireCase m{kind, element,
+                  true, -std::numeric_limits<double>::infinity(),
+                  0,    std::numeric_limits<double>::quiet_NaN()};
     for (const auto& [cylinder, a] : r.misfire) {
       for (const Check& c : a.checks) {
-        if (c.kind != base.kind || c.element != base.element) continue;
+        if (c.kind != kind || c.element != element) continue;
         m.pass = m.pass && c.pass;
         if (c.worst_ratio > m.worst_ratio) {
           m.worst_ratio = c.worst_ratio;
@@ -100,8 +112,10 @@ Json results_json(const models::Model& model, const RunJobResults& r, bool compl
   if (complete || !r.assessment.checks.empty()) {
     j["assessment"] = assessment_to_json(r.assessment);
     if (!r.misfire.empty()) j["assessment"]["misfire"] = misfire_to_json(r);
-    j["assessment"]["pass"] = r.assessment.pass();
+    j["assessment"]["pass"] = r.verdict.pass();
   }
+  j["verdict"] = verdict_to_json(r.verdict);
+  j["warnings"] = r.warnings;
   j["notes"] = r.notes;
   j["files"] = r.files;
   return j;
@@ -112,8 +126,11 @@ void check_interrupt(const models::Model& model, const RunJobResults& r, const R
                      const char* next) {
   const int signal = interrupt_signal();
   if (signal == 0) return;
+  RunJobResults partial = r;
+  partial.verdict =
+      job_verdict(r, false, fmt::format("interrupted by signal {} before {}", signal, next));
   write_file_atomically((fs::path(o.out_dir) / "results.json").string(),
-                        results_json(model, r, false).dump(1) + "\n");
+                        results_json(model, partial, false).dump(1) + "\n");
   throw Interrupted(
       fmt::format("interrupted by signal {} before {}: {}/results.json holds what was finished "
                   "(\"complete\": false); the report was not written",
@@ -126,6 +143,15 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
                 bool& before_time_domain);
 
 }  // namespace
+
+Verdict job_verdict(const RunJobResults& r, bool complete, const std::string& incomplete_reason) {
+  std::vector<AssessedCase> cases;
+  if (!r.assessment.checks.empty() || complete) cases.push_back({"normal firing", &r.assessment});
+  for (const auto& [cylinder, a] : r.misfire) {
+    cases.push_back({fmt::format("cylinder {} misfiring", cylinder), &a});
+  }
+  return compute_verdict(cases, complete, incomplete_reason);
+}
 
 RunJobResults run_job(const models::Model& model, const RunJobOptions& options) {
   if (!model.operating) {
@@ -142,6 +168,7 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
   // A results.json in DIR must belong to this run: remove the one of an earlier run first.
   fs::remove(fs::path(options.out_dir) / "results.json", ec);
   RunJobResults r;
+  r.warnings = options.warnings;
   bool before_time_domain = false;
   try {
     run_stages(model, options, r, before_time_domain);
@@ -149,6 +176,11 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options) 
     // Keep what was finished (issue 6): the partial results, marked incomplete, then report the
     // failure as usual (exit 3 in main).
     r.notes.push_back(std::string("stopped by a numerical failure: ") + e.what());
+    r.verdict =
+        job_verdict(r, false,
+                    std::string("the job stopped with a numerical failure (") +
+                        (before_time_domain ? "in the time domain" : "before the time domain") +
+                        "); the results shown are those of the stages that finished");
     if (before_time_domain) {
       // The frequency-domain stages are complete: their CSVs and the report (which shows what
       // is there, with this note), written as after a full run.
@@ -187,8 +219,7 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
   // Options from the scenario's "analyses" and "limits" (the command line can add to them).
   DamperLimits dampers;
   for (const auto& [id, power] : model.limits.damper_max_power) dampers[id] = DamperLimit{power};
-  AssessmentOptions ao;
-  ao.barred_margin = model.analyses.barred_speed_margin;
+  const AssessmentOptions ao = assessment_options(model.analyses);
   const bool misfire_cases = options.misfire_cases || model.analyses.misfire_cases;
   const bool time_domain = options.time_domain && model.analyses.time_domain;
   const double runup_rate = options.runup_rate > 0          ? options.runup_rate
@@ -201,13 +232,19 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
     if (!model.engine) {
       r.notes.push_back("misfire cases asked for, but the scenario has no engine: skipped");
     } else {
+      // The limits of the misfire condition (docs/assessment.md "Misfire cases").
+      const models::LimitsSpec limits =
+          misfire_limits(model.limits, model.analyses.misfire_limit_factor);
+      DamperLimits misfire_dampers;
+      for (const auto& [id, power] : limits.damper_max_power)
+        misfire_dampers[id] = DamperLimit{power};
       for (std::size_t j = 1; j <= model.engine->throws.size(); ++j) {
         const std::vector<int> misfiring = {static_cast<int>(j)};
         const ForcedResult f = run_forced(model, speeds, misfiring, false, options.threads);
         const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
         check_interrupt(model, r, options, "the next misfire case");
         r.misfire.emplace_back(static_cast<int>(j),
-                               assess(model.limits, dampers,
+                               assess(limits, misfire_dampers,
                                       make_assessment_input(model, f, mean, op.rated_speed), ao));
       }
       r.misfire_worst = worst_misfire_cases(r);
@@ -234,13 +271,16 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
     ro.from = op.speed_min;
     ro.to = op.speed_max;
     ro.rate = runup_rate;
+    ro.window_revolutions = model.analyses.runup_window_revolutions;
     ro.time_domain = td;
     r.runup = run_runup(model, ro);
+    for (const std::string& w : r.runup->warnings) r.warnings.push_back(w);
   } else {
     r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
   }
 
   check_interrupt(model, r, options, "the report");
+  r.verdict = job_verdict(r, true);
   // Files: CSVs and the report first, results.json last.
   const ReportFiles report = write_report(model, r, options.out_dir, options.plots);
   r.files = report.files;

@@ -18,6 +18,7 @@
 #include "engine/forced.hpp"
 #include "engine/modes.hpp"
 #include "engine/time_domain.hpp"
+#include "engine/verdict.hpp"
 #include "models/model.hpp"
 
 namespace torsim::engine {
@@ -30,6 +31,9 @@ struct RunJobOptions {
   bool misfire_cases = false;  ///< forced scan with each cylinder misfiring in turn.
   bool plots = true;           ///< draw the report's plots with gnuplot.
   int threads = 0;             ///< of the forced scans (ForcedOptions::threads); 0: all cores.
+  /// Warnings about the input (models::plausibility_warnings), kept in results.json and shown
+  /// at the top of the report.
+  std::vector<std::string> warnings;
 };
 
 /// The worst misfire case of one check (RunJobOptions::misfire_cases).
@@ -56,6 +60,11 @@ struct RunJobResults {
   std::vector<MisfireCase> misfire_worst;  ///< per check of `assessment`, from `misfire`.
   std::optional<SimulateResult> simulate;
   std::optional<RunupResult> runup;
+  /// Computed once from every assessed case and whether the job finished (engine/verdict.hpp);
+  /// the report's headline, results.json, the summary and `--strict` all use it.
+  Verdict verdict;
+  /// Input warnings (RunJobOptions::warnings) and those of the stages (the run-up's windows).
+  std::vector<std::string> warnings;
   std::vector<std::string> notes;  ///< what was skipped and why, assumptions of the job.
   std::vector<std::string> files;  ///< written, relative to out_dir.
   bool plots_drawn = false;
@@ -64,6 +73,11 @@ struct RunJobResults {
 /// Runs the job and writes its files. \throws InputError (bad scenario for the job, output
 /// directory not writable), NumericalError (a solver failed).
 RunJobResults run_job(const models::Model& model, const RunJobOptions& options);
+
+/// The verdict over the cases in `r` (normal firing, then each misfire case in turn).
+/// \param complete every stage finished; \param incomplete_reason said otherwise.
+Verdict job_verdict(const RunJobResults& r, bool complete,
+                    const std::string& incomplete_reason = {});
 
 /// Writes `text` to `path` through `path.tmp` and a rename (never a half-written file).
 /// \throws InputError when it cannot be written.

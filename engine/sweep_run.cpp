@@ -174,13 +174,16 @@ CaseResult compute_case(const SweepPlan& plan, const SweepLayout& layout, std::s
   const ForcedResult forced = run_forced(model, speeds, misfiring, false, 1);
   const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
   const double rated = model.operating->rated_speed;
-  // As engine/run_job.cpp: the scenario's damper limits and barred-range margin.
+  // As engine/run_job.cpp: the scenario's damper limits and barred-range options, a misfire
+  // case against the misfire limits (docs/assessment.md "Misfire cases").
+  const models::LimitsSpec limits =
+      c.misfire_cylinder > 0 ? misfire_limits(model.limits, model.analyses.misfire_limit_factor)
+                             : model.limits;
   DamperLimits dampers;
-  for (const auto& [id, power] : model.limits.damper_max_power) dampers[id] = DamperLimit{power};
-  AssessmentOptions ao;
-  ao.barred_margin = model.analyses.barred_speed_margin;
+  for (const auto& [id, power] : limits.damper_max_power) dampers[id] = DamperLimit{power};
+  const AssessmentOptions ao = assessment_options(model.analyses);
   const Assessment a =
-      assess(model.limits, dampers, make_assessment_input(model, forced, mean, rated), ao);
+      assess(limits, dampers, make_assessment_input(model, forced, mean, rated), ao);
 
   CaseResult r;
   r.index = index;

@@ -44,6 +44,10 @@ constexpr int kSteadySamples = 256;
 constexpr double kStaticShift = 1e-12;
 /// Every kCsvDecimation-th run-up sample goes to the CSV time history.
 constexpr int kCsvDecimation = 8;
+/// A run-up with fewer windows than this says so (RunupResult::warnings): each window then
+/// spans more than 2 % of the ramp's speed range, eight times the step of the default
+/// 400-speed forced scan, enough to merge a resonance passage with its flanks.
+constexpr int kMinRunupWindows = 50;
 
 double sign_of(double x) {
   return x < 0 ? -1.0 : 1.0;
@@ -1238,8 +1242,11 @@ namespace {
 
 /// What both analyses need: excitation orders, working cycle, the highest frequency.
 struct RunSetup {
-  double revolutions = 1;
-  double max_order = 1;  // highest reference order excited
+  double revolutions = 1;  // common period of every excited order (simulate's window)
+  double max_order = 1;    // highest reference order excited
+  // The engine's working cycle in reference revolutions (2 crank revolutions four-stroke, 1
+  // two-stroke, over |s| of the crank); one reference revolution without an engine.
+  double working_cycle = 1;
 };
 
 RunSetup run_setup(const Model& model, double speed, const char* command) {
@@ -1256,6 +1263,10 @@ RunSetup run_setup(const Model& model, double speed, const char* command) {
   }
   const double minimum = line.engine() ? line.engine()->cylinder().revolutions_per_cycle() : 1.0;
   r.revolutions = orders.empty() ? minimum : common_period(orders, minimum, 64.0);
+  if (line.engine()) {
+    r.working_cycle = line.engine()->cylinder().revolutions_per_cycle() /
+                      std::abs(line.engine()->speed_factors()[0]);
+  }
   r.max_order = orders.empty() ? 1.0 : *std::max_element(orders.begin(), orders.end());
   if (line.engine() && line.engine()->cylinder().has_trace()) {
     r.max_order = std::max(r.max_order, line.engine()->cylinder().max_order());
@@ -1527,16 +1538,31 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   const double alpha = options.to > options.from ? options.rate : -options.rate;
   const SpeedProfile profile{options.from, alpha};
   const double end_time = (options.to - options.from) / alpha;
-  const double cycle_angle = 2.0 * units::kPi * setup.revolutions;
+  // The window of the per-window results: the engine's working cycle (or one reference
+  // revolution without an engine), or the stated one. Not the common period of every order
+  // (setup.revolutions, simulate's window): for orders that are not commensurate with the
+  // engine's (a propeller's blade order behind a gear) it reaches tens of revolutions, over
+  // which a run-up changes speed so much that the half-ranges mix speeds (issue 13 item 9).
+  const double window =
+      options.window_revolutions > 0 ? options.window_revolutions : setup.working_cycle;
+  const std::string window_text =
+      options.window_revolutions > 0
+          ? fmt::format("the stated window of {:g} revolutions", window)
+          : fmt::format("{} of {:g} revolutions", model.engine ? "the working cycle" : "a window",
+                        window);
+  const double cycle_angle = 2.0 * units::kPi * window;
   const double total_angle = profile.angle(end_time);
   const auto cycles = static_cast<int>(std::floor(total_angle / cycle_angle * (1.0 + 1e-12)));
-  // The results are per working cycle: a ramp shorter than one has none (found by fuzz_cli).
+  // The results are per window: a ramp shorter than one has none (found by fuzz_cli).
   if (cycles < 1) {
     throw InputError(
-        cli, "--rate", "a ramp of at least one working cycle (lower --rate or widen --from/--to)",
-        fmt::format("{:g} → {:g} rpm at {:g} rpm/s: {:.3g} s, {:.3g} of a cycle",
+        cli, "--rate",
+        "a ramp of at least one window of the results (lower --rate, widen "
+        "--from/--to or state a shorter --window-revolutions)",
+        fmt::format("{:g} → {:g} rpm at {:g} rpm/s: {:.3g} s, {:.3g} of {}",
                     units::rad_per_s_to_rpm(options.from), units::rad_per_s_to_rpm(options.to),
-                    units::rad_per_s_to_rpm(options.rate), end_time, total_angle / cycle_angle));
+                    units::rad_per_s_to_rpm(options.rate), end_time, total_angle / cycle_angle,
+                    window_text));
   }
   ShaftLineSystem system(model, options.time_domain, profile, setup.max_order * top_speed);
   std::vector<double> y0, scale;
@@ -1550,7 +1576,16 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   const std::vector<double> inverse_modulus = inverse_moduli(model);
 
   RunupResult result;
-  result.revolutions_per_cycle = setup.revolutions;
+  result.revolutions_per_cycle = window;
+  if (cycles < kMinRunupWindows) {
+    result.warnings.push_back(fmt::format(
+        "run-up {:g} → {:g} rpm at {:g} rpm/s: only {} windows ({}), fewer than {}: each "
+        "window spans about {:.3g} rpm, so its half-range mixes speeds and a resonance passage "
+        "is smeared (lower the rate or state a shorter window)",
+        units::rad_per_s_to_rpm(options.from), units::rad_per_s_to_rpm(options.to),
+        units::rad_per_s_to_rpm(options.rate), cycles, window_text, kMinRunupWindows,
+        std::abs(units::rad_per_s_to_rpm(options.to - options.from)) / cycles));
+  }
   result.duration = end_time;
   result.shafts.resize(model.shafts.size());
   result.cyclic_irregularity.assign(nd, {});

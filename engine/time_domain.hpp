@@ -204,15 +204,22 @@ struct RunupOptions {
   double rate = 0;  ///< |α| [rad/s²]; > 0 (sign from from → to).
   InitialState initial = InitialState::kSteadyState;
   TimeDomainOptions time_domain;
-  int samples_per_cycle = 720;  ///< per working cycle, uniform in φ.
-  std::string csv_path;         ///< time history (every kCsvDecimation-th sample); empty: none.
+  int samples_per_cycle = 720;  ///< per window, uniform in φ.
+  /// Window of the per-window results [revolutions of the reference disc]; > 0, or 0: the
+  /// engine's working cycle (2 crank revolutions four-stroke, 1 two-stroke, referred to the
+  /// reference disc), one revolution of the reference disc without an engine
+  /// (docs/time-domain.md "runup").
+  double window_revolutions = 0;
+  std::string csv_path;  ///< time history (every kCsvDecimation-th sample); empty: none.
   /// Called after every cycle with the fraction done and the cycle's mean speed [rad/s].
   std::function<void(double fraction, double speed)> progress;
 };
 
 struct RunupResult {
-  std::vector<double> speeds;  ///< mean speed of each working cycle [rad/s]
-  double revolutions_per_cycle = 1;
+  std::vector<double> speeds;        ///< mean speed of each window [rad/s]
+  double revolutions_per_cycle = 1;  ///< the window [reference revolutions].
+  /// What the user should know about the result, e.g. windows too long for the ramp.
+  std::vector<std::string> warnings;
   double duration = 0;  ///< [s]
   struct Shaft {
     std::vector<double> vibratory_torque;  ///< half-range per cycle [N·m]

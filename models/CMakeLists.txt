@@ -1,6 +1,7 @@
 add_library(torsim_models
   errors.cpp
   json_reader.cpp
+  plausibility.cpp
   scenario_loader.cpp
   shaft_geometry.cpp
   assembly.cpp

@@ -197,11 +197,20 @@ struct AnalysesSpec {
   int mode_count = 0;     ///< modes to report; 0: all.
   double speed_step = 0;  ///< forced-scan step [rad/s]; 0: 400 speeds over the operating range.
   double max_order = 12;  ///< highest engine order per crank revolution; > 0.
-  bool misfire_cases = false;     ///< run: forced scan and assessment with each cylinder misfiring.
-  bool time_domain = true;        ///< run: steady state at rated speed and run-up (CVODE).
-  double runup_rate = 0;          ///< run: run-up rate [rad/s²]; 0: the range in 20 s.
-  int time_domain_max_steps = 0;  ///< CVODE steps per time-domain analysis; 0: the default.
+  bool misfire_cases = false;  ///< run: forced scan and assessment with each cylinder misfiring.
+  bool time_domain = true;     ///< run: steady state at rated speed and run-up (CVODE).
+  double runup_rate = 0;       ///< run: run-up rate [rad/s²]; 0: the range in 20 s.
+  /// run: window of the run-up's per-window results [reference revolutions]; > 0; 0: the
+  /// engine's working cycle (engine::RunupOptions::window_revolutions).
+  double runup_window_revolutions = 0;
+  int time_domain_max_steps = 0;      ///< CVODE steps per time-domain analysis; 0: the default.
   double barred_speed_margin = 0.03;  ///< widening of barred ranges, fraction of their edges.
+  /// No barred range of a non-M68 element may reach above this λ (engine::AssessmentOptions::
+  /// max_barred_lambda_other; docs/assessment.md); > 0.
+  double max_barred_lambda = 0.8;
+  /// run, misfire cases: every allowable value of `limits` is multiplied by this factor [-]
+  /// (docs/assessment.md "Misfire cases"; 1, torsim's choice: the normal-firing limits); > 0.
+  double misfire_limit_factor = 1.0;
   /// Time domain: Craig–Bampton reduction of FE shafts (engine::TimeDomainOptions::fe_reduction;
   /// `--fe-reduction` overrides) and its cutoff ratio (engine::kFeCutoffRatio is the default).
   bool fe_reduction = true;

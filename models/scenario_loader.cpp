@@ -636,7 +636,8 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
 AnalysesSpec read_analyses(const Value& v) {
   const Object o(v, {"mode_count", "speed_step_rpm", "max_order", "misfire_cases", "time_domain",
                      "runup_rate_rpm_per_s", "barred_speed_margin", "time_domain_max_steps",
-                     "fe_reduction", "fe_cutoff_ratio"});
+                     "fe_reduction", "fe_cutoff_ratio", "max_barred_lambda", "misfire_limit_factor",
+                     "runup_window_revolutions"});
   AnalysesSpec a;
   a.mode_count = o.integer_or("mode_count", 0, 0, 1000000);
   a.speed_step = units::rpm_to_rad_per_s(o.number_or("speed_step_rpm", 0.0, json::positive()));
@@ -647,6 +648,9 @@ AnalysesSpec read_analyses(const Value& v) {
   a.runup_rate =
       units::rpm_to_rad_per_s(o.number_or("runup_rate_rpm_per_s", 0.0, json::positive()));
   a.barred_speed_margin = o.number_or("barred_speed_margin", 0.03, json::half_open(0.0, 0.5));
+  a.runup_window_revolutions = o.number_or("runup_window_revolutions", 0.0, json::positive());
+  a.max_barred_lambda = o.number_or("max_barred_lambda", 0.8, json::positive());
+  a.misfire_limit_factor = o.number_or("misfire_limit_factor", 1.0, json::positive());
   a.time_domain_max_steps = o.integer_or("time_domain_max_steps", 0, 1, 2'000'000'000);
   a.fe_reduction = o.boolean_or("fe_reduction", true);
   a.fe_cutoff_ratio = o.number_or("fe_cutoff_ratio", 4.0, json::closed(1.0, 1e6));

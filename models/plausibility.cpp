@@ -1,0 +1,102 @@
+#include "models/plausibility.hpp"
+
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "models/units.hpp"
+
+namespace torsim::models {
+
+namespace {
+
+/// One range check of the table below: the value at `path`, its unit, the plausible range and
+/// the slip it suggests.
+struct RangeCheck {
+  std::string path;
+  double value = 0;
+  const char* unit = "";
+  double min = 0;
+  double max = 0;
+  const char* below;  ///< the likely slip when the value is below min.
+  const char* above;  ///< the likely slip when the value is above max.
+};
+
+void apply(const Scenario& sc, const RangeCheck& c, std::vector<std::string>& out) {
+  const bool low = c.value<c.min, high = c.value> c.max;
+  if (!low && !high) return;
+  out.push_back(
+      fmt::format("{}: {}: found {:g}{}, {} the plausible {:g}{} (hint: {}); used as given",
+                  sc.source_file, c.path, c.value, c.unit, low ? "below" : "above",
+                  low ? c.min : c.max, c.unit, low ? c.below : c.above));
+}
+
+}  // namespace
+
+std::vector<std::string> plausibility_warnings(const Scenario& sc) {
+  constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+  std::vector<RangeCheck> checks;
+  if (sc.engine) {
+    const EngineSpec& e = *sc.engine;
+    checks.push_back({"/engine/bore_mm", e.bore / units::kMmToM, " mm", kMinPlausibleBoreMm,
+                      kMaxPlausibleBoreMm, "metres typed as mm?", "µm typed as mm?"});
+    checks.push_back({"/engine/stroke_mm", e.stroke / units::kMmToM, " mm", kMinPlausibleStrokeMm,
+                      kMaxPlausibleStrokeMm, "metres typed as mm?", "µm typed as mm?"});
+  }
+  for (std::size_t i = 0; i < sc.shafts.size(); ++i) {
+    const ShaftSpec& s = sc.shafts[i];
+    const std::string at = fmt::format("/shafts/{}", i);
+    // A stiffness of 0 is a viscous coupling (docs/scenario-format.md): not a slip.
+    if (sc.engine && s.stiffness && *s.stiffness > 0) {
+      checks.push_back({at + "/stiffness", *s.stiffness, " N·m/rad", kMinPlausibleStiffness,
+                        kNoLimit, "kN·m/rad typed as N·m/rad?", ""});
+    }
+    if (s.relative_damping > 0) {
+      checks.push_back({at + "/relative_damping", s.relative_damping, "", 0,
+                        kMaxPlausibleRelativeDamping, "",
+                        "ψ is a fraction (η = ψ/2π; rubber couplings 0.6–2), not a percentage"});
+    }
+    if (s.loss_factor > 0) {
+      checks.push_back({at + "/loss_factor", s.loss_factor, "", 0, kMaxPlausibleLossFactor, "",
+                        "η is a fraction, not a percentage; for ψ use relative_damping"});
+    }
+  }
+  for (const auto& [id, l] : sc.limits.shafts) {
+    const std::string at = "/limits/shafts/" + id;
+    if (l.allowable_stress) {
+      checks.push_back({at + "/allowable_stress_mpa", *l.allowable_stress / units::kMpaToPa, " MPa",
+                        kMinPlausibleAllowableStressMpa, kMaxPlausibleAllowableStressMpa,
+                        "GPa typed as MPa?", "Pa typed as MPa?"});
+    }
+    if (l.rule == ShaftRule::kIacsM68) {
+      checks.push_back({at + "/tensile_strength_mpa", l.tensile_strength / units::kMpaToPa, " MPa",
+                        kMinPlausibleTensileStrengthMpa, kMaxPlausibleTensileStrengthMpa,
+                        "GPa typed as MPa?", "Pa typed as MPa?"});
+    }
+  }
+  std::vector<std::string> out;
+  for (const RangeCheck& c : checks) apply(sc, c, out);
+  return out;
+}
+
+std::optional<std::string> speed_warning(const Scenario& sc, const std::string& option,
+                                         double speed) {
+  if (!sc.operating) return std::nullopt;
+  const OperatingSpec& op = *sc.operating;
+  const double rpm = units::rad_per_s_to_rpm(speed);
+  const double lo = units::rad_per_s_to_rpm(op.speed_min),
+               hi = units::rad_per_s_to_rpm(op.speed_max);
+  if (speed <= kSpeedAboveRangeFactor * op.speed_max &&
+      speed >= kSpeedBelowRangeFactor * op.speed_min) {
+    return std::nullopt;
+  }
+  const bool above = speed > kSpeedAboveRangeFactor * op.speed_max;
+  return fmt::format(
+      "command line: {}: found {:g} rpm, far {} the operating range {:g}–{:g} rpm of {} ({} "
+      "{:g} × {:g} rpm; hint: a speed of the reference disc{}, in rpm); used as given",
+      option, rpm, above ? "above" : "below", lo, hi, sc.source_file, above ? "above" : "below",
+      above ? kSpeedAboveRangeFactor : kSpeedBelowRangeFactor, above ? hi : lo,
+      op.reference_disc.empty() ? std::string() : " \"" + op.reference_disc + "\"");
+}
+
+}  // namespace torsim::models
