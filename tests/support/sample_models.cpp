@@ -62,6 +62,9 @@ std::string source_dir() {
 }
 
 std::string torsim_exe() {
+  // TORSIM_TEST_EXE points the command-line tests at another build (e.g. main's, to see that a
+  // test fails before a fix).
+  if (const char* other = std::getenv("TORSIM_TEST_EXE"); other && *other) return other;
   return TORSIM_EXE;
 }
 
