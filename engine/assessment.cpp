@@ -19,8 +19,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// M68 speed-ratio breakpoints (standards.md §1.3): the (3 − 2λ²) branch ends at 0.9, the rule's
-/// range at 1.05, τ_T is defined up to 0.8.
+/// M68 speed-ratio breakpoints (docs/references.md §1.3): the (3 − 2λ²) branch ends at 0.9, the
+/// rule's range at 1.05, τ_T is defined up to 0.8.
 constexpr double kM68PlateauStart = 0.9;
 constexpr double kM68RuleEnd = 1.05;
 constexpr double kM68TransientEnd = 0.8;
@@ -48,6 +48,7 @@ struct RatioSeries {
   std::vector<double> ratio;
   bool continuous = true;  ///< exceedances form barred ranges.
   std::string note;
+  std::vector<std::string> section;  ///< per speed, the governing stress section; empty: none.
 };
 
 bool inside(const std::vector<SpeedRange>& ranges, double speed) {
@@ -94,13 +95,13 @@ void check_optional(const std::vector<double>& v, std::size_t n, const std::stri
 // ---------------------------------------------------------------------------------------------
 
 double m68_size_factor(double diameter) {
-  // standards.md §1.3 [SRC S2]: C_D = 0.35 + 0.93·d^(−0.2), d in mm.
+  // docs/references.md §1.3 [SRC S2]: C_D = 0.35 + 0.93·d^(−0.2), d in mm.
   const double d_mm = diameter / units::kMmToM;
   return 0.35 + 0.93 * std::pow(d_mm, -0.2);
 }
 
 double m68_continuous_limit(const M68Shaft& shaft, double lambda) {
-  // standards.md §1.3 [SRC S5]: τ_C = (σ_B + 160)/18 · C_K · C_D · (3 − 2λ²) for λ < 0.9,
+  // docs/references.md §1.3 [SRC S5]: τ_C = (σ_B + 160)/18 · C_K · C_D · (3 − 2λ²) for λ < 0.9,
   // · 1.38 for 0.9 <= λ <= 1.05 (σ_B and τ in N/mm²); plateau kept above 1.05 (header).
   const double sigma_b_mpa = shaft.tensile_strength / units::kMpaToPa;
   const double base = (sigma_b_mpa + 160.0) / 18.0 * shaft.ck * m68_size_factor(shaft.diameter);
@@ -109,7 +110,7 @@ double m68_continuous_limit(const M68Shaft& shaft, double lambda) {
 }
 
 double m68_transient_limit(const M68Shaft& shaft, double lambda) {
-  // standards.md §1.3 [SRC S5]: τ_T = 1.7·τ_C/√C_K for λ <= 0.8.
+  // docs/references.md §1.3 [SRC S5]: τ_T = 1.7·τ_C/√C_K for λ <= 0.8.
   if (lambda > kM68TransientEnd) return kNaN;
   return 1.7 * m68_continuous_limit(shaft, lambda) / std::sqrt(shaft.ck);
 }
@@ -126,15 +127,8 @@ LimitCurves m68_limit_curves(const M68Shaft& shaft, std::span<const double> spee
   return c;
 }
 
-double nominal_shear_stress(double torque, double diameter, double inner_diameter) {
-  // standards.md §1.3 and §8: τ = 16·T·d/(π(d⁴ − dᵢ⁴)).
-  const double d4 = std::pow(diameter, 4);
-  const double di4 = std::pow(inner_diameter, 4);
-  return 16.0 * torque * diameter / (units::kPi * (d4 - di4));
-}
-
 double coupling_permissible_vibratory_torque(double tkw, double frequency) {
-  // standards.md §2.4 [MEM]: T_KW(f) = T_KW·√(10 Hz/f) above 10 Hz.
+  // docs/references.md §2.4 [MEM]: T_KW(f) = T_KW·√(10 Hz/f) above 10 Hz.
   if (frequency <= kCouplingReferenceFrequency) return tkw;
   return tkw * std::sqrt(kCouplingReferenceFrequency / frequency);
 }
@@ -385,6 +379,14 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
     ShaftSeries s;
     s.vibratory_torque = to_std(r.vibratory_torque);
     s.dissipated_power = to_std(r.dissipated_power);
+    for (const StressSection& where : stress_sections(model, static_cast<int>(i))) {
+      const auto c = static_cast<Eigen::Index>(where.section);
+      SectionSeries x;
+      x.where = where;
+      x.vibratory_torque =
+          c < r.section_torque.cols() ? to_std(r.section_torque.col(c)) : s.vibratory_torque;
+      s.sections.push_back(std::move(x));
+    }
     for (Eigen::Index v = 0; v < nvi; ++v) {
       Eigen::Index k = 0;
       const double largest = noi > 0 ? r.order_torque.row(v).maxCoeff(&k) : 0.0;
@@ -501,37 +503,98 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   for (const auto& [id, l] : limits.shafts) {
     const std::string path = "/limits/shafts/" + id;
     const ShaftSeries& s = shaft_series(input, id, path);
-    if (l.rule == models::ShaftRule::kIacsM68) {
-      const M68Shaft m{l.tensile_strength, l.ck, l.diameter};
-      m68_elements.insert(id);
-      RatioSeries c{"m68_continuous", id, {}, true, {}};
-      RatioSeries t{"m68_transient", id, {}, false, {}};
+    // The sections checked: the limit's own diameter, or every section of the shaft with its
+    // own geometry and torque (engine/section_stress.hpp).
+    std::vector<SectionSeries> own;
+    if (l.diameter > 0) {
+      SectionSeries x;
+      x.where = limit_section(l.diameter, l.inner_diameter);
+      x.vibratory_torque = s.vibratory_torque;
+      own.push_back(std::move(x));
+    }
+    const std::vector<SectionSeries>& sections = l.diameter > 0 ? own : s.sections;
+    const bool stress_limit = l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress;
+    if (stress_limit && sections.empty()) {
+      throw InputError("", path, "a diameter_mm or a shaft with sections for the nominal stress",
+                       "neither");
+    }
+    for (const SectionSeries& x : sections) require_size(x.vibratory_torque, nv, path, "torque");
+    // τ of section x at speed v.
+    const auto tau = [&](const SectionSeries& x, std::size_t v) {
+      return nominal_shear_stress(x.vibratory_torque[v], x.where.outer_diameter,
+                                  x.where.inner_diameter);
+    };
+    // Per speed, the largest of `ratio(x, v)` over the sections, and which one (NaN ignored).
+    const auto governing = [&](RatioSeries& r, const auto& ratio) {
       for (std::size_t v = 0; v < nv; ++v) {
-        const double tau =
-            nominal_shear_stress(s.vibratory_torque[v], l.diameter, l.inner_diameter);
-        c.ratio.push_back(tau / m68_continuous_limit(m, lambda(v)));
-        t.ratio.push_back(tau / m68_transient_limit(m, lambda(v)));  // NaN above λ = 0.8
-        if (lambda(v) > kM68RuleEnd) extrapolated = true;
+        double worst = kNaN;
+        std::string where;
+        for (const SectionSeries& x : sections) {
+          const double q = ratio(x, v);
+          if (!std::isnan(q) && !(q <= worst)) {
+            worst = q;
+            where = x.where.label;
+          }
+        }
+        r.ratio.push_back(worst);
+        r.section.push_back(where);
       }
+    };
+    if (l.rule == models::ShaftRule::kIacsM68) {
+      m68_elements.insert(id);
+      const auto shaft = [&](const SectionSeries& x) {
+        return M68Shaft{l.tensile_strength, l.ck, x.where.outer_diameter};
+      };
+      RatioSeries c{"m68_continuous", id, {}, true, {}, {}};
+      RatioSeries t{"m68_transient", id, {}, false, {}, {}};
+      // Each section against its own τ_C and τ_T (its own C_D); NaN τ_T above λ = 0.8.
+      governing(c, [&](const SectionSeries& x, std::size_t v) {
+        return tau(x, v) / m68_continuous_limit(shaft(x), lambda(v));
+      });
+      governing(t, [&](const SectionSeries& x, std::size_t v) {
+        return tau(x, v) / m68_transient_limit(shaft(x), lambda(v));
+      });
+      for (std::size_t v = 0; v < nv; ++v) extrapolated = extrapolated || lambda(v) > kM68RuleEnd;
       if (extrapolated) c.note = "tau_C above lambda = 1.05 extrapolated (1.38 plateau)";
       t.note =
           "checked at every speed with lambda <= 0.8 (outside barred ranges tau <= tau_C < "
           "tau_T)";
+      // Plotted: the section of the largest continuous ratio, with its own limit curves.
+      const SectionSeries* g = &sections.front();
+      double top = -1;
+      for (const SectionSeries& x : sections) {
+        for (std::size_t v = 0; v < nv; ++v) {
+          const double q = tau(x, v) / m68_continuous_limit(shaft(x), lambda(v));
+          if (q > top) {
+            top = q;
+            g = &x;
+          }
+        }
+      }
+      out.limit_curves.emplace(id, m68_limit_curves(shaft(*g), speeds, input.rated_speed));
+      SectionStressSeries& plotted = out.section_stress[id];
+      plotted.section = g->where.label;
+      for (std::size_t v = 0; v < nv; ++v) plotted.stress.push_back(tau(*g, v));
       series.push_back(std::move(c));
       series.push_back(std::move(t));
-      out.limit_curves.emplace(id, m68_limit_curves(m, speeds, input.rated_speed));
     }
     if (l.allowable_stress) {
-      RatioSeries a{"allowable_stress", id, {}, false, {}};
-      for (std::size_t v = 0; v < nv; ++v) {
-        a.ratio.push_back(
-            nominal_shear_stress(s.vibratory_torque[v], l.diameter, l.inner_diameter) /
-            *l.allowable_stress);
+      RatioSeries a{"allowable_stress", id, {}, false, {}, {}};
+      governing(a, [&](const SectionSeries& x, std::size_t v) {
+        return tau(x, v) / *l.allowable_stress;
+      });
+      if (l.rule != models::ShaftRule::kIacsM68) {
+        // Plotted: the largest stress over the sections at each speed.
+        SectionStressSeries& plotted = out.section_stress[id];
+        for (std::size_t v = 0; v < nv; ++v)
+          plotted.stress.push_back(a.ratio[v] * *l.allowable_stress);
+        plotted.section = sections.size() == 1 ? sections.front().where.label
+                                               : "the most stressed section at each speed";
       }
       series.push_back(std::move(a));
     }
     if (l.allowable_torque) {
-      RatioSeries a{"allowable_torque", id, {}, false, {}};
+      RatioSeries a{"allowable_torque", id, {}, false, {}, {}};
       for (std::size_t v = 0; v < nv; ++v)
         a.ratio.push_back(s.vibratory_torque[v] / *l.allowable_torque);
       series.push_back(std::move(a));
@@ -544,7 +607,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     check_optional(s.mean_torque, nv, path, "mean torque");
     if (l.tkw) {
       require_size(s.frequency, nv, path + "/tkw_nm", "dominant frequency");
-      RatioSeries r{"coupling_vibratory_torque", id, {}, true, {}};
+      RatioSeries r{"coupling_vibratory_torque", id, {}, true, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
         r.ratio.push_back(s.vibratory_torque[v] /
                           coupling_permissible_vibratory_torque(*l.tkw, s.frequency[v]));
@@ -554,12 +617,12 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     }
     if (l.pkw) {
       require_size(s.dissipated_power, nv, path + "/pkw_w", "dissipated power");
-      RatioSeries r{"coupling_power", id, {}, true, {}};
+      RatioSeries r{"coupling_power", id, {}, true, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) r.ratio.push_back(s.dissipated_power[v] / *l.pkw);
       series.push_back(std::move(r));
     }
     if (l.tkmax) {
-      RatioSeries r{"coupling_max_torque", id, {}, false, {}};
+      RatioSeries r{"coupling_max_torque", id, {}, false, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
         r.ratio.push_back((std::abs(value_or_zero(s.mean_torque, v)) + s.vibratory_torque[v]) /
                           *l.tkmax);
@@ -585,9 +648,9 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
                        g.note.empty() ? std::string("none") : g.note,
                        "the mesh torque is found at a wheel with one mesh and one shaft");
     }
-    RatioSeries r{"gear_hammering", id, {}, true, g.note};
+    RatioSeries r{"gear_hammering", id, {}, true, g.note, {}};
     for (std::size_t v = 0; v < nv; ++v) {
-      // standards.md §2.3 [MEM]: no tooth separation while T_vib,mesh < T_mean,mesh.
+      // docs/references.md §2.3 [MEM]: no tooth separation while T_vib,mesh < T_mean,mesh.
       const double vib = g.vibratory_torque[v];
       const double mean = std::abs(g.mean_torque[v]);
       r.ratio.push_back(vib == 0 ? 0.0 : mean == 0 ? kInf : vib / mean);
@@ -601,7 +664,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     if (l.max_cyclic_irregularity) {
       require_size(d.cyclic_irregularity, nv, path + "/max_cyclic_irregularity",
                    "cyclic irregularity");
-      RatioSeries r{"cyclic_irregularity", id, {}, true, {}};
+      RatioSeries r{"cyclic_irregularity", id, {}, true, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
         r.ratio.push_back(d.cyclic_irregularity[v] / *l.max_cyclic_irregularity);
       }
@@ -609,9 +672,9 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     }
     if (l.max_electrical_angle && l.pole_pairs) {
       require_size(d.amplitude, nv, path + "/max_electrical_deg", "angle amplitude");
-      RatioSeries r{"electrical_angle", id, {}, true, {}};
+      RatioSeries r{"electrical_angle", id, {}, true, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
-        // standards.md §2.5 [MEM]: electrical angle = mechanical angle × pole pairs p.
+        // docs/references.md §2.5 [MEM]: electrical angle = mechanical angle × pole pairs p.
         r.ratio.push_back(d.amplitude[v] * *l.pole_pairs / *l.max_electrical_angle);
       }
       series.push_back(std::move(r));
@@ -629,7 +692,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
       throw InputError("", path, fmt::format("results for shaft or disc \"{}\"", id), "none");
     }
     require_size(*power, nv, path, "dissipated power");
-    RatioSeries r{"damper_power", id, {}, true, {}};
+    RatioSeries r{"damper_power", id, {}, true, {}, {}};
     for (std::size_t v = 0; v < nv; ++v) r.ratio.push_back((*power)[v] / l.max_power);
     series.push_back(std::move(r));
   }
@@ -680,6 +743,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
       if (!any || r.ratio[v] > c.worst_ratio) {
         c.worst_ratio = r.ratio[v];
         c.at_speed = speeds[v];
+        if (!r.section.empty()) c.section = r.section[v];
         any = true;
       }
     }
@@ -692,7 +756,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     out.checks.push_back(std::move(c));
   }
 
-  // No barred range above λ_max (standards.md §1.7 [MEM]: none above 0.8 on M68 shafts).
+  // No barred range above λ_max (docs/references.md §1.7 [MEM]: none above 0.8 on M68 shafts).
   for (const auto& [id, ranges] : element_ranges) {
     if (ranges.empty()) continue;
     const bool m68 = m68_elements.count(id) > 0;
@@ -720,16 +784,17 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   }
 
   out.assumptions.push_back(fmt::format(
-      "barred speed ranges widened by +/-{:.1f} % of their edge speeds (standards.md §1.7, "
+      "barred speed ranges widened by +/-{:.1f} % of their edge speeds (docs/references.md §1.7, "
       "[MEM] unverified: tolerance of 2-3 % of the critical speed)",
       100.0 * options.barred_margin));
   if (!m68_elements.empty()) {
     out.assumptions.push_back(fmt::format(
-        "no barred range above lambda = {} on IACS UR M68 shafts (standards.md §1.7, [MEM] "
+        "no barred range above lambda = {} on IACS UR M68 shafts (docs/references.md §1.7, [MEM] "
         "unverified wording)",
         options.max_barred_lambda_m68));
     out.assumptions.push_back(
-        "IACS UR M68 tau_C, tau_T and C_D as standards.md §1.3 (SRC S2, S5); C_K as given; for "
+        "IACS UR M68 tau_C, tau_T and C_D as docs/references.md §1.3 (SRC S2, S5); C_K as given; "
+        "for "
         "propeller shafts sigma_B is not capped at 600 N/mm2 ([MEM], give it in "
         "tensile_strength_mpa)");
     if (extrapolated) {
@@ -748,17 +813,18 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   if (!limits.couplings.empty()) {
     out.assumptions.push_back(
         "coupling T_KW(f) = T_KW*sqrt(10 Hz/f) above 10 Hz, T_Kmax against |mean| + vibratory, "
-        "P_KW against the dissipated power (standards.md §2.4, [MEM] unverified)");
+        "P_KW against the dissipated power (docs/references.md §2.4, [MEM] unverified)");
   }
   if (!limits.gears.empty()) {
     out.assumptions.push_back(
         "gear hammering: vibratory mesh torque < mean mesh torque over the continuous range "
-        "(standards.md §2.3, [MEM] unverified)");
+        "(docs/references.md §2.3, [MEM] unverified)");
   }
   if (!limits.discs.empty()) {
     out.assumptions.push_back(
         "generator: electrical angle = mechanical half-range x pole pairs; cyclic irregularity "
-        "(w_max - w_min)/w_mean; limits as given (standards.md §2.5, §3.1, [MEM] unverified)");
+        "(w_max - w_min)/w_mean; limits as given (docs/references.md §2.5, §3.1, [MEM] "
+        "unverified)");
   }
   return out;
 }
@@ -777,6 +843,7 @@ nlohmann::ordered_json assessment_to_json(const Assessment& a) {
     j["at_rpm"] = rpm(c.at_speed);
     j["peak_ratio"] = number(c.peak_ratio);
     j["peak_at_rpm"] = rpm(c.peak_at_speed);
+    if (!c.section.empty()) j["section"] = c.section;
     j["note"] = c.note;
     checks.push_back(std::move(j));
   }
@@ -792,6 +859,8 @@ nlohmann::ordered_json assessment_to_json(const Assessment& a) {
       tau_t.push_back(number(c.tau_t[i] / units::kMpaToPa));
     }
     curves[id] = {{"speeds_rpm", speeds}, {"tau_c_mpa", tau_c}, {"tau_t_mpa", tau_t}};
+    const auto stress = a.section_stress.find(id);
+    if (stress != a.section_stress.end()) curves[id]["section"] = stress->second.section;
   }
   ordered_json out;
   out["checks"] = std::move(checks);

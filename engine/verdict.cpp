@@ -10,7 +10,7 @@ namespace torsim::engine {
 
 namespace {
 
-/// M68 τ_C and τ_T are proportional to σ_B + 160 N/mm² (standards.md §1.3).
+/// M68 τ_C and τ_T are proportional to σ_B + 160 N/mm² (docs/references.md §1.3).
 constexpr double kM68StrengthOffset = 160e6;  // [Pa]
 
 void scale(std::optional<double>& value, double factor) {

@@ -20,7 +20,7 @@ namespace torsim::engine {
 /// value of `limits` multiplied by `factor` (`analyses.misfire_limit_factor`, default 1, torsim's
 /// choice): T_KW, P_KW, T_Kmax, allowable stress and torque, the damper power, the cyclic
 /// irregularity and the electrical angle; M68 τ_C and τ_T through σ_B, since both are
-/// proportional to σ_B + 160 N/mm² (standards.md §1.3). Gear hammering has no value to scale.
+/// proportional to σ_B + 160 N/mm² (docs/references.md §1.3). Gear hammering has no value to scale.
 /// \param factor > 0.
 models::LimitsSpec misfire_limits(const models::LimitsSpec& limits, double factor);
 

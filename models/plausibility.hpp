@@ -16,7 +16,7 @@
 namespace torsim::models {
 
 /// Smallest and largest plausible cylinder bore [mm]: below the smallest engines a torsional
-/// calculation is made for (class rules from 110 kW, standards.md §2.1: bores of 80 mm and
+/// calculation is made for (class rules from 110 kW, docs/references.md §2.1: bores of 80 mm and
 /// more; 20 mm leaves room for small engines), above the largest built (two-stroke, 980 mm).
 inline constexpr double kMinPlausibleBoreMm = 20;
 inline constexpr double kMaxPlausibleBoreMm = 1200;
