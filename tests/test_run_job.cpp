@@ -98,9 +98,15 @@ TEST_F(RunJob, ResultsJsonHasTheContractKeys) {
     for (const char* k : {"kind", "element", "pass", "worst_ratio", "at_rpm"})
       EXPECT_TRUE(c.contains(k)) << k;
   }
-  // Misfire cases: one worst case per check, naming a cylinder 1..6.
+  // Misfire cases: one worst case per check, naming a cylinder 1..6: every check of normal
+  // firing first, then those only misfire produces (genset_6l: the barred ranges of the
+  // coupling and the generator, issue 13 item 9).
   ASSERT_TRUE(a.contains("misfire"));
-  EXPECT_EQ(a["misfire"].size(), a["checks"].size());
+  ASSERT_GE(a["misfire"].size(), a["checks"].size());
+  for (std::size_t i = 0; i < a["checks"].size(); ++i) {
+    EXPECT_EQ(a["misfire"][i]["kind"], a["checks"][i]["kind"]);
+    EXPECT_EQ(a["misfire"][i]["element"], a["checks"][i]["element"]);
+  }
   for (const auto& c : a["misfire"]) {
     EXPECT_GE(c["misfiring_cylinder"].get<int>(), 1);
     EXPECT_LE(c["misfiring_cylinder"].get<int>(), 6);
