@@ -1,4 +1,4 @@
-/// Design study for the time-domain representation of hysteretic loss factors (issue 13.1):
+/// Design study for the time-domain representation of hysteretic loss factors:
 /// every candidate is a linear, causal (viscous / stiffness / spring-dashpot) model, so its
 /// periodic steady state under the prescribed-angle excitation is its frequency response. This
 /// program evaluates each candidate exactly in the frequency domain (dense solves per speed and

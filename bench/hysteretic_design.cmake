@@ -1,4 +1,4 @@
-# Design study of the time-domain representation of loss factors (issue 13.1), included by
+# Design study of the time-domain representation of loss factors, included by
 # bench/CMakeLists.txt; docs/time-domain.md quotes its output.
 add_executable(bench_hysteretic_design ${CMAKE_CURRENT_LIST_DIR}/bench_hysteretic_design.cpp)
 target_include_directories(bench_hysteretic_design PRIVATE ${PROJECT_SOURCE_DIR})

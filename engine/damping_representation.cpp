@@ -13,7 +13,8 @@
 namespace torsim::engine {
 
 Eigen::MatrixXd compute_modal_damping_matrix(const models::Model& model, const ModalBasis& basis) {
-  // C_modal = MΦ diag(2ζω_i) ΦᵀM over the elastic modes, Φ mass-normalised (CONTRACT.md).
+  // C_modal = MΦ diag(2ζω_i) ΦᵀM over the elastic modes, Φ mass-normalised
+  // (docs/scenario-format.md, modal_damping_ratio).
   const Eigen::MatrixXd mphi = model.mass * basis.vectors;
   Eigen::VectorXd weights = Eigen::VectorXd::Zero(basis.omega_squared.size());
   for (Eigen::Index i = model.rigid_body_modes; i < weights.size(); ++i) {

@@ -46,7 +46,8 @@ inline constexpr double kLossFactorCutoffRatio = 16.0;
 
 /// C_modal = MΦ diag(2ζω_i) ΦᵀM over the elastic modes of `basis` (mass-normalised; the first
 /// model.rigid_body_modes columns are rigid-body modes and get none), ζ = model.modal_damping_ratio
-/// (CONTRACT.md): the modal damping of the frequency and the time domain. dof_count × dof_count.
+/// (docs/scenario-format.md): the modal damping of the frequency and the time domain. dof_count ×
+/// dof_count.
 Eigen::MatrixXd compute_modal_damping_matrix(const models::Model& model, const ModalBasis& basis);
 
 /// How the time domain represents the loss factors (header doc).

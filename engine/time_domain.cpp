@@ -1782,7 +1782,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   // revolution without an engine), or the stated one. Not the common period of every order
   // (setup.revolutions, simulate's window): for orders that are not commensurate with the
   // engine's (a propeller's blade order behind a gear) it reaches tens of revolutions, over
-  // which a run-up changes speed so much that the half-ranges mix speeds (issue 13 item 9).
+  // which a run-up changes speed so much that the half-ranges mix speeds.
   const double window =
       options.window_revolutions > 0 ? options.window_revolutions : setup.working_cycle;
   const std::string window_text =

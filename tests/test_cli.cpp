@@ -115,7 +115,8 @@ TEST(Cli, RunupShorterThanOneWorkingCycleIsBadInput) {
   const CommandResult r = run("runup " + bench("genset6.json") + " --from 600 --to 601 --rate 300");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_TRUE(r.out.empty()) << r.out;
-  EXPECT_NE(r.err.find("--rate: expected a ramp of at least one working cycle"), std::string::npos)
+  EXPECT_NE(r.err.find("--rate: expected a ramp of at least one window of the results"),
+            std::string::npos)
       << r.err;
 }
 }  // namespace

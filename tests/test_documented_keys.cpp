@@ -1,4 +1,4 @@
-/// Every key documented in docs/scenario-format.md is accepted by the loader (issue 13 item 9:
+/// Every key documented in docs/scenario-format.md is accepted by the loader (
 /// `analyses.max_barred_lambda` was documented in docs/assessment.md and rejected). The test
 /// reads the key tables of the document (every table whose header starts with `| key |`, under
 /// the heading or `` `name`: `` line that names its object), maps each section to its JSON
@@ -48,6 +48,7 @@ const std::map<std::string, std::string> kSections = {
     {"`tangential_harmonics[]`", "/engine/tangential_harmonics/*"},
     {"`excitations[]`", "/excitations/*"},
     {"`events[]`", "/events/*"},
+    {"`initial`", "/initial"},
     {"`operating`", "/operating"},
     {"`limits.shafts.<shaft id>`", "/limits/shafts/*"},
     {"`limits.couplings.<shaft id>`", "/limits/couplings/*"},
@@ -148,6 +149,7 @@ const std::vector<std::string> kSamples = {
         "excitations": [{"disc": "a", "order": 2, "amplitude": 100, "phase_deg": 5,
                          "scaling": "speed_squared", "reference_speed_rpm": 600}],
         "events": [{"disc": "d", "start_s": 0.1, "time_s": [0, 0.01], "torque_nm": [0, 50]}],
+        "initial": {"angles_rad": {"a": 0.001}, "speeds_rad_s": {"d": 0.1}},
         "operating": {"speed_min_rpm": 300, "speed_max_rpm": 700, "rated_speed_rpm": 600},
         "limits": {"shafts": {"s": {"rule": "iacs-m68", "tensile_strength_mpa": 600,
                                     "ck": 0.8}},

@@ -1,4 +1,4 @@
-/// Verification of the time-domain representation of loss factors (issue 13.1,
+/// Verification of the time-domain representation of loss factors (
 /// engine/damping_representation.hpp): its parts against closed forms (two-disc line, the modal
 /// damping matrix, the low-rank solver), the steady state of `simulate` at prescribed angles
 /// (the linear model of the frequency domain, so its periodic solution is the frequency response
@@ -43,8 +43,12 @@ std::string scenario(const std::string& name) {
 SimulateOptions prescribed(double speed_rpm) {
   SimulateOptions o;
   o.speed = speed_rpm * M_PI / 30.0;
-  o.cycle_tolerance = 1e-5;                 // cycle-to-cycle noise at rtol 1e-6 is ~1e-6
-  o.time_domain.relative_tolerance = 1e-6;  // integration error ~1e-4 of the half-ranges
+  o.cycle_tolerance = 1e-5;
+  // rtol 1e-8: at 1e-6 the cycle-to-cycle change of the lightly damped modes the loss factors
+  // now leave (marine at 350 rpm) stays near 1e-5 for hundreds of cycles (measured: 357 cycles,
+  // or never within 10⁷ steps, depending on the step sequence); at 1e-8 it is 6e-7 after two
+  // cycles (22 645 steps, 0.5 s) and the integration error ~1e-6 of the half-ranges.
+  o.time_domain.relative_tolerance = 1e-8;
   o.time_domain.excitation_angle = ExcitationAngle::kPrescribed;
   return o;
 }

@@ -100,7 +100,7 @@ TEST_F(RunJob, ResultsJsonHasTheContractKeys) {
   }
   // Misfire cases: one worst case per check, naming a cylinder 1..6: every check of normal
   // firing first, then those only misfire produces (genset_6l: the barred ranges of the
-  // coupling and the generator, issue 13 item 9).
+  // coupling and the generator).
   ASSERT_TRUE(a.contains("misfire"));
   ASSERT_GE(a["misfire"].size(), a["checks"].size());
   for (std::size_t i = 0; i < a["checks"].size(); ++i) {

@@ -1,4 +1,4 @@
-/// `torsim run`'s verdict and what a new user meets (issue 13 item 9): the verdict covers every
+/// `torsim run`'s verdict and what a new user meets: the verdict covers every
 /// case the job computed (misfire included) and is the same in the report's headline,
 /// results.json and `--strict`; an incomplete run never shows a pass; run-up windows follow the
 /// engine's working cycle (and agree with the steady state on a slow ramp); plausibility
@@ -71,7 +71,7 @@ TEST(RunVerdict, MisfireFailuresFailTheHeadlineResultsAndStrict) {
   const auto r = run_torsim("run " + testing::source_dir() + "/scenarios/genset_6l.json --out " +
                             out.string() + " --misfire --no-time-domain --no-plots --strict");
   // genset_6l passes every check with normal firing, but with a misfiring cylinder the coupling
-  // reaches 2.18 × T_KW and the generator 2.69 × its cyclic-irregularity limit (issue 13).
+  // reaches 2.18 × T_KW and the generator 2.69 × its cyclic-irregularity limit.
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   const Json res = results(out);
   EXPECT_FALSE(res["assessment"]["pass"].get<bool>());
