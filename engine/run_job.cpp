@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/interrupt.hpp"
+#include "engine/load_case.hpp"
 #include "engine/report.hpp"
 #include "engine/results_json.hpp"
 #include "excitation/engine_excitation.hpp"
@@ -212,40 +213,28 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunJob
 
   r.grid = default_speed_grid(model, "run");
   const std::vector<double> speeds = r.grid.speeds();
-  r.forced = run_forced(model, speeds, std::nullopt, false, options.threads);
+  LoadCaseResult normal = compute_load_case(model, speeds, std::nullopt, options.threads);
+  r.forced = std::move(normal.forced);
+  r.mean = std::move(normal.mean);
+  r.assessment = std::move(normal.assessment);
   r.rated = run_forced(model, {op.rated_speed}, std::nullopt, true, options.threads);
-  r.mean = compute_mean_torques(model, speeds);
-  const AssessmentInput input = make_assessment_input(model, r.forced, r.mean, op.rated_speed);
-  // Options from the scenario's "analyses" and "limits" (the command line can add to them).
-  DamperLimits dampers;
-  for (const auto& [id, power] : model.limits.damper_max_power) dampers[id] = DamperLimit{power};
-  const AssessmentOptions ao = assessment_options(model.analyses);
   const bool misfire_cases = options.misfire_cases || model.analyses.misfire_cases;
   const bool time_domain = options.time_domain && model.analyses.time_domain;
   const double runup_rate = options.runup_rate > 0          ? options.runup_rate
                             : model.analyses.runup_rate > 0 ? model.analyses.runup_rate
                                                             : (op.speed_max - op.speed_min) / 20.0;
-  r.assessment = assess(model.limits, dampers, input, ao);
   check_interrupt(model, r, options, "the misfire cases");
 
   if (misfire_cases) {
     if (!model.engine) {
       r.notes.push_back("misfire cases asked for, but the scenario has no engine: skipped");
     } else {
-      // The limits of the misfire condition (docs/assessment.md "Misfire cases").
-      const models::LimitsSpec limits =
-          misfire_limits(model.limits, model.analyses.misfire_limit_factor);
-      DamperLimits misfire_dampers;
-      for (const auto& [id, power] : limits.damper_max_power)
-        misfire_dampers[id] = DamperLimit{power};
+      // Each cylinder misfiring, against the misfire limits (docs/assessment.md).
       for (std::size_t j = 1; j <= model.engine->throws.size(); ++j) {
         const std::vector<int> misfiring = {static_cast<int>(j)};
-        const ForcedResult f = run_forced(model, speeds, misfiring, false, options.threads);
-        const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
+        LoadCaseResult c = compute_load_case(model, speeds, misfiring, options.threads);
         check_interrupt(model, r, options, "the next misfire case");
-        r.misfire.emplace_back(static_cast<int>(j),
-                               assess(limits, misfire_dampers,
-                                      make_assessment_input(model, f, mean, op.rated_speed), ao));
+        r.misfire.emplace_back(static_cast<int>(j), std::move(c.assessment));
       }
       r.misfire_worst = worst_misfire_cases(r);
     }

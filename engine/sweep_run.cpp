@@ -16,6 +16,7 @@
 #include "engine/analyses.hpp"
 #include "engine/assessment.hpp"
 #include "engine/interrupt.hpp"
+#include "engine/load_case.hpp"
 #include "engine/run_job.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/errors.hpp"
@@ -193,20 +194,11 @@ CaseResult compute_case(const SweepPlan& plan, const SweepLayout& layout, std::s
   std::optional<std::vector<int>> misfiring;
   if (c.misfire_cylinder > 0) misfiring = std::vector<int>{c.misfire_cylinder};
   const std::vector<double>& speeds = layout.speeds;
-  // One thread per case: the cases are the parallel tasks.
-  const ForcedResult forced = run_forced(model, speeds, misfiring, false, 1);
-  const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds, misfiring);
-  const double rated = model.operating->rated_speed;
-  // As engine/run_job.cpp: the scenario's damper limits and barred-range options, a misfire
-  // case against the misfire limits (docs/assessment.md "Misfire cases").
-  const models::LimitsSpec limits =
-      c.misfire_cylinder > 0 ? misfire_limits(model.limits, model.analyses.misfire_limit_factor)
-                             : model.limits;
-  DamperLimits dampers;
-  for (const auto& [id, power] : limits.damper_max_power) dampers[id] = DamperLimit{power};
-  const AssessmentOptions ao = assessment_options(model.analyses);
-  const Assessment a =
-      assess(limits, dampers, make_assessment_input(model, forced, mean, rated), ao);
+  // One thread per case: the cases are the parallel tasks. Assessed as `torsim run` assesses
+  // its cases (engine/load_case.hpp), a misfire case against the misfire limits.
+  const LoadCaseResult lc = compute_load_case(model, speeds, misfiring, 1);
+  const ForcedResult& forced = lc.forced;
+  const Assessment& a = lc.assessment;
 
   CaseResult r;
   r.index = index;
