@@ -42,6 +42,9 @@ constexpr double kScaleFloor = 1e-3;
 /// Samples per working cycle of the steady-state analysis (orders up to N/(2P) resolved;
 /// the synthesis then finds the extremes of the resolved signal exactly).
 constexpr int kSteadySamples = 256;
+/// A zero-inertia coordinate's K_dd exceeds the sum of its couplings by more than this
+/// fraction of K_dd only when a spring holds it to ground (rounding of the assembly: ~1e-16).
+constexpr double kGroundSpringFraction = 1e-9;
 /// Event-only runs (no working cycle): samples per period of the highest natural frequency, so
 /// that the fastest mode's extremes, refined by parabolas, are within ≈ (2π/32)⁴/24 ≈ 6e-5 of
 /// its amplitude.
@@ -445,11 +448,23 @@ struct ShaftLineSystem::Impl {
     Eigen::SparseMatrix<double> mass = m.mass;
     Eigen::SparseMatrix<double> damping = m.damping;
     if (loss.kind != LossFactorModel::Kind::kNone) damping += loss.local_damping;
-    // Zero-inertia coordinates: regularising inertia ε_d = K_dd/Ω_reg² (file doc of the header).
+    // Zero-inertia coordinates: regularising inertia ε_d = k_soft/Ω_reg², k_soft the softest
+    // spring at d (a coupling |K_dj|, or what K_dd has to ground). Its inertia torque then errs
+    // the torque of that spring by ε_d·ω²/k_soft ≤ (ω/Ω_reg)² = 1e-6; with K_dd in its place the
+    // error was (K_dd/k_soft)·(ω/Ω_reg)², 0.34 % for a hub between 4e7 and 2.7e4 N·m/rad
+    // (found by tests/test_crosscheck.cpp; docs/time-domain.md).
     const double omega_reg = kRegularisationRatio * max_frequency;
     for (int d : m.massless_dofs) {
-      const double k = m.stiffness.coeff(d, d);
-      mass.coeffRef(d, d) = k / (omega_reg * omega_reg);
+      const double kdd = m.stiffness.coeff(d, d);
+      double soft = kdd, coupled = 0;
+      for (Eigen::SparseMatrix<double>::InnerIterator it(m.stiffness, d); it; ++it) {
+        if (it.row() == d || it.value() == 0) continue;
+        soft = std::min(soft, std::abs(it.value()));
+        coupled += std::abs(it.value());
+      }
+      const double to_ground = kdd - coupled;
+      if (to_ground > kGroundSpringFraction * kdd) soft = std::min(soft, to_ground);
+      mass.coeffRef(d, d) = soft / (omega_reg * omega_reg);
     }
     Eigen::SparseMatrix<double> stiffness = m.stiffness;
     const bool dense = m.modal_damping_ratio > 0;
