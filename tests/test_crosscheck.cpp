@@ -234,8 +234,10 @@ class ModalSuperposition {
   Eigen::MatrixXcd v_, w_;
 };
 
-/// Half-range (max − min)/2 of x(θ) = Σ_q Re(X̂_q e^{iqθ}) over θ ∈ [0, 2πP): 4096 samples, then
-/// golden-section search around the extreme samples (an independent, brute-force synthesis).
+/// Half-range (max − min)/2 of x(θ) = Σ_q Re(X̂_q e^{iqθ}) over θ ∈ [0, 2πP), by brute force: 4096
+/// samples, then a golden-section search about every local extreme sample within
+/// Σ q²|X̂_q|·h²/2 of the sampled extreme (the most a sample next to the extreme can miss it by:
+/// near-equal peaks are all refined).
 double half_range(const std::vector<double>& orders, const Eigen::VectorXcd& x, double period) {
   auto value = [&](double theta) {
     double s = 0;
@@ -245,27 +247,35 @@ double half_range(const std::vector<double>& orders, const Eigen::VectorXcd& x, 
   };
   constexpr int kSamples = 4096;
   const double h = 2 * M_PI * period / kSamples;
-  int imax = 0, imin = 0;
+  double margin = 0;
+  for (std::size_t k = 0; k < orders.size(); ++k)
+    margin += orders[k] * orders[k] * std::abs(x[static_cast<Eigen::Index>(k)]) * h * h / 2;
   std::vector<double> v(kSamples);
-  for (int i = 0; i < kSamples; ++i) {
-    v[static_cast<std::size_t>(i)] = value(i * h);
-    if (v[static_cast<std::size_t>(i)] > v[static_cast<std::size_t>(imax)]) imax = i;
-    if (v[static_cast<std::size_t>(i)] < v[static_cast<std::size_t>(imin)]) imin = i;
-  }
-  auto refine = [&](int i, double sign) {
-    double a = (i - 1) * h, b = (i + 1) * h;
-    const double g = 0.5 * (std::sqrt(5.0) - 1);
-    for (int it = 0; it < 80; ++it) {
-      const double c = b - g * (b - a), d = a + g * (b - a);
-      if (sign * value(c) > sign * value(d)) {
-        b = d;
-      } else {
-        a = c;
+  for (int i = 0; i < kSamples; ++i) v[static_cast<std::size_t>(i)] = value(i * h);
+  auto extreme = [&](double sign) {
+    double sampled = -std::numeric_limits<double>::infinity();
+    for (double y : v) sampled = std::max(sampled, sign * y);
+    double best = sampled;
+    for (int i = 0; i < kSamples; ++i) {
+      const double y = sign * v[static_cast<std::size_t>(i)];
+      const double prev = sign * v[static_cast<std::size_t>((i + kSamples - 1) % kSamples)];
+      const double next = sign * v[static_cast<std::size_t>((i + 1) % kSamples)];
+      if (y < prev || y < next || y < sampled - margin) continue;
+      double a = (i - 1) * h, b = (i + 1) * h;
+      const double g = 0.5 * (std::sqrt(5.0) - 1);
+      for (int it = 0; it < 80; ++it) {
+        const double c = b - g * (b - a), d = a + g * (b - a);
+        if (sign * value(c) > sign * value(d)) {
+          b = d;
+        } else {
+          a = c;
+        }
       }
+      best = std::max(best, sign * value(0.5 * (a + b)));
     }
-    return std::max(sign * value(0.5 * (a + b)), sign * v[static_cast<std::size_t>(i)]);
+    return sign * best;
   };
-  return 0.5 * (refine(imax, 1.0) + refine(imin, -1.0));
+  return 0.5 * (extreme(1.0) - extreme(-1.0));
 }
 
 Model build(const RandomModel& rm) {
