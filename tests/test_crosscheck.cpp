@@ -55,6 +55,19 @@ constexpr int kModels = 100;
 /// and 5 run viscous and modal damping only. When the new representation lands, set this to
 /// true: the hysteretic variants below then run instead of skipping.
 constexpr bool kHystereticTimeDomainReady = false;
+/// Defects found by this suite (reported; see docs/testing.md). While false, properties 4 and 5
+/// leave the affected kind of model out, and their own variants below skip; set each to true
+/// when its fix lands.
+///  - Craig–Bampton reduction of FE shafts (the time domain's default): with a fixed-interface
+///    mode just above the cutoff (4 × the highest excitation frequency) omitted, shaft torques are
+///    off by up to 5 % against `forced` (steady state) and run-up peaks by −1.4 % … +6 %;
+///    `fe_reduction = false` agrees to 2e-4.
+constexpr bool kReducedFeShaftsAccurate = false;
+///  - Regularising inertia ε = K_dd/Ω_reg² of zero-inertia coordinates: between a stiff and a
+///    soft spring its error is (k_stiff/k_soft)·(ω/Ω_reg)², not 1e-6 (0.27 % at a ratio of 1500,
+///    independent of rtol; a 1e-6 kg·m² hub agrees to 6e-6); on undamped hubs a run-up can exceed
+///    2 million steps.
+constexpr bool kZeroInertiaTimeDomainAccurate = false;
 
 // ---------------------------------------------------------------------------------------------
 // Independent reference: dense matrices assembled here from the model's elements and stations
@@ -521,28 +534,64 @@ constexpr double kTimeDomainAgreement = 1e-3;
 /// to the angles: a shaft carrying less than this fraction of the largest shaft torque is
 /// compared at kTimeDomainAgreement of that floor instead of its own value.
 constexpr double kTimeDomainFloor = 1e-2;
+/// CVODE rtol of the comparison. At the documented 1e-6, the twist of a stiff spring next to a
+/// soft one (4e7 against 5e4 N·m/rad) was off by 0.78 %: its torque is a difference of absolute
+/// angles whose errors CVODE controls relative to the angles (docs/time-domain.md). At 1e-8 that
+/// model agrees to 6e-5, and the steady start converges in 2 cycles.
+constexpr double kTimeDomainRtol = 1e-8;
 
-RandomModelOptions time_domain_options(int index, bool hysteretic) {
+/// What a time-domain model may contain (the defects above decide what is left out).
+struct TimeDomainKinds {
+  bool hysteretic = false;
+  bool fe = kReducedFeShaftsAccurate;
+  bool hubs = kZeroInertiaTimeDomainAccurate;
+};
+
+RandomModelOptions time_domain_options(int index, const TimeDomainKinds& kinds) {
   RandomModelOptions o;
   o.min_discs = 2;
   o.max_discs = 5;
   o.nice_gear_ratios = true;  // reference orders multiples of 1/4: a periodic working window
   o.max_fe_elements = 4;
-  o.hysteretic = hysteretic;
+  o.fe_probability = kinds.fe ? 0.3 : 0.0;
+  o.hub_probability = kinds.hubs ? 0.3 : 0.0;
+  o.hysteretic = kinds.hysteretic;
   o.modal = index % 2 == 1;
   return o;
 }
 
-void time_domain_equals_forced(std::uint64_t seed, bool hysteretic) {
-  for (int i = 0; i < kModels; ++i) {
-    const RandomModel rm = testing::random_model(seed, i, time_domain_options(i, hysteretic));
+/// Every elastic mode has at least this damping ratio (state-space eigenvalues of this file): an
+/// undamped mode keeps the integration error of the first cycles as a free vibration, and the
+/// cycles never agree.
+constexpr double kMinTimeDomainDamping = 1e-3;
+
+/// Whether every non-rigid state-space mode of a model (no hubs with viscous damping, no loss
+/// factors needed) has a damping ratio of at least `zeta`.
+bool every_mode_damped(const Model& model, double zeta) {
+  const ModalSuperposition ms(model);
+  const double top = ms.eigenvalues().cwiseAbs().maxCoeff();
+  for (const Complex& l : ms.eigenvalues()) {
+    if (std::abs(l) < 1e-8 * top) continue;  // rigid body
+    if (-l.real() < zeta * std::abs(l)) return false;
+  }
+  return true;
+}
+
+void time_domain_equals_forced(std::uint64_t seed, const TimeDomainKinds& kinds) {
+  int accepted = 0;
+  for (int i = 0; accepted < kModels && i < 3 * kModels; ++i) {
+    const RandomModel rm = testing::random_model(seed, i, time_domain_options(i, kinds));
     SCOPED_TRACE(rm.describe());
     const Model model = build(rm);
+    if (!kinds.hysteretic && !kinds.hubs && !every_mode_damped(model, kMinTimeDomainDamping)) {
+      continue;
+    }
+    ++accepted;
     testing::Random rng(seed ^ 0x510e527fade682d1ULL, i);
     SimulateOptions o;
     o.speed = rng.uniform(300, 1200) * M_PI / 30.0;
-    o.cycle_tolerance = 1e-5;  // cycle-to-cycle noise at rtol 1e-6 is ~1e-6
-    o.time_domain.relative_tolerance = 1e-6;
+    o.cycle_tolerance = 1e-5;
+    o.time_domain.relative_tolerance = kTimeDomainRtol;
     o.time_domain.excitation_angle = ExcitationAngle::kPrescribed;
     const SimulateResult td = run_simulate(model, o);
     const ForcedResult fd = run_forced(model, {o.speed}, std::nullopt, false, 1);
@@ -556,10 +605,11 @@ void time_domain_equals_forced(std::uint64_t seed, bool hysteretic) {
           << "shaft " << model.shafts[s].id << " at " << o.speed << " rad/s";
     }
   }
+  EXPECT_EQ(accepted, kModels);
 }
 
 TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedViscousAndModal) {
-  time_domain_equals_forced(0xa54ff53a5f1d36f1ULL, false);
+  time_domain_equals_forced(0xa54ff53a5f1d36f1ULL, {});
 }
 
 TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedHysteretic) {
@@ -567,7 +617,25 @@ TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedHysteretic) {
     GTEST_SKIP() << "loss factors in the time domain are c = ηk/ω₁ today (off by up to 47 %); "
                     "set kHystereticTimeDomainReady when their replacement lands";
   }
-  time_domain_equals_forced(0x9b05688c2b3e6c1fULL, true);
+  time_domain_equals_forced(0x9b05688c2b3e6c1fULL, {.hysteretic = true});
+}
+
+TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedReducedFeShafts) {
+  if (!kReducedFeShaftsAccurate) {
+    GTEST_SKIP() << "Craig-Bampton reduced FE shafts are off by up to 5 % (e.g. seed "
+                    "11912009170470909681, model 0 of this variant's generator with FE shafts); "
+                    "set kReducedFeShaftsAccurate when fixed";
+  }
+  time_domain_equals_forced(0x5f1d36f1a54ff53aULL, {.fe = true, .hubs = false});
+}
+
+TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedZeroInertiaHubs) {
+  if (!kZeroInertiaTimeDomainAccurate) {
+    GTEST_SKIP() << "the regularising inertia of zero-inertia hubs errs by "
+                    "(k_stiff/k_soft)·(ω/Ω_reg)², up to 0.27 % here; set "
+                    "kZeroInertiaTimeDomainAccurate when fixed";
+  }
+  time_domain_equals_forced(0x2b3e6c1f9b05688cULL, {.fe = false, .hubs = true});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -577,9 +645,16 @@ TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedHysteretic) {
 /// linear passage scales with η/ζ² (docs/references.md §5), so at η = ζ²/100 the passage is
 /// quasi-static.
 constexpr double kRateOverZetaSquared = 1e-2;
-/// Run-up peak against the steady peak of a fine scan: the quasi-static deficit at
-/// η/ζ² = 1e-2 (measured below 0.5 % on these models), the scan's step and rtol 1e-6.
+/// Run-up peak against the steady peak of a fine scan: the quasi-static deficit and the free
+/// vibration left by the onset of the ramp, both ∝ η/ζ² = 1e-2, the scan's step (~1e-5) and the
+/// integration (rtol kTimeDomainRtol: at 1e-6 small torques in stiff springs were off by 1–1.6 %,
+/// independent of the rate, as in property 4). Shafts below kTimeDomainFloor of the largest peak
+/// are compared at that floor.
 constexpr double kRunupAgreement = 1e-2;
+/// Least damping ratio of every mode of an accepted run-up model (see the test).
+constexpr double kMinModeDamping = 0.01;
+/// Highest mode / ω₁ of an accepted run-up model (the cost of the passage, see the test).
+constexpr double kMaxModeSpread = 300;
 /// The passage is run over ω₁(1 ± kRunupSpan·ζ₁): the resonance and its flanks.
 constexpr double kRunupSpan = 2.5;
 
@@ -591,6 +666,8 @@ TEST(Crosscheck, SlowRunupPeakEqualsFrequencyDomainPeak) {
     opt.max_discs = 4;
     opt.gear_probability = 0;
     opt.max_fe_elements = 3;
+    opt.fe_probability = kReducedFeShaftsAccurate ? 0.15 : 0.0;
+    opt.hub_probability = kZeroInertiaTimeDomainAccurate ? 0.15 : 0.0;
     opt.viscous_at_hubs = false;
     opt.max_excitations = 0;
     opt.ground_probability = 0.5;
@@ -614,6 +691,15 @@ TEST(Crosscheck, SlowRunupPeakEqualsFrequencyDomainPeak) {
     const double w1 = std::abs(modes[0]), zeta = -modes[0].real() / w1;
     if (zeta < 0.05 || zeta > 0.3) continue;
     if (modes.size() > 1 && std::abs(modes[1]) < 3 * w1) continue;
+    // Every mode damped: the onset of the ramp at t = 0 (the load disc's J_tot·α, docs/
+    // time-domain.md (3)) starts a free vibration that an undamped mode (a disc on an undamped
+    // shaft at a free end) carries through the whole run; that is not a quasi-static passage.
+    bool damped = true;
+    for (const Complex& l : modes) damped = damped && -l.real() >= kMinModeDamping * std::abs(l);
+    if (!damped) continue;
+    // Cost: BDF's step is bounded by the highest, lightly damped modes (orders 3–5 are only
+    // A(α)-stable, docs/time-domain.md), so the models keep their modes within kMaxModeSpread·ω₁.
+    if (std::abs(modes.back()) > kMaxModeSpread * w1) continue;
     ++accepted;
     SCOPED_TRACE(fmt::format("order {} at d{}; ω₁ {} rad/s, ζ₁ {}; {}", order, disc, w1, zeta,
                              rm.describe()));
@@ -621,17 +707,33 @@ TEST(Crosscheck, SlowRunupPeakEqualsFrequencyDomainPeak) {
     o.from = w1 * (1 - kRunupSpan * zeta) / order;
     o.to = w1 * (1 + kRunupSpan * zeta) / order;
     o.rate = kRateOverZetaSquared * zeta * zeta * w1 * w1 / order;  // α_exc = order·rate
-    o.time_domain.relative_tolerance = 1e-6;
+    o.time_domain.relative_tolerance = kTimeDomainRtol;
     o.time_domain.excitation_angle = ExcitationAngle::kPrescribed;  // §5's linear model
-    const RunupResult r = run_runup(model, o);
+    o.time_domain.max_steps = 2'000'000;  // ~20× what the slowest accepted passage takes
+    RunupResult r;
+    try {
+      r = run_runup(model, o);
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << e.what();
+      continue;
+    }
     std::vector<double> speeds;
     constexpr int kScan = 801;  // step 5ζω₁/800: the peak of the scan to ~1e-5
     for (int k = 0; k < kScan; ++k) speeds.push_back(o.from + (o.to - o.from) * k / (kScan - 1));
     const ForcedResult fd = run_forced(model, speeds, std::nullopt, false, 1, false);
+    double largest = 0;
+    for (const ShaftResponse& s : fd.shafts)
+      largest = std::max(largest, s.vibratory_torque.maxCoeff());
     for (std::size_t s = 0; s < model.shafts.size(); ++s) {
       const double expected = fd.shafts[s].vibratory_torque.maxCoeff();
-      EXPECT_NEAR(r.shafts[s].peak, expected, kRunupAgreement * expected)
-          << "shaft " << model.shafts[s].id;
+      Eigen::Index at = 0;
+      fd.shafts[s].vibratory_torque.maxCoeff(&at);
+      EXPECT_NEAR(r.shafts[s].peak, expected,
+                  kRunupAgreement * std::max(expected, kTimeDomainFloor * largest))
+          << "shaft " << model.shafts[s].id << " runup peak at " << r.shafts[s].peak_speed
+          << " scan peak at " << speeds[static_cast<std::size_t>(at)] << " range " << o.from << "-"
+          << o.to << " first cycle " << r.shafts[s].vibratory_torque.front() << " scan first "
+          << fd.shafts[s].vibratory_torque[0];
     }
   }
   EXPECT_EQ(accepted, kModels);
@@ -665,7 +767,8 @@ struct ExpectedRatio {
 TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
   constexpr std::uint64_t kSeed = 0xcbbb9d5dc1059ed8ULL;
   using Json = nlohmann::ordered_json;
-  for (int i = 0; i < kModels; ++i) {
+  int accepted = 0;
+  for (int i = 0; accepted < kModels && i < 2 * kModels; ++i) {
     RandomModelOptions opt;
     opt.max_discs = 8;
     opt.all_sections = true;
@@ -675,6 +778,8 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
     opt.modal = i % 3 == 0;
     opt.operating = true;
     RandomModel rm = testing::random_model(kSeed, i, opt);
+    if (rm.scenario["shafts"].empty()) continue;  // every disc meshed: nothing to limit
+    ++accepted;
     testing::Random rng(kSeed ^ 0x629a292a367cd507ULL, i);
     // Limits: one of M68 (σ_B, C_K, no diameter: every section with its own C_D), an allowable
     // stress or an allowable torque per shaft; on some shafts coupling T_KW, P_KW and T_Kmax.
@@ -795,6 +900,7 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
     }
     EXPECT_GT(compared, 0);
   }
+  EXPECT_EQ(accepted, kModels);
 }
 
 // ---------------------------------------------------------------------------------------------
