@@ -555,6 +555,7 @@ RandomModelOptions time_domain_options(int index, const TimeDomainKinds& kinds) 
   o.max_fe_elements = 4;
   o.fe_probability = kinds.fe ? 0.3 : 0.0;
   o.hub_probability = kinds.hubs ? 0.3 : 0.0;
+  o.viscous_at_hubs = false;  // every_mode_damped() condenses the hubs
   o.hysteretic = kinds.hysteretic;
   o.modal = index % 2 == 1;
   return o;
@@ -565,8 +566,8 @@ RandomModelOptions time_domain_options(int index, const TimeDomainKinds& kinds) 
 /// cycles never agree.
 constexpr double kMinTimeDomainDamping = 1e-3;
 
-/// Whether every non-rigid state-space mode of a model (no hubs with viscous damping, no loss
-/// factors needed) has a damping ratio of at least `zeta`.
+/// Whether every non-rigid state-space mode of a model (no viscous damping at its zero-inertia
+/// hubs) has a damping ratio of at least `zeta`.
 bool every_mode_damped(const Model& model, double zeta) {
   const ModalSuperposition ms(model);
   const double top = ms.eigenvalues().cwiseAbs().maxCoeff();
@@ -583,9 +584,7 @@ void time_domain_equals_forced(std::uint64_t seed, const TimeDomainKinds& kinds)
     const RandomModel rm = testing::random_model(seed, i, time_domain_options(i, kinds));
     SCOPED_TRACE(rm.describe());
     const Model model = build(rm);
-    if (!kinds.hysteretic && !kinds.hubs && !every_mode_damped(model, kMinTimeDomainDamping)) {
-      continue;
-    }
+    if (!every_mode_damped(model, kMinTimeDomainDamping)) continue;
     ++accepted;
     testing::Random rng(seed ^ 0x510e527fade682d1ULL, i);
     SimulateOptions o;
@@ -622,9 +621,8 @@ TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedHysteretic) {
 
 TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedReducedFeShafts) {
   if (!kReducedFeShaftsAccurate) {
-    GTEST_SKIP() << "Craig-Bampton reduced FE shafts are off by up to 5 % (e.g. seed "
-                    "11912009170470909681, model 0 of this variant's generator with FE shafts); "
-                    "set kReducedFeShaftsAccurate when fixed";
+    GTEST_SKIP() << "Craig-Bampton reduced FE shafts are off by up to 5 % (reproducer in "
+                    "docs/testing.md); set kReducedFeShaftsAccurate when fixed";
   }
   time_domain_equals_forced(0x5f1d36f1a54ff53aULL, {.fe = true, .hubs = false});
 }
@@ -632,8 +630,8 @@ TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedReducedFeShafts) {
 TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedZeroInertiaHubs) {
   if (!kZeroInertiaTimeDomainAccurate) {
     GTEST_SKIP() << "the regularising inertia of zero-inertia hubs errs by "
-                    "(k_stiff/k_soft)·(ω/Ω_reg)², up to 0.27 % here; set "
-                    "kZeroInertiaTimeDomainAccurate when fixed";
+                    "(k_stiff/k_soft)·(ω/Ω_reg)², 0.34 % on the reproducer in docs/testing.md; "
+                    "set kZeroInertiaTimeDomainAccurate when fixed";
   }
   time_domain_equals_forced(0x2b3e6c1f9b05688cULL, {.fe = false, .hubs = true});
 }
