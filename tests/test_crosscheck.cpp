@@ -53,7 +53,8 @@ constexpr int kModels = 100;
 /// The time domain's loss factors (c_eq = η·k/ω_eq) are being replaced by another engineer; today
 /// they are off by up to 47 % at resonances away from ω_eq (docs/time-domain.md), so properties 4
 /// and 5 run viscous and modal damping only. When the new representation lands, set this to
-/// true: the hysteretic variants below then run instead of skipping.
+/// true: the hysteretic variant of property 4 then runs instead of skipping, and property 5
+/// draws loss factors too.
 constexpr bool kHystereticTimeDomainReady = false;
 /// Defects found by this suite (reported; see docs/testing.md). While false, properties 4 and 5
 /// leave the affected kind of model out, and their own variants below skip; set each to true
@@ -343,9 +344,11 @@ TEST(Crosscheck, EigenEqualsHolzer) {
 // 2. forced = modal superposition, 3. energy balance per order
 
 /// Agreement of the tree/LU solve of the dynamic stiffness with the state-space modal
-/// superposition, relative to the largest amplitude of the order: both are backward stable, the
-/// superposition loses cond(V) (the non-normal eigenvector basis of non-proportional damping) ≈
-/// 1e3–1e5 times ε on these models.
+/// superposition, relative to the largest amplitude of the order: the superposition alone loses
+/// cond(V) (the non-normal eigenvector basis of non-proportional damping, ≈ 1e3–1e5 on these
+/// models) times ε; after its two refinement steps both are backward stable, and what is left is
+/// ε·cond(Z) of the problem itself (stiffness ratios to 1e4, referred through speed factors to
+/// 5², so cond(Z) up to ~1e9).
 constexpr double kModalAgreement = 1e-7;
 /// Synthesised half-ranges: the same amplitudes through the two syntheses (engine: bounded
 /// Taylor expansion, ≤ 2e-10·Σ|X̂|; here golden section, ~ε), on top of kModalAgreement.
@@ -667,6 +670,7 @@ TEST(Crosscheck, SlowRunupPeakEqualsFrequencyDomainPeak) {
     opt.fe_probability = kReducedFeShaftsAccurate ? 0.15 : 0.0;
     opt.hub_probability = kZeroInertiaTimeDomainAccurate ? 0.15 : 0.0;
     opt.viscous_at_hubs = false;
+    opt.hysteretic = kHystereticTimeDomainReady;  // loss factors once the time domain has them
     opt.max_excitations = 0;
     opt.ground_probability = 0.5;
     RandomModel rm = testing::random_model(kSeed, i, opt);
@@ -757,10 +761,6 @@ double m68_tau_c_mpa(double sigma_b, double ck, double d_mm, double lambda) {
   const double cd = 0.35 + 0.93 * std::pow(d_mm, -0.2);
   return (sigma_b + 160) / 18 * ck * cd * (lambda < 0.9 ? 3 - 2 * lambda * lambda : 1.38);
 }
-
-struct ExpectedRatio {
-  std::vector<double> ratio;  // per speed; NaN where not evaluated
-};
 
 TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
   constexpr std::uint64_t kSeed = 0xcbbb9d5dc1059ed8ULL;
