@@ -1,4 +1,4 @@
-/// Cross-method suite (issue 13, item 8; docs/testing.md): on seeded random models off the
+/// Cross-method suite (docs/testing.md): on seeded random models off the
 /// benchmark path (chains, branched gear trees, FE shafts, stepped hollow sections, zero-inertia
 /// hubs, viscous, hysteretic and modal damping, events), independent methods must agree:
 ///   1. eigen = Holzer (frequencies and shapes);
@@ -47,14 +47,15 @@ using models::Model;
 using testing::RandomModel;
 using testing::RandomModelOptions;
 
-/// Models per property (issue 13, item 8: at least 100).
+/// Models per property (at least 100, the suite's requirement).
 constexpr int kModels = 100;
 
-/// The time domain's loss factors (c_eq = η·k/ω_eq) are being replaced by another engineer; today
-/// they are off by up to 47 % at resonances away from ω_eq (docs/time-domain.md), so properties 4
-/// and 5 run viscous and modal damping only. When the new representation lands, set this to
-/// true: the hysteretic variant of property 4 then runs instead of skipping, and property 5
-/// draws loss factors too.
+/// The time domain's loss factors: the modal representation of engine/damping_representation.hpp
+/// has landed (before, c_eq = η·k/ω₁ was off by up to 47 %), but its documented accuracy is
+/// 2 % with residuals up to ~5 % off-peak at η = 0.2 (docs/time-domain.md), not this suite's
+/// 1e-3: with this true, 131 checks of the hysteretic variant exceed 1e-3 and the run-up with
+/// loss factors one exceeds 1 % (4.6 %, seed 2270897969802886507, model 3). Open: a tolerance
+/// of its own from the representation's bound, then true.
 constexpr bool kHystereticTimeDomainReady = false;
 /// Defects found by this suite (reported; see docs/testing.md). While false, properties 4 and 5
 /// leave the affected kind of model out, and their own variants below skip; set each to true
@@ -64,10 +65,11 @@ constexpr bool kHystereticTimeDomainReady = false;
 ///    off by up to 5 % against `forced` (steady state) and run-up peaks by −1.4 % … +6 %;
 ///    `fe_reduction = false` agrees to 2e-4.
 constexpr bool kReducedFeShaftsAccurate = false;
-///  - Regularising inertia ε = K_dd/Ω_reg² of zero-inertia coordinates: between a stiff and a
-///    soft spring its error is (k_stiff/k_soft)·(ω/Ω_reg)², not 1e-6 (0.27 % at a ratio of 1500,
-///    independent of rtol; a 1e-6 kg·m² hub agrees to 6e-6); on undamped hubs a run-up can exceed
-///    2 million steps.
+///  - Regularising inertia of zero-inertia coordinates: with ε = K_dd/Ω_reg² its error between a
+///    stiff and a soft spring was (k_stiff/k_soft)·(ω/Ω_reg)² (0.27 % at a ratio of 1500); now
+///    ε = k_soft/Ω_reg² (engine/time_domain.cpp), which cures the three-disc reproducer of
+///    docs/testing.md (−0.34 % → 2.3e-6). Still open: with modal damping, hub models differ by
+///    up to 0.46 % (seed 11912009170470909681, model 83 of the viscous/modal property).
 constexpr bool kZeroInertiaTimeDomainAccurate = false;
 
 // ---------------------------------------------------------------------------------------------
