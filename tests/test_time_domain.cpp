@@ -242,6 +242,27 @@ TEST(TimeDomainFixedDuration, LeadingPartialCycleIsSampledAndCounted) {
   EXPECT_EQ(rows.size(), static_cast<std::size_t>(std::floor(0.5 / h * (1 + 1e-12))) + 1);
 }
 
+TEST(TimeDomainSteadyState, ZeroInertiaHubBetweenAStiffAndASoftSpringAgreesWithForced) {
+  // Found by the cross-method suite (docs/testing.md): the regularising inertia K_dd/Ω_reg² of
+  // the hub erred the soft spring's torque by (K_dd/k_soft)·(ω/Ω_reg)² = −0.34 % here
+  // (127.066 against forced's 127.496 N·m); with k_soft/Ω_reg² the error is ≤ (ω/Ω_reg)² = 1e-6,
+  // plus the integration's ~1e-6 at rtol 1e-9: tolerance 1e-5.
+  const Model model = testing::model_from_json(R"({"torsim": 1, "name": "hub",
+    "discs": [{"id": "a", "inertia": 73.0}, {"id": "hub", "inertia": 0}, {"id": "b", "inertia": 0.054}],
+    "shafts": [{"id": "stiff", "from": "a", "to": "hub", "stiffness": 4.0e7},
+               {"id": "soft", "from": "hub", "to": "b", "stiffness": 2.7e4, "damping": 0.62},
+               {"id": "mount", "from": "b", "to": "ground", "stiffness": 1.4e7, "damping": 2650}],
+    "excitations": [{"disc": "a", "order": 1, "amplitude": 100}]})");
+  SimulateOptions o = steady(245);
+  o.time_domain.relative_tolerance = 1e-9;
+  const SimulateResult td = run_simulate(model, o);
+  const ForcedResult fd = run_forced(model, {o.speed});
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const double expected = fd.shafts[i].vibratory_torque[0];
+    EXPECT_NEAR(td.shafts[i].vibratory_torque, expected, 1e-5 * expected) << model.shafts[i].id;
+  }
+}
+
 /// The analytic Jacobian against central differences of the right-hand side, and the
 /// structured Newton solve against the dense I − γJ (TimeDomainSystem tests below).
 void check_jacobian_and_newton(const Model& model, bool reduce, double max_frequency) {
