@@ -42,6 +42,9 @@ constexpr double kScaleFloor = 1e-3;
 /// Samples per working cycle of the steady-state analysis (orders up to N/(2P) resolved;
 /// the synthesis then finds the extremes of the resolved signal exactly).
 constexpr int kSteadySamples = 256;
+/// Largest regularising inertia of a zero-inertia coordinate, relative to the smallest inertia of
+/// the line: its inertia torque then errs a neighbour's by at most this share.
+constexpr double kRegularisationInertia = 1e-6;
 /// A zero-inertia coordinate's K_dd exceeds the sum of its couplings by more than this
 /// fraction of K_dd only when a spring holds it to ground (rounding of the assembly: ~1e-16).
 constexpr double kGroundSpringFraction = 1e-9;
@@ -454,6 +457,15 @@ struct ShaftLineSystem::Impl {
     // error was (K_dd/k_soft)·(ω/Ω_reg)², 0.34 % for a hub between 4e7 and 2.7e4 N·m/rad
     // (found by tests/test_crosscheck.cpp; docs/time-domain.md).
     const double omega_reg = kRegularisationRatio * max_frequency;
+    // ... and at most kRegularisationInertia × the smallest inertia of the line: the hub's
+    // inertia torque ε_d·θ̈_d is a share ε_d/J of the torque that accelerates a neighbour of
+    // inertia J, which the spring bound alone does not limit (a hub between two stiff springs
+    // moves with its neighbours: 0.3 % with ε_d = 1.3e-3 next to 0.46 kg·m², docs/testing.md).
+    double smallest_inertia = std::numeric_limits<double>::infinity();
+    for (int d = 0; d < m.dof_count; ++d) {
+      const double j = m.mass.coeff(d, d);
+      if (j > 0) smallest_inertia = std::min(smallest_inertia, j);
+    }
     for (int d : m.massless_dofs) {
       const double kdd = m.stiffness.coeff(d, d);
       double soft = kdd, coupled = 0;
@@ -464,7 +476,8 @@ struct ShaftLineSystem::Impl {
       }
       const double to_ground = kdd - coupled;
       if (to_ground > kGroundSpringFraction * kdd) soft = std::min(soft, to_ground);
-      mass.coeffRef(d, d) = soft / (omega_reg * omega_reg);
+      mass.coeffRef(d, d) =
+          std::min(soft / (omega_reg * omega_reg), kRegularisationInertia * smallest_inertia);
     }
     Eigen::SparseMatrix<double> stiffness = m.stiffness;
     const bool dense = m.modal_damping_ratio > 0;

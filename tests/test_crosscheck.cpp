@@ -66,11 +66,10 @@ constexpr bool kHystereticTimeDomainReady = false;
 ///    `fe_reduction = false` agrees to 2e-4.
 constexpr bool kReducedFeShaftsAccurate = false;
 ///  - Regularising inertia of zero-inertia coordinates: with ε = K_dd/Ω_reg² its error between a
-///    stiff and a soft spring was (k_stiff/k_soft)·(ω/Ω_reg)² (0.27 % at a ratio of 1500); now
-///    ε = k_soft/Ω_reg² (engine/time_domain.cpp), which cures the three-disc reproducer of
-///    docs/testing.md (−0.34 % → 2.3e-6). Still open: with modal damping, hub models differ by
-///    up to 0.46 % (seed 11912009170470909681, model 83 of the viscous/modal property).
-constexpr bool kZeroInertiaTimeDomainAccurate = false;
+///    stiff and a soft spring was (k_stiff/k_soft)·(ω/Ω_reg)² (0.27 % at a ratio of 1500), and
+///    between two stiff springs next to light discs ε/J (0.46 %, seed 11912009170470909681,
+///    model 83); fixed by ε = min(k_soft/Ω_reg², 1e-6·J_min) (engine/time_domain.cpp).
+constexpr bool kZeroInertiaTimeDomainAccurate = true;
 
 // ---------------------------------------------------------------------------------------------
 // Independent reference: dense matrices assembled here from the model's elements and stations
