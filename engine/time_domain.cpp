@@ -1512,6 +1512,15 @@ double highest_frequency_bound(const Model& model) {
   return std::sqrt(top);
 }
 
+/// Extreme value of the parabola through three equally spaced samples ym, y0, yp with y0 the
+/// extreme sample (vertex offset d = ½(ym − yp)/(ym − 2y0 + yp) samples, |d| ≤ ½): y0 − ¼(ym −
+/// yp)·d.
+double parabola_vertex(double ym, double y0, double yp) {
+  const double den = ym - 2.0 * y0 + yp;
+  if (den == 0) return y0;
+  return y0 - 0.25 * (ym - yp) * (0.5 * (ym - yp) / den);
+}
+
 /// Max and min of each of n signals sampled at equal steps over a whole run, streamed: an
 /// interior extreme is refined by the parabola through it and its two neighbours, as in
 /// refined_extremes() (error O(h⁴) for a smooth signal); the end samples count as they are.
@@ -1530,8 +1539,7 @@ class RunningExtremes {
       if (count_ >= 2) {
         const double ym = before_[i], y0 = last_[i], yp = x[i];
         if ((y0 >= ym && y0 >= yp) || (y0 <= ym && y0 <= yp)) {
-          const double den = ym - 2.0 * y0 + yp;
-          const double vertex = den == 0 ? y0 : y0 - 0.125 * (ym - yp) * (ym - yp) / den;
+          const double vertex = parabola_vertex(ym, y0, yp);
           high_[i] = std::max(high_[i], vertex);
           low_[i] = std::min(low_[i], vertex);
         }
@@ -1569,11 +1577,7 @@ std::pair<double, double> refined_extremes(const double* x, int count, int strid
   auto refine = [&](int i) {
     const double y0 = x[i * stride];
     if (i == 0 || i == count - 1) return y0;
-    const double ym = x[(i - 1) * stride], yp = x[(i + 1) * stride];
-    const double den = ym - 2.0 * y0 + yp;
-    if (den == 0) return y0;
-    const double d = 0.5 * (ym - yp) / den;  // vertex offset in samples, |d| ≤ ½
-    return y0 - 0.25 * (ym - yp) * d;
+    return parabola_vertex(x[(i - 1) * stride], y0, x[(i + 1) * stride]);
   };
   return {refine(imax), refine(imin)};
 }
