@@ -16,6 +16,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/SparseCholesky>
 
 #include "engine/damping_representation.hpp"
 #include "engine/forced.hpp"
@@ -1332,20 +1333,35 @@ void ShaftLineSystem::initial_state(std::vector<double>& y0, std::vector<double>
       if (fixed[static_cast<std::size_t>(i)] == 0) free.push_back(i);
     }
     if (!free.empty()) {
-      // Static completion: K_ff q_f = −K_fc q_c (dense; the free coordinates are few or the
-      // model is small enough for its modes, which the time domain computes anyway).
-      const Eigen::MatrixXd k(m.stiffness);
+      // Static completion: K_ff q_f = −K_fc q_c on the sparse K (its pattern is the line's, so
+      // the sparse Cholesky factor stays O(n)); K_ff is positive definite, every free coordinate
+      // being held elastically to the others (build_model's topology checks).
+      std::vector<int> position(static_cast<std::size_t>(nd), -1);
+      for (std::size_t a = 0; a < free.size(); ++a)
+        position[static_cast<std::size_t>(free[a])] = static_cast<int>(a);
       const auto nf = static_cast<Eigen::Index>(free.size());
-      Eigen::MatrixXd kff(nf, nf);
+      std::vector<Eigen::Triplet<double>> entries;
       Eigen::VectorXd rhs = Eigen::VectorXd::Zero(nf);
-      for (Eigen::Index a = 0; a < nf; ++a) {
-        for (Eigen::Index b = 0; b < nf; ++b) kff(a, b) = k(free[a], free[b]);
-        for (int c = 0; c < nd; ++c) {
-          if (fixed[static_cast<std::size_t>(c)] != 0) rhs[a] -= k(free[a], c) * q[c];
+      for (int col = 0; col < nd; ++col) {
+        for (Eigen::SparseMatrix<double>::InnerIterator it(m.stiffness, col); it; ++it) {
+          const int a = position[static_cast<std::size_t>(it.row())];
+          if (a < 0) continue;
+          const int b = position[static_cast<std::size_t>(col)];
+          if (b >= 0) {
+            entries.emplace_back(a, b, it.value());
+          } else {
+            rhs[a] -= it.value() * q[col];
+          }
         }
       }
-      const Eigen::VectorXd qf = kff.ldlt().solve(rhs);
-      for (Eigen::Index a = 0; a < nf; ++a) q[free[a]] = qf[a];
+      Eigen::SparseMatrix<double> kff(nf, nf);
+      kff.setFromTriplets(entries.begin(), entries.end());
+      const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> factor(kff);
+      if (factor.info() != Eigen::Success) {
+        throw NumericalError("time domain: the static positions of the initial state are singular");
+      }
+      const Eigen::VectorXd qf = factor.solve(rhs);
+      for (Eigen::Index a = 0; a < nf; ++a) q[free[static_cast<std::size_t>(a)]] = qf[a];
     }
     for (int i = 0; i < nd; ++i) {
       // Reduced FE shafts: inner nodes are no coordinates (their modal coordinates stay 0).

@@ -111,6 +111,46 @@ TEST(EventTransient, InitialSpeedOfAFreeFreePairKeepsTheMomentum) {
   EXPECT_NEAR(r.shafts[0].peak_torque, expected, kPeak * expected);
 }
 
+TEST(EventTransient, InitialStateCompletesFeNodesAndZeroInertiaDiscsStatically) {
+  // Disc a (named, 0.01 rad) — a 4-element FE shaft of two sections — hub (inertia 0, not
+  // named) — spring 2e5 — disc b (not named: at rest). The FE inner nodes and the hub take their
+  // static positions between a and b: every element of the path carries the same torque,
+  // k_series·0.01 with 1/k_series = Σ 1/k_e (statics of a series chain; k_e from the model).
+  // With the FE shaft in full: to rounding of the sparse solve (1e-9). Craig–Bampton reduced
+  // (modal coordinates 0: the constraint modes are the same static shape), the output recovery
+  // adds R_a·q̈, the omitted modes' quasi-static response to the inertia loads of the initial
+  // acceleration (the spring pulls the line at t = 0): measured up to 4.6e-5, bounded 1e-4.
+  const models::Model m = testing::model_from_json(R"({"torsim": 1, "name": "static start",
+    "discs": [{"id": "a", "inertia": 2.0}, {"id": "hub", "inertia": 0}, {"id": "b", "inertia": 3.0}],
+    "shafts": [{"id": "line", "from": "a", "to": "hub", "distributed_inertia": true, "elements": 4,
+                "sections": [{"length_mm": 600, "outer_diameter_mm": 60},
+                             {"length_mm": 400, "outer_diameter_mm": 80, "inner_diameter_mm": 40}]},
+               {"id": "spring", "from": "hub", "to": "b", "stiffness": 2e5}],
+    "events": [{"disc": "a", "start_s": 0, "time_s": [0, 1], "torque_nm": [0, 0]}],
+    "initial": {"angles_rad": {"a": 0.01}}})");
+  double flexibility = 0;
+  for (const models::Element& e : m.elements) flexibility += 1.0 / e.k;
+  const double expected = 0.01 / flexibility;
+  for (const bool reduce : {false, true}) {
+    TimeDomainOptions td;
+    td.fe_reduction = reduce;
+    const ShaftLineSystem system(m, td, SpeedProfile{0.0, 0.0}, 1e4);
+    std::vector<double> y0, scale;
+    system.steady_state(y0, scale);
+    system.initial_state(y0, scale);
+    std::vector<double> torque(m.elements.size()), velocity(m.discs.size());
+    std::vector<double> angle(m.discs.size());
+    system.outputs(0.0, y0.data(), torque, velocity, angle);
+    EXPECT_NEAR(angle[0], 0.01, 1e-15);
+    EXPECT_EQ(angle[2], 0.0);
+    const double tolerance = reduce ? 1e-4 : 1e-9;
+    for (std::size_t e = 0; e < m.elements.size(); ++e) {
+      EXPECT_NEAR(torque[e], expected, tolerance * expected)
+          << "element " << e << ", reduced " << reduce;
+    }
+  }
+}
+
 TEST(EventTransient, GearConnectedDiscsNeedConsistentInitialValues) {
   // a drives b through a 2:1 gear (ω_b = 2 ω_a, opposite sense): b's initial angle must be
   // −2 × a's. Given +2 × instead: bad input naming /initial/angles_rad/b.
