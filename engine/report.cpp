@@ -652,7 +652,7 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
     h += "</table>\n";
     const SolverStatistics& st = r.simulate->solver;
     if (!st.loss_factor_model.empty()) {
-      // Issue 13.1: the loss factors' time-domain model and its measured deviation at rated
+      // The loss factors' time-domain model and its measured deviation at rated
       // speed (the largest of the table above; docs/time-domain.md has it per scenario).
       double worst = 0;
       std::size_t at = 0;

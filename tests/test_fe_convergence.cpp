@@ -40,7 +40,8 @@ constexpr double kDiameter = 0.1;    // [m]
 constexpr double kShear = 80e9;      // [Pa]
 constexpr double kDensity = 7850.0;  // [kg/m³]
 
-/// Issue 2: eigen and Holzer agree to 1e-6 relative on frequencies and max-normalised shapes.
+/// The project's requirement: eigen and Holzer agree to 1e-6 relative on frequencies and
+/// max-normalised shapes.
 constexpr double kMethodsAgree = 1e-6;
 /// FE frequencies vs the FE model's own closed form (dispersion relation above): both are exact
 /// for the discrete model, so only rounding separates them; the dense solver on these

@@ -31,9 +31,9 @@ using models::Model;
 
 /// Closed forms evaluated in double precision.
 constexpr double kClosedForm = 1e-10;
-/// Issue 13.1: every shaft's steady-state half-range within 2 % of `forced`.
+/// Requirement: every shaft's steady-state half-range within 2 % of `forced`.
 constexpr double kSteadyTolerance = 0.02;
-/// Issue 13.1: a slow run-up's resonance peak within 1 % of the frequency-domain peak.
+/// Requirement: a slow run-up's resonance peak within 1 % of the frequency-domain peak.
 constexpr double kPeakTolerance = 0.01;
 
 std::string scenario(const std::string& name) {

@@ -19,7 +19,7 @@ namespace {
 
 using models::Model;
 
-/// Issue 2: eigen and Holzer agree to 1e-6 relative on every test model.
+/// The project's requirement: eigen and Holzer agree to 1e-6 relative on every test model.
 constexpr double kMethodsAgree = 1e-6;
 /// Closed forms vs the dense solver on well-conditioned chains: rounding only.
 constexpr double kClosedForm = 1e-9;

@@ -152,9 +152,9 @@ TEST_F(RunJob, ReportIsSelfContained) {
 }
 
 TEST(RunJobDeterminism, ResultsJsonIsByteIdenticalRunAfterRun) {
-  // Issue 6: the same scenario gives byte-identical results.json, also with the forced scan
-  // on different numbers of threads (each speed's work is independent and done in the same
-  // order on whichever thread).
+  // Nothing lost, nothing random: the same scenario gives byte-identical results.json, also with
+  // the forced scan on different numbers of threads (each speed's work is independent and done in
+  // the same order on whichever thread).
   const models::Model model = models::build_model(
       models::load_scenario(testing::source_dir() + "/scenarios/marine_propulsion.json"));
   // Three runs: all cores (the default), one thread, two threads (`torsim run --threads N`).
@@ -317,9 +317,9 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 TEST(RunupInterrupt, SigtermKeepsTheFinishedCyclesAsIncompleteCsv) {
-  // Issue 6.5 for `runup`: SIGTERM once the CSV has rows stops the run-up after the working cycle
-  // in progress, exit 130, nothing on stdout, stderr says what was kept; FILE.incomplete holds
-  // the header and whole rows only, FILE itself and FILE.tmp do not exist.
+  // Nothing half-written, for `runup`: SIGTERM once the CSV has rows stops the run-up after the
+  // working cycle in progress, exit 130, nothing on stdout, stderr says what was kept;
+  // FILE.incomplete holds the header and whole rows only, FILE itself and FILE.tmp do not exist.
   for (const int signal : {SIGTERM, SIGINT}) {
     const fs::path dir = fresh_dir("torsim_runup_signal");
     const fs::path csv = dir / "runup.csv";

@@ -29,7 +29,7 @@ namespace {
 
 using models::Model;
 
-/// Issue 4: "on a viscously damped model it must agree with torsim forced ... to 0.5 % or
+/// Requirement: "on a viscously damped model it must agree with torsim forced ... to 0.5 % or
 /// better". Tested at the benchmark goal, 0.1 %, with rtol 1e-6 (measured: 2e-5 on genset6).
 constexpr double kAgreement = 1e-3;
 /// Tight integration for the checks against closed forms.
@@ -405,7 +405,7 @@ TEST(TimeDomainSystem, TreeLdlWithAttachedLeavesSolvesLikeADenseFactorization) {
 }
 
 TEST(TimeDomainSteadyState, Shaftline80ReducedAndFullAgreeWithFrequencyDomain) {
-  // Issue 4's FE benchmark model, its 70-element line shaft (69 inner nodes) Craig–Bampton
+  // The FE benchmark model, its 70-element line shaft (69 inner nodes) Craig–Bampton
   // reduced (default) and in full. The kept modes: the line shaft's clamped-clamped modes
   // f_k = k·c/(2L), c = √(G/ρ) = √(80e9/7850) = 3192 m/s, L = 10 m: 159.6 Hz·k, up to the cutoff
   // 4 × order 12 × 25 Hz = 1200 Hz, so k = 1..7; linear consistent-mass elements put mode k
