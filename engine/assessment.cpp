@@ -500,7 +500,11 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   std::set<std::string> m68_elements;
   bool extrapolated = false;
 
-  for (const auto& [id, l] : limits.shafts) {
+  for (const auto& entry : limits.shafts) {
+    // Named references, not a structured binding: the lambdas below capture them (C++20
+    // compilers before clang 16 cannot capture a structured binding).
+    const std::string& id = entry.first;
+    const models::ShaftLimit& l = entry.second;
     const std::string path = "/limits/shafts/" + id;
     const ShaftSeries& s = shaft_series(input, id, path);
     // The sections checked: the limit's own diameter, or every section of the shaft with its
