@@ -378,6 +378,10 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
     }
     ShaftSeries s;
     s.vibratory_torque = to_std(r.vibratory_torque);
+    s.transmitted_torque = to_std(r.transmitted_torque);
+    // The orders of the torque the element transmits (the elastic one when they are the same).
+    const bool transmitted = r.transmitted_order_torque.rows() == nvi;
+    const Eigen::MatrixXd& order_torque = transmitted ? r.transmitted_order_torque : r.order_torque;
     s.dissipated_power = to_std(r.dissipated_power);
     for (const StressSection& where : stress_sections(model, static_cast<int>(i))) {
       const auto c = static_cast<Eigen::Index>(where.section);
@@ -389,7 +393,7 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
     }
     for (Eigen::Index v = 0; v < nvi; ++v) {
       Eigen::Index k = 0;
-      const double largest = noi > 0 ? r.order_torque.row(v).maxCoeff(&k) : 0.0;
+      const double largest = noi > 0 ? order_torque.row(v).maxCoeff(&k) : 0.0;
       // Dominant vibration frequency: the order of largest torque amplitude (docs/assessment.md).
       const auto vs = static_cast<std::size_t>(v);
       s.frequency.push_back(
@@ -609,14 +613,24 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     const std::string path = "/limits/couplings/" + id;
     const ShaftSeries& s = shaft_series(input, id, path);
     check_optional(s.mean_torque, nv, path, "mean torque");
+    // What a coupling transmits, elastic plus damping (docs/notation.md, "Transmitted torque").
+    const bool damped = !s.transmitted_torque.empty();
+    if (damped) require_size(s.transmitted_torque, nv, path, "transmitted torque");
+    const std::vector<double>& torque = damped ? s.transmitted_torque : s.vibratory_torque;
     if (l.tkw) {
       require_size(s.frequency, nv, path + "/tkw_nm", "dominant frequency");
       RatioSeries r{"coupling_vibratory_torque", id, {}, true, {}, {}};
+      CouplingTorqueSeries& compared = out.coupling_torque[id];
+      compared.quantity = damped ? "transmitted torque" : "elastic torque";
+      compared.torque = torque;
       for (std::size_t v = 0; v < nv; ++v) {
-        r.ratio.push_back(s.vibratory_torque[v] /
-                          coupling_permissible_vibratory_torque(*l.tkw, s.frequency[v]));
+        compared.permissible.push_back(
+            coupling_permissible_vibratory_torque(*l.tkw, s.frequency[v]));
+        r.ratio.push_back(torque[v] / compared.permissible.back());
       }
-      r.note = "T_KW(f) with f the frequency of the largest order at each speed";
+      r.note =
+          fmt::format("the {} against T_KW(f), f the frequency of its largest order at each speed",
+                      compared.quantity);
       series.push_back(std::move(r));
     }
     if (l.pkw) {
@@ -628,9 +642,9 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     if (l.tkmax) {
       RatioSeries r{"coupling_max_torque", id, {}, false, {}, {}};
       for (std::size_t v = 0; v < nv; ++v) {
-        r.ratio.push_back((std::abs(value_or_zero(s.mean_torque, v)) + s.vibratory_torque[v]) /
-                          *l.tkmax);
+        r.ratio.push_back((std::abs(value_or_zero(s.mean_torque, v)) + torque[v]) / *l.tkmax);
       }
+      if (damped) r.note = "mean torque plus the transmitted torque (elastic plus damping)";
       series.push_back(std::move(r));
     }
   }

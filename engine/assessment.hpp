@@ -173,6 +173,10 @@ struct ShaftSeries {
   std::vector<double> mean_torque;       ///< [N·m], sign free (|·| is used); empty: 0.
   std::vector<double> dissipated_power;  ///< [W]; empty: not available.
   std::vector<double> frequency;  ///< dominant vibration frequency [Hz]; empty: not available.
+  /// Half-range of the transmitted torque, elastic plus damping [N·m] (ShaftResponse::
+  /// transmitted_torque); empty when it is the elastic one (no damping, or an FE shaft).
+  /// Coupling limits compare with it.
+  std::vector<double> transmitted_torque;
   /// Each section of the shaft with its own torque (make_assessment_input: from
   /// ShaftResponse::section_torque); empty without geometry. Stress limits check every one.
   std::vector<SectionSeries> sections;
@@ -254,19 +258,28 @@ struct SectionStressSeries {
   std::vector<double> stress;  ///< nominal τ per speed [Pa].
 };
 
+/// The torque a coupling's T_KW check compared, and the permissible T_KW(f) at each speed.
+struct CouplingTorqueSeries {
+  std::string quantity;             ///< "transmitted torque" or "elastic torque".
+  std::vector<double> torque;       ///< per speed [N·m].
+  std::vector<double> permissible;  ///< T_KW(f) per speed [N·m].
+};
+
 struct Assessment {
   std::vector<Check> checks;
   std::vector<SpeedRange> barred_ranges;            ///< all elements, merged.
   std::map<std::string, LimitCurves> limit_curves;  ///< per M68 shaft (its governing section).
-  std::map<std::string, SectionStressSeries> section_stress;  ///< per stress-limited shaft.
+  std::map<std::string, SectionStressSeries> section_stress;    ///< per stress-limited shaft.
+  std::map<std::string, CouplingTorqueSeries> coupling_torque;  ///< per coupling with T_KW.
   std::vector<std::string> assumptions;  ///< [MEM] values and choices used, for the report.
   /// Every check passes.
   bool pass() const;
 };
 
 /// Per-speed series from a forced scan (ForcedResult, same speeds):
-///  - shafts: vibratory torque, dissipated power; dominant frequency f = q*·Ω/2π with q* the order
-///    of largest |T̂_q| (needs ForcedOptions::keep_orders); mean torque from `mean`;
+///  - shafts: vibratory torque, transmitted torque (damped lumped shafts), dissipated power;
+///    dominant frequency f = q*·Ω/2π with q* the order of largest |T̂_q| of the transmitted
+///    torque (needs ForcedOptions::keep_orders); mean torque from `mean`;
 ///  - discs: amplitude, cyclic irregularity, dissipated power;
 ///  - gears: mean mesh torque from `mean`; the vibratory mesh torque from ForcedResult::gears
 ///    (exact, engine/forced.hpp GearResponse); only when those are missing, the vibratory torque

@@ -391,6 +391,19 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     }
   }
 
+  // The lumped shafts whose transmitted torque differs from the elastic one and is what a limit
+  // or a reader means (ShaftResponse::transmitted_torque): damped couplings with coupling limits,
+  // and viscous dampers and couplings (stiffness 0, whose elastic torque is 0). Their element.
+  std::vector<Eigen::Index> damped;
+  for (Eigen::Index e = 0; e < ne; ++e) {
+    const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+    const models::ShaftData& shaft = model.shafts[static_cast<std::size_t>(el.shaft)];
+    if (shaft.element_count == 1 && (el.c > 0 || el.eta > 0) &&
+        (el.k == 0 || model.limits.couplings.count(shaft.id) > 0))
+      damped.push_back(e);
+  }
+  const auto n_damped = static_cast<Eigen::Index>(damped.size());
+
   r.shafts.resize(model.shafts.size());
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     ShaftResponse& s = r.shafts[i];
@@ -406,6 +419,12 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
       s.order_power.setZero(nv, no);
     }
     if (options.keep_phasors) s.order_phasor.setZero(nv, no);
+  }
+  for (Eigen::Index e : damped) {
+    ShaftResponse& s =
+        r.shafts[static_cast<std::size_t>(model.elements[static_cast<std::size_t>(e)].shaft)];
+    s.transmitted_torque.setZero(nv);
+    if (options.keep_orders) s.transmitted_order_torque.setZero(nv, no);
   }
   r.discs.resize(model.discs.size());
   for (DiscResponse& d : r.discs) {
@@ -496,6 +515,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
     Eigen::MatrixXd element_samples(local_synthesis.samples(), ne);
     std::vector<Eigen::Index> wanted, direct_elements;
     Eigen::VectorXd upper_bound(ne);  // FE shafts: an upper bound of each element's half-range
+    // [Re T̂; Im T̂] of the transmitted torques of `damped`, and their samples.
+    Eigen::MatrixXd transmitted(2 * no, n_damped), transmitted_samples;
     const auto angle = [&](Eigen::Index s, Eigen::Index k) {
       return Complex(stacked(k, s), stacked(no + k, s));
     };
@@ -795,6 +816,39 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
         }
         for (Eigen::Index gi = 0; gi < ng; ++gi)
           r.gears[static_cast<std::size_t>(gi)].vibratory_torque[v] = half_range[kMesh + gi];
+
+        // Transmitted torques of the damped lumped shafts: (k(1 + iη) + iωc)·Δθ̂ per order
+        // (ω = q·Ω in every branch: a gear changes the amplitude, not the frequency).
+        if (n_damped > 0) {
+          for (Eigen::Index j = 0; j < n_damped; ++j) {
+            const Eigen::Index e = damped[static_cast<std::size_t>(j)];
+            const models::Element& el = model.elements[static_cast<std::size_t>(e)];
+            const double* a = stacked.col(el.a).data();
+            const double* b = el.b == models::kGround ? ground.data() : stacked.col(el.b).data();
+            double* out = transmitted.col(j).data();
+            for (Eigen::Index k = 0; k < no; ++k) {
+              const double tr = a[k] - b[k];
+              const double ti = a[no + k] - b[no + k];
+              const double loss = el.eta * el.k + omegas[k] * el.c;  // Im of the element's modulus
+              out[k] = el.k * tr - loss * ti;
+              out[no + k] = el.k * ti + loss * tr;
+            }
+          }
+          local_synthesis.sample(transmitted, transmitted_samples);
+          for (Eigen::Index j = 0; j < n_damped; ++j) {
+            const Eigen::Index e = damped[static_cast<std::size_t>(j)];
+            ShaftResponse& shaft = r.shafts[static_cast<std::size_t>(
+                model.elements[static_cast<std::size_t>(e)].shaft)];
+            shaft.transmitted_torque[v] =
+                local_synthesis.half_range(transmitted_samples.col(j), transmitted.col(j));
+            if (options.keep_orders) {
+              const double* x = transmitted.col(j).data();
+              for (Eigen::Index k = 0; k < no; ++k)
+                shaft.transmitted_order_torque(v, k) =
+                    std::sqrt(x[k] * x[k] + x[no + k] * x[no + k]);
+            }
+          }
+        }
 
         for (Eigen::Index e = 0; e < ne; ++e) {
           const models::Element& el = model.elements[static_cast<std::size_t>(e)];

@@ -51,6 +51,12 @@ struct ShaftResponse {
   /// T̂_q (speeds × orders) at the element of largest half-range, only with keep_phasors:
   /// T(θ) = Σ_q Re(T̂_q e^{iqθ}), θ the reference disc's angle.
   Eigen::MatrixXcd order_phasor;
+  /// A lumped shaft (one element) with damping (c > 0 or η > 0) that has coupling limits or
+  /// stiffness 0 (a viscous damper or coupling): the half-range of the torque it transmits,
+  /// elastic plus damping, per order T̂_q = (k·(1 + iη) + iω_q·c)·Δθ̂_q (docs/notation.md,
+  /// "Transmitted torque"). Empty for every other shaft.
+  Eigen::VectorXd transmitted_torque;
+  Eigen::MatrixXd transmitted_order_torque;  ///< its |T̂_q| (speeds × orders), with keep_orders
 };
 
 struct DiscResponse {

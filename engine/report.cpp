@@ -124,23 +124,18 @@ std::vector<ShaftPlot> shaft_plots(const models::Model& model, const RunJobResul
     if (s == model.shafts.size()) continue;
     ShaftPlot p;
     p.id = id;
-    p.quantity = "vibratory torque [N·m]";
-    p.actual = to_vector(r.forced.shafts[s].vibratory_torque);
-    if (l.tkw) {
+    // What the T_KW check compared (the transmitted torque of a damped coupling) and its T_KW(f).
+    const auto compared = r.assessment.coupling_torque.find(id);
+    if (compared != r.assessment.coupling_torque.end()) {
+      p.quantity = "vibratory " + compared->second.quantity + " [N·m]";
+      p.actual = compared->second.torque;
       p.limits.emplace_back("T_KW (at 10 Hz)", std::vector<double>(nv, *l.tkw));
-      // What the check compares with: T_KW·√(10 Hz/f), f of the largest order at each speed.
-      const Eigen::MatrixXd& orders = r.forced.shafts[s].order_torque;
-      if (orders.rows() == static_cast<Eigen::Index>(nv)) {
-        std::vector<double> permissible;
-        for (std::size_t v = 0; v < nv; ++v) {
-          Eigen::Index k = 0;
-          orders.row(static_cast<Eigen::Index>(v)).maxCoeff(&k);
-          const double f = r.forced.orders[static_cast<std::size_t>(k)] * r.forced.speeds[v] /
-                           (2.0 * units::kPi);
-          permissible.push_back(coupling_permissible_vibratory_torque(*l.tkw, f));
-        }
-        p.limits.emplace_back("T_KW(f) permissible", permissible);
-      }
+      p.limits.emplace_back("T_KW(f) permissible", compared->second.permissible);
+    } else {
+      const ShaftResponse& response = r.forced.shafts[s];
+      const bool damped = response.transmitted_torque.size() > 0;
+      p.quantity = damped ? "vibratory transmitted torque [N·m]" : "vibratory torque [N·m]";
+      p.actual = to_vector(damped ? response.transmitted_torque : response.vibratory_torque);
     }
     plots.push_back(std::move(p));
   }
@@ -225,6 +220,10 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
       c.add(model.shafts[s].id + "_vibratory_torque_nm",
             to_vector(r.forced.shafts[s].vibratory_torque));
       torque_column[s] = c.names.size();
+      if (r.forced.shafts[s].transmitted_torque.size() > 0) {
+        c.add(model.shafts[s].id + "_transmitted_torque_nm",
+              to_vector(r.forced.shafts[s].transmitted_torque));
+      }
       if (r.forced.shafts[s].stress.size() > 0) {
         std::vector<double> mpa;
         for (double x : to_vector(r.forced.shafts[s].stress)) mpa.push_back(x / 1e6);

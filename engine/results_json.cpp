@@ -124,6 +124,7 @@ void write_forced_json(std::ostream& out, const Model& model, const ForcedResult
     w.key(model.shafts[i].id);
     w.begin_object();
     series("vibratory_torque_nm", s.vibratory_torque);
+    if (s.transmitted_torque.size() > 0) series("transmitted_torque_nm", s.transmitted_torque);
     series("amplitude_sum_nm", s.amplitude_sum);
     if (s.stress.size() > 0) series("stress_mpa", s.stress, 1e-6);
     series("dissipated_power_w", s.dissipated_power);

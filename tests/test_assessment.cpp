@@ -166,6 +166,42 @@ TEST(AssessmentCoupling, TkwTkmaxPkw) {
   EXPECT_FALSE(b.pass());
 }
 
+TEST(AssessmentCoupling, DampedCouplingIsCheckedWithItsTransmittedTorque) {
+  // A damped coupling's limits compare with what it transmits, elastic plus damping
+  // (ShaftSeries::transmitted_torque), not with the elastic k·Δθ; the compared curve and its
+  // T_KW(f) are kept for the report.
+  models::LimitsSpec limits;
+  models::CouplingLimit c;
+  c.tkw = 2500;
+  c.tkmax = 20000;
+  limits.couplings["flex"] = c;
+  AssessmentInput in;
+  in.speeds = {100.0};
+  in.rated_speed = 100.0;
+  ShaftSeries s;
+  s.vibratory_torque = {2000};
+  s.transmitted_torque = {2100};
+  s.frequency = {40.0};
+  s.mean_torque = {15000};
+  in.shafts["flex"] = s;
+  const Assessment a = assess(limits, {}, in);
+  // 2100/(2500·√(10/40) = 1250) = 1.68 (the elastic torque would give 1.6).
+  expect_rel(find_check(a, "coupling_vibratory_torque", "flex").worst_ratio, 1.68, kExact);
+  // (15000 + 2100)/20000 = 0.855.
+  expect_rel(find_check(a, "coupling_max_torque", "flex").worst_ratio, 0.855, kExact);
+  const CouplingTorqueSeries& shown = a.coupling_torque.at("flex");
+  EXPECT_EQ(shown.quantity, "transmitted torque");
+  ASSERT_EQ(shown.torque.size(), 1u);
+  expect_rel(shown.torque[0], 2100, kExact);
+  expect_rel(shown.permissible[0], 1250, kExact);
+
+  // Without damping the elastic torque is what it transmits: 2000/1250 = 1.6.
+  in.shafts["flex"].transmitted_torque.clear();
+  const Assessment b = assess(limits, {}, in);
+  expect_rel(find_check(b, "coupling_vibratory_torque", "flex").worst_ratio, 1.6, kExact);
+  EXPECT_EQ(b.coupling_torque.at("flex").quantity, "elastic torque");
+}
+
 // ---- Barred ranges -----------------------------------------------------------------------------
 
 TEST(AssessmentBarred, ExceedanceRangesInterpolateTheCrossings) {

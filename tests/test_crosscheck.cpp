@@ -34,6 +34,7 @@
 #include "engine/forced.hpp"
 #include "engine/modes.hpp"
 #include "engine/section_stress.hpp"
+#include "engine/synthesis.hpp"
 #include "engine/time_domain.hpp"
 #include "models/model.hpp"
 #include "tests/support/random_models.hpp"
@@ -818,8 +819,9 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
     if (!couplings.empty()) rm.scenario["limits"]["couplings"] = couplings;
     SCOPED_TRACE(rm.describe());
     const Model model = build(rm);
-    const ForcedResult f = run_forced(model, speeds, std::nullopt, false, 1);
+    const ForcedResult f = run_forced(model, speeds, std::nullopt, /*keep_phasors=*/true, 1);
     const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds);
+    const Synthesis synthesis(f.orders, f.revolutions_per_cycle);
     const double rated = model.operating->rated_speed;
     const AssessmentInput in = make_assessment_input(model, f, mean, rated);
     const Assessment a = assess(model.limits, {}, in);
@@ -830,6 +832,25 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
         if (model.shafts[s].id == id) return s;
       ADD_FAILURE() << "no shaft " << id;
       return std::size_t{0};
+    };
+    // A coupling's transmitted torque (its half-range, and the order of its largest |T̂_q|),
+    // from the elastic torque phasors of the forced scan: T̂_q·(1 + i(η + ω_q·c/k)) for a
+    // lumped damped coupling with limits (docs/notation.md), the elastic torque for any other.
+    auto transmitted_torque = [&](std::size_t s, std::size_t v) {
+      const ShaftResponse& r = f.shafts[s];
+      const models::ShaftData& shaft = model.shafts[s];
+      const models::Element& el = model.elements[static_cast<std::size_t>(shaft.first_element)];
+      const bool damped = shaft.element_count == 1 && (el.c > 0 || el.eta > 0) &&
+                          (el.k == 0 || model.limits.couplings.count(shaft.id) > 0);
+      Eigen::VectorXcd t = r.order_phasor.row(static_cast<Eigen::Index>(v)).transpose();
+      for (Eigen::Index q = 0; q < t.size(); ++q) {
+        const double w = f.orders[static_cast<std::size_t>(q)] * speeds[v];
+        if (damped) t[q] *= std::complex<double>(1.0, el.eta + w * el.c / el.k);
+      }
+      Eigen::Index top = 0;
+      t.cwiseAbs().maxCoeff(&top);
+      const auto [t_min, t_max] = synthesis.extremes(t);
+      return std::pair<double, std::size_t>(0.5 * (t_max - t_min), static_cast<std::size_t>(top));
     };
     auto expected = [&](const Check& c) {
       const std::size_t s = shaft_index(c.element);
@@ -868,16 +889,17 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
         } else if (c.kind == "allowable_torque") {
           out[v] = torque / *sl->allowable_torque;
         } else if (c.kind == "coupling_vibratory_torque") {
-          // T_KW(f) = T_KW·√(10 Hz/f) above 10 Hz, f = q*·n the order of largest |T̂_q|.
-          Eigen::Index top = 0;
-          r.order_torque.row(vi).maxCoeff(&top);
-          const double freq = f.orders[static_cast<std::size_t>(top)] * speeds[v] / (2 * M_PI);
+          // T_KW(f) = T_KW·√(10 Hz/f) above 10 Hz, f = q*·n the order of largest |T̂_q| of the
+          // transmitted torque.
+          const auto [transmitted, top] = transmitted_torque(s, v);
+          const double freq = f.orders[top] * speeds[v] / (2 * M_PI);
           const double tkw = *model.limits.couplings.at(c.element).tkw;
-          out[v] = torque / (freq > 10 ? tkw * std::sqrt(10 / freq) : tkw);
+          out[v] = transmitted / (freq > 10 ? tkw * std::sqrt(10 / freq) : tkw);
         } else if (c.kind == "coupling_power") {
           out[v] = r.order_power.row(vi).sum() / *model.limits.couplings.at(c.element).pkw;
         } else if (c.kind == "coupling_max_torque") {
-          out[v] = torque / *model.limits.couplings.at(c.element).tkmax;  // no engine: mean 0
+          out[v] = transmitted_torque(s, v).first /  // no engine: mean 0
+                   *model.limits.couplings.at(c.element).tkmax;
         }
       }
       return out;

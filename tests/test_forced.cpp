@@ -97,6 +97,73 @@ TEST(Forced, TwoDiscsAgainstDirectComplexSolve) {
   EXPECT_NEAR(r.shafts[0].vibratory_torque[0] / std::abs(4e5 * (ta - tb)), 1.0, kExact);
 }
 
+TEST(Forced, TransmittedTorqueOfDampedCouplingsAgainstDirectSolveAndDenseSampling) {
+  // a —[k, c, η coupling with limits]— b —[viscous damper, k = 0]— ring, two orders at a. The
+  // transmitted
+  // torque of an element is (k(1 + iη) + iωc)·Δθ̂ per order; the expected values come from the
+  // 3×3 complex system Z θ̂ = F solved by LU here, and the half-range of the two-order synthesis
+  // from 200 000 samples per cycle (sampling error ≤ Σq²|T̂|(π/N)²/2 ≈ 1e-9 relative).
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "damped",
+    "discs": [{"id": "a", "inertia": 3}, {"id": "b", "inertia": 1}, {"id": "ring", "inertia": 0.5}],
+    "shafts": [{"id": "coupling", "from": "a", "to": "b", "stiffness": 4e5, "damping": 20,
+                "loss_factor": 0.16},
+               {"id": "damper", "from": "b", "to": "ring", "stiffness": 0, "damping": 80},
+               {"id": "plain", "from": "a", "to": "ground", "stiffness": 1e5}],
+    "limits": {"couplings": {"coupling": {"tkw_nm": 1000}}}})");
+  const double speed = 300.0;
+  const std::vector<double> orders{1.0, 2.0};
+  const std::vector<Complex> load{250.0, Complex(40.0, -70.0)};
+  ForcedOptions o = options({speed}, orders);
+  o.keep_orders = true;
+  const ForcedResult r = compute_forced(m, o, fixed_loads({{0, 0, load[0]}, {0, 1, load[1]}}));
+  std::vector<Complex> coupling(2), coupling_elastic(2), damper(2);
+  for (int q = 0; q < 2; ++q) {
+    const double w = orders[static_cast<std::size_t>(q)] * speed;
+    const Complex zc(4e5, 0.16 * 4e5 + w * 20.0), zd(0.0, w * 80.0);
+    Eigen::Matrix3cd z;
+    z << zc + 1e5 - 3.0 * w * w, -zc, 0.0, -zc, zc + zd - 1.0 * w * w, -zd, 0.0, -zd,
+        zd - 0.5 * w * w;
+    const Eigen::Vector3cd theta = z.lu().solve(Eigen::Vector3cd(load[q], 0.0, 0.0));
+    coupling[q] = zc * (theta[0] - theta[1]);
+    coupling_elastic[q] = 4e5 * (theta[0] - theta[1]);
+    damper[q] = zd * (theta[1] - theta[2]);
+  }
+  const auto half_range = [](const std::vector<Complex>& x) {
+    double lo = 1e300, hi = -1e300;
+    const int n = 200000;
+    for (int j = 0; j < n; ++j) {
+      const double t = 2.0 * kPi * j / n;
+      const double v =
+          (x[0] * std::exp(Complex(0, t))).real() + (x[1] * std::exp(Complex(0, 2.0 * t))).real();
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    return 0.5 * (hi - lo);
+  };
+  constexpr double kSampled = 1e-8;
+  ASSERT_EQ(r.shafts[0].transmitted_torque.size(), 1);
+  EXPECT_NEAR(r.shafts[0].transmitted_torque[0] / half_range(coupling), 1.0, kSampled);
+  EXPECT_NEAR(r.shafts[0].vibratory_torque[0] / half_range(coupling_elastic), 1.0, kSampled);
+  for (int q = 0; q < 2; ++q) {
+    EXPECT_NEAR(r.shafts[0].transmitted_order_torque(0, q) / std::abs(coupling[q]), 1.0, kExact);
+  }
+  // The viscous damper transmits c·Δθ̇ (its elastic torque is 0).
+  ASSERT_EQ(r.shafts[1].transmitted_torque.size(), 1);
+  EXPECT_EQ(r.shafts[1].vibratory_torque[0], 0.0);
+  EXPECT_NEAR(r.shafts[1].transmitted_torque[0] / half_range(damper), 1.0, kSampled);
+  // An undamped shaft has none: what it transmits is its elastic torque.
+  EXPECT_EQ(r.shafts[2].transmitted_torque.size(), 0);
+  // Nor a damped shaft with stiffness > 0 and no coupling limits (a crank throw with its loss
+  // factor: its stress is that of the elastic torque).
+  const Model unlimited = testing::model_from_json(R"({"torsim": 1, "name": "u",
+    "discs": [{"id": "a", "inertia": 3}, {"id": "b", "inertia": 1}],
+    "shafts": [{"id": "s", "from": "a", "to": "b", "stiffness": 4e5, "loss_factor": 0.16}]})");
+  EXPECT_EQ(compute_forced(unlimited, o, fixed_loads({{0, 0, load[0]}}))
+                .shafts[0]
+                .transmitted_torque.size(),
+            0);
+}
+
 TEST(Forced, SingularUndampedResonanceIsReported) {
   // Undamped SDOF exactly at ω_n: Z = 0. Reported as a numerical failure, never inf/NaN.
   const Model m = testing::model_from_json(R"({"torsim": 1, "name": "undamped",
