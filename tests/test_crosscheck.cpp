@@ -52,12 +52,19 @@ using testing::RandomModelOptions;
 constexpr int kModels = 100;
 
 /// The time domain's loss factors: the modal representation of engine/damping_representation.hpp
-/// has landed (before, c_eq = η·k/ω₁ was off by up to 47 %), but its documented accuracy is
-/// 2 % with residuals up to ~5 % off-peak at η = 0.2 (docs/time-domain.md), not this suite's
-/// 1e-3: with this true, 131 checks of the hysteretic variant exceed 1e-3 and the run-up with
-/// loss factors one exceeds 1 % (4.6 %, seed 2270897969802886507, model 3). Open: a tolerance
-/// of its own from the representation's bound, then true.
+/// (before, c_eq = η·k/ω₁ was off by up to 47 %) reaches 1.2–4.1 % worst shaft on the shipped
+/// and hand-built models (docs/time-domain.md), not the 2 % specified for η ≤ 0.2, nor this
+/// suite's 1e-3. Measured with this true on the variant's 100 models (η ≤ 0.2,
+/// kMaxTimeDomainLossFactor): 97 within kLossFactorAgreement (6 %), three off by 8.9 %, 9.6 % and
+/// 13.3 % (off-peak shafts where modes interfere; 15.7 % with η ≤ 0.3). The variant stays off
+/// until the representation meets its specification; the tolerance is not widened to pass.
 constexpr bool kHystereticTimeDomainReady = false;
+/// Steady state with loss factors against `forced`'s k(1 + iη), once the variant is on: the worst
+/// deviation documented on random chains (5.2 %, docs/time-domain.md "Loss factors") plus margin.
+constexpr double kLossFactorAgreement = 6e-2;
+/// Largest loss factor of the time-domain models: the range the representation is specified for
+/// (η ≤ 0.2 on several shafts; ψ ≤ 1.26). Above it the error grows as η².
+constexpr double kMaxTimeDomainLossFactor = 0.2;
 /// Defects found by this suite (reported; see docs/testing.md). While false, properties 4 and 5
 /// leave the affected kind of model out, and their own variants below skip; set each to true
 /// when its fix lands.
@@ -562,6 +569,7 @@ RandomModelOptions time_domain_options(int index, const TimeDomainKinds& kinds) 
   o.hub_probability = kinds.hubs ? 0.3 : 0.0;
   o.viscous_at_hubs = false;  // every_mode_damped() condenses the hubs
   o.hysteretic = kinds.hysteretic;
+  o.max_loss_factor = kMaxTimeDomainLossFactor;
   o.modal = index % 2 == 1;
   return o;
 }
@@ -584,6 +592,10 @@ bool every_mode_damped(const Model& model, double zeta) {
 }
 
 void time_domain_equals_forced(std::uint64_t seed, const TimeDomainKinds& kinds) {
+  // Loss factors: the representation's own accuracy (kLossFactorAgreement), not the integration's.
+  const double tolerance = kinds.hysteretic ? kLossFactorAgreement : kTimeDomainAgreement;
+  double worst = 0;
+  int worst_model = -1;
   int accepted = 0;
   for (int i = 0; accepted < kModels && i < 3 * kModels; ++i) {
     const RandomModel rm = testing::random_model(seed, i, time_domain_options(i, kinds));
@@ -604,12 +616,19 @@ void time_domain_equals_forced(std::uint64_t seed, const TimeDomainKinds& kinds)
     for (const ShaftResponse& s : fd.shafts) largest = std::max(largest, s.vibratory_torque[0]);
     for (std::size_t s = 0; s < model.shafts.size(); ++s) {
       const double expected = fd.shafts[s].vibratory_torque[0];
-      EXPECT_NEAR(td.shafts[s].vibratory_torque, expected,
-                  kTimeDomainAgreement * std::max(expected, kTimeDomainFloor * largest))
+      const double scale = std::max(expected, kTimeDomainFloor * largest);
+      const double deviation = std::abs(td.shafts[s].vibratory_torque - expected) / scale;
+      if (deviation > worst) {
+        worst = deviation;
+        worst_model = i;
+      }
+      EXPECT_NEAR(td.shafts[s].vibratory_torque, expected, tolerance * scale)
           << "shaft " << model.shafts[s].id << " at " << o.speed << " rad/s";
     }
   }
   EXPECT_EQ(accepted, kModels);
+  std::printf("worst |time domain / forced - 1| %.3g (model %d; tolerance %.3g)\n", worst,
+              worst_model, tolerance);
 }
 
 TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedViscousAndModal) {
@@ -618,8 +637,8 @@ TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedViscousAndModal) {
 
 TEST(Crosscheck, TimeDomainSteadyStateEqualsForcedHysteretic) {
   if (!kHystereticTimeDomainReady) {
-    GTEST_SKIP() << "loss factors in the time domain are c = ηk/ω₁ today (off by up to 47 %); "
-                    "set kHystereticTimeDomainReady when their replacement lands";
+    GTEST_SKIP() << "the loss-factor representation is off by up to 13 % on 3 of 100 models with "
+                    "eta <= 0.2 (kHystereticTimeDomainReady); set it when it meets its 2 %";
   }
   time_domain_equals_forced(0x9b05688c2b3e6c1fULL, {.hysteretic = true});
 }

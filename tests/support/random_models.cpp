@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <fmt/format.h>
 
@@ -79,9 +80,10 @@ RandomModel random_model(std::uint64_t seed, int index, const RandomModelOptions
     }
     if (options.hysteretic && rng.chance(0.6)) {
       if (rng.chance(0.5)) {
-        s["loss_factor"] = round6(rng.uniform(0.01, 0.3));
+        s["loss_factor"] = round6(rng.uniform(0.01, options.max_loss_factor));
       } else {
-        s["relative_damping"] = round6(rng.uniform(0.1, 1.5));
+        s["relative_damping"] =
+            round6(rng.uniform(0.1, std::min(1.5, 2 * std::numbers::pi * options.max_loss_factor)));
       }
     }
   };

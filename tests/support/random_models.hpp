@@ -37,6 +37,7 @@ struct RandomModelOptions {
   bool viscous = true;              ///< relative damping of shafts, absolute damping of discs.
   bool viscous_at_hubs = true;      ///< viscous damping on the springs of zero-inertia hubs.
   bool hysteretic = false;          ///< loss_factor or relative_damping on shafts.
+  double max_loss_factor = 0.3;     ///< largest η (ψ ≤ min(1.5, 2π·this)).
   bool modal = false;               ///< modal_damping_ratio.
   bool anchored = false;      ///< ground spring or absolute damper: no free undamped rigid body.
   int max_excitations = 3;    ///< generic excitations (0: none); integer orders 1–8 of the disc.
