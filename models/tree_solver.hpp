@@ -90,16 +90,42 @@ class TreeStructure {
 /// reciprocal pivots 1/d_v and the multipliers l_v = e_v/d_v, so that a solve is
 /// multiplications only (the integrator solves its mass and Newton matrices at every step and
 /// factorizes them rarely).
+///
+/// Two treatments of a pivot that vanishes:
+///  - by default an exactly zero pivot is replaced by a tiny one (factor()), which keeps the
+///    inertia count of K − λM consistent (Holzer) and flags the matrix (replaced_zero_pivot(),
+///    singular()) for callers that must not solve with it;
+///  - with pinning (pin_pivots_below(), for the static K q = f of a line that may be free or
+///    hold parts by damping only: engine/assessment.cpp, MeanTorqueSolver) a pivot within a
+///    given fraction of the matrix's largest diagonal entry is *pinned*: its coordinate is held
+///    at 0 and its equation dropped. Eliminating leaves first, pivot d_v is the stiffness of v
+///    with its subtree condensed and its parent held, so it vanishes exactly where v and its
+///    subtree can move freely against the rest (the root of a free line: its rigid-body mode;
+///    a part coupled by damping only, a forest component of its own: its root). Pinning such a
+///    coordinate fixes that free motion; solve() then returns the particular solution with
+///    x_v = 0, which satisfies A x = b whenever b does no work on the free motion (b orthogonal
+///    to the null space) — the caller checks the residual when that is not known.
 template <class Scalar>
 class TreeLdl {
  public:
   explicit TreeLdl(const TreeStructure& tree)
       : tree_(&tree), pivot_(tree.size()), coupling_(tree.size()) {}
 
+  /// Turns pinning on for the following factor() calls: a pivot with
+  /// !(|d_v| > relative · max_u |A(u,u)|) (NaN included) is pinned, its coordinate held at 0.
+  /// For a positive semi-definite A (a stiffness matrix) the largest diagonal entry is the
+  /// largest entry. `relative` >= 0; 1e-9 suits a stiffness matrix (rounding leaves
+  /// ~n·1e-16 of the stiffness where a free line's rigid-body mode cancels it).
+  void pin_pivots_below(double relative) {
+    pinning_ = true;
+    pin_relative_ = relative;
+  }
+
   /// Factorizes; a pivot that is exactly zero is replaced by kTiny times the size of the
-  /// matrix (largest |entry|), a perturbation that leaves the inertia count consistent.
-  /// Returns the number of negative pivots (real part), which for K − λM is the count of
-  /// eigenvalues below λ.
+  /// matrix (largest |entry|), a perturbation that leaves the inertia count consistent
+  /// (with pinning: see pin_pivots_below(); no pivot is then replaced).
+  /// Returns the number of negative pivots (real part; pinned pivots not counted), which for
+  /// K − λM is the count of eigenvalues below λ.
   /// `scale` [same unit as the entries]: the size of the terms the entries were formed from
   /// (k and ω²m of k − ω²m) when it exceeds the entries' own, for singular().
   int factor(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& diagonal,
@@ -111,6 +137,52 @@ class TreeLdl {
   int factor(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& diagonal,
              const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_parent,
              const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_second, double scale) {
+    return pinning_ ? factor_impl<true>(diagonal, to_parent, to_second, scale)
+                    : factor_impl<false>(diagonal, to_parent, to_second, scale);
+  }
+
+  /// Solves A x = b in place (after factor()); with pinning, x_v = 0 at every pinned v.
+  void solve(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) const {
+    if (pinning_) {
+      solve_impl<true>(b);
+    } else {
+      solve_impl<false>(b);
+    }
+  }
+
+  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& pivots() const { return pivot_; }
+  /// True when the last factor() met an exactly singular pivot (the matrix is singular).
+  bool replaced_zero_pivot() const { return replaced_; }
+  /// True when the last factor() met a pivot that is zero to working precision (an exact zero
+  /// included): a solve would return rounding noise amplified beyond meaning. Pinned pivots
+  /// do not count.
+  bool singular() const { return singular_; }
+  /// With pinning: whether the last factor() pinned coordinate v (false without pinning).
+  bool pinned(int v) const { return pinning_ && pinned_[static_cast<std::size_t>(v)] != 0; }
+  /// With pinning: the number of coordinates the last factor() pinned (0 without pinning).
+  int pinned_count() const {
+    return pinning_ ? static_cast<int>(std::count(pinned_.begin(), pinned_.end(), char{1})) : 0;
+  }
+
+ private:
+  static constexpr double kTiny = 1e-14;
+  const TreeStructure* tree_;
+  bool pinning_ = false;
+  double pin_relative_ = 0.0;
+  bool replaced_ = false;
+  bool singular_ = false;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> pivot_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_;     // 1/pivot: one division per pivot
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> multiplier_;  // L entry e_v/d_v: solves multiply only
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> coupling_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> second_coupling_;    // attached leaves only
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> second_multiplier_;  // attached leaves only
+  std::vector<char> pinned_;                                    // with pinning only
+
+  template <bool kPin>
+  int factor_impl(const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& diagonal,
+                  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_parent,
+                  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& to_second, double scale) {
     const TreeStructure& t = *tree_;
     pivot_ = diagonal;
     coupling_ = to_parent;
@@ -134,6 +206,15 @@ class TreeLdl {
     const double negligible = static_cast<double>(t.size()) *
                               std::numeric_limits<double>::epsilon() * std::max(size, scale);
     const double negligible2 = negligible * negligible;  // compared with |d|²: no hypot
+    // With pinning, a pivot !(|d| > pin_limit) is pinned: v held at 0, its row and column
+    // dropped (no update of the parent's pivot; in the solve nothing but x_v = 0).
+    double pin_limit = 0.0;
+    if (kPin) {
+      pinned_.assign(static_cast<std::size_t>(t.size()), 0);
+      double largest = 0.0;  // max |A(u,u)|
+      for (int v = 0; v < t.size(); ++v) largest = std::max(largest, std::abs(diagonal[v]));
+      pin_limit = pin_relative_ * largest;
+    }
     replaced_ = false;
     singular_ = false;
     int negative = 0;
@@ -141,6 +222,10 @@ class TreeLdl {
     for (int i = 0; i < attached; ++i) {
       // An attached leaf v: eliminating it updates both pivots and the edge (p, w).
       const int v = order[static_cast<std::size_t>(i)];
+      if (kPin && !(std::abs(pivot_[v]) > pin_limit)) {
+        pinned_[static_cast<std::size_t>(v)] = 1;
+        continue;
+      }
       Scalar& d = pivot_[v];
       if (std::norm(d) <= negligible2) singular_ = true;
       if (d == Scalar(0)) {
@@ -158,6 +243,10 @@ class TreeLdl {
     }
     for (std::size_t i = static_cast<std::size_t>(attached); i < order.size(); ++i) {
       const int v = order[i];
+      if (kPin && !(std::abs(pivot_[v]) > pin_limit)) {
+        pinned_[static_cast<std::size_t>(v)] = 1;
+        continue;
+      }
       Scalar& d = pivot_[v];
       if (std::norm(d) <= negligible2) singular_ = true;  // exact zeros included
       if (d == Scalar(0)) {
@@ -173,51 +262,47 @@ class TreeLdl {
     return negative;
   }
 
-  /// Solves A x = b in place (after factor()).
-  void solve(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) const {
+  template <bool kPin>
+  void solve_impl(Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& b) const {
     const TreeStructure& t = *tree_;
     const std::vector<int>& order = t.order();
     const auto attached = static_cast<std::size_t>(t.attached_count());
     for (std::size_t i = 0; i < attached; ++i) {
       const int v = order[i];
+      if (held<kPin>(v)) continue;
       b[t.parent(v)] -= multiplier_[v] * b[v];
       b[t.second(v)] -= second_multiplier_[v] * b[v];
     }
     for (std::size_t i = attached; i < order.size(); ++i) {
       const int v = order[i];
       const int p = t.parent(v);
-      if (p >= 0) b[p] -= multiplier_[v] * b[v];
+      if (p >= 0 && !held<kPin>(v)) b[p] -= multiplier_[v] * b[v];
     }
     for (std::size_t i = order.size(); i-- > attached;) {
       const int v = order[i];
       const int p = t.parent(v);
+      if (held<kPin>(v)) {
+        b[v] = Scalar(0);
+        continue;
+      }
       b[v] = (p >= 0 ? b[v] - coupling_[v] * b[p] : b[v]) * inverse_[v];
     }
     for (std::size_t i = attached; i-- > 0;) {
       const int v = order[i];
+      if (held<kPin>(v)) {
+        b[v] = Scalar(0);
+        continue;
+      }
       b[v] = (b[v] - coupling_[v] * b[t.parent(v)] - second_coupling_[v] * b[t.second(v)]) *
              inverse_[v];
     }
   }
 
-  const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& pivots() const { return pivot_; }
-  /// True when the last factor() met an exactly singular pivot (the matrix is singular).
-  bool replaced_zero_pivot() const { return replaced_; }
-  /// True when the last factor() met a pivot that is zero to working precision (an exact zero
-  /// included): a solve would return rounding noise amplified beyond meaning.
-  bool singular() const { return singular_; }
-
- private:
-  static constexpr double kTiny = 1e-14;
-  const TreeStructure* tree_;
-  bool replaced_ = false;
-  bool singular_ = false;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> pivot_;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_;     // 1/pivot: one division per pivot
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> multiplier_;  // L entry e_v/d_v: solves multiply only
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> coupling_;
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> second_coupling_;    // attached leaves only
-  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> second_multiplier_;  // attached leaves only
+  /// Coordinate v pinned by the last factor() (kPin: with pinning).
+  template <bool kPin>
+  bool held(int v) const {
+    return kPin && pinned_[static_cast<std::size_t>(v)] != 0;
+  }
 
   /// 1/d without the library's inf/NaN-careful complex division (pivots here are finite and
   /// nonzero: exact zeros are replaced in factor()).

@@ -404,6 +404,147 @@ TEST(TimeDomainSystem, TreeLdlWithAttachedLeavesSolvesLikeADenseFactorization) {
   EXPECT_FALSE(models::TreeStructure::from_graph(4, {{0, 1}, {1, 2}}, 0, {{3, 0, 2}}));
 }
 
+/// The tree factors of a symmetric matrix a with the pattern of `tree`: diagonal, coupling to
+/// the parent.
+std::pair<Eigen::VectorXd, Eigen::VectorXd> tree_entries(const models::TreeStructure& tree,
+                                                         const Eigen::MatrixXd& a) {
+  Eigen::VectorXd diag(tree.size()), up(tree.size());
+  for (int v = 0; v < tree.size(); ++v) {
+    diag[v] = a(v, v);
+    up[v] = tree.parent(v) >= 0 ? a(v, tree.parent(v)) : 0.0;
+  }
+  return {diag, up};
+}
+
+/// Stiffness matrix of a chain 0–1–…–n of springs k[i] between i and i + 1, plus `ground`
+/// from coordinate 0 to ground.
+Eigen::MatrixXd chain_stiffness(const std::vector<double>& k, double ground) {
+  const auto n = static_cast<Eigen::Index>(k.size()) + 1;
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+  a(0, 0) = ground;
+  for (Eigen::Index i = 0; i + 1 < n; ++i) {
+    const double ki = k[static_cast<std::size_t>(i)];
+    a(i, i) += ki;
+    a(i + 1, i + 1) += ki;
+    a(i, i + 1) = a(i + 1, i) = -ki;
+  }
+  return a;
+}
+
+/// The pinning relative threshold of the mean torques (engine/assessment.cpp, kPinnedPivot).
+constexpr double kPin = 1e-9;
+
+TEST(TreeLdlPinning, FreeChainPinsTheRigidBodyModeAndSolvesWithTheRootFixed) {
+  // A free chain of 5 coordinates (no ground), rooted at 0: eliminating leaves first leaves
+  // the root's pivot d_0 = (k₁ + …) − … = 0 up to rounding (the rigid-body mode q = const):
+  // pinned, and only it. f is orthogonal to the rigid-body mode (Σf = 0), so K q = f is
+  // solvable, and the solution with q_0 = 0 is the one of the 4 × 4 system with coordinate 0
+  // fixed (row and column 0 of K dropped; positive definite: the chain grounded at 0), solved
+  // densely by Eigen's full-pivoting LU. Closed form too: the spring between i and i + 1
+  // carries the loads beyond it, q_{i+1} − q_i = Σ_{j>i} f_j / k_i.
+  const std::vector<double> k{2e6, 5e5, 1.3e6, 7e5};
+  const Eigen::MatrixXd a = chain_stiffness(k, 0.0);
+  const auto tree = models::TreeStructure::from_graph(5, {{0, 1}, {1, 2}, {2, 3}, {3, 4}}, 0, {});
+  ASSERT_TRUE(tree.has_value());
+  const auto& [diag, up] = tree_entries(*tree, a);
+  models::TreeLdl<double> ldl(*tree);
+  ldl.pin_pivots_below(kPin);
+  EXPECT_EQ(ldl.factor(diag, up), 0);
+  EXPECT_FALSE(ldl.singular());  // pinned pivots do not count
+  EXPECT_FALSE(ldl.replaced_zero_pivot());
+  EXPECT_EQ(ldl.pinned_count(), 1);
+  EXPECT_TRUE(ldl.pinned(0));
+  for (int v = 1; v < 5; ++v) EXPECT_FALSE(ldl.pinned(v)) << v;
+
+  Eigen::VectorXd f(5);
+  f << 300.0, -1200.0, 450.0, 800.0, -350.0;  // Σ = 0
+  Eigen::VectorXd q = f;
+  ldl.solve(q);
+  EXPECT_EQ(q[0], 0.0);
+  const Eigen::VectorXd fixed = a.bottomRightCorner(4, 4).fullPivLu().solve(f.tail(4));
+  EXPECT_LT((q.tail(4) - fixed).norm(), 1e-12 * fixed.norm());
+  for (int i = 0; i < 4; ++i) {
+    const double expected = f.tail(4 - i).sum() / k[static_cast<std::size_t>(i)];
+    EXPECT_NEAR(q[i + 1] - q[i], expected, 1e-12 * std::abs(expected)) << i;
+  }
+  EXPECT_LT((a * q - f).norm(), 1e-12 * f.norm());  // the whole system holds
+
+  // Without pinning the same elimination leaves the root's pivot at rounding, far below the
+  // threshold (1e-9 of the largest diagonal entry, 2.5e6), and pins nothing.
+  models::TreeLdl<double> plain(*tree);
+  plain.factor(diag, up);
+  EXPECT_LT(std::abs(plain.pivots()[0]), kPin * 2.5e6 * 1e-3);
+  EXPECT_EQ(plain.pinned_count(), 0);
+}
+
+TEST(TreeLdlPinning, PartHeldOnlyByADamperIsPinned) {
+  // Coordinates 0–1 grounded at 0 (k_g = 4e5, shaft 1e6); coordinate 2 is held by a damper
+  // only: no stiffness at all (K row and column 2 zero). Two patterns: the stiffness pattern,
+  // where 2 is a component of its own (a root, as TreeStructure::build(kUndamped) gives it),
+  // and the damped pattern, where it is a leaf of 1 with coupling 0. Either way its pivot is
+  // exactly 0: pinned, and only it; the solution is that of the grounded 2 × 2 system (dense
+  // LU of K's upper left block) with q_2 = 0. A load on the damped part cannot be carried
+  // elastically: the residual of K q = f is then exactly that load (what MeanTorqueSolver's
+  // residual check reports).
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, 3);
+  a.topLeftCorner(2, 2) = chain_stiffness({1e6}, 4e5);
+  const Eigen::VectorXd held = a.topLeftCorner(2, 2).fullPivLu().solve(Eigen::Vector2d(250, -75));
+  for (const bool damped_pattern : {false, true}) {
+    SCOPED_TRACE(damped_pattern ? "leaf of the damped pattern" : "component of its own");
+    const auto tree = damped_pattern ? models::TreeStructure::from_graph(3, {{0, 1}, {1, 2}}, 0, {})
+                                     : models::TreeStructure::from_graph(3, {{0, 1}}, 0, {});
+    ASSERT_TRUE(tree.has_value());
+    EXPECT_EQ(tree->parent(2), damped_pattern ? 1 : -1);
+    const auto& [diag, up] = tree_entries(*tree, a);
+    models::TreeLdl<double> ldl(*tree);
+    ldl.pin_pivots_below(kPin);
+    ldl.factor(diag, up);
+    EXPECT_EQ(ldl.pinned_count(), 1);
+    EXPECT_TRUE(ldl.pinned(2));
+    EXPECT_FALSE(ldl.singular());
+    Eigen::VectorXd q(3);
+    q << 250.0, -75.0, 0.0;
+    ldl.solve(q);
+    EXPECT_EQ(q[2], 0.0);
+    EXPECT_LT((q.head(2) - held).norm(), 1e-12 * held.norm());
+    Eigen::VectorXd f(3);
+    f << 250.0, -75.0, 40.0;  // 40 N·m on the damped part
+    q = f;
+    ldl.solve(q);
+    EXPECT_EQ(q[2], 0.0);
+    EXPECT_LT((q.head(2) - held).norm(), 1e-12 * held.norm());
+    EXPECT_NEAR((a * q - f).norm(), 40.0, 1e-9);
+  }
+}
+
+TEST(TreeLdlPinning, GroundedChainPinsNothingAndFactorsAsWithoutPinning) {
+  // A chain grounded at its root (2e5 to ground): K positive definite, no pivot near 0, so
+  // pinning changes nothing — the factor and the solve are bit for bit those without pinning,
+  // and agree with Eigen's dense LU of K.
+  const Eigen::MatrixXd a = chain_stiffness({2e6, 5e5, 1.3e6, 7e5}, 2e5);
+  const auto tree = models::TreeStructure::from_graph(5, {{0, 1}, {1, 2}, {2, 3}, {3, 4}}, 0, {});
+  ASSERT_TRUE(tree.has_value());
+  const auto& [diag, up] = tree_entries(*tree, a);
+  models::TreeLdl<double> pinning(*tree), plain(*tree);
+  pinning.pin_pivots_below(kPin);
+  EXPECT_EQ(pinning.factor(diag, up), 0);
+  EXPECT_EQ(plain.factor(diag, up), 0);
+  EXPECT_EQ(pinning.pinned_count(), 0);
+  EXPECT_FALSE(pinning.singular());
+  for (int v = 0; v < 5; ++v) {
+    EXPECT_FALSE(pinning.pinned(v)) << v;
+    EXPECT_EQ(pinning.pivots()[v], plain.pivots()[v]) << v;
+  }
+  Eigen::VectorXd f(5);
+  f << 300.0, -1200.0, 450.0, 800.0, 90.0;
+  Eigen::VectorXd q = f, r = f;
+  pinning.solve(q);
+  plain.solve(r);
+  for (int v = 0; v < 5; ++v) EXPECT_EQ(q[v], r[v]) << v;
+  const Eigen::VectorXd expected = a.fullPivLu().solve(f);
+  EXPECT_LT((q - expected).norm(), 1e-12 * expected.norm());
+}
+
 TEST(TimeDomainSteadyState, Shaftline80ReducedAndFullAgreeWithFrequencyDomain) {
   // The FE benchmark model, its 70-element line shaft (69 inner nodes) Craig–Bampton
   // reduced (default) and in full. The kept modes: the line shaft's clamped-clamped modes
