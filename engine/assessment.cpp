@@ -30,7 +30,8 @@ constexpr double kM68TransientEnd = 0.8;
 /// a consistent solve stays many orders below it even for stiffness ratios of 1e8.
 constexpr double kStaticResidual = 1e-6;
 /// A stiffness pivot below this times the largest diagonal entry of K is singular (rounding
-/// leaves ~n·1e-16 of the stiffness where a free line's rigid-body mode cancels it).
+/// leaves ~n·1e-16 of the stiffness where a free line's rigid-body mode cancels it): pinned
+/// (models::TreeLdl::pin_pivots_below).
 constexpr double kPinnedPivot = 1e-9;
 
 double value_or_zero(const std::vector<double>& v, std::size_t i) {
@@ -205,20 +206,9 @@ MeanTorqueSolver::MeanTorqueSolver(const models::Model& model)
   // coordinate free of stiffness toward its root side (the rigid-body mode of a free line, or
   // a part held by damping only): it is pinned, q_v = 0, its row dropped; the residual check
   // in solve() then tells whether the load still reaches the load disc elastically.
-  pivot_ = tree_->diagonal(model.stiffness);
-  coupling_ = tree_->to_parent(model.stiffness);
-  multiplier_.setZero(pivot_.size());
-  pinned_.assign(static_cast<std::size_t>(pivot_.size()), 0);
-  const double scale = pivot_.cwiseAbs().maxCoeff();
-  for (int v : tree_->order()) {
-    if (!(std::abs(pivot_[v]) > kPinnedPivot * scale)) {
-      pinned_[static_cast<std::size_t>(v)] = 1;
-      continue;
-    }
-    multiplier_[v] = coupling_[v] / pivot_[v];
-    const int p = tree_->parent(v);
-    if (p >= 0) pivot_[p] -= coupling_[v] * multiplier_[v];
-  }
+  ldl_.emplace(*tree_);
+  ldl_->pin_pivots_below(kPinnedPivot);
+  ldl_->factor(tree_->diagonal(model.stiffness), tree_->to_parent(model.stiffness));
 }
 
 MeanTorques MeanTorqueSolver::solve(std::span<const double> disc_torque) const {
@@ -239,22 +229,9 @@ MeanTorques MeanTorqueSolver::solve(std::span<const double> disc_torque) const {
     f(m.stations[d].dof) += m.stations[d].dof_factor * external[d];
   }
   Eigen::VectorXd q;
-  if (tree_) {
+  if (ldl_) {
     q = f;
-    const std::vector<int>& order = tree_->order();
-    for (int v : order) {
-      const int p = tree_->parent(v);
-      if (p >= 0 && !pinned_[static_cast<std::size_t>(v)]) q[p] -= multiplier_[v] * q[v];
-    }
-    for (auto it = order.rbegin(); it != order.rend(); ++it) {
-      const int v = *it;
-      const int p = tree_->parent(v);
-      if (pinned_[static_cast<std::size_t>(v)]) {
-        q[v] = 0.0;
-      } else {
-        q[v] = q[v] / pivot_[v] - (p >= 0 ? multiplier_[v] * q[p] : 0.0);
-      }
-    }
+    ldl_->solve(q);
   } else {
     q = factor_.solve(f);
   }

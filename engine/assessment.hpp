@@ -123,12 +123,15 @@ struct MeanTorques {
 /// balances the power, T_load −= Σ_d s_d·T_d / s_load (s the speed factors), so that the
 /// rigid-body mode is not excited. Shaft torques follow from the elastic twist; a mesh torque
 /// from the equilibrium of a wheel with exactly one mesh. Keeps a reference to the model.
-/// On a tree (chains, geared branches) K is factorised by the O(n) tree LDLᵀ with every
-/// singular pivot (a free rigid-body coordinate) pinned to 0 — any particular solution gives
-/// the same elastic twists; loops take a dense complete orthogonal decomposition.
+/// On a tree (chains, geared branches) K is factorised by the O(n) tree LDLᵀ
+/// (models::TreeLdl) with every singular pivot (a free rigid-body coordinate) pinned to 0 —
+/// any particular solution gives the same elastic twists; loops take a dense complete
+/// orthogonal decomposition.
 class MeanTorqueSolver {
  public:
   explicit MeanTorqueSolver(const models::Model& model);
+  MeanTorqueSolver(const MeanTorqueSolver&) = delete;  // the factor refers to tree_
+  MeanTorqueSolver& operator=(const MeanTorqueSolver&) = delete;
   /// \param disc_torque mean torque on every disc [N·m], common sense, size model.discs.size().
   /// \throws NumericalError when the mean torque cannot reach the load disc elastically (e.g. a
   ///   pure viscous coupling in the power path).
@@ -137,9 +140,8 @@ class MeanTorqueSolver {
  private:
   const models::Model& model_;
   std::optional<models::TreeStructure> tree_;
-  Eigen::VectorXd pivot_, coupling_, multiplier_;  // tree LDLᵀ of K
-  std::vector<char> pinned_;                       // singular pivot: coordinate held at 0
-  Eigen::MatrixXd stiffness_;                      // loops only
+  std::optional<models::TreeLdl<double>> ldl_;  // of K, singular pivots pinned (trees only)
+  Eigen::MatrixXd stiffness_;                   // loops only
   Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> factor_;
 };
 
