@@ -23,7 +23,7 @@ foreach(kind dense band)
       INTERFACE_LINK_LIBRARIES "SUNDIALS::sunmatrix${kind}_static;$<LINK_ONLY:-lm>")
   endif()
 endforeach()
-if(TORSIM_BUILD_TESTS)
+if(BUILD_TESTING)
   torsim_require(GTest libgtest-dev)
 endif()
 

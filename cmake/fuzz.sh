@@ -21,7 +21,7 @@ source cmake/packages.sh
 torsim_install fuzz clang libclang-rt-14-dev
 
 cmake -S . -B build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DTORSIM_FUZZ=ON -DTORSIM_BUILD_TESTS=OFF >/dev/null
+  -DTORSIM_FUZZ=ON -DBUILD_TESTING=OFF >/dev/null
 cmake --build build/fuzz -j 2 --target fuzz_scenario fuzz_cli
 
 scenario_seconds=$((seconds * 2 / 3))
