@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # torsim set-up on Debian 12: installs the Debian packages that are missing, builds the
-# release preset, then either runs the main job on the default scenario (`run`) or runs
-# all tests (`test`). Idempotent: a second call installs nothing and rebuilds only what changed.
+# release preset (for `run` only the torsim command, not the tests), then either runs the main
+# job on the default scenario (`run`) or runs all tests (`test`). Idempotent: a second call
+# installs nothing and rebuilds only what changed.
 #
 #   bash cmake/setup.sh run     # set up, build, run the main job on scenarios/genset_6l.json
 #                               # (results and report.html in results/genset_6l/)
@@ -21,7 +22,11 @@ if [ "$mode" = test ]; then packages+=("${torsim_test_packages[@]}"); fi
 torsim_install set-up "${packages[@]}"
 
 cmake --preset release >/dev/null
-cmake --build --preset release
+if [ "$mode" = run ]; then
+  cmake --build --preset release --target torsim  # only what the run needs, not the tests
+else
+  cmake --build --preset release
+fi
 
 if [ "$mode" = run ]; then
   build/release/torsim run scenarios/genset_6l.json --out results/genset_6l
