@@ -277,8 +277,15 @@ void study(Case& c) {
   const std::vector<Candidate> cands = candidates(m, top, low);
   std::vector<std::vector<double>> exact;
   for (double s : c.speeds) exact.push_back(shaft_half_ranges(m, line, s, cands[0].z));
+  // Each shaft's largest exact half-range over the speeds (what its limit ratio peaks at).
+  std::vector<double> shaft_peak(m.shafts.size(), 0.0);
+  for (const auto& e : exact)
+    for (std::size_t s = 0; s < e.size(); ++s) shaft_peak[s] = std::max(shaft_peak[s], e[s]);
   for (std::size_t k = 1; k < cands.size(); ++k) {
     double worst = 0, worst_speed = 0, worst_rel = 0;
+    // |half-range − exact| / the shaft's own peak over the speeds: the error in its limit ratio
+    // relative to that ratio's largest value.
+    double worst_of_peak = 0;
     std::string worst_shaft;
     for (std::size_t i = 0; i < c.speeds.size(); ++i) {
       const std::vector<double> hr = shaft_half_ranges(m, line, c.speeds[i], cands[k].z);
@@ -287,6 +294,7 @@ void study(Case& c) {
       for (std::size_t s = 0; s < hr.size(); ++s) {
         if (exact[i][s] < 1e-9 * biggest) continue;  // rigid or unloaded shaft
         const double d = std::abs(hr[s] / exact[i][s] - 1);
+        worst_of_peak = std::max(worst_of_peak, std::abs(hr[s] - exact[i][s]) / shaft_peak[s]);
         if (d > worst) {
           worst = d;
           worst_speed = c.speeds[i];
@@ -297,8 +305,11 @@ void study(Case& c) {
         }
       }
     }
-    fmt::print("  {:24s} worst {:7.3f} % ({} at {:.0f} rpm, {:.3f} of its peak)\n", cands[k].name,
-               100 * worst, worst_shaft, worst_speed * 30 / M_PI, worst_rel);
+    fmt::print(
+        "  {:24s} worst {:7.3f} % ({} at {:.0f} rpm, {:.3f} of its peak); of the shaft's peak "
+        "{:6.3f} %\n",
+        cands[k].name, 100 * worst, worst_shaft, worst_speed * 30 / M_PI, worst_rel,
+        100 * worst_of_peak);
   }
 }
 
