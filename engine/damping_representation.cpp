@@ -18,7 +18,9 @@ Eigen::MatrixXd compute_modal_damping_matrix(const models::Model& model, const M
   const Eigen::MatrixXd mphi = model.mass * basis.vectors;
   Eigen::VectorXd weights = Eigen::VectorXd::Zero(basis.omega_squared.size());
   for (Eigen::Index i = model.rigid_body_modes; i < weights.size(); ++i) {
-    weights[i] = 2.0 * model.modal_damping_ratio * std::sqrt(std::max(0.0, basis.omega_squared[i]));
+    const auto elastic = static_cast<std::size_t>(i - model.rigid_body_modes);
+    weights[i] =
+        2.0 * model.modal_damping_ratio(elastic) * std::sqrt(std::max(0.0, basis.omega_squared[i]));
   }
   return mphi * weights.asDiagonal() * mphi.transpose();
 }

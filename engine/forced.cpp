@@ -157,7 +157,7 @@ TORSIM_CLONES void tree_solve_lanes(int n, const int* __restrict order,
 class DynamicSolver {
  public:
   explicit DynamicSolver(const Model& model) : model_(model) {
-    if (model.modal_damping_ratio > 0 && model.dof_count > kDenseEigenLimit) {
+    if (model.has_modal_damping() && model.dof_count > kDenseEigenLimit) {
       // Large models: modal damping of the lowest kLargeModelModes modes as a low-rank term,
       // C_modal = V Vᵀ with V = MΦ diag(2ζω)^{1/2} (n × r), solved by the Sherman-Morrison-
       // Woodbury identity around the tree factorization: O(n·r) per solve, never n × n.
@@ -176,13 +176,13 @@ class DynamicSolver {
       for (std::size_t c = 0; c < elastic.size(); ++c) {
         const double w = std::sqrt(basis.omega_squared[elastic[c]]);
         low_rank_.col(static_cast<Eigen::Index>(c)) =
-            std::sqrt(2.0 * model.modal_damping_ratio * w) *
+            std::sqrt(2.0 * model.modal_damping_ratio(c) * w) *
             (model.mass * basis.vectors.col(elastic[c]));
       }
       init_tree(model);
       return;
     }
-    if (model.modal_damping_ratio > 0) {
+    if (model.has_modal_damping()) {
       modal_ = compute_modal_damping_matrix(model, compute_modal_basis(model));
       k_ = Eigen::MatrixXd(model.stiffness);
       h_ = Eigen::MatrixXd(model.hysteretic);

@@ -531,13 +531,14 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
   h += "</table>\n";
   if (!model.gears.empty()) {
     h += "<table><tr><th class=l>gear</th><th class=l>from</th><th class=l>to</th><th>speed "
-         "ratio</th></tr>\n";
+         "ratio</th><th class=l>sense</th></tr>\n";
     for (const models::GearData& g : model.gears) {
       h += fmt::format(
           "<tr><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td><td>{:.6g}"
-          "</td></tr>\n",
+          "</td><td class=l>{}</td></tr>\n",
           html_escape(g.id), html_escape(model.discs[static_cast<std::size_t>(g.from)].id),
-          html_escape(model.discs[static_cast<std::size_t>(g.to)].id), g.speed_ratio);
+          html_escape(model.discs[static_cast<std::size_t>(g.to)].id), g.speed_ratio,
+          g.reverses ? "reversed" : "kept");
     }
     h += "</table>\n";
   }

@@ -42,7 +42,8 @@ Json check_to_json(const Model& model) {
   for (const models::GearData& g : model.gears) {
     gears[g.id] = {{"from", model.discs[static_cast<std::size_t>(g.from)].id},
                    {"to", model.discs[static_cast<std::size_t>(g.to)].id},
-                   {"speed_ratio", g.speed_ratio}};
+                   {"speed_ratio", g.speed_ratio},
+                   {"reverses", g.reverses}};
   }
   j["gears"] = gears;
   j["dofs"] = model.dynamic_dofs.size();

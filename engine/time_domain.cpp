@@ -481,7 +481,7 @@ struct ShaftLineSystem::Impl {
           std::min(soft / (omega_reg * omega_reg), kRegularisationInertia * smallest_inertia);
     }
     Eigen::SparseMatrix<double> stiffness = m.stiffness;
-    const bool dense = m.modal_damping_ratio > 0;
+    const bool dense = m.has_modal_damping();
     if (!dense) {
       tree = models::TreeStructure::build(m, models::TreeStructure::Pattern::kDamped);
     }
@@ -534,7 +534,7 @@ struct ShaftLineSystem::Impl {
       m_dense = Eigen::MatrixXd(mass);
       c_dense = Eigen::MatrixXd(damping);
       k_dense = Eigen::MatrixXd(stiffness);
-      if (m.modal_damping_ratio > 0) {
+      if (m.has_modal_damping()) {
         c_dense += compute_modal_damping_matrix(m, compute_modal_basis(m));  // as forced.cpp
       }
       mass_llt.compute(m_dense);
@@ -1161,7 +1161,7 @@ integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested)
         throw InputError(
             impl_->model.source_file, "--linear-solver",
             "a model whose couplings form a tree, without modal damping (structured)",
-            impl_->model.modal_damping_ratio > 0 ? "modal_damping_ratio > 0" : "a loop of shafts",
+            impl_->model.has_modal_damping() ? "modal_damping_ratio > 0" : "a loop of shafts",
             "use --linear-solver dense");
       }
       return K::kStructured;

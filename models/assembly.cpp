@@ -43,6 +43,16 @@ double ShaftData::position_at_flexibility(double flexibility) const {
   return x;
 }
 
+bool Model::has_modal_damping() const {
+  return std::any_of(modal_damping_ratios.begin(), modal_damping_ratios.end(),
+                     [](double z) { return z > 0; });
+}
+
+double Model::modal_damping_ratio(std::size_t elastic_mode) const {
+  if (modal_damping_ratios.empty()) return 0.0;
+  return modal_damping_ratios[std::min(elastic_mode, modal_damping_ratios.size() - 1)];
+}
+
 double Model::total_inertia() const {
   double j = 0.0;
   for (std::size_t i = 0; i < discs.size(); ++i) {
@@ -192,7 +202,7 @@ Model build_model(const Scenario& sc) {
     m.shafts.push_back(d);
   }
   for (const GearSpec& g : sc.gears)
-    m.gears.push_back(GearData{g.id, disc(g.from), disc(g.to), g.speed_ratio});
+    m.gears.push_back(GearData{g.id, disc(g.from), disc(g.to), g.speed_ratio, g.reverses});
 
   // Stations: the discs, then the inner nodes of FE shafts; elements along each shaft.
   for (std::size_t i = 0; i < m.discs.size(); ++i)
@@ -262,8 +272,11 @@ Model build_model(const Scenario& sc) {
     }
     for (std::size_t i = 0; i < m.gears.size(); ++i) {
       const GearData& g = m.gears[i];
-      links[static_cast<std::size_t>(g.from)].push_back({g.to, -g.speed_ratio, true, i});
-      links[static_cast<std::size_t>(g.to)].push_back({g.from, -1.0 / g.speed_ratio, true, i});
+      // s_to = ∓speed_ratio·s_from: an external mesh reverses the sense, an idler or planetary
+      // stage (reverses: false) keeps it.
+      const double sense = g.reverses ? -1.0 : 1.0;
+      links[static_cast<std::size_t>(g.from)].push_back({g.to, sense * g.speed_ratio, true, i});
+      links[static_cast<std::size_t>(g.to)].push_back({g.from, sense / g.speed_ratio, true, i});
     }
     std::vector<double> s(nd, 0.0);
     std::vector<bool> seen(nd, false);
@@ -505,7 +518,7 @@ Model build_model(const Scenario& sc) {
     m.load_disc = best;
   }
 
-  m.modal_damping_ratio = sc.modal_damping_ratio;
+  m.modal_damping_ratios = sc.modal_damping_ratio;
   m.engine = sc.engine;
   m.excitations = sc.excitations;
   m.events = sc.events;

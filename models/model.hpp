@@ -60,7 +60,8 @@ struct GearData {
   std::string id;
   int from = 0;            ///< disc index.
   int to = 0;              ///< disc index.
-  double speed_ratio = 1;  ///< ω_to/ω_from > 0; the mesh reverses the sense of rotation.
+  double speed_ratio = 1;  ///< |ω_to/ω_from| > 0.
+  bool reverses = true;    ///< s_to = −speed_ratio·s_from (true) or +speed_ratio·s_from.
 };
 
 /// A point of the model with one angle: a disc, or an inner node of an FE shaft.
@@ -112,7 +113,13 @@ struct Model {
   /// Reduced matrices, dof_count × dof_count, symmetric.
   Eigen::SparseMatrix<double> mass, stiffness, damping, hysteretic;
 
-  double modal_damping_ratio = 0;
+  /// ζ of the elastic modes (ScenarioSpec::modal_damping_ratio): one value for every mode or one
+  /// per elastic mode in ascending order, the last for all higher; empty: none.
+  std::vector<double> modal_damping_ratios;
+  /// Some mode has modal damping (ζ > 0).
+  bool has_modal_damping() const;
+  /// ζ of elastic mode `elastic_mode` (0: the lowest elastic mode) [-]; 0 without modal damping.
+  double modal_damping_ratio(std::size_t elastic_mode) const;
   std::optional<EngineSpec> engine;
   std::vector<ExcitationSpec> excitations;
   std::vector<EventSpec> events;       ///< transient torques (time domain).

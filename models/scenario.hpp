@@ -77,7 +77,10 @@ struct GearSpec {
   std::string id;
   std::string from;
   std::string to;
-  double speed_ratio = 1;  ///< ω_to/ω_from [-]; > 0. The mesh reverses the sense of rotation.
+  double speed_ratio = 1;  ///< |ω_to/ω_from| [-]; > 0.
+  /// The mesh reverses the sense of rotation (an external mesh); false for a stage that keeps
+  /// it (an idler train or a planetary stage given as one gear).
+  bool reverses = true;
 };
 
 enum class EngineCycle { kFourStroke, kTwoStroke };
@@ -233,7 +236,9 @@ struct Scenario {
   std::vector<DiscSpec> discs;
   std::vector<ShaftSpec> shafts;
   std::vector<GearSpec> gears;
-  double modal_damping_ratio = 0;  ///< ζ [-]; >= 0, < 1.
+  /// ζ [-] of the elastic modes, each >= 0, < 1: one value for every mode, or one per elastic
+  /// mode in ascending order, the last for all higher ones; empty: none.
+  std::vector<double> modal_damping_ratio;
   std::optional<EngineSpec> engine;
   std::vector<ExcitationSpec> excitations;
   std::vector<EventSpec> events;       ///< transient torques (time domain).

@@ -298,7 +298,7 @@ InitialSpec read_initial(const Value& v, const IdTable& ids) {
 }
 
 GearSpec read_gear(const Value& v, IdTable& ids) {
-  const Object o(v, {"id", "from", "to", "speed_ratio"});
+  const Object o(v, {"id", "from", "to", "speed_ratio", "reverses"});
   GearSpec g;
   const Value id = o.required("id");
   g.id = id.string();
@@ -307,6 +307,7 @@ GearSpec read_gear(const Value& v, IdTable& ids) {
   o.required("from");
   o.required("to");
   g.speed_ratio = o.number("speed_ratio", json::positive());
+  g.reverses = o.boolean_or("reverses", true);
   o.finish();
   return g;
 }
@@ -726,7 +727,16 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     if (sc.gears[i].from == sc.gears[i].to) go.fail_key("to", "a disc other than \"from\"");
   }
 
-  sc.modal_damping_ratio = o.number_or("modal_damping_ratio", 0.0, json::half_open(0.0, 1.0));
+  // A number (every elastic mode) or a list, one ζ per elastic mode in ascending order.
+  if (const auto z = o.optional("modal_damping_ratio")) {
+    if (z->json().is_array()) {
+      sc.modal_damping_ratio = z->number_array(json::half_open(0.0, 1.0), 1);
+    } else if (!z->json().is_number()) {
+      z->fail("a number >= 0 and < 1, or a list of them (one per elastic mode)");
+    } else {
+      sc.modal_damping_ratio = {z->number(json::half_open(0.0, 1.0))};
+    }
+  }
 
   if (const auto e = o.optional("engine")) sc.engine = read_engine(*e, ids);
   // Throw inertias: either every disc gives "inertia", or engine.crank_inertia derives the throws'.

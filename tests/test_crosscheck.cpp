@@ -161,7 +161,7 @@ class ModalSuperposition {
     Eigen::MatrixXd mc = pick(d.m.cast<Complex>(), all_m, all_m).real();
     Eigen::MatrixXd cc = pick(d.c.cast<Complex>(), all_m, all_m).real();
     modal_damping_ = Eigen::MatrixXd::Zero(n_, n_);
-    if (model.modal_damping_ratio > 0) {
+    if (model.has_modal_damping()) {
       // C_modal = M Φ diag(2ζω_r) Φᵀ M over the elastic modes of the undamped condensed problem
       // (docs/scenario-format.md "modal_damping_ratio"), Φᵀ M Φ = I.
       Eigen::MatrixXd kc = pick(d.k.cast<Complex>(), all_m, all_m).real();
@@ -176,8 +176,11 @@ class ModalSuperposition {
       Eigen::MatrixXd cm = Eigen::MatrixXd::Zero(mc.rows(), mc.cols());
       for (Eigen::Index r = model.rigid_body_modes; r < es.eigenvalues().size(); ++r) {
         const Eigen::VectorXd mphi = mc * es.eigenvectors().col(r);
-        cm += 2 * model.modal_damping_ratio * std::sqrt(es.eigenvalues()[r]) * mphi *
-              mphi.transpose();
+        // ζ of elastic mode r − rigid_body_modes (a list: per mode, the last for all higher).
+        const auto elastic = static_cast<std::size_t>(r - model.rigid_body_modes);
+        const double zeta =
+            model.modal_damping_ratios[std::min(elastic, model.modal_damping_ratios.size() - 1)];
+        cm += 2 * zeta * std::sqrt(es.eigenvalues()[r]) * mphi * mphi.transpose();
       }
       cc += cm;
       for (std::size_t i = 0; i < all_m.size(); ++i)
@@ -374,6 +377,7 @@ RandomModelOptions forced_options(int index) {
   o.viscous_at_hubs = false;  // condensation needs no viscous damping at zero-inertia coordinates
   o.hysteretic = index % 3 != 0;
   o.modal = index % 3 != 1;
+  o.modal_lists = index % 2 == 0;  // ζ per elastic mode, the last for all higher
   o.anchored = true;  // an undamped free rigid body makes A defective (a 2×2 Jordan block at 0)
   o.max_discs = 16;
   o.max_fe_elements = 6;

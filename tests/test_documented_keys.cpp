@@ -134,8 +134,9 @@ const std::vector<std::string> kSamples = {
           "time_domain_max_steps": 100000, "barred_speed_margin": 0.02,
           "fe_reduction": false, "fe_cutoff_ratio": 5, "max_barred_lambda": 1.2,
           "misfire_limit_factor": 1.5, "runup_window_revolutions": 1}})",
-    // FE shafts, a torque characteristic, events, generic excitations, M68, gear hammering.
-    R"({"torsim": 1, "name": "fe",
+    // FE shafts, a torque characteristic, events, generic excitations, M68, gear hammering,
+    // a gear that keeps the sense, modal damping per mode.
+    R"({"torsim": 1, "name": "fe", "modal_damping_ratio": [0.02, 0.03],
         "discs": [{"id": "a", "inertia": 2}, {"id": "b", "inertia": 1}, {"id": "c", "inertia": 3},
                   {"id": "d", "inertia": 0.5}],
         "shafts": [
@@ -145,7 +146,7 @@ const std::vector<std::string> kSamples = {
                         {"length_mm": 300, "outer_diameter_mm": 120}]},
           {"id": "k", "from": "c", "to": "d", "stiffness": 1e5, "damping": 5,
            "characteristic": {"twist_deg": [-1, 0, 1], "torque_nm": [-2000, 0, 2000]}}],
-        "gears": [{"id": "gr", "from": "b", "to": "c", "speed_ratio": 0.5}],
+        "gears": [{"id": "gr", "from": "b", "to": "c", "speed_ratio": 0.5, "reverses": false}],
         "excitations": [{"disc": "a", "order": 2, "amplitude": 100, "phase_deg": 5,
                          "scaling": "speed_squared", "reference_speed_rpm": 600}],
         "events": [{"disc": "d", "start_s": 0.1, "time_s": [0, 0.01], "torque_nm": [0, 50]}],

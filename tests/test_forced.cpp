@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <Eigen/LU>
 #include <nlohmann/json.hpp>
@@ -334,6 +335,53 @@ TEST(Forced, GearedBranchEqualsReferredSystem) {
     EXPECT_NEAR(rg.discs[3].amplitude[v] / (0.25 * rr.discs[2].amplitude[v]), 1.0, kExact);
     EXPECT_NEAR(rg.shafts[1].vibratory_torque[v] / (4.0 * rr.shafts[1].vibratory_torque[v]), 1.0,
                 kExact);
+  }
+}
+
+TEST(Forced, GearThatKeepsTheSenseEqualsReferredSystemAndIdlerTrain) {
+  // The branch of GearedBranchEqualsReferredSystem behind a gear with "reverses": false: the
+  // propeller angle is +¼ of the referred one, so its torque T appears as +T/4 referred (with
+  // the reversing gear −T/4); and the same stage built as a physical idler train, pin → idler
+  // (no inertia) → wheel at 1/2 each, two reversing meshes, gives the same response.
+  const char* discs =
+      R"("discs": [{"id": "e", "inertia": 5, "damping": 10}, {"id": "pin", "inertia": 0.2}, {"id": "wheel", "inertia": 3.2}, {"id": "p", "inertia": 160}])";
+  const char* shafts =
+      R"("shafts": [{"id": "s1", "from": "e", "to": "pin", "stiffness": 2e6}, {"id": "s2", "from": "wheel", "to": "p", "stiffness": 3.2e7, "damping": 800}])";
+  const Model kept = testing::model_from_json(fmt::format(R"({{"torsim": 1, "name": "k", {}, {},
+    "gears": [{{"id": "g", "from": "pin", "to": "wheel", "speed_ratio": 0.25, "reverses": false}}]}})",
+                                                          discs, shafts));
+  std::string idler_discs = discs;
+  idler_discs.insert(idler_discs.size() - 1, R"(, {"id": "idler", "inertia": 0})");
+  const Model idler = testing::model_from_json(fmt::format(
+      R"({{"torsim": 1, "name": "i", {}, {},
+    "gears": [{{"id": "g1", "from": "pin", "to": "idler", "speed_ratio": 0.5}},
+              {{"id": "g2", "from": "idler", "to": "wheel", "speed_ratio": 0.5}}]}})",
+      idler_discs, shafts));
+  const Model referred = testing::model_from_json(R"({"torsim": 1, "name": "r",
+    "discs": [{"id": "e", "inertia": 5, "damping": 10}, {"id": "pin", "inertia": 0.4}, {"id": "p", "inertia": 10}],
+    "shafts": [{"id": "s1", "from": "e", "to": "pin", "stiffness": 2e6}, {"id": "s2", "from": "pin", "to": "p", "stiffness": 2e6, "damping": 50}]})");
+  EXPECT_NEAR(kept.stations[3].speed_factor, 0.25, kExact);
+  EXPECT_NEAR(idler.stations[3].speed_factor, 0.25, kExact);
+  const ForcedResult rk = compute_forced(kept, options({200.0, 450.0}, {1.0}),
+                                         fixed_loads({{0, 0, 500.0}, {3, 0, 4000.0}}));
+  const ForcedResult ri = compute_forced(idler, options({200.0, 450.0}, {1.0}),
+                                         fixed_loads({{0, 0, 500.0}, {3, 0, 4000.0}}));
+  const ForcedResult rr = compute_forced(referred, options({200.0, 450.0}, {1.0}),
+                                         fixed_loads({{0, 0, 500.0}, {2, 0, 1000.0}}));
+  for (Eigen::Index v = 0; v < 2; ++v) {
+    EXPECT_NEAR(rk.discs[0].amplitude[v] / rr.discs[0].amplitude[v], 1.0, kExact);
+    EXPECT_NEAR(rk.discs[3].amplitude[v] / (0.25 * rr.discs[2].amplitude[v]), 1.0, kExact);
+    EXPECT_NEAR(rk.shafts[1].vibratory_torque[v] / (4.0 * rr.shafts[1].vibratory_torque[v]), 1.0,
+                kExact);
+    for (int d = 0; d < 4; ++d) {
+      EXPECT_NEAR(ri.discs[static_cast<std::size_t>(d)].amplitude[v] /
+                      rk.discs[static_cast<std::size_t>(d)].amplitude[v],
+                  1.0, kExact);
+    }
+    EXPECT_NEAR(ri.shafts[0].vibratory_torque[v] / rk.shafts[0].vibratory_torque[v], 1.0, kExact);
+    EXPECT_NEAR(ri.shafts[1].vibratory_torque[v] / rk.shafts[1].vibratory_torque[v], 1.0, kExact);
+    // The first mesh of the train carries the one gear's mesh torque (the idler has no inertia).
+    EXPECT_NEAR(ri.gears[0].vibratory_torque[v] / rk.gears[0].vibratory_torque[v], 1.0, kExact);
   }
 }
 

@@ -137,13 +137,38 @@ TEST(ModalDampingMatrix, TwoDiscLineMatchesClosedForm) {
   // C_modal = 2ζω·Mφφᵀ M, Mφ = √(J1 J2/(J1 + J2))·(1, −1): 2ζω·J1J2/(J1+J2)·[1 −1; −1 1].
   const double j1 = 2.0, j2 = 3.0, k = 1e5, zeta = 0.03;
   Model model = testing::model_from_json(testing::two_disc(j1, j2, k));
-  model.modal_damping_ratio = zeta;
+  model.modal_damping_ratios = {zeta};
   const Eigen::MatrixXd c = compute_modal_damping_matrix(model, compute_modal_basis(model));
   const double omega = std::sqrt(k * (j1 + j2) / (j1 * j2));
   const double expected = 2.0 * zeta * omega * j1 * j2 / (j1 + j2);
   EXPECT_NEAR(c(0, 0), expected, kClosedForm * expected);
   EXPECT_NEAR(c(1, 1), expected, kClosedForm * expected);
   EXPECT_NEAR(c(0, 1), -expected, kClosedForm * expected);
+}
+
+TEST(ModalDampingMatrix, PerModeRatiosOnThreeEqualDiscs) {
+  // Three equal discs J on springs k, free-free: elastic modes ω₁ = √(k/J), φ₁ = (1, 0, −1)/√(2J)
+  // and ω₂ = √(3k/J), φ₂ = (1, −2, 1)/√(6J) (Φᵀ M Φ = I). With ζ = [ζ₁, ζ₂] (docs/scenario-
+  // format.md, a list per elastic mode): C = ζ₁ω₁J·[1 0 −1; 0 0 0; −1 0 1]
+  //                                        + ζ₂ω₂J/3·[1 −2 1; −2 4 −2; 1 −2 1].
+  const double j = 2.0, k = 1e5, z1 = 0.02, z2 = 0.05;
+  Model model = testing::model_from_json(testing::uniform_chain(3, j, k, false));
+  const double w1 = std::sqrt(k / j), w2 = std::sqrt(3.0 * k / j);
+  const auto expect = [&](const Eigen::MatrixXd& c, double a, double b) {
+    const double scale = a * w1 * j + b * w2 * j;
+    EXPECT_NEAR(c(0, 0), a * w1 * j + b * w2 * j / 3.0, kClosedForm * scale);
+    EXPECT_NEAR(c(1, 1), 4.0 * b * w2 * j / 3.0, kClosedForm * scale);
+    EXPECT_NEAR(c(0, 1), -2.0 * b * w2 * j / 3.0, kClosedForm * scale);
+    EXPECT_NEAR(c(0, 2), -a * w1 * j + b * w2 * j / 3.0, kClosedForm * scale);
+  };
+  model.modal_damping_ratios = {z1, z2};
+  expect(compute_modal_damping_matrix(model, compute_modal_basis(model)), z1, z2);
+  // One value: every elastic mode; a shorter list: the last value for the higher modes; a longer
+  // one: the values past the last mode are unused.
+  model.modal_damping_ratios = {z1};
+  expect(compute_modal_damping_matrix(model, compute_modal_basis(model)), z1, z1);
+  model.modal_damping_ratios = {z1, z2, 0.3};
+  expect(compute_modal_damping_matrix(model, compute_modal_basis(model)), z1, z2);
 }
 
 TEST(LowRankSolver, MatchesDenseSolve) {

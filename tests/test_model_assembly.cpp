@@ -66,6 +66,27 @@ TEST(ModelAssembly, GearEliminatesTheDrivenWheel) {
   EXPECT_NEAR(m.total_inertia(), 11.2, 1e-12);
 }
 
+TEST(ModelAssembly, GearThatKeepsTheSenseOfRotation) {
+  // The same train with "reverses": false (an idler or planetary stage): θ_w = +θ_p/3, so the
+  // referred inertias and stiffnesses are those of the reversing gear (s² is the same) and only
+  // the coupling across the gear changes sign: −(+1/3)·k = −k/3.
+  const Model m = testing::model_from_json(R"({"torsim": 1, "name": "g",
+    "discs": [{"id": "engine", "inertia": 1}, {"id": "p", "inertia": 0.1}, {"id": "w", "inertia": 0.9},
+              {"id": "prop", "inertia": 90}],
+    "shafts": [{"id": "s1", "from": "engine", "to": "p", "stiffness": 1e6},
+               {"id": "s2", "from": "w", "to": "prop", "stiffness": 9e6}],
+    "gears": [{"id": "g", "from": "p", "to": "w", "speed_ratio": 0.3333333333333333,
+               "reverses": false}]})");
+  EXPECT_NEAR(m.stations[2].speed_factor, 1.0 / 3.0, kRoundoff);
+  EXPECT_NEAR(m.stations[3].speed_factor, 1.0 / 3.0, kRoundoff);
+  EXPECT_NEAR(m.stations[2].dof_factor, 1.0 / 3.0, kRoundoff);
+  const int g = m.stations[1].dof;
+  EXPECT_NEAR(m.mass.coeff(g, g), 0.1 + 0.9 / 9.0, kRoundoff);
+  EXPECT_NEAR(m.stiffness.coeff(g, g), 1e6 + 9e6 / 9.0, 1e-6);
+  EXPECT_NEAR(m.stiffness.coeff(g, m.stations[3].dof), -9e6 / 3.0, 1e-6);
+  EXPECT_FALSE(m.gears[0].reverses);
+}
+
 TEST(ModelAssembly, ZeroInertiaDiscsAreCondensedAndCounted) {
   const Model m = testing::model_from_json(R"({"torsim": 1, "name": "z",
     "discs": [{"id": "a", "inertia": 1}, {"id": "mid", "inertia": 0}, {"id": "b", "inertia": 2}],

@@ -328,6 +328,9 @@ TEST(BadInputType, BoolForNumber) {
 }
 
 TEST(BadInputType, NullForNumber) {
+  // reverses "no": it is true or false.
+  expect_rejected(edited(kGeared, [](Json& j) { j["gears"][0]["reverses"] = "no"; }),
+                  "/gears/0/reverses", "true or false", R"("no")");
   // speed_ratio null: a gear's ratio is a number > 0.
   expect_rejected(edited(kGeared, [](Json& j) { j["gears"][0]["speed_ratio"] = nullptr; }),
                   "/gears/0/speed_ratio", "a number > 0", "null");
@@ -465,6 +468,16 @@ TEST(BadInputRange, NegativeModalDampingRatio) {
   // modal_damping_ratio -0.01: a damping ratio is >= 0.
   expect_rejected(edited(two_disc(), [](Json& j) { j["modal_damping_ratio"] = -0.01; }),
                   "/modal_damping_ratio", "a number >= 0 and < 1", "-0.01");
+  // modal_damping_ratio per mode: each entry is a ζ, the path names it.
+  expect_rejected(edited(two_disc(),
+                         [](Json& j) {
+                           j["modal_damping_ratio"] = Json{0.02, 1.5};
+                         }),
+                  "/modal_damping_ratio/1", "a number >= 0 and < 1", "1.5");
+  expect_rejected(edited(two_disc(), [](Json& j) { j["modal_damping_ratio"] = Json::array(); }),
+                  "/modal_damping_ratio", "an array of at least 1 element", "an array of 0");
+  expect_rejected(edited(two_disc(), [](Json& j) { j["modal_damping_ratio"] = "low"; }),
+                  "/modal_damping_ratio", "a number >= 0 and < 1, or a list of them", R"("low")");
 }
 
 TEST(BadInputRange, ConrodShorterThanCrankRadius) {

@@ -205,7 +205,16 @@ RandomModel random_model(std::uint64_t seed, int index, const RandomModelOptions
   scenario["discs"] = discs;
   scenario["shafts"] = shafts;
   if (!gears.empty()) scenario["gears"] = gears;
-  if (options.modal) scenario["modal_damping_ratio"] = round6(rng.uniform(0.01, 0.1));
+  if (options.modal) {
+    scenario["modal_damping_ratio"] = round6(rng.uniform(0.01, 0.1));
+    if (options.modal_lists) {
+      Random lists(seed ^ 0x3c6ef372fe94f82bULL, index);
+      Json z = Json::array();
+      const int count = lists.integer(1, 4);
+      for (int i = 0; i < count; ++i) z.push_back(round6(lists.uniform(0.01, 0.1)));
+      scenario["modal_damping_ratio"] = z;
+    }
+  }
   if (options.max_excitations > 0) {
     Json ex = Json::array();
     const int count = rng.integer(1, options.max_excitations);

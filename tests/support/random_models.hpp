@@ -39,6 +39,9 @@ struct RandomModelOptions {
   bool hysteretic = false;          ///< loss_factor or relative_damping on shafts.
   double max_loss_factor = 0.3;     ///< largest η (ψ ≤ min(1.5, 2π·this)).
   bool modal = false;               ///< modal_damping_ratio.
+  /// modal_damping_ratio as a list of 1–4 per-mode values (from a stream of their own, so the
+  /// rest of the model is the one drawn without it).
+  bool modal_lists = false;
   bool anchored = false;      ///< ground spring or absolute damper: no free undamped rigid body.
   int max_excitations = 3;    ///< generic excitations (0: none); integer orders 1–8 of the disc.
   bool events = false;        ///< 1–2 events (time domain).
