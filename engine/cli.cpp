@@ -4,6 +4,7 @@
 
 #include "engine/cli.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -172,13 +173,20 @@ void print_simulate(const models::Model& m, const engine::SimulateResult& r) {
                  : "last cycle",
              r.converged ? "" : fmt::format(" (NOT converged: change {:.3g})", r.cycle_change));
   const bool peaks = !r.shafts.empty() && r.shafts.front().peak_torque >= 0;
-  fmt::print("  {:<28} {:>16} {:>16} {:>12}{}\n", "shaft", "vib. torque N·m", "mean torque N·m",
-             "stress MPa", peaks ? fmt::format(" {:>16}", "peak |T| N·m") : "");
+  const bool transmitted =
+      std::any_of(r.shafts.begin(), r.shafts.end(),
+                  [](const engine::ShaftSteady& s) { return s.transmitted_torque >= 0; });
+  fmt::print("  {:<28} {:>16} {:>16} {:>12}{}{}\n", "shaft", "vib. torque N·m", "mean torque N·m",
+             "stress MPa", peaks ? fmt::format(" {:>16}", "peak |T| N·m") : "",
+             transmitted ? fmt::format(" {:>16}", "transmitted N·m") : "");
   for (std::size_t i = 0; i < m.shafts.size(); ++i) {
     const engine::ShaftSteady& s = r.shafts[i];
-    fmt::print("  {:<28} {:>16.6g} {:>16.6g} {:>12}{}\n", m.shafts[i].id, s.vibratory_torque,
+    fmt::print("  {:<28} {:>16.6g} {:>16.6g} {:>12}{}{}\n", m.shafts[i].id, s.vibratory_torque,
                s.mean_torque, s.stress >= 0 ? fmt::format("{:.4g}", s.stress * 1e-6) : "-",
-               peaks ? fmt::format(" {:>16.6g}", s.peak_torque) : "");
+               peaks ? fmt::format(" {:>16.6g}", s.peak_torque) : "",
+               !transmitted                ? ""
+               : s.transmitted_torque >= 0 ? fmt::format(" {:>16.6g}", s.transmitted_torque)
+                                           : fmt::format(" {:>16}", "-"));
   }
   fmt::print("\n  {:<28} {:>16} {:>18}\n", "disc", "ampl. mrad", "cyclic irregularity");
   for (std::size_t i = 0; i < m.discs.size(); ++i) {

@@ -96,6 +96,7 @@ LossFactorModel compute_loss_factor_model(const models::Model& model,
   r.stiffness = 0.5 * (r.stiffness + r.stiffness.transpose()).eval();
   r.damping = 0.5 * (r.damping + r.damping.transpose()).eval();
   r.basis = model.mass * phi;
+  r.shapes = phi;
   r.local_damping = model.hysteretic * (1.0 / r.cutoff);
   return r;
 }

@@ -68,6 +68,7 @@ struct LossFactorModel {
   /// (kModal) or H/ω_eq (kEquivalentViscous).
   Eigen::SparseMatrix<double> local_damping;
   Eigen::MatrixXd basis;      ///< V = MΦ_r [kg·m²/√(kg·m²)], dof_count × r.
+  Eigen::MatrixXd shapes;     ///< Φ_r, mass-normalised [1/√(kg·m²)], dof_count × r.
   Eigen::MatrixXd damping;    ///< C̃ − H̃/ω_c, r × r [1/s] (V·damping·Vᵀ in N·m·s/rad).
   Eigen::MatrixXd stiffness;  ///< K̃' of (L2), r × r [1/s²].
 

@@ -250,9 +250,14 @@ Json simulate_to_json(const Model& model, const SimulateResult& r) {
   Json shafts = Json::object();
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     const ShaftSteady& s = r.shafts[i];
-    Json e = {{"vibratory_torque_nm", s.vibratory_torque}, {"mean_torque_nm", s.mean_torque}};
+    Json e = {{"vibratory_torque_nm", s.vibratory_torque}};
+    if (s.transmitted_torque >= 0) e["transmitted_torque_nm"] = s.transmitted_torque;
+    e["mean_torque_nm"] = s.mean_torque;
     if (s.stress >= 0) e["stress_mpa"] = s.stress * 1e-6;
     if (s.peak_torque >= 0) e["peak_torque_nm"] = s.peak_torque;
+    if (s.peak_transmitted_torque >= 0) {
+      e["peak_transmitted_torque_nm"] = s.peak_transmitted_torque;
+    }
     shafts[model.shafts[i].id] = e;
   }
   j["shafts"] = shafts;
@@ -277,9 +282,14 @@ Json runup_to_json(const Model& model, const RunupResult& r) {
   Json shafts = Json::object();
   for (std::size_t i = 0; i < model.shafts.size(); ++i) {
     const RunupResult::Shaft& s = r.shafts[i];
-    Json e = {{"vibratory_torque_nm", s.vibratory_torque},
-              {"peak_vibratory_torque_nm", s.peak},
-              {"peak_at_rpm", units::rad_per_s_to_rpm(s.peak_speed)}};
+    Json e = {{"vibratory_torque_nm", s.vibratory_torque}};
+    if (!s.transmitted_torque.empty()) e["transmitted_torque_nm"] = s.transmitted_torque;
+    e["peak_vibratory_torque_nm"] = s.peak;
+    e["peak_at_rpm"] = units::rad_per_s_to_rpm(s.peak_speed);
+    if (!s.transmitted_torque.empty()) {
+      e["peak_transmitted_torque_nm"] = s.peak_transmitted;
+      e["peak_transmitted_at_rpm"] = units::rad_per_s_to_rpm(s.peak_transmitted_speed);
+    }
     if (!s.stress.empty()) {
       Json stress = Json::array();
       for (double x : s.stress) stress.push_back(x * 1e-6);

@@ -382,6 +382,21 @@ struct ShaftLineSystem::Impl {
   };
   std::vector<Event> events;
 
+  // Transmitted torque of lumped damped shafts (reports_transmitted_torque; docs/time-domain.md
+  // "Transmitted torque"): T(Δθ) or k·Δθ, + (c + ηk/ω_c)·Δθ̇ (ω_eq for the equivalent viscous
+  // model), + the loss factor's modal share Σ_r ηk·d_r·(1/ω_r − 1/ω_c)·ṗ_r, ṗ = Uᵀq̇.
+  struct Transmitted {
+    int shaft = 0;
+    std::size_t element = 0;
+    int da = 0, db = -1;  // model dofs of the ends (db −1: ground)
+    double fa = 1, fb = 1;
+    double damping = 0;  // c + the loss factor's element-local part [N·m·s/rad]
+  };
+  std::vector<Transmitted> transmitted;
+  std::vector<int> transmitted_shafts;
+  Eigen::MatrixXd transmitted_modal;  // row j: ηk·d_r·(1/ω_r − 1/ω_c) [N·m·s/rad per modal unit]
+  Eigen::VectorXd modal_velocity;  // ṗ (scratch of outputs())
+
   // Scratch (no allocation in rhs).
   Eigen::VectorXd q, v, f, w, r;
 
@@ -688,6 +703,55 @@ struct ShaftLineSystem::Impl {
       governor_damping = 2.0 * total_inertia * omega_g;
     }
     if (rank() > 0) set_up_loss_factor_statics();
+    set_up_transmitted();
+  }
+
+  /// The transmitted torques' coefficients (docs/time-domain.md "Transmitted torque"). The loss
+  /// factors' damping C_η = H/ω_c + V(C̃ − H̃/ω_c)Vᵀ is linear in H = Σ_e H_e; element e's share
+  /// is its hysteretic torque η_e·k_e applied to the twist of the modal quadrature velocity
+  /// L q̇ = q̇/ω_c + Φ(Ω⁻¹ − 1/ω_c)Vᵀq̇ (each kept mode's velocity over its own ω_r, the rest
+  /// over ω_c): for a harmonic at ω_r that is iΔθ̂, so the share is iη_e·k_e·Δθ̂, exact at
+  /// resonance. The stiffness term V K̃'V ᵀ (O(η²), quadratic in H) is not apportioned.
+  void set_up_transmitted() {
+    const double local = loss.kind == LossFactorModel::Kind::kModal ? 1.0 / loss.cutoff
+                         : loss.kind == LossFactorModel::Kind::kEquivalentViscous
+                             ? 1.0 / loss.equivalent_frequency
+                             : 0.0;
+    std::vector<Eigen::Index> modal_rows;
+    for (std::size_t sh = 0; sh < model.shafts.size(); ++sh) {
+      if (!reports_transmitted_torque(model, sh)) continue;
+      const models::ShaftData& sd = model.shafts[sh];
+      const models::Element& el = model.elements[static_cast<std::size_t>(sd.first_element)];
+      const models::Station& a = model.stations[static_cast<std::size_t>(el.a)];
+      Transmitted t;
+      t.shaft = static_cast<int>(sh);
+      t.element = static_cast<std::size_t>(sd.first_element);
+      t.da = a.dof;
+      t.fa = a.dof_factor;
+      if (el.b != models::kGround) {
+        const models::Station& b = model.stations[static_cast<std::size_t>(el.b)];
+        t.db = b.dof;
+        t.fb = b.dof_factor;
+      }
+      t.damping = el.c + el.eta * el.k * local;
+      transmitted.push_back(t);
+      transmitted_shafts.push_back(t.shaft);
+    }
+    if (rank() == 0 || transmitted.empty()) return;
+    // d_r = f_a φ_r(a) − f_b φ_r(b), the twist of the element in mode r.
+    transmitted_modal.setZero(static_cast<Eigen::Index>(transmitted.size()), rank());
+    for (std::size_t j = 0; j < transmitted.size(); ++j) {
+      const Transmitted& t = transmitted[j];
+      const models::Element& el = model.elements[t.element];
+      if (el.eta <= 0) continue;
+      for (Eigen::Index mode = 0; mode < rank(); ++mode) {
+        double d = t.fa * loss.shapes(t.da, mode);
+        if (t.db >= 0) d -= t.fb * loss.shapes(t.db, mode);
+        transmitted_modal(static_cast<Eigen::Index>(j), mode) =
+            el.eta * el.k * d * (1.0 / loss.omega[mode] - 1.0 / loss.cutoff);
+      }
+    }
+    modal_velocity.setZero(rank());
   }
 
   /// The stiffness term (L2) of the loss factors acts on the vibration about the static twist:
@@ -1375,7 +1439,8 @@ void ShaftLineSystem::initial_state(std::vector<double>& y0, std::vector<double>
 }
 
 void ShaftLineSystem::outputs(double t, const double* yr, std::span<double> element_torque,
-                              std::span<double> disc_velocity, std::span<double> disc_angle) const {
+                              std::span<double> disc_velocity, std::span<double> disc_angle,
+                              std::span<double> transmitted) const {
   const Model& m = impl_->model;
   Impl& s = *impl_;
   const double* y = yr;
@@ -1422,6 +1487,33 @@ void ShaftLineSystem::outputs(double t, const double* yr, std::span<double> elem
     disc_velocity[d] = st.dof_factor * y[2 * st.dof + 1];
     if (!disc_angle.empty()) disc_angle[d] = st.dof_factor * y[2 * st.dof];
   }
+  if (transmitted.empty() || s.transmitted.empty()) return;
+  // T = T_elastic + (c + ηk/ω_c)·Δθ̇ + Σ_r ηk·d_r·(1/ω_r − 1/ω_c)·ṗ_r (docs/time-domain.md).
+  if (s.transmitted_modal.size() > 0) {
+    s.unpack(yr);
+    s.modal_velocity.noalias() = s.lr_u.transpose() * s.v;
+  }
+  for (std::size_t j = 0; j < s.transmitted.size(); ++j) {
+    const Impl::Transmitted& tr = s.transmitted[j];
+    double rate = tr.fa * y[2 * tr.da + 1];
+    if (tr.db >= 0) rate -= tr.fb * y[2 * tr.db + 1];
+    double torque = element_torque[tr.element] + tr.damping * rate;
+    if (s.transmitted_modal.size() > 0) {
+      torque += s.transmitted_modal.row(static_cast<Eigen::Index>(j)).dot(s.modal_velocity);
+    }
+    transmitted[j] = torque;
+  }
+}
+
+const std::vector<int>& ShaftLineSystem::transmitted_shafts() const {
+  return impl_->transmitted_shafts;
+}
+
+bool reports_transmitted_torque(const Model& model, std::size_t shaft) {
+  const models::ShaftData& sd = model.shafts[shaft];
+  if (sd.element_count != 1) return false;
+  const models::Element& el = model.elements[static_cast<std::size_t>(sd.first_element)];
+  return el.c > 0 || el.eta > 0;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1636,13 +1728,16 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
                                      integrator_options(system, options.time_domain, scale));
 
   const std::size_t ne = model.elements.size(), nd = model.discs.size();
+  const std::vector<int>& transmitted_shafts = system.transmitted_shafts();
+  const std::size_t nt = transmitted_shafts.size();
   const int ns = kSteadySamples;
-  const std::size_t nsig = ne + 2 * nd;  // element torques, disc angles, disc speeds
+  // Element torques, disc angles, disc speeds, transmitted torques.
+  const std::size_t nsig = ne + 2 * nd + nt;
   Eigen::MatrixXd samples(ns, static_cast<Eigen::Index>(nsig));
-  std::vector<double> y(y0.size()), torque(ne), velocity(nd), angle(nd);
+  std::vector<double> y(y0.size()), torque(ne), velocity(nd), angle(nd), transmitted(nt);
   std::vector<double> previous(ne, -1.0), current(ne);
 
-  std::vector<double> peak(model.shafts.size(), 0.0);
+  std::vector<double> peak(model.shafts.size(), 0.0), peak_transmitted(nt, 0.0);
   std::ofstream csv;
   if (!options.csv_path.empty()) {
     csv.open(options.csv_path);
@@ -1650,6 +1745,9 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
     csv << "time_s";
     for (const models::ShaftData& sd : model.shafts) csv << ",torque_" << sd.id << "_nm";
     for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
+    for (const int sh : transmitted_shafts) {
+      csv << ",transmitted_torque_" << model.shafts[static_cast<std::size_t>(sh)].id << "_nm";
+    }
     csv << '\n';
   }
   SimulateResult result;
@@ -1662,7 +1760,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   RunningExtremes extremes(fixed ? nsig : 0);
   auto sample = [&](double tk, int row) {
     integrator.state_at(tk, y);
-    system.outputs(tk, y.data(), torque, velocity, angle);
+    system.outputs(tk, y.data(), torque, velocity, angle, transmitted);
     for (std::size_t e = 0; e < ne; ++e) {
       const auto sh = static_cast<std::size_t>(model.elements[e].shaft);
       peak[sh] = std::max(peak[sh], std::abs(torque[e]));
@@ -1671,6 +1769,10 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
     for (std::size_t d = 0; d < nd; ++d) {
       signal[ne + d] = angle[d];
       signal[ne + nd + d] = velocity[d];
+    }
+    for (std::size_t j = 0; j < nt; ++j) {
+      peak_transmitted[j] = std::max(peak_transmitted[j], std::abs(transmitted[j]));
+      signal[ne + 2 * nd + j] = transmitted[j];
     }
     if (row >= 0) {
       for (std::size_t i = 0; i < nsig; ++i) samples(row, static_cast<Eigen::Index>(i)) = signal[i];
@@ -1686,6 +1788,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
                            sign_of(model.stations[d].speed_factor) * velocity[d];
         csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
       }
+      for (std::size_t j = 0; j < nt; ++j) csv << fmt::format(",{:.6g}", transmitted[j]);
       csv << '\n';
     }
   };
@@ -1745,6 +1848,10 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
       double& p = peak[static_cast<std::size_t>(model.elements[e].shaft)];
       p = std::max({p, extremes.high(e), -extremes.low(e)});
     }
+    for (std::size_t j = 0; j < nt; ++j) {
+      const std::size_t i = ne + 2 * nd + j;
+      peak_transmitted[j] = std::max({peak_transmitted[j], extremes.high(i), -extremes.low(i)});
+    }
     // A fixed duration (events, a start from rest): the half-ranges of the whole run; the means
     // of the last whole working cycle (without a cycle: of the whole run).
     for (std::size_t i = 0; i < nsig; ++i) {
@@ -1801,6 +1908,11 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
     result.discs[d].cyclic_irregularity =
         mean_speed > 0 ? 2.0 * half_range[static_cast<Eigen::Index>(ne + nd + d)] / mean_speed
                        : std::numeric_limits<double>::quiet_NaN();
+  }
+  for (std::size_t j = 0; j < nt; ++j) {
+    ShaftSteady& s = result.shafts[static_cast<std::size_t>(transmitted_shafts[j])];
+    s.transmitted_torque = half_range[static_cast<Eigen::Index>(ne + 2 * nd + j)];
+    if (fixed || history) s.peak_transmitted_torque = peak_transmitted[j];
   }
   if (fixed || history) {
     for (std::size_t i = 0; i < model.shafts.size(); ++i) result.shafts[i].peak_torque = peak[i];
@@ -1878,10 +1990,17 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   result.duration = end_time;
   result.shafts.resize(model.shafts.size());
   result.cyclic_irregularity.assign(nd, {});
+  const std::vector<int>& transmitted_shafts = system.transmitted_shafts();
+  const std::size_t nt = transmitted_shafts.size();
+  for (const int sh : transmitted_shafts) {
+    result.shafts[static_cast<std::size_t>(sh)].transmitted_torque.reserve(
+        static_cast<std::size_t>(cycles));
+  }
   // ns + 1 samples per cycle: both ends included, so that an extreme at a cycle boundary (a
-  // growing envelope) is not missed.
-  std::vector<double> buffer(static_cast<std::size_t>(ns + 1) * (ne + nd));
-  std::vector<double> y(y0.size()), torque(ne), velocity(nd);
+  // growing envelope) is not missed. Per sample: element torques, disc speeds, transmitted.
+  const std::size_t width = ne + nd + nt;
+  std::vector<double> buffer(static_cast<std::size_t>(ns + 1) * width);
+  std::vector<double> y(y0.size()), torque(ne), velocity(nd), transmitted(nt);
   std::ofstream csv;
   if (!options.csv_path.empty()) {
     csv.open(options.csv_path);
@@ -1889,6 +2008,9 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
     csv << "time_s,speed_rpm";
     for (const models::ShaftData& s : model.shafts) csv << ",torque_" << s.id << "_nm";
     for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
+    for (const int sh : transmitted_shafts) {
+      csv << ",transmitted_torque_" << model.shafts[static_cast<std::size_t>(sh)].id << "_nm";
+    }
     csv << '\n';
   }
   for (int c = 0; c < cycles; ++c) {
@@ -1900,10 +2022,11 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
           end_time, profile.time_at_angle((c + static_cast<double>(k) / ns) * cycle_angle));
       while (integrator.time() < tk) integrator.step(end_time);
       integrator.state_at(tk, y);
-      system.outputs(tk, y.data(), torque, velocity);
-      double* row = buffer.data() + static_cast<std::size_t>(k) * (ne + nd);
+      system.outputs(tk, y.data(), torque, velocity, {}, transmitted);
+      double* row = buffer.data() + static_cast<std::size_t>(k) * width;
       std::copy(torque.begin(), torque.end(), row);
       std::copy(velocity.begin(), velocity.end(), row + ne);
+      std::copy(transmitted.begin(), transmitted.end(), row + ne + nd);
       if (csv.is_open() && k % kCsvDecimation == 0 && k < ns) {
         csv << fmt::format("{:.9g},{:.6g}", tk, units::rad_per_s_to_rpm(profile.speed(tk)));
         for (const models::ShaftData& s : model.shafts) {
@@ -1914,12 +2037,13 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
                              sign_of(model.stations[d].speed_factor) * velocity[d];
           csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
         }
+        for (std::size_t j = 0; j < nt; ++j) csv << fmt::format(",{:.6g}", transmitted[j]);
         csv << '\n';
       }
     }
     const double mean_speed = cycle_angle / (t1 - t0);
     result.speeds.push_back(mean_speed);
-    const auto stride = static_cast<int>(ne + nd);
+    const auto stride = static_cast<int>(width);
     std::vector<double> shaft_hr(model.shafts.size(), 0.0), shaft_stress(model.shafts.size(), 0.0);
     for (std::size_t e = 0; e < ne; ++e) {
       const auto [hi, lo] = refined_extremes(buffer.data() + e, ns + 1, stride);
@@ -1941,6 +2065,15 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
       const auto [hi, lo] = refined_extremes(buffer.data() + ne + d, ns + 1, stride);
       result.cyclic_irregularity[d].push_back(
           (hi - lo) / (std::abs(model.stations[d].speed_factor) * mean_speed));
+    }
+    for (std::size_t j = 0; j < nt; ++j) {
+      const auto [hi, lo] = refined_extremes(buffer.data() + ne + nd + j, ns + 1, stride);
+      RunupResult::Shaft& sh = result.shafts[static_cast<std::size_t>(transmitted_shafts[j])];
+      sh.transmitted_torque.push_back(0.5 * (hi - lo));
+      if (0.5 * (hi - lo) > sh.peak_transmitted) {
+        sh.peak_transmitted = 0.5 * (hi - lo);
+        sh.peak_transmitted_speed = mean_speed;
+      }
     }
     if (options.progress) options.progress(static_cast<double>(c + 1) / cycles, mean_speed);
   }

@@ -179,6 +179,12 @@ struct ShaftSteady {
   double stress = -1;           ///< vibratory nominal stress [Pa]; < 0 without geometry.
   double peak_torque = -1;      ///< max |k·Δθ| over the whole run [N·m] (with events or a CSV
                                 ///< history: every cycle sampled); < 0 when not tracked.
+  /// Half-range of the transmitted torque k·Δθ + c·Δθ̇ + the loss factor's share
+  /// (ShaftLineSystem::outputs, docs/time-domain.md "Transmitted torque"), like
+  /// vibratory_torque [N·m]; < 0: not reported (reports_transmitted_torque() false).
+  double transmitted_torque = -1;
+  double peak_transmitted_torque = -1;  ///< max |transmitted| over the whole run [N·m], where
+                                        ///< peak_torque is tracked; else < 0.
 };
 
 struct DiscSteady {
@@ -199,6 +205,12 @@ struct SimulateResult {
   std::vector<DiscSteady> discs;
   SolverStatistics solver;
 };
+
+/// Whether shaft `shaft` has a transmitted torque in the results: a lumped shaft (one element,
+/// not an FE shaft) with viscous damping c > 0 or a loss factor η > 0 (the frequency domain's
+/// `transmitted_torque_nm` reports the same shafts). Its elastic torque k·Δθ alone misses the
+/// damping part (all of it for a viscous damper of stiffness 0).
+bool reports_transmitted_torque(const models::Model& model, std::size_t shaft);
 
 /// Time-domain steady state at constant speed.
 /// \throws InputError without any excitation or for a duration shorter than one cycle;
@@ -233,6 +245,11 @@ struct RunupResult {
     std::vector<double> stress;            ///< per cycle [Pa]; empty without geometry
     double peak = 0;                       ///< [N·m]
     double peak_speed = 0;                 ///< [rad/s]
+    /// Half-range of the transmitted torque per cycle [N·m] (ShaftSteady::transmitted_torque);
+    /// empty when not reported (reports_transmitted_torque() false).
+    std::vector<double> transmitted_torque;
+    double peak_transmitted = -1;       ///< largest of transmitted_torque [N·m]; < 0: none
+    double peak_transmitted_speed = 0;  ///< [rad/s]
   };
   std::vector<Shaft> shafts;
   std::vector<std::vector<double>> cyclic_irregularity;  ///< per disc, per cycle [-]
@@ -287,10 +304,16 @@ class ShaftLineSystem : public integrators::OdeSystem {
   void initial_state(std::vector<double>& y0, std::vector<double>& scale) const;
   /// Elastic torque k·Δθ of every element [N·m] and vibratory velocity of every disc [rad/s]
   /// (own coordinates) from a state at time t, and (when given) every disc's vibratory angle
-  /// [rad]. With reduced FE shafts the inner nodes are recovered as q = T q_r + R_a q̈_r + R_v q̇_r
-  /// (static, modal and residual-flexibility parts; q̈_r from rhs() at (t, y)).
+  /// [rad] and the transmitted torque [N·m] of every shaft of transmitted_shafts(): T(Δθ) or
+  /// k·Δθ, plus c·Δθ̇, plus the element's share of the loss-factor damping (docs/time-domain.md
+  /// "Transmitted torque"). With reduced FE shafts the inner nodes are recovered as
+  /// q = T q_r + R_a q̈_r + R_v q̇_r (static, modal and residual-flexibility parts; q̈_r from
+  /// rhs() at (t, y)).
   void outputs(double t, const double* y, std::span<double> element_torque,
-               std::span<double> disc_velocity, std::span<double> disc_angle = {}) const;
+               std::span<double> disc_velocity, std::span<double> disc_angle = {},
+               std::span<double> transmitted = {}) const;
+  /// Shafts with a transmitted torque (reports_transmitted_torque), in the order of outputs().
+  const std::vector<int>& transmitted_shafts() const;
   /// FE shafts reduced by Craig–Bampton (empty: the full model), and the cutoff [rad/s].
   const std::vector<ReducedShaft>& reduced_shafts() const;
   double fe_cutoff() const;
