@@ -87,8 +87,8 @@ LossFactorModel compute_loss_factor_model(const models::Model& model,
   // H̃ = ΦᵀHΦ; its diagonal is η_r·ω_r² (modal strain energy: φᵀHφ/φᵀKφ = η_r, φᵀKφ = ω_r²).
   const Eigen::MatrixXd ht = phi.transpose() * (model.hysteretic * phi);
   r.loss_factor = ht.diagonal().array() / r.omega.array().square();
-  const Eigen::VectorXd root = r.omega.array().sqrt().inverse();  // Λ^{-1/2}
-  // (L1) C̃ = Λ^{-1/2} H̃ Λ^{-1/2}, less the kept modes' share of the local part H/ω_c.
+  const Eigen::VectorXd root = r.omega.array().sqrt().inverse();  // Ω^{-1/2} = Λ^{-1/4}
+  // (L1) C̃ = Ω^{-1/2} H̃ Ω^{-1/2}, less the kept modes' share of the local part H/ω_c.
   r.damping = root.asDiagonal() * ht * root.asDiagonal();
   r.damping -= ht / r.cutoff;
   // (L2) K̃' = ½ H̃ Λ⁻¹ H̃.

@@ -12,7 +12,7 @@
 /// Φ (mass-normalised, ΦᵀMΦ = I, ΦᵀKΦ = Λ = diag ω_r²) below the cutoff ω_c, with
 /// H̃ = ΦᵀHΦ (its diagonal η_r·ω_r² gives the modal loss factors η_r = φ_rᵀHφ_r/φ_rᵀKφ_r):
 ///
-///   C̃ = Λ^{-1/2} H̃ Λ^{-1/2}        (viscous: iωC̃_rr = iH̃_rr exactly at ω = ω_r)        (L1)
+///   C̃ = Ω^{-1/2} H̃ Ω^{-1/2}, Ω = Λ^{1/2} = diag ω_r   (viscous: iωC̃_rr = iH̃_rr at ω = ω_r)  (L1)
 ///   K̃' = ½ H̃ Λ⁻¹ H̃                 (stiffness: |ω_r²(1 + η_r²/2) − ω² + iωη_rω_r|
 ///                                     = |ω_r² − ω² + iη_rω_r²|·(1 + O(η⁴)) at every ω)    (L2)
 ///

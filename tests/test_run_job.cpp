@@ -351,11 +351,13 @@ TEST(RunupInterrupt, SigtermKeepsTheFinishedCyclesAsIncompleteCsv) {
     std::istringstream rows(slurp(dir / "runup.csv.incomplete"));
     std::string header, row;
     ASSERT_TRUE(std::getline(rows, header));
-    EXPECT_EQ(header, "time_s,speed_rpm,torque_s_nm,speed_a_rpm,speed_b_rpm");
+    // The damped shaft s also has its transmitted torque (docs/cli.md).
+    EXPECT_EQ(header,
+              "time_s,speed_rpm,torque_s_nm,speed_a_rpm,speed_b_rpm,transmitted_torque_s_nm");
     int count = 0;
     while (std::getline(rows, row)) {
       ++count;
-      EXPECT_EQ(std::count(row.begin(), row.end(), ','), 4) << "row " << count << ": " << row;
+      EXPECT_EQ(std::count(row.begin(), row.end(), ','), 5) << "row " << count << ": " << row;
     }
     EXPECT_GT(count, 10);
     fs::remove_all(dir);
