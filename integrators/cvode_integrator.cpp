@@ -386,6 +386,7 @@ double Integrator::step(double t_stop) {
   const int flag = CVode(mem, t_stop, handles_->y.get(), &t, CV_ONE_STEP);
   rethrow_stored();
   t_ = t;
+  stale_ = false;
   if (flag < 0) fail(flag, failure_reason(flag));
   return t_;
 }
@@ -401,6 +402,7 @@ void Integrator::advance_to(double t_out) {
   const int flag = CVode(mem, t_out, handles_->y.get(), &t, CV_NORMAL);
   rethrow_stored();
   t_ = t;
+  stale_ = false;
   if (flag < 0) fail(flag, failure_reason(flag));
 }
 
@@ -415,7 +417,50 @@ void Integrator::state_at(double t, std::span<double> y) const {
   std::copy(d, d + y.size(), y.begin());
 }
 
+void Integrator::derivative_at(double t, std::span<double> ydot) const {
+  if (steps_taken() == carried_.steps) {
+    // No step since (re)start: the Nordsieck array holds no step size yet.
+    const std::span<const double> now = state();
+    system_.rhs(t, now.data(), ydot.data());
+    return;
+  }
+  check(CVodeGetDky(handles_->cvode.get(), t, 1, handles_->dky.get()), "CVodeGetDky");
+  const double* d = N_VGetArrayPointer(handles_->dky.get());
+  std::copy(d, d + ydot.size(), ydot.begin());
+}
+
+void Integrator::sample(double t, double t_stop, std::span<double> y) {
+  if (t <= t_ || steps_taken() == carried_.steps) {
+    // Within the last step; or before the first, whose size CVODE chooses from the first call's
+    // t_out (step() passes t_stop): step as step() does.
+    while (t_ < t) step(t_stop);
+    state_at(t, y);
+    return;
+  }
+  void* mem = handles_->cvode.get();
+  const long left = options_.max_steps - steps_taken();
+  if (left <= 0) fail(CV_TOO_MUCH_WORK, failure_reason(CV_TOO_MUCH_WORK));
+  check(CVodeSetMaxNumSteps(mem, left), "CVodeSetMaxNumSteps");
+  check(CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime");
+  // Normal mode: internal steps until t_n ≥ t (each as in one-step mode: the stop time limits
+  // the step the same way), then y(t) = CVodeGetDky(t, 0) into dky.
+  realtype reached = t_;
+  const int flag = CVode(mem, t, handles_->dky.get(), &reached, CV_NORMAL);
+  rethrow_stored();
+  realtype now = t_;
+  if (CVodeGetCurrentTime(mem, &now) == CV_SUCCESS) t_ = now;
+  stale_ = true;
+  if (flag < 0) fail(flag, failure_reason(flag));
+  const double* d = N_VGetArrayPointer(handles_->dky.get());
+  std::copy(d, d + y.size(), y.begin());
+}
+
 std::span<const double> Integrator::state() const {
+  if (stale_) {
+    // After sample(): the state at the internal time t_ (the Nordsieck array's first column).
+    check(CVodeGetDky(handles_->cvode.get(), t_, 0, handles_->y.get()), "CVodeGetDky");
+    stale_ = false;
+  }
   return {N_VGetArrayPointer(handles_->y.get()), static_cast<std::size_t>(system_.size())};
 }
 
@@ -430,6 +475,7 @@ void Integrator::restart(double t0, std::span<const double> y0) {
   }
   std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(handles_->y.get()));
   t_ = t0;
+  stale_ = false;
   factored_ = false;
   check(CVodeReInit(handles_->cvode.get(), t0, handles_->y.get()), "CVodeReInit");
 }

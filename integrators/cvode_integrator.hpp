@@ -132,6 +132,16 @@ class Integrator {
   void advance_to(double t_out);
   /// State interpolated at t within the last internal step (CVodeGetDky), size of the system.
   void state_at(double t, std::span<double> y) const;
+  /// The state at t ≥ the start of the last internal step: the same internal steps (never past
+  /// t_stop) and the same interpolated state as step(t_stop) until time() ≥ t followed by
+  /// state_at(t), taken in one call of CVODE's normal mode (no call and no copy of the state per
+  /// internal step). time() is then the internal time reached.
+  void sample(double t, double t_stop, std::span<double> y);
+  /// Time derivative ẏ at t within the last internal step: the derivative of CVODE's
+  /// interpolating polynomial (CVodeGetDky, order 1), which at the step's end is the corrector's
+  /// f(t_n, y_n) and in between differs from f(t, y(t)) by the interpolation error; before the
+  /// first step the system's rhs() at the initial state. Size of the system.
+  void derivative_at(double t, std::span<double> ydot) const;
   /// Current time and state (after step() / advance_to()).
   double time() const { return t_; }
   std::span<const double> state() const;
@@ -157,6 +167,7 @@ class Integrator {
   IntegratorOptions options_;
   std::unique_ptr<Handles> handles_;
   double t_ = 0;
+  mutable bool stale_ = false;  // handles_->y is not the state at t_ (after sample())
   std::exception_ptr stored_;
   // Structured solver: the γ and the state of the current factorization.
   double factored_gamma_ = 0;

@@ -122,9 +122,100 @@ booleantype inv_test(N_Vector x, N_Vector z) {
   }
   return ok;
 }
+/// z = Σ_k c_k x_k for up to kFused vectors none of which is z, in one pass over the elements:
+/// each z_i = c_0 x_0,i + c_1 x_1,i + … summed in that order, as the loop by vectors below
+/// (the same roundings: no contraction on the baseline target), with the partial sums in
+/// registers instead of z. CVodeGetDky's (the sampling of every output) dominant cost.
+constexpr int kFused = 6;
+template <int Count>
+void combine(const double* c, N_Vector* x, double* __restrict zd, sunindextype n) {
+  const double* p[Count];
+  for (int k = 0; k < Count; ++k) p[k] = data(x[k]);
+  sunindextype i = 0;
+  for (; i + 2 <= n; i += 2) {
+    double s0 = c[0] * p[0][i], s1 = c[0] * p[0][i + 1];
+    for (int k = 1; k < Count; ++k) {
+      s0 += c[k] * p[k][i];
+      s1 += c[k] * p[k][i + 1];
+    }
+    zd[i] = s0;
+    zd[i + 1] = s1;
+  }
+  for (; i < n; ++i) {
+    double s = c[0] * p[0][i];
+    for (int k = 1; k < Count; ++k) s += c[k] * p[k][i];
+    zd[i] = s;
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+// NOLINTNEXTLINE(modernize-use-using): the typedef form keeps the reduced alignment (Clang).
+typedef double Lanes4 __attribute__((vector_size(32), aligned(8), may_alias));
+
+/// combine() four elements at a time (AVX2, which has no fused multiply-add: the same
+/// products and sums per element, so the same bits).
+template <int Count>
+__attribute__((target("avx2"))) void combine_avx2(const double* c, N_Vector* x,
+                                                  double* __restrict zd, sunindextype n) {
+  const double* p[Count];
+  for (int k = 0; k < Count; ++k) p[k] = data(x[k]);
+  sunindextype i = 0;
+  for (; i + 4 <= n; i += 4) {
+    Lanes4 s = c[0] * *reinterpret_cast<const Lanes4*>(p[0] + i);
+    for (int k = 1; k < Count; ++k) s += c[k] * *reinterpret_cast<const Lanes4*>(p[k] + i);
+    *reinterpret_cast<Lanes4*>(zd + i) = s;
+  }
+  for (; i < n; ++i) {
+    double s = c[0] * p[0][i];
+    for (int k = 1; k < Count; ++k) s += c[k] * p[k][i];
+    zd[i] = s;
+  }
+}
+
+template <int Count>
+void combine_best(const double* c, N_Vector* x, double* __restrict zd, sunindextype n) {
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) {
+    combine_avx2<Count>(c, x, zd, n);
+  } else {
+    combine<Count>(c, x, zd, n);
+  }
+}
+#else
+template <int Count>
+void combine_best(const double* c, N_Vector* x, double* __restrict zd, sunindextype n) {
+  combine<Count>(c, x, zd, n);
+}
+#endif
+
 int linear_combination(int nv, double* c, N_Vector* x, N_Vector z) {
   const sunindextype n = len(z);
   double* zd = data(z);
+  bool aliased = false;
+  for (int k = 0; k < nv; ++k) aliased = aliased || x[k] == z;
+  if (!aliased && nv >= 1 && nv <= kFused) {
+    switch (nv) {
+      case 1:
+        combine_best<1>(c, x, zd, n);
+        break;
+      case 2:
+        combine_best<2>(c, x, zd, n);
+        break;
+      case 3:
+        combine_best<3>(c, x, zd, n);
+        break;
+      case 4:
+        combine_best<4>(c, x, zd, n);
+        break;
+      case 5:
+        combine_best<5>(c, x, zd, n);
+        break;
+      default:
+        combine_best<6>(c, x, zd, n);
+        break;
+    }
+    return 0;
+  }
   // z may alias x[0] (nvector_serial.c handles the same cases).
   if (x[0] == z) {
     if (c[0] != 1.0) {

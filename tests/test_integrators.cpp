@@ -165,5 +165,34 @@ TEST(Integrator, StepNeverPassesStopTimeAndRestartKeepsCounting) {
   EXPECT_GE(integrator.statistics().steps, steps);
 }
 
+TEST(Integrator, SampleTakesTheStepsAndGivesTheStatesOfOneStepCalls) {
+  // Integrator::sample (CVODE's normal mode per sample) against step() until time() ≥ t and
+  // state_at(t) (one-step mode): the same internal steps, right-hand sides and, bit for bit,
+  // the same states on a grid of 333 samples over 3 periods; derivative_at against the rhs.
+  const double omega = 2.0, stop = 3.0 * 2.0 * M_PI / omega;
+  const std::vector<double> y0{1.0, 0.0};
+  Oscillator a(omega), b(omega);
+  IntegratorOptions o = tight(LinearSolverKind::kStructured);
+  o.relative_tolerance = o.absolute_tolerance[0] = o.absolute_tolerance[1] = 1e-7;
+  Integrator one_step(a, 0.0, y0, o), normal(b, 0.0, y0, o);
+  std::vector<double> ya(2), yb(2), rate(2), f(2);
+  const int count = 333;
+  for (int k = 0; k <= count; ++k) {
+    const double t = stop * k / count;
+    while (one_step.time() < t) one_step.step(stop);
+    one_step.state_at(t, ya);
+    normal.sample(t, stop, yb);
+    ASSERT_EQ(ya, yb) << "t = " << t;
+    EXPECT_EQ(normal.state()[0], one_step.state()[0]);
+    normal.derivative_at(t, rate);
+    a.rhs(t, ya.data(), f.data());
+    EXPECT_NEAR(rate[0], f[0], 1e-5 * omega);  // the interpolation error (rtol 1e-7)
+    EXPECT_NEAR(rate[1], f[1], 1e-5 * omega * omega);
+  }
+  EXPECT_EQ(normal.statistics().steps, one_step.statistics().steps);
+  // a's extra: the count + 1 calls above; b's: derivative_at(0) before the first step.
+  EXPECT_EQ(b.rhs_calls + count, a.rhs_calls);
+}
+
 }  // namespace
 }  // namespace torsim::integrators
