@@ -9,8 +9,13 @@
 #include <complex>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <tuple>
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#include <immintrin.h>
+#endif
 
 #include <fmt/format.h>
 #include <Eigen/Cholesky>
@@ -43,6 +48,8 @@ constexpr double kScaleFloor = 1e-3;
 /// Samples per working cycle of the steady-state analysis (orders up to N/(2P) resolved;
 /// the synthesis then finds the extremes of the resolved signal exactly).
 constexpr int kSteadySamples = 256;
+/// Samples handed to the whole run's extremes at a time (simulate --duration).
+constexpr int kExtremesBlock = 64;
 /// Largest regularising inertia of a zero-inertia coordinate, relative to the smallest inertia of
 /// the line: its inertia torque then errs a neighbour's by at most this share.
 constexpr double kRegularisationInertia = 1e-6;
@@ -296,9 +303,7 @@ struct ShaftLineSystem::Impl {
   // Craig–Bampton reduced FE shafts (CbReduction; nullopt: the coordinates are the model's).
   std::optional<CbReduction> cb;
   double fe_cutoff = 0;
-  Eigen::VectorXd full_q, full_v;   // scratch of outputs()
-  std::vector<double> expanded;     // the model's interleaved state (outputs())
-  std::vector<double> output_rate;  // ẏ at an output (outputs())
+  std::vector<double> output_rate;  // ẏ at an output when the caller gives none (outputs())
 
   // Matrices: tree form (diagonal + coupling to the parent, and to the second coordinate of
   // attached leaves: the CB modes) or dense.
@@ -389,6 +394,7 @@ struct ShaftLineSystem::Impl {
     int shaft = 0;
     std::size_t element = 0;
     int da = 0, db = -1;  // model dofs of the ends (db −1: ground)
+    int ya = 0, yb = -1;  // their angles' index in the (integrated) state y
     double fa = 1, fb = 1;
     double damping = 0;  // c + the loss factor's element-local part [N·m·s/rad]
   };
@@ -396,6 +402,37 @@ struct ShaftLineSystem::Impl {
   std::vector<int> transmitted_shafts;
   Eigen::MatrixXd transmitted_modal;  // row j: ηk·d_r·(1/ω_r − 1/ω_c) [N·m·s/rad per modal unit]
   Eigen::VectorXd modal_velocity;  // ṗ (scratch of outputs())
+
+  // The sampled outputs (ShaftLineSystem::outputs), precomputed on the integrated state y, in
+  // flat lists without branches per sample: the torque k·(f_a y_a − f_b y_b) of every element
+  // between two integrated coordinates (or k·f_a y_a to ground), and for the inner elements of
+  // reduced FE shafts the row k·(f_a e_a − f_b e_b)ᵀ(T q + R_v q̇ + R_a q̈) over x = (q, q̇, q̈):
+  // the static, modal and residual-flexibility parts of the recovery (6), of these elements only.
+  struct Twist {
+    int out = 0;         // signal
+    int ya = 0, yb = 0;  // indices of the angles in y
+    double fa = 1, fb = 1, k = 0;
+  };
+  std::vector<Twist> coupled_output, grounded_output;
+  // Inner elements of reduced FE shafts, one dense block per shaft over the entries of
+  // x = (q, q̇, q̈) its rows use (the shaft's ends and modes): element torques = map · x_columns.
+  struct RecoveredBlock {
+    std::vector<std::size_t> elements;  // signals (model elements)
+    std::vector<int> columns;           // 2c, 2c + 1: y's angle, velocity of coordinate c;
+                                        // 2n + 2c + 1: ẏ's 2c + 1 (its acceleration)
+    Eigen::MatrixXd map;                // elements × columns
+    Eigen::VectorXd input, output;
+  };
+  std::vector<RecoveredBlock> recovered_blocks;
+  struct DiscOutput {
+    int y = 0;  // index of the angle in y
+    double f = 1;
+  };
+  std::vector<DiscOutput> disc_output;
+  // Transmitted torques: signal j (of the transmitted block), its element, the twist rate's
+  // coefficients and c + the loss factor's local part (k: that damping).
+  std::vector<Twist> coupled_transmitted, grounded_transmitted;
+  std::vector<std::size_t> transmitted_element;
 
   // Scratch (no allocation in rhs).
   Eigen::VectorXd q, v, f, w, r;
@@ -504,12 +541,7 @@ struct ShaftLineSystem::Impl {
       fe_cutoff = o.fe_cutoff_ratio * max_frequency;
       cb = craig_bampton(m, mass, damping, stiffness, fe_cutoff);
       if (cb) reduce(mass, damping, stiffness);
-      if (cb) {
-        full_q.setZero(m.dof_count);
-        full_v.setZero(m.dof_count);
-        expanded.assign(static_cast<std::size_t>(2 * m.dof_count), 0.0);
-        output_rate.assign(static_cast<std::size_t>(2 * n), 0.0);
-      }
+      if (cb) output_rate.assign(static_cast<std::size_t>(2 * n), 0.0);
     }
     q.setZero(n);
     v.setZero(n);
@@ -704,6 +736,113 @@ struct ShaftLineSystem::Impl {
     }
     if (rank() > 0) set_up_loss_factor_statics();
     set_up_transmitted();
+    set_up_outputs();
+  }
+
+  /// Index of station st's angle in the integrated state, −1 for a condensed inner node.
+  int state_index(const models::Station& st) const {
+    if (cb && cb->index[static_cast<std::size_t>(st.dof)] < 0) return -1;
+    return 2 * coordinate(st.dof);
+  }
+
+  /// The output map (coupled_output, grounded_output, recovered_blocks, disc_output and the
+  /// transmitted lists).
+  void set_up_outputs() {
+    std::vector<Eigen::Triplet<double>> difference;  // rows: recovered elements, cols: model dofs
+    std::vector<std::size_t> recovered;
+    for (std::size_t e = 0; e < model.elements.size(); ++e) {
+      const models::Element& el = model.elements[e];
+      const models::Station& a = model.stations[static_cast<std::size_t>(el.a)];
+      Twist o;
+      o.out = static_cast<int>(e);
+      o.k = el.k;
+      o.fa = a.dof_factor;
+      o.ya = state_index(a);
+      const models::Station* b = nullptr;
+      if (el.b != models::kGround) {
+        b = &model.stations[static_cast<std::size_t>(el.b)];
+        o.fb = b->dof_factor;
+        o.yb = state_index(*b);
+      }
+      if (o.ya < 0 || (b != nullptr && o.yb < 0)) {
+        const auto row = static_cast<int>(recovered.size());
+        difference.emplace_back(row, a.dof, el.k * a.dof_factor);
+        if (b != nullptr) difference.emplace_back(row, b->dof, -el.k * b->dof_factor);
+        recovered.push_back(e);
+      } else {
+        (b != nullptr ? coupled_output : grounded_output).push_back(o);
+      }
+    }
+    if (!recovered.empty()) {
+      // Rows k·(f_a e_a − f_b e_b)ᵀ[T | R_v | R_a] over x = (q, q̇, q̈), then one dense block per
+      // shaft over the columns its rows use.
+      const auto rows = static_cast<Eigen::Index>(recovered.size());
+      Eigen::SparseMatrix<double> d(rows, model.dof_count);
+      d.setFromTriplets(difference.begin(), difference.end());
+      std::vector<Eigen::Triplet<double>> map;
+      int offset = 0;
+      for (const Eigen::SparseMatrix<double>* part :
+           {&cb->transform, &cb->recover_v, &cb->recover_a}) {
+        const Eigen::SparseMatrix<double> product = d * *part;
+        for (int col = 0; col < product.outerSize(); ++col) {
+          for (Eigen::SparseMatrix<double>::InnerIterator it(product, col); it; ++it) {
+            if (it.value() != 0) map.emplace_back(it.row(), offset + col, it.value());
+          }
+        }
+        offset += n;
+      }
+      Eigen::SparseMatrix<double, Eigen::RowMajor> rowwise(rows, 3 * n);
+      rowwise.setFromTriplets(map.begin(), map.end());
+      std::map<int, std::vector<Eigen::Index>> by_shaft;
+      for (Eigen::Index row = 0; row < rows; ++row) {
+        by_shaft[model.elements[recovered[static_cast<std::size_t>(row)]].shaft].push_back(row);
+      }
+      for (const auto& entry : by_shaft) {
+        const std::vector<Eigen::Index>& members = entry.second;
+        RecoveredBlock block;
+        std::vector<int> x_columns;
+        for (const Eigen::Index member : members) {
+          block.elements.push_back(recovered[static_cast<std::size_t>(member)]);
+          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(rowwise, member); it;
+               ++it) {
+            x_columns.push_back(static_cast<int>(it.col()));
+          }
+        }
+        std::sort(x_columns.begin(), x_columns.end());
+        x_columns.erase(std::unique(x_columns.begin(), x_columns.end()), x_columns.end());
+        std::vector<int> position(static_cast<std::size_t>(3 * n), -1);
+        for (std::size_t c = 0; c < x_columns.size(); ++c) {
+          position[static_cast<std::size_t>(x_columns[c])] = static_cast<int>(c);
+          const int j = x_columns[c];  // x = (q, q̇, q̈): y[2i], y[2i + 1], ẏ[2i + 1]
+          block.columns.push_back(j < n       ? 2 * j
+                                  : j < 2 * n ? 2 * (j - n) + 1
+                                              : 2 * n + 2 * (j - 2 * n) + 1);
+        }
+        const auto block_rows = static_cast<Eigen::Index>(members.size());
+        const auto block_cols = static_cast<Eigen::Index>(x_columns.size());
+        block.map.setZero(block_rows, block_cols);
+        for (Eigen::Index i = 0; i < block_rows; ++i) {
+          for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(
+                   rowwise, members[static_cast<std::size_t>(i)]);
+               it; ++it) {
+            block.map(i, position[static_cast<std::size_t>(it.col())]) = it.value();
+          }
+        }
+        block.input.setZero(block_cols);
+        block.output.setZero(block_rows);
+        recovered_blocks.push_back(std::move(block));
+      }
+    }
+    for (std::size_t d = 0; d < model.discs.size(); ++d) {
+      const models::Station& st = model.stations[d];
+      disc_output.push_back({state_index(st), st.dof_factor});
+    }
+    for (std::size_t j = 0; j < transmitted.size(); ++j) {
+      const Transmitted& t = transmitted[j];
+      const Twist o{static_cast<int>(j), t.ya, t.yb, t.fa, t.fb, t.damping};
+      (t.yb >= 0 ? coupled_transmitted : grounded_transmitted).push_back(o);
+      transmitted_element.push_back(t.element);
+    }
   }
 
   /// The transmitted torques' coefficients (docs/time-domain.md "Transmitted torque"). The loss
@@ -727,10 +866,12 @@ struct ShaftLineSystem::Impl {
       t.shaft = static_cast<int>(sh);
       t.element = static_cast<std::size_t>(sd.first_element);
       t.da = a.dof;
+      t.ya = 2 * coordinate(a.dof);  // discs: never condensed
       t.fa = a.dof_factor;
       if (el.b != models::kGround) {
         const models::Station& b = model.stations[static_cast<std::size_t>(el.b)];
         t.db = b.dof;
+        t.yb = 2 * coordinate(b.dof);
         t.fb = b.dof_factor;
       }
       t.damping = el.c + el.eta * el.k * local;
@@ -1438,70 +1579,73 @@ void ShaftLineSystem::initial_state(std::vector<double>& y0, std::vector<double>
   }
 }
 
-void ShaftLineSystem::outputs(double t, const double* yr, std::span<double> element_torque,
-                              std::span<double> disc_velocity, std::span<double> disc_angle,
-                              std::span<double> transmitted) const {
-  const Model& m = impl_->model;
+std::size_t ShaftLineSystem::signal_count() const {
+  return impl_->model.elements.size() + 2 * impl_->model.discs.size() + impl_->transmitted.size();
+}
+
+bool ShaftLineSystem::outputs_need_rate() const {
+  return !impl_->recovered_blocks.empty();
+}
+
+void ShaftLineSystem::outputs(double t, const double* y, const double* ydot,
+                              std::span<double> signals) const {
   Impl& s = *impl_;
-  const double* y = yr;
-  std::vector<double>& expanded = s.expanded;
-  if (s.cb) {
-    // q_model = T q + R_a q̈ + R_v q̇ (static, modal and residual-flexibility parts of the
-    // condensed inner nodes), interleaved; q̈ from the right-hand side at (t, y).
-    s.rhs(t, yr, s.output_rate.data());
-    for (int i = 0; i < s.n; ++i) s.full_v[i] = s.output_rate[static_cast<std::size_t>(2 * i + 1)];
-    s.full_q.noalias() = s.cb->recover_a * s.full_v.head(s.n);
-    s.unpack(yr);
-    s.full_q.noalias() += s.cb->transform * s.q;
-    s.full_q.noalias() += s.cb->recover_v * s.v;
-    s.full_v.noalias() = s.cb->transform * s.v;
-    for (int i = 0; i < m.dof_count; ++i) {
-      expanded[static_cast<std::size_t>(2 * i)] = s.full_q[i];
-      expanded[static_cast<std::size_t>(2 * i + 1)] = s.full_v[i];
+  const Model& m = s.model;
+  const std::size_t ne = m.elements.size(), nd = m.discs.size();
+  double* torque = signals.data();
+  for (const Impl::Twist& o : s.coupled_output) {
+    torque[o.out] = o.k * (o.fa * y[o.ya] - o.fb * y[o.yb]);
+  }
+  for (const Impl::Twist& o : s.grounded_output) torque[o.out] = o.k * (o.fa * y[o.ya]);
+  if (!s.recovered_blocks.empty()) {
+    // Inner elements of reduced FE shafts: (6) with q̈ from the integrator's interpolated ẏ
+    // (or, without one, from the right-hand side at (t, y)).
+    if (ydot == nullptr) {
+      s.rhs(t, y, s.output_rate.data());
+      ydot = s.output_rate.data();
     }
-    y = expanded.data();
-  }
-  for (std::size_t e = 0; e < m.elements.size(); ++e) {
-    const models::Element& el = m.elements[e];
-    const models::Station& a = m.stations[static_cast<std::size_t>(el.a)];
-    double twist = a.dof_factor * y[2 * a.dof];
-    if (el.b != models::kGround) {
-      const models::Station& b = m.stations[static_cast<std::size_t>(el.b)];
-      twist -= b.dof_factor * y[2 * b.dof];
+    const int top = 2 * s.n;
+    for (Impl::RecoveredBlock& block : s.recovered_blocks) {
+      for (std::size_t c = 0; c < block.columns.size(); ++c) {
+        const int j = block.columns[c];
+        block.input[static_cast<Eigen::Index>(c)] = j < top ? y[j] : ydot[j - top];
+      }
+      block.output.noalias() = block.map * block.input;
+      for (std::size_t r = 0; r < block.elements.size(); ++r) {
+        torque[block.elements[r]] = block.output[static_cast<Eigen::Index>(r)];
+      }
     }
-    element_torque[e] = el.k * twist;
   }
-  for (const Impl::Nonlinear& nl : impl_->nonlinear) {
-    // T(Δθ), not k·Δθ (the twist in model coordinates: y is the model's state here).
-    const models::Element& el = m.elements[nl.element];
-    const models::Station& a = m.stations[static_cast<std::size_t>(el.a)];
-    double d = a.dof_factor * y[2 * a.dof];
-    if (el.b != models::kGround) {
-      const models::Station& b = m.stations[static_cast<std::size_t>(el.b)];
-      d -= b.dof_factor * y[2 * b.dof];
-    }
-    element_torque[nl.element] = Impl::nonlinear_torque(nl, d).first;
+  for (const Impl::Nonlinear& nl : s.nonlinear) {
+    // T(Δθ), not k·Δθ (a nonlinear shaft is never reduced: its ends are coordinates).
+    double d = nl.fa * y[2 * nl.da];
+    if (nl.db >= 0) d -= nl.fb * y[2 * nl.db];
+    torque[nl.element] = Impl::nonlinear_torque(nl, d).first;
   }
-  for (std::size_t d = 0; d < m.discs.size(); ++d) {
-    const models::Station& st = m.stations[d];
-    disc_velocity[d] = st.dof_factor * y[2 * st.dof + 1];
-    if (!disc_angle.empty()) disc_angle[d] = st.dof_factor * y[2 * st.dof];
+  double* angle = torque + ne;
+  double* velocity = angle + nd;
+  for (std::size_t d = 0; d < nd; ++d) {
+    const Impl::DiscOutput& o = s.disc_output[d];
+    angle[d] = o.f * y[o.y];
+    velocity[d] = o.f * y[o.y + 1];
   }
-  if (transmitted.empty() || s.transmitted.empty()) return;
+  if (s.transmitted.empty()) return;
   // T = T_elastic + (c + ηk/ω_c)·Δθ̇ + Σ_r ηk·d_r·(1/ω_r − 1/ω_c)·ṗ_r (docs/time-domain.md).
-  if (s.transmitted_modal.size() > 0) {
-    s.unpack(yr);
-    s.modal_velocity.noalias() = s.lr_u.transpose() * s.v;
+  double* transmitted = velocity + nd;
+  for (const Impl::Twist& o : s.coupled_transmitted) {
+    transmitted[o.out] = torque[s.transmitted_element[static_cast<std::size_t>(o.out)]] +
+                         o.k * (o.fa * y[o.ya + 1] - o.fb * y[o.yb + 1]);
   }
-  for (std::size_t j = 0; j < s.transmitted.size(); ++j) {
-    const Impl::Transmitted& tr = s.transmitted[j];
-    double rate = tr.fa * y[2 * tr.da + 1];
-    if (tr.db >= 0) rate -= tr.fb * y[2 * tr.db + 1];
-    double torque = element_torque[tr.element] + tr.damping * rate;
-    if (s.transmitted_modal.size() > 0) {
-      torque += s.transmitted_modal.row(static_cast<Eigen::Index>(j)).dot(s.modal_velocity);
+  for (const Impl::Twist& o : s.grounded_transmitted) {
+    transmitted[o.out] =
+        torque[s.transmitted_element[static_cast<std::size_t>(o.out)]] + o.k * (o.fa * y[o.ya + 1]);
+  }
+  if (s.transmitted_modal.size() > 0) {
+    s.unpack(y);
+    s.modal_velocity.noalias() = s.lr_u.transpose() * s.v;
+    for (std::size_t j = 0; j < s.transmitted.size(); ++j) {
+      transmitted[j] += s.transmitted_modal.row(static_cast<Eigen::Index>(j)).dot(s.modal_velocity);
     }
-    transmitted[j] = torque;
   }
 }
 
@@ -1629,9 +1773,146 @@ double parabola_vertex(double ym, double y0, double yp) {
   return y0 - 0.25 * (ym - yp) * (0.5 * (ym - yp) / den);
 }
 
+/// One sample (ym, y0, yp) of a signal into its running extremes: when y0 is a local extremum,
+/// the vertex of the parabola through the three (RunningExtremes).
+inline void refine_extreme(double ym, double y0, double yp, double& high, double& low) {
+  if ((y0 >= ym && y0 >= yp) || (y0 <= ym && y0 <= yp)) {
+    const double vertex = parabola_vertex(ym, y0, yp);
+    high = std::max(high, vertex);
+    low = std::min(low, vertex);
+  }
+}
+
+/// The state of RunningExtremes per signal, and a block of `count` samples, row k of `stride`
+/// signals at rows + k·stride, signals [begin, end): scalar, in sample order.
+struct ExtremesState {
+  double *high, *low, *before, *last, *sum;
+};
+
+void extremes_scalar(const double* rows, int count, std::size_t stride, std::size_t begin,
+                     std::size_t end, int first, const ExtremesState& st) {
+  for (std::size_t i = begin; i < end; ++i) {
+    double hi = st.high[i], lo = st.low[i], ym = st.before[i], y0 = st.last[i], sum = st.sum[i];
+    for (int k = 0; k < count; ++k) {
+      const double yp = rows[static_cast<std::size_t>(k) * stride + i];
+      if (k >= first) refine_extreme(ym, y0, yp, hi, lo);
+      hi = std::max(hi, yp);
+      lo = std::min(lo, yp);
+      sum += yp;
+      ym = y0;
+      y0 = yp;
+    }
+    st.high[i] = hi;
+    st.low[i] = lo;
+    st.before[i] = ym;
+    st.last[i] = y0;
+    st.sum[i] = sum;
+  }
+}
+
+/// refine_extreme for the lanes j of `mask` of four samples (a, b, c) of four signals (h, l).
+void refine_lanes(int mask, const double* a, const double* b, const double* c, double* h,
+                  double* l) {
+  for (int j = 0; j < 4; ++j) {
+    if ((mask & (1 << j)) != 0) refine_extreme(a[j], b[j], c[j], h[j], l[j]);
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+/// The same, four signals at a time (AVX2), for the signals [0, 4⌊end/4⌋); returns where it
+/// stopped. Bit for bit the results of extremes_scalar: per lane the same operations in the
+/// same order (std::max(hi, y) = hi < y ? y : hi is maxpd(y, hi): hi on ties and NaN), and a
+/// sample is refined (refine_extreme, exactly as there) only where its vertex could move hi or
+/// lo. The vertex of (ym, y0, yp) lies within ⅛|ym − yp| of y0 (|offset| ≤ ½ sample; a local
+/// maximum's vertex ≥ y0 ≥ lo, a minimum's ≤ y0 ≤ hi), so a sample with
+/// y0 + ¼|ym − yp| < hi and y0 − ¼|ym − yp| > lo leaves both unchanged: skipping it is exact.
+/// hi and lo only grow apart, so testing two samples against the values before them is too.
+/// For steady signals that leaves the few samples near each cycle's extremes.
+/// Lanes of the samples (p, q, r) whose vertex may move hi or lo: q ± ¼|p − r| reaching them.
+__attribute__((target("avx2"), always_inline)) inline __m256d extreme_candidates(
+    __m256d p, __m256d q, __m256d r, __m256d hi, __m256d lo) {
+  const __m256d t = _mm256_mul_pd(_mm256_andnot_pd(_mm256_set1_pd(-0.0), _mm256_sub_pd(p, r)),
+                                  _mm256_set1_pd(0.25));
+  return _mm256_or_pd(_mm256_cmp_pd(_mm256_add_pd(q, t), hi, _CMP_GE_OQ),
+                      _mm256_cmp_pd(_mm256_sub_pd(q, t), lo, _CMP_LE_OQ));
+}
+
+/// refine_lanes on the lanes of `mask` of the samples (p, q, r), updating hi and lo.
+__attribute__((target("avx2"))) void refine_avx2(int mask, __m256d p, __m256d q, __m256d r,
+                                                 __m256d& hi, __m256d& lo) {
+  alignas(32) double a[4], b[4], c[4], h[4], l[4];
+  _mm256_store_pd(a, p);
+  _mm256_store_pd(b, q);
+  _mm256_store_pd(c, r);
+  _mm256_store_pd(h, hi);
+  _mm256_store_pd(l, lo);
+  refine_lanes(mask, a, b, c, h, l);
+  hi = _mm256_load_pd(h);
+  lo = _mm256_load_pd(l);
+}
+
+__attribute__((target("avx2"))) std::size_t extremes_avx2(const double* rows, int count,
+                                                          std::size_t stride, std::size_t end,
+                                                          int first, const ExtremesState& st) {
+  std::size_t i = 0;
+  for (; i + 4 <= end; i += 4) {
+    __m256d hi = _mm256_loadu_pd(st.high + i), lo = _mm256_loadu_pd(st.low + i),
+            ym = _mm256_loadu_pd(st.before + i), y0 = _mm256_loadu_pd(st.last + i),
+            sum = _mm256_loadu_pd(st.sum + i);
+    const double* x = rows + i;
+    int k = 0;
+    for (; k < count && k < first; ++k, x += stride) {
+      const __m256d yp = _mm256_loadu_pd(x);
+      hi = _mm256_max_pd(yp, hi);
+      lo = _mm256_min_pd(yp, lo);
+      sum = _mm256_add_pd(sum, yp);
+      ym = y0;
+      y0 = yp;
+    }
+    for (; k + 2 <= count; k += 2, x += 2 * stride) {
+      const __m256d y1 = _mm256_loadu_pd(x), y2 = _mm256_loadu_pd(x + stride);
+      const __m256d m1 = extreme_candidates(ym, y0, y1, hi, lo),
+                    m2 = extreme_candidates(y0, y1, y2, hi, lo);
+      if (_mm256_movemask_pd(_mm256_or_pd(m1, m2)) != 0) {
+        const int mask1 = _mm256_movemask_pd(m1), mask2 = _mm256_movemask_pd(m2);
+        if (mask1 != 0) refine_avx2(mask1, ym, y0, y1, hi, lo);
+        hi = _mm256_max_pd(y1, hi);
+        lo = _mm256_min_pd(y1, lo);
+        if (mask2 != 0) refine_avx2(mask2, y0, y1, y2, hi, lo);
+        hi = _mm256_max_pd(y2, hi);
+        lo = _mm256_min_pd(y2, lo);
+      } else {
+        hi = _mm256_max_pd(y2, _mm256_max_pd(y1, hi));
+        lo = _mm256_min_pd(y2, _mm256_min_pd(y1, lo));
+      }
+      sum = _mm256_add_pd(_mm256_add_pd(sum, y1), y2);
+      ym = y1;
+      y0 = y2;
+    }
+    for (; k < count; ++k, x += stride) {
+      const __m256d yp = _mm256_loadu_pd(x);
+      const int mask = _mm256_movemask_pd(extreme_candidates(ym, y0, yp, hi, lo));
+      if (mask != 0) refine_avx2(mask, ym, y0, yp, hi, lo);
+      hi = _mm256_max_pd(yp, hi);
+      lo = _mm256_min_pd(yp, lo);
+      sum = _mm256_add_pd(sum, yp);
+      ym = y0;
+      y0 = yp;
+    }
+    _mm256_storeu_pd(st.high + i, hi);
+    _mm256_storeu_pd(st.low + i, lo);
+    _mm256_storeu_pd(st.before + i, ym);
+    _mm256_storeu_pd(st.last + i, y0);
+    _mm256_storeu_pd(st.sum + i, sum);
+  }
+  return i;
+}
+#endif
+
 /// Max and min of each of n signals sampled at equal steps over a whole run, streamed: an
 /// interior extreme is refined by the parabola through it and its two neighbours, as in
 /// refined_extremes() (error O(h⁴) for a smooth signal); the end samples count as they are.
+/// Fed in blocks of samples (add_block), four signals at a time where the machine has AVX2.
 class RunningExtremes {
  public:
   explicit RunningExtremes(std::size_t n)
@@ -1641,29 +1922,29 @@ class RunningExtremes {
         last_(n),
         sum_(n, 0.0) {}
 
-  /// The next sample of every signal (size n).
-  void add(const std::vector<double>& x) {
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      if (count_ >= 2) {
-        const double ym = before_[i], y0 = last_[i], yp = x[i];
-        if ((y0 >= ym && y0 >= yp) || (y0 <= ym && y0 <= yp)) {
-          const double vertex = parabola_vertex(ym, y0, yp);
-          high_[i] = std::max(high_[i], vertex);
-          low_[i] = std::min(low_[i], vertex);
-        }
-      }
-      high_[i] = std::max(high_[i], x[i]);
-      low_[i] = std::min(low_[i], x[i]);
-      sum_[i] += x[i];
-      before_[i] = last_[i];
-      last_[i] = x[i];
-    }
-    ++count_;
+  /// The next `count` samples of every signal: row k at rows + k·stride (stride ≥ n).
+  void add_block(const double* rows, int count, std::size_t stride) {
+    const ExtremesState st{high_.data(), low_.data(), before_.data(), last_.data(), sum_.data()};
+    // The first two samples of the run have no neighbour before them.
+    const int first = static_cast<int>(std::clamp<long>(2 - count_, 0, count));
+    std::size_t done = 0;
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) done = extremes_avx2(rows, count, stride, high_.size(), first, st);
+#endif
+    extremes_scalar(rows, count, stride, done, high_.size(), first, st);
+    count_ += count;
   }
   /// (max − min)/2 of signal i over the samples so far.
-  double half_range(std::size_t i) const { return 0.5 * (high_[i] - low_[i]); }
-  double high(std::size_t i) const { return high_[i]; }  ///< max of signal i so far
-  double low(std::size_t i) const { return low_[i]; }    ///< min of signal i so far
+  double half_range(std::size_t i) const {
+    return 0.5 * (high_[i] - low_[i]);
+  }
+  double high(std::size_t i) const {
+    return high_[i];
+  }  ///< max of signal i so far
+  double low(std::size_t i) const {
+    return low_[i];
+  }  ///< min of signal i so far
   /// Mean of signal i over the samples so far.
   double mean(std::size_t i) const {
     return count_ > 0 ? sum_[i] / static_cast<double>(count_) : 0.0;
@@ -1734,7 +2015,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   // Element torques, disc angles, disc speeds, transmitted torques.
   const std::size_t nsig = ne + 2 * nd + nt;
   Eigen::MatrixXd samples(ns, static_cast<Eigen::Index>(nsig));
-  std::vector<double> y(y0.size()), torque(ne), velocity(nd), angle(nd), transmitted(nt);
+  std::vector<double> y(y0.size());
   std::vector<double> previous(ne, -1.0), current(ne);
 
   std::vector<double> peak(model.shafts.size(), 0.0), peak_transmitted(nt, 0.0);
@@ -1754,48 +2035,53 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   result.speed = speed;
   result.revolutions_per_cycle = setup.revolutions;
   const bool fixed = options.duration > 0;
-  // One sample at time tk: the signals into row `row` of the cycle's samples (row < 0: none),
-  // the peaks, the CSV row, and (fixed duration) the whole run's extremes.
-  std::vector<double> signal(nsig);
-  RunningExtremes extremes(fixed ? nsig : 0);
-  auto sample = [&](double tk, int row) {
-    integrator.state_at(tk, y);
-    system.outputs(tk, y.data(), torque, velocity, angle, transmitted);
-    for (std::size_t e = 0; e < ne; ++e) {
-      const auto sh = static_cast<std::size_t>(model.elements[e].shaft);
-      peak[sh] = std::max(peak[sh], std::abs(torque[e]));
-      signal[e] = torque[e];
-    }
-    for (std::size_t d = 0; d < nd; ++d) {
-      signal[ne + d] = angle[d];
-      signal[ne + nd + d] = velocity[d];
-    }
-    for (std::size_t j = 0; j < nt; ++j) {
-      peak_transmitted[j] = std::max(peak_transmitted[j], std::abs(transmitted[j]));
-      signal[ne + 2 * nd + j] = transmitted[j];
+  // One sample at time tk: the signals (ShaftLineSystem::outputs) into a block of rows, which
+  // the whole run's extremes take kExtremesBlock at a time (fixed duration), into row `row` of
+  // the cycle's samples (row < 0: none), the peaks (without a fixed duration: with one they are
+  // the extremes'), and the CSV row. The state comes from Integrator::sample (one call of
+  // CVODE's normal mode per sample, not one per internal step); reduced FE shafts need q̈: the
+  // integrator's interpolated derivative (no right-hand side per sample).
+  const std::size_t stride = (nsig + 3) / 4 * 4;  // rows padded to whole groups of 4 signals
+  std::vector<double> block(static_cast<std::size_t>(fixed ? kExtremesBlock : 1) * stride);
+  int filled = 0;
+  RunningExtremes extremes(fixed ? stride : 0);  // the padding repeats the last signal
+  const bool rate = system.outputs_need_rate();
+  std::vector<double> ydot(rate ? y0.size() : 0);
+  auto sample = [&](double tk, double stop, int row) {
+    integrator.sample(tk, stop, y);
+    if (rate) integrator.derivative_at(tk, ydot);
+    double* signal = block.data() + static_cast<std::size_t>(filled) * stride;
+    system.outputs(tk, y.data(), rate ? ydot.data() : nullptr, {signal, nsig});
+    std::fill(signal + nsig, signal + stride, signal[nsig - 1]);
+    if (!fixed && history) {
+      for (std::size_t e = 0; e < ne; ++e) {
+        const auto sh = static_cast<std::size_t>(model.elements[e].shaft);
+        peak[sh] = std::max(peak[sh], std::abs(signal[e]));
+      }
+      for (std::size_t j = 0; j < nt; ++j) {
+        peak_transmitted[j] = std::max(peak_transmitted[j], std::abs(signal[ne + 2 * nd + j]));
+      }
     }
     if (row >= 0) {
       for (std::size_t i = 0; i < nsig; ++i) samples(row, static_cast<Eigen::Index>(i)) = signal[i];
     }
-    if (fixed) extremes.add(signal);
     if (csv.is_open()) {
       csv << fmt::format("{:.9g}", tk);
       for (const models::ShaftData& sd : model.shafts) {
-        csv << fmt::format(",{:.6g}", torque[static_cast<std::size_t>(sd.first_element)]);
+        csv << fmt::format(",{:.6g}", signal[static_cast<std::size_t>(sd.first_element)]);
       }
       for (std::size_t d = 0; d < nd; ++d) {
         const double own = std::abs(model.stations[d].speed_factor) * speed +
-                           sign_of(model.stations[d].speed_factor) * velocity[d];
+                           sign_of(model.stations[d].speed_factor) * signal[ne + nd + d];
         csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
       }
-      for (std::size_t j = 0; j < nt; ++j) csv << fmt::format(",{:.6g}", transmitted[j]);
+      for (std::size_t j = 0; j < nt; ++j) csv << fmt::format(",{:.6g}", signal[ne + 2 * nd + j]);
       csv << '\n';
     }
-  };
-  // Advances the integrator to tk by whole steps (dense output in between), then samples.
-  auto step_to_and_sample = [&](double tk, double stop, int row) {
-    while (integrator.time() < tk) integrator.step(stop);
-    sample(tk, row);
+    if (fixed && ++filled == kExtremesBlock) {
+      extremes.add_block(block.data(), filled, stride);
+      filled = 0;
+    }
   };
   if (fixed) {
     // The whole duration on one uniform grid of ns samples per working cycle that ends at the
@@ -1810,15 +2096,16 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
     for (long k = count; k >= 0; --k) {
       const double tk = std::max(0.0, options.duration - static_cast<double>(k) * h);
       const int row = !event_only && k >= 1 && k <= ns ? ns - static_cast<int>(k) : -1;
-      step_to_and_sample(tk, options.duration, row);
+      sample(tk, options.duration, row);
     }
+    if (filled > 0) extremes.add_block(block.data(), filled, stride);
     // Working cycles sampled: the whole ones and a leading partial one (none without a cycle).
     result.cycles =
         event_only ? 0 : static_cast<int>(std::ceil(options.duration / cycle_time * (1.0 - 1e-12)));
   } else {
     for (int c = 0; c < options.max_cycles; ++c) {
       const double cycle_start = c * cycle_time, stop = cycle_start + cycle_time;
-      for (int k = 0; k < ns; ++k) step_to_and_sample(cycle_start + cycle_time * k / ns, stop, k);
+      for (int k = 0; k < ns; ++k) sample(cycle_start + cycle_time * k / ns, stop, k);
       if (integrator.time() < stop) integrator.advance_to(stop);
       result.cycles = c + 1;
       result.duration = stop;
@@ -2000,7 +2287,9 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   // growing envelope) is not missed. Per sample: element torques, disc speeds, transmitted.
   const std::size_t width = ne + nd + nt;
   std::vector<double> buffer(static_cast<std::size_t>(ns + 1) * width);
-  std::vector<double> y(y0.size()), torque(ne), velocity(nd), transmitted(nt);
+  std::vector<double> y(y0.size()), signal(system.signal_count());
+  const bool rate = system.outputs_need_rate();
+  std::vector<double> ydot(rate ? y0.size() : 0);
   std::ofstream csv;
   if (!options.csv_path.empty()) {
     csv.open(options.csv_path);
@@ -2022,11 +2311,16 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
           end_time, profile.time_at_angle((c + static_cast<double>(k) / ns) * cycle_angle));
       while (integrator.time() < tk) integrator.step(end_time);
       integrator.state_at(tk, y);
-      system.outputs(tk, y.data(), torque, velocity, {}, transmitted);
+      if (rate) integrator.derivative_at(tk, ydot);
+      system.outputs(tk, y.data(), rate ? ydot.data() : nullptr, signal);
+      // Row: element torques, disc speeds, transmitted torques (no angles).
+      const double* torque = signal.data();
+      const double* velocity = torque + ne + nd;
+      const double* transmitted = velocity + nd;
       double* row = buffer.data() + static_cast<std::size_t>(k) * width;
-      std::copy(torque.begin(), torque.end(), row);
-      std::copy(velocity.begin(), velocity.end(), row + ne);
-      std::copy(transmitted.begin(), transmitted.end(), row + ne + nd);
+      std::copy(torque, torque + ne, row);
+      std::copy(velocity, velocity + nd, row + ne);
+      std::copy(transmitted, transmitted + nt, row + ne + nd);
       if (csv.is_open() && k % kCsvDecimation == 0 && k < ns) {
         csv << fmt::format("{:.9g},{:.6g}", tk, units::rad_per_s_to_rpm(profile.speed(tk)));
         for (const models::ShaftData& s : model.shafts) {

@@ -302,16 +302,20 @@ class ShaftLineSystem : public integrators::OdeSystem {
   /// reduced FE shafts: their modal coordinates 0, the same static shapes). Raises each state's
   /// tolerance scale to at least its initial magnitude.
   void initial_state(std::vector<double>& y0, std::vector<double>& scale) const;
-  /// Elastic torque k·Δθ of every element [N·m] and vibratory velocity of every disc [rad/s]
-  /// (own coordinates) from a state at time t, and (when given) every disc's vibratory angle
-  /// [rad] and the transmitted torque [N·m] of every shaft of transmitted_shafts(): T(Δθ) or
-  /// k·Δθ, plus c·Δθ̇, plus the element's share of the loss-factor damping (docs/time-domain.md
-  /// "Transmitted torque"). With reduced FE shafts the inner nodes are recovered as
-  /// q = T q_r + R_a q̈_r + R_v q̇_r (static, modal and residual-flexibility parts; q̈_r from
-  /// rhs() at (t, y)).
-  void outputs(double t, const double* y, std::span<double> element_torque,
-               std::span<double> disc_velocity, std::span<double> disc_angle = {},
-               std::span<double> transmitted = {}) const;
+  /// The sampled signals at a state y at time t, into `signals` (signal_count()): the elastic
+  /// torque k·Δθ of every element [N·m] (T(Δθ) for nonlinear shafts), every disc's vibratory
+  /// angle [rad] and vibratory velocity [rad/s] (own coordinates), and the transmitted torque
+  /// [N·m] of every shaft of transmitted_shafts(): T(Δθ) or k·Δθ, plus c·Δθ̇, plus the
+  /// element's share of the loss-factor damping (docs/time-domain.md "Transmitted torque").
+  /// With reduced FE shafts the inner elements are recovered from q = T q_r + R_a q̈_r + R_v q̇_r
+  /// (static, modal and residual-flexibility parts) with q̈_r from `ydot`, the integrator's
+  /// interpolated derivative (Integrator::derivative_at), or, when ydot is null, from rhs() at
+  /// (t, y); other models do not read ydot (outputs_need_rate()).
+  void outputs(double t, const double* y, const double* ydot, std::span<double> signals) const;
+  /// Signals of outputs(): elements + 2 × discs + transmitted_shafts().
+  std::size_t signal_count() const;
+  /// Whether outputs() uses ẏ (the recovery of reduced FE shafts' inner elements).
+  bool outputs_need_rate() const;
   /// Shafts with a transmitted torque (reports_transmitted_torque), in the order of outputs().
   const std::vector<int>& transmitted_shafts() const;
   /// FE shafts reduced by Craig–Bampton (empty: the full model), and the cutoff [rad/s].

@@ -138,9 +138,11 @@ TEST(EventTransient, InitialStateCompletesFeNodesAndZeroInertiaDiscsStatically) 
     std::vector<double> y0, scale;
     system.steady_state(y0, scale);
     system.initial_state(y0, scale);
-    std::vector<double> torque(m.elements.size()), velocity(m.discs.size());
-    std::vector<double> angle(m.discs.size());
-    system.outputs(0.0, y0.data(), torque, velocity, angle);
+    // Signals: element torques, then disc angles (ShaftLineSystem::outputs); ẏ from rhs().
+    std::vector<double> signals(system.signal_count());
+    system.outputs(0.0, y0.data(), nullptr, signals);
+    const double* torque = signals.data();
+    const double* angle = torque + m.elements.size();
     EXPECT_NEAR(angle[0], 0.01, 1e-15);
     EXPECT_EQ(angle[2], 0.0);
     const double tolerance = reduce ? 1e-4 : 1e-9;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -101,6 +102,25 @@ TEST(TransmittedTorque, ReportedForLumpedDampedShaftsOnly) {
     EXPECT_EQ(reports_transmitted_torque(genset, s), genset.shafts[s].element_count == 1)
         << genset.shafts[s].id;
   }
+}
+
+TEST(TransmittedTorque, NonlinearShaftKeepsItsCharacteristicPlusItsDamping) {
+  // A shaft with backlash b (dead zone ±b/2, then k): T = k·(Δθ − b/2) + c·Δθ̇ at a state set
+  // by hand (hand value: 1e4·(0.03 − π/360) + 5·3 = 227.73 N·m; elastic part 212.73 N·m).
+  const Model model = testing::model_from_json(R"({"torsim": 1, "name": "play",
+    "discs": [{"id": "a", "inertia": 1.0}, {"id": "b", "inertia": 2.0}],
+    "shafts": [{"id": "play", "from": "a", "to": "b", "stiffness": 1e4, "backlash_deg": 1,
+                "damping": 5}],
+    "excitations": [{"disc": "a", "order": 1, "amplitude": 10}],
+    "operating": {"speed_min_rpm": 300, "speed_max_rpm": 3000, "rated_speed_rpm": 1500}})");
+  const ShaftLineSystem system(model, TimeDomainOptions{}, SpeedProfile{100.0, 0.0}, 100.0);
+  ASSERT_EQ(system.transmitted_shafts(), std::vector<int>{0});
+  const std::vector<double> y{0.03, 2.0, 0.0, -1.0};  // (q_a, q̇_a, q_b, q̇_b)
+  std::vector<double> signals(system.signal_count());
+  system.outputs(0.0, y.data(), nullptr, signals);
+  const double elastic = 1e4 * (0.03 - M_PI / 360.0);
+  EXPECT_NEAR(signals[0], elastic, 1e-9 * elastic);
+  EXPECT_NEAR(signals[1 + 2 * 2], elastic + 5.0 * 3.0, 1e-9 * elastic);
 }
 
 TEST(TransmittedTorque, EquivalentViscousAtTheExcitationFrequencyIsTheFrequencyDomainExactly) {
