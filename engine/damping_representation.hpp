@@ -12,7 +12,7 @@
 /// Φ (mass-normalised, ΦᵀMΦ = I, ΦᵀKΦ = Λ = diag ω_r²) below the cutoff ω_c, with
 /// H̃ = ΦᵀHΦ (its diagonal η_r·ω_r² gives the modal loss factors η_r = φ_rᵀHφ_r/φ_rᵀKφ_r):
 ///
-///   C̃ = Λ^{-1/2} H̃ Λ^{-1/2}        (viscous: iωC̃_rr = iH̃_rr exactly at ω = ω_r)        (L1)
+///   C̃ = Ω^{-1/2} H̃ Ω^{-1/2}, Ω = Λ^{1/2} = diag ω_r   (viscous: iωC̃_rr = iH̃_rr at ω = ω_r)  (L1)
 ///   K̃' = ½ H̃ Λ⁻¹ H̃                 (stiffness: |ω_r²(1 + η_r²/2) − ω² + iωη_rω_r|
 ///                                     = |ω_r² − ω² + iη_rω_r²|·(1 + O(η⁴)) at every ω)    (L2)
 ///
@@ -68,6 +68,7 @@ struct LossFactorModel {
   /// (kModal) or H/ω_eq (kEquivalentViscous).
   Eigen::SparseMatrix<double> local_damping;
   Eigen::MatrixXd basis;      ///< V = MΦ_r [kg·m²/√(kg·m²)], dof_count × r.
+  Eigen::MatrixXd shapes;     ///< Φ_r, mass-normalised [1/√(kg·m²)], dof_count × r.
   Eigen::MatrixXd damping;    ///< C̃ − H̃/ω_c, r × r [1/s] (V·damping·Vᵀ in N·m·s/rad).
   Eigen::MatrixXd stiffness;  ///< K̃' of (L2), r × r [1/s²].
 

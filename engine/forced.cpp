@@ -153,6 +153,17 @@ TORSIM_CLONES void tree_solve_lanes(int n, const int* __restrict order,
   }
 }
 
+}  // namespace
+
+bool reports_transmitted_torque(const Model& model, std::size_t shaft) {
+  const models::ShaftData& sd = model.shafts[shaft];
+  if (sd.element_count != 1) return false;
+  const models::Element& el = model.elements[static_cast<std::size_t>(sd.first_element)];
+  return (el.c > 0 || el.eta > 0) && (el.k == 0 || model.limits.couplings.count(sd.id) > 0);
+}
+
+namespace {
+
 /// Solves Z(ω) Θ = F for the reduced model, with the fastest method the structure allows.
 class DynamicSolver {
  public:
@@ -395,12 +406,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
   // or a reader means (ShaftResponse::transmitted_torque): damped couplings with coupling limits,
   // and viscous dampers and couplings (stiffness 0, whose elastic torque is 0). Their element.
   std::vector<Eigen::Index> damped;
-  for (Eigen::Index e = 0; e < ne; ++e) {
-    const models::Element& el = model.elements[static_cast<std::size_t>(e)];
-    const models::ShaftData& shaft = model.shafts[static_cast<std::size_t>(el.shaft)];
-    if (shaft.element_count == 1 && (el.c > 0 || el.eta > 0) &&
-        (el.k == 0 || model.limits.couplings.count(shaft.id) > 0))
-      damped.push_back(e);
+  for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+    if (reports_transmitted_torque(model, s)) damped.push_back(model.shafts[s].first_element);
   }
   const auto n_damped = static_cast<Eigen::Index>(damped.size());
 

@@ -75,6 +75,12 @@ struct GearResponse {
   Eigen::MatrixXd order_torque;      ///< |T̂_q| (speeds × orders), with keep_orders
 };
 
+/// Whether shaft `shaft` has a transmitted torque in the results of both domains
+/// (docs/notation.md, "Transmitted torque"): a lumped shaft (one element, not an FE shaft) with
+/// viscous damping c > 0 or a loss factor η > 0 that has coupling limits (`limits.couplings`) or
+/// stiffness 0 (a viscous damper or coupling, whose elastic torque is 0).
+bool reports_transmitted_torque(const models::Model& model, std::size_t shaft);
+
 struct ForcedResult {
   std::vector<double> speeds;
   std::vector<double> orders;

@@ -863,8 +863,7 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
       const ShaftResponse& r = f.shafts[s];
       const models::ShaftData& shaft = model.shafts[s];
       const models::Element& el = model.elements[static_cast<std::size_t>(shaft.first_element)];
-      const bool damped = shaft.element_count == 1 && (el.c > 0 || el.eta > 0) &&
-                          (el.k == 0 || model.limits.couplings.count(shaft.id) > 0);
+      const bool damped = reports_transmitted_torque(model, s);
       Eigen::VectorXcd t = r.order_phasor.row(static_cast<Eigen::Index>(v)).transpose();
       for (Eigen::Index q = 0; q < t.size(); ++q) {
         const double w = f.orders[static_cast<std::size_t>(q)] * speeds[v];

@@ -351,6 +351,8 @@ TEST(RunupInterrupt, SigtermKeepsTheFinishedCyclesAsIncompleteCsv) {
     std::istringstream rows(slurp(dir / "runup.csv.incomplete"));
     std::string header, row;
     ASSERT_TRUE(std::getline(rows, header));
+    // The damped shaft s has no coupling limits and stiffness > 0: no transmitted torque column
+    // (docs/notation.md, "Transmitted torque").
     EXPECT_EQ(header, "time_s,speed_rpm,torque_s_nm,speed_a_rpm,speed_b_rpm");
     int count = 0;
     while (std::getline(rows, row)) {
