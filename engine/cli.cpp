@@ -12,6 +12,7 @@
 #include <iostream>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -317,6 +318,74 @@ class StreamedFile {
   bool done_ = false;
 };
 
+/// Levenshtein distance (insertions, deletions, substitutions) between a and b.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// The candidate nearest to `word` when it is a plausible slip: at most a third of the word's
+/// letters apart (at least 1), or one is a prefix of the other (`--outdir` for `--out`); "" else.
+std::string nearest(const std::string& word, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = std::max<std::size_t>(1, word.size() / 3) + 1;
+  for (const std::string& c : candidates) {
+    std::size_t d = edit_distance(word, c);
+    const bool prefix = c.size() > 2 && (word.rfind(c, 0) == 0 || c.rfind(word, 0) == 0);
+    if (prefix) d = std::min<std::size_t>(d, 1);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+/// After a command-line error: "did you mean …?" for a misspelt command (the first word) or for
+/// an option of the command that is not one of its options (docs/cli.md). "" when none is near.
+std::string suggestion(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return {};
+  const std::string first = argv[1];
+  std::vector<std::string> commands;
+  const CLI::App* sub = nullptr;
+  for (const CLI::App* c : app.get_subcommands([](const CLI::App*) { return true; })) {
+    commands.push_back(c->get_name());
+    if (c->get_name() == first) sub = c;
+  }
+  if (sub == nullptr) {
+    if (first.empty() || first[0] == '-') return {};
+    const std::string n = nearest(first, commands);
+    return n.empty()
+               ? std::string()
+               : fmt::format("torsim: unknown command \"{}\"; did you mean \"{}\"?", first, n);
+  }
+  std::vector<std::string> options;
+  for (const CLI::Option* o : sub->get_options()) {
+    for (const std::string& name : o->get_lnames()) options.push_back("--" + name);
+  }
+  for (int i = 2; i < argc; ++i) {
+    std::string word = argv[i];
+    if (word.rfind("--", 0) != 0 || word.size() < 3) continue;
+    word = word.substr(0, word.find('='));
+    if (std::find(options.begin(), options.end(), word) != options.end()) continue;
+    const std::string n = nearest(word, options);
+    if (!n.empty()) {
+      return fmt::format("torsim: {} has no option \"{}\"; did you mean \"{}\"?", first, word, n);
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
@@ -489,6 +558,8 @@ int run_cli(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    if (const std::string hint = suggestion(app, argc, argv); !hint.empty())
+      std::cerr << hint << '\n';
     return kExitBadInput;
   }
 

@@ -108,6 +108,27 @@ TEST(Cli, UsageErrorsExitTwo) {
   EXPECT_EQ(run("--help").exit_code, 0);
 }
 
+TEST(Cli, MisspeltCommandsAndOptionsGetASuggestion) {
+  // A slip within a third of the word's letters (or a prefix) gets "did you mean", exit 2.
+  CommandResult r = run("chek x.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(R"(torsim: unknown command "chek"; did you mean "check"?)"),
+            std::string::npos)
+      << r.err;
+  r = run("run " + bench("genset6.json") + " --outdir /tmp/never");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(R"(torsim: run has no option "--outdir"; did you mean "--out"?)"),
+            std::string::npos)
+      << r.err;
+  r = run("forced " + bench("genset6.json") + " --jsn");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(R"(did you mean "--json"?)"), std::string::npos) << r.err;
+  // Nothing near: no suggestion, only CLI11's message.
+  r = run("frobnicate x.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.find("did you mean"), std::string::npos) << r.err;
+}
+
 TEST(Cli, RunupShorterThanOneWorkingCycleIsBadInput) {
   // Found by fuzz_cli: 600 → 601 rpm at 300 rpm/s lasts 1/300 s, while a four-stroke working
   // cycle (720°) at ~600 rpm takes 0.2 s, so the ramp has no cycle to report; printing it
