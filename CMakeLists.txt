@@ -1,16 +1,25 @@
 cmake_minimum_required(VERSION 3.25)
 project(torsim VERSION 0.1.0 LANGUAGES CXX)
 
-# Dependency direction (STYLE.md 3): each top-level folder is one library, and
-# dependencies point one way only:
+# Dependency direction (STYLE.md 3): one library per folder, and dependencies point one way
+# only, from the top of this list down (docs/architecture.md draws it):
 #
-#   models  <-  excitation  <-  integrators  <-  engine  <-  torsim (executable)
+#   engine/app            torsim::app                the torsim command (main, options, text)
+#   engine/output         torsim::output             results JSON, run and sweep files, report/
+#   engine/jobs           torsim::jobs               run job, sweep, load cases, interrupts
+#   engine/assessment     torsim::assessment         rules against limits, verdict
+#   engine/analysis/time  torsim::analysis_time      CVODE time domain (simulate, run-up)
+#   engine/analysis/frequency  torsim::analysis_frequency  forced scan, synthesis, Campbell
+#   engine/analysis/modes torsim::analysis_modes     eigen and Holzer modes, damping representation
+#   integrators           torsim::integrators        the CVODE layer                [core only]
+#   excitation            torsim::excitation         torque sources
+#   models/input          torsim::input              the only code that reads JSON
+#   models                torsim::models             scenario, model, assembly, geometry
+#   models/numerics       torsim::numerics           tree LDLᵀ, SIMD dispatch
+#   models/core           torsim::core               errors, units, version
 #
-# models:      scenario description, loader (the JSON boundary), shaft-line model, assembly
-# excitation:  torque sources (gas, inertia, generic harmonics)      [depends on models]
-# integrators: the CVODE layer                                        [depends on models, excitation]
-# engine:      analyses, assessment, report, the torsim command      [depends on all of the above]
-# scenarios/ is data only.
+# cmake/check_layers.cmake holds the same table as what each folder may include and fails the
+# build (target torsim_layers) on an include against it. scenarios/ is data only.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -40,6 +49,19 @@ if(TORSIM_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+# The include direction, checked on every build when a source changes.
+file(GLOB_RECURSE torsim_layer_sources CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/models/*.?pp ${PROJECT_SOURCE_DIR}/models/*.hpp.in
+     ${PROJECT_SOURCE_DIR}/excitation/*.?pp ${PROJECT_SOURCE_DIR}/integrators/*.?pp
+     ${PROJECT_SOURCE_DIR}/engine/*.?pp)
+add_custom_command(
+  OUTPUT ${PROJECT_BINARY_DIR}/torsim_layers.stamp
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DSTAMP=${PROJECT_BINARY_DIR}/torsim_layers.stamp -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  DEPENDS ${torsim_layer_sources} ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMENT "Checking the include direction of the source folders (cmake/check_layers.cmake)")
+add_custom_target(torsim_layers ALL DEPENDS ${PROJECT_BINARY_DIR}/torsim_layers.stamp)
 
 add_subdirectory(models)
 add_subdirectory(excitation)

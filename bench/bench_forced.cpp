@@ -23,10 +23,10 @@
 #include <fmt/format.h>
 
 #include "bench/bench_support.hpp"
-#include "engine/forced.hpp"
+#include "engine/analysis/frequency/forced.hpp"
+#include "models/core/units.hpp"
+#include "models/input/scenario_loader.hpp"
 #include "models/model.hpp"
-#include "models/scenario_loader.hpp"
-#include "models/units.hpp"
 
 using torsim::bench::chain_json;
 using torsim::bench::Clock;

@@ -20,11 +20,11 @@
 #include <fmt/format.h>
 #include <Eigen/Dense>
 
-#include "engine/modes.hpp"
-#include "engine/synthesis.hpp"
+#include "engine/analysis/frequency/synthesis.hpp"
+#include "engine/analysis/modes/modes.hpp"
 #include "excitation/engine_excitation.hpp"
+#include "models/input/scenario_loader.hpp"
 #include "models/model.hpp"
-#include "models/scenario_loader.hpp"
 
 using namespace torsim;
 using Complex = std::complex<double>;

@@ -26,11 +26,11 @@
 #include <fmt/format.h>
 
 #include "bench/bench_support.hpp"
-#include "engine/analyses.hpp"
-#include "engine/time_domain.hpp"
+#include "engine/analysis/frequency/analyses.hpp"
+#include "engine/analysis/time/time_domain.hpp"
+#include "models/core/units.hpp"
+#include "models/input/scenario_loader.hpp"
 #include "models/model.hpp"
-#include "models/scenario_loader.hpp"
-#include "models/units.hpp"
 
 namespace {
 

@@ -27,7 +27,7 @@ if(BUILD_TESTING)
   torsim_require(GTest libgtest-dev)
 endif()
 
-# MPI backend of `torsim sweep` (engine/sweep_mpi.cpp): AUTO uses Debian's OpenMPI
+# MPI backend of `torsim sweep` (engine/jobs/sweep_mpi.cpp): AUTO uses Debian's OpenMPI
 # (libopenmpi-dev, openmpi-bin) when it is installed, ON requires it, OFF builds without.
 set(TORSIM_MPI AUTO CACHE STRING "MPI backend for torsim sweep: AUTO, ON or OFF")
 set_property(CACHE TORSIM_MPI PROPERTY STRINGS AUTO ON OFF)

@@ -29,7 +29,7 @@ cli_seconds=$((seconds - scenario_seconds))
 
 corpus=build/fuzz/corpus
 mkdir -p "$corpus" build/fuzz/findings
-cp scenarios/*.json tests/malformed/*.json "$corpus"/
+cp scenarios/*.json tests/data/malformed/*.json "$corpus"/
 cp bench/models/*.json "$corpus"/
 ASAN_OPTIONS=detect_leaks=1 build/fuzz/tests/fuzz/fuzz_scenario "$corpus" \
   -max_total_time="$scenario_seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \

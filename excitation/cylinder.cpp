@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "excitation/fourier.hpp"
-#include "models/errors.hpp"
+#include "models/core/errors.hpp"
 
 namespace torsim::excitation {
 namespace {

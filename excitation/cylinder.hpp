@@ -62,8 +62,8 @@
 #include <vector>
 
 #include "excitation/slider_crank.hpp"
+#include "models/core/units.hpp"
 #include "models/scenario.hpp"
-#include "models/units.hpp"
 
 namespace torsim::excitation {
 

@@ -5,7 +5,7 @@
 
 #include <fmt/format.h>
 
-#include "models/errors.hpp"
+#include "models/core/errors.hpp"
 
 namespace torsim::excitation {
 namespace {

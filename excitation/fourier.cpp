@@ -4,7 +4,7 @@
 #include <numbers>
 #include <utility>
 
-#include "models/errors.hpp"
+#include "models/core/errors.hpp"
 
 namespace torsim::excitation {
 

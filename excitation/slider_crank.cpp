@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "models/errors.hpp"
+#include "models/core/errors.hpp"
 
 namespace torsim::excitation {
 

@@ -18,7 +18,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "integrators/fast_vector_ops.hpp"
-#include "models/errors.hpp"
+#include "models/core/errors.hpp"
 
 namespace torsim::integrators {
 

@@ -11,8 +11,8 @@
 ///  - kStructured: the system factorizes and solves I − γJ itself (OdeSystem::newton_factor,
 ///    newton_solve), as a SUNDIALS "matrix-embedded" linear solver. The shaft line reduces
 ///    I − γJ to the N×N matrix M + γC + γ²K with the pattern of its tree, factorized in O(N)
-///    (models/tree_solver.hpp); that factorization is cheap enough to redo whenever γ changes,
-///    so the Newton matrix is always exact and CVODE's γ-ratio rescaling is switched off.
+///    (models/numerics/tree_solver.hpp); that factorization is cheap enough to redo whenever γ
+///    changes, so the Newton matrix is always exact and CVODE's γ-ratio rescaling is switched off.
 ///
 /// Every SUNDIALS handle is owned by an RAII member; every return code is checked and reported
 /// with the function and flag name (NumericalError). C++ exceptions never cross the C callbacks:

@@ -1,16 +1,43 @@
-add_library(torsim_models
-  errors.cpp
-  json_reader.cpp
-  plausibility.cpp
-  scenario_loader.cpp
-  shaft_geometry.cpp
+# models/: what a shaft line is. Four libraries, each one folder (the layers of the top-level
+# CMakeLists.txt):
+#   torsim::core      models/core/      errors, units, JSON-pointer text, atomic files, version
+#   torsim::numerics  models/numerics/  tree LDLᵀ solver, SIMD dispatch         [core]
+#   torsim::models    models/           scenario, model, assembly, shaft geometry [core, numerics]
+#   torsim::input     models/input/     the only code that reads JSON: scenario loader, sweep
+#                                       plan, JSON reader and pointers          [models]
+#
+# fmt header-only everywhere: Debian's libfmt-dev has no static archive, and a shared libfmt
+# would bring libstdc++.so back into the static torsim (cmake/TorsimStartup.cmake).
+
+configure_file(core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/models/core/version.hpp @ONLY)
+add_library(torsim_core STATIC
+  core/atomic_file.cpp
+  core/errors.cpp
+  core/json_path.cpp)
+add_library(torsim::core ALIAS torsim_core)
+target_include_directories(torsim_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(torsim_core PUBLIC fmt::fmt-header-only PRIVATE torsim_warnings)
+
+add_library(torsim_numerics STATIC numerics/tree_solver.cpp)
+add_library(torsim::numerics ALIAS torsim_numerics)
+target_link_libraries(torsim_numerics PUBLIC torsim::core Eigen3::Eigen PRIVATE torsim_warnings)
+
+add_library(torsim_models STATIC
   assembly.cpp
-  tree_solver.cpp)
+  model_tree.cpp
+  plausibility.cpp
+  section_stress.cpp
+  shaft_geometry.cpp
+  speed_grid.cpp)
 add_library(torsim::models ALIAS torsim_models)
-# fmt header-only (FMT_HEADER_ONLY for everything that uses models): Debian's libfmt-dev has no
-# static archive, and a shared libfmt would bring libstdc++.so back into the static torsim
-# (cmake/TorsimStartup.cmake).
-target_include_directories(torsim_models PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(torsim_models
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json fmt::fmt-header-only
-  PRIVATE torsim_warnings)
+target_link_libraries(torsim_models PUBLIC torsim::core torsim::numerics Eigen3::Eigen
+                                    PRIVATE torsim_warnings)
+
+add_library(torsim_input STATIC
+  input/json_pointer.cpp
+  input/json_reader.cpp
+  input/scenario_loader.cpp
+  input/sweep_plan.cpp)
+add_library(torsim::input ALIAS torsim_input)
+target_link_libraries(torsim_input PUBLIC torsim::models nlohmann_json::nlohmann_json
+                                   PRIVATE torsim_warnings)

@@ -9,11 +9,11 @@
 
 #include <fmt/format.h>
 
-#include "models/errors.hpp"
-#include "models/json_reader.hpp"
+#include "models/core/errors.hpp"
+#include "models/core/json_path.hpp"
+#include "models/core/units.hpp"
 #include "models/model.hpp"
 #include "models/shaft_geometry.hpp"
-#include "models/units.hpp"
 
 namespace torsim::models {
 

@@ -4,7 +4,7 @@
 
 #include <fmt/format.h>
 
-#include "models/units.hpp"
+#include "models/core/units.hpp"
 
 namespace torsim::models {
 

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "models/units.hpp"
+#include "models/core/units.hpp"
 
 namespace torsim::models {
 

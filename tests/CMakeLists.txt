@@ -3,6 +3,9 @@
 #   verification  closed forms (two-disc frequency, uniform chains, FE convergence, ...)
 #   validation    published cases (Tiwari's worked examples), source cited in each test
 #   regression    end-to-end command outputs
+#   crosscheck    randomised models, every method against every other (docs/testing.md)
+# Each layer is a folder; data/ holds the inputs (malformed scenarios, ...), support/ the
+# shared sample models.
 include(GoogleTest)
 
 add_library(torsim_test_support STATIC support/sample_models.cpp support/random_models.cpp)
@@ -12,26 +15,31 @@ target_compile_definitions(torsim_test_support PRIVATE TORSIM_SOURCE_DIR="${PROJ
                                                        TORSIM_EXE="$<TARGET_FILE:torsim>")
 add_dependencies(torsim_test_support torsim)
 
-function(torsim_test name label)
-  add_executable(${name} ${name}.cpp)
+function(torsim_test name label source)
+  add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE torsim_test_support GTest::gtest_main torsim_warnings)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-# Every tests/test_*.cpp is a suite; its layer is the label named on a line of the form
-# "// ctest-label: verification" in the file (unit when absent). Globbing keeps this file free
-# of per-suite edits (one writer per file).
-file(GLOB torsim_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(source IN LISTS torsim_test_sources)
-  get_filename_component(name ${source} NAME_WE)
-  file(STRINGS ${source} label_line REGEX "^// ctest-label: [a-z]+$" LIMIT_COUNT 1)
-  if(label_line)
-    string(REGEX REPLACE "^// ctest-label: " "" label "${label_line}")
-  else()
-    set(label unit)
-  endif()
-  torsim_test(${name} ${label})
+# Every tests/<layer>/test_*.cpp is a suite labelled with its folder's layer (globbed: no
+# per-suite edits here, one writer per file).
+foreach(label IN ITEMS unit verification validation regression crosscheck)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/test_*.cpp)
+  foreach(source IN LISTS sources)
+    get_filename_component(name ${source} NAME_WE)
+    torsim_test(${name} ${label} ${source})
+  endforeach()
 endforeach()
+
+# The include direction check itself: a clean tree passes, a wrong-way include fails.
+add_test(NAME layers.tree COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                                  -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+add_test(NAME layers.wrong_way_include_fails
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/layers_wrong_way
+                 -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layers.tree layers.wrong_way_include_fails PROPERTIES LABELS unit)
+set_tests_properties(layers.wrong_way_include_fails PROPERTIES
+                     PASS_REGULAR_EXPRESSION "models/core/errors.cpp: #include \"engine/app/cli.hpp\"")
 
 # The sweep's mpirun test (tests/test_sweep.cpp) needs the launcher of the MPI it was built with.
 if(TORSIM_HAVE_MPI AND TARGET test_sweep)

@@ -16,7 +16,8 @@
 /// Work budget: a valid command line may ask for any amount of work (a run-up at 1e-6 rpm/s).
 /// A watchdog raises the interrupt flag (as SIGTERM would) after kBudget; `run` and `runup` stop
 /// at their next check with Interrupted, the documented outcome of a signal. `simulate` has no
-/// interruption point (engine/time_domain.cpp), so command lines giving it --duration,
+/// interruption point (engine/analysis/time/time_domain.cpp), so command lines giving it
+/// --duration,
 /// --max-cycles, --cycle-tolerance or --rtol are not run; `forced --speeds` is bounded by the
 /// command itself (at most 1e6 speeds).
 
@@ -38,9 +39,9 @@
 #include <thread>
 #include <vector>
 
-#include "engine/cli.hpp"
-#include "engine/interrupt.hpp"
-#include "models/errors.hpp"
+#include "engine/app/cli.hpp"
+#include "engine/jobs/interrupt.hpp"
+#include "models/core/errors.hpp"
 
 namespace {
 

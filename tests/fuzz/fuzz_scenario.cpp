@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <string>
 
-#include "models/errors.hpp"
+#include "models/core/errors.hpp"
+#include "models/input/scenario_loader.hpp"
 #include "models/model.hpp"
-#include "models/scenario_loader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

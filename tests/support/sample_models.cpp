@@ -12,7 +12,7 @@
 
 #include <fmt/format.h>
 
-#include "models/scenario_loader.hpp"
+#include "models/input/scenario_loader.hpp"
 
 namespace torsim::testing {
 

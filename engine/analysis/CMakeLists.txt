@@ -1,0 +1,16 @@
+# The analyses: free vibration, frequency domain, time domain.
+torsim_engine_library(analysis_modes
+  modes/damping_representation.cpp
+  modes/holzer.cpp
+  modes/modes.cpp)
+target_link_libraries(torsim_analysis_modes PUBLIC torsim::models)
+
+torsim_engine_library(analysis_frequency
+  frequency/analyses.cpp
+  frequency/campbell.cpp
+  frequency/forced.cpp
+  frequency/synthesis.cpp)
+target_link_libraries(torsim_analysis_frequency PUBLIC torsim::analysis_modes torsim::excitation)
+
+torsim_engine_library(analysis_time time/time_domain.cpp)
+target_link_libraries(torsim_analysis_time PUBLIC torsim::analysis_frequency torsim::integrators)

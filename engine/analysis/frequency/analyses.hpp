@@ -1,0 +1,36 @@
+#pragma once
+/// \file
+/// The analyses as the commands run them: the model's excitation wired into the forced
+/// response, the speed grid and synthesis window chosen from the scenario.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/frequency/campbell.hpp"
+#include "engine/analysis/frequency/forced.hpp"
+#include "models/model.hpp"
+#include "models/speed_grid.hpp"
+
+namespace torsim::engine {
+
+// The speed grid lives with the model (models/speed_grid.hpp); named here for the commands.
+using models::default_speed_grid;
+using models::parse_speed_grid;
+using models::rated_speed;
+using models::SpeedGrid;
+
+/// Forced response to the model's whole excitation (engine with its misfires, generic
+/// excitations) over the given speeds; `misfiring` overrides engine.misfire when given.
+/// `keep_phasors` keeps the complex shaft-torque harmonics (ForcedOptions::keep_phasors);
+/// `threads` as ForcedOptions::threads (0: all cores; the sweep runs each case on 1);
+/// `keep_orders` as ForcedOptions::keep_orders (the assessment and the report need the
+/// per-order amplitudes; `torsim forced` prints none of them and skips them).
+ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
+                        const std::optional<std::vector<int>>& misfiring = std::nullopt,
+                        bool keep_phasors = false, int threads = 0, bool keep_orders = true);
+
+/// Campbell over the operating range, from the eigen modes.
+CampbellResult run_campbell(const models::Model& model);
+
+}  // namespace torsim::engine

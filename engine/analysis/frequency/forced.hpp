@@ -1,0 +1,102 @@
+#pragma once
+/// \file
+/// Frequency-domain steady state: for every speed Ω of the reference disc and every order q
+///
+///   (K + i·H + i·qΩ·C − (qΩ)²·M) Θ̂_q = F̂_q                          (Tiwari §damping; eq. 58-66)
+///
+/// on the reduced model, solved by the O(n) tree factorization (chains and branched gear
+/// trees; sparse LU for looped lines, dense LU with modal damping). Physical angles of
+/// every station follow from θ̂_s = f_s·Θ̂_dof, elastic shaft torque T̂ = k·(θ̂_from − θ̂_to)
+/// per element; the orders are then synthesised phase-correctly over one working cycle
+/// (engine/analysis/frequency/synthesis.hpp).
+
+#include <complex>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+/// Writes the complex torque amplitudes at one speed: `torque(station, k)` [N·m] of order
+/// orders[k], meaning T_s(t) = Re(T̂ e^{i q θ_ref(t)}). Must only assign entries.
+using LoadFunction = std::function<void(double speed, Eigen::MatrixXcd& torque)>;
+
+struct ForcedOptions {
+  std::vector<double> speeds;        ///< reference-disc speeds [rad/s], > 0.
+  std::vector<double> orders;        ///< per reference revolution, > 0.
+  double revolutions_per_cycle = 1;  ///< P: 2 for four-stroke engines (synthesis window).
+  bool keep_orders = true;           ///< keep per-order amplitudes (for Campbell-like plots, CSV).
+  bool keep_phasors = false;         ///< keep complex T̂_q per shaft (time traces; memory!).
+  int threads = 0;                   ///< speeds in parallel; 0: all cores. Results are identical.
+};
+
+/// Results per shaft, over speeds. Torques [N·m], stresses [Pa], powers [W].
+struct ShaftResponse {
+  Eigen::VectorXd
+      vibratory_torque;           ///< half-range of the synthesis (max over the shaft's elements)
+  Eigen::VectorXd amplitude_sum;  ///< Σ_q |T̂_q|, an upper bound of the half-range
+  Eigen::VectorXd stress;  ///< largest nominal τ = T/W_p over its sections (section_stress.hpp),
+                           ///< empty without geometry
+  /// Half-range of the torque in each section (speeds × sections; a lumped shaft's one torque
+  /// in every section, an FE shaft's largest over the section's elements); empty without
+  /// geometry.
+  Eigen::MatrixXd section_torque;
+  Eigen::VectorXd dissipated_power;  ///< Σ_q ½·ω·(c·ω + η·k)·|Δθ̂|² over its elements
+  Eigen::MatrixXd order_torque;  ///< |T̂_q| (speeds × orders) at the element of largest torque
+  Eigen::MatrixXd order_power;   ///< dissipated power per order (speeds × orders)
+  /// T̂_q (speeds × orders) at the element of largest half-range, only with keep_phasors:
+  /// T(θ) = Σ_q Re(T̂_q e^{iqθ}), θ the reference disc's angle.
+  Eigen::MatrixXcd order_phasor;
+  /// A lumped shaft (one element) with damping (c > 0 or η > 0) that has coupling limits or
+  /// stiffness 0 (a viscous damper or coupling): the half-range of the torque it transmits,
+  /// elastic plus damping, per order T̂_q = (k·(1 + iη) + iω_q·c)·Δθ̂_q (docs/notation.md,
+  /// "Transmitted torque"). Empty for every other shaft.
+  Eigen::VectorXd transmitted_torque;
+  Eigen::MatrixXd transmitted_order_torque;  ///< its |T̂_q| (speeds × orders), with keep_orders
+};
+
+struct DiscResponse {
+  Eigen::VectorXd amplitude;            ///< half-range of the angle [rad], own coordinates
+  Eigen::VectorXd cyclic_irregularity;  ///< (ω_max − ω_min)/ω_mean [-]
+  Eigen::VectorXd dissipated_power;     ///< by its absolute damper [W]
+  Eigen::MatrixXd order_amplitude;      ///< |θ̂_q| (speeds × orders) [rad]
+};
+
+/// A rigid gear mesh: the torque the mesh exerts on its "from" wheel, in that wheel's own
+/// coordinates and sense, from the dynamic equilibrium of the wheels on the "from" side (the
+/// virtual work of a rigid train: T_mesh = Σ_w (f_w/f_from)·M_w over the wheels w reached from
+/// "from" without this mesh, M_w = −ω²J_wθ̂_w + iωc_wθ̂_w − T̂_ext,w − Σ T̂_elements→w).
+struct GearResponse {
+  Eigen::VectorXd vibratory_torque;  ///< half-range of the synthesis [N·m]
+  Eigen::MatrixXd order_torque;      ///< |T̂_q| (speeds × orders), with keep_orders
+};
+
+/// Whether shaft `shaft` has a transmitted torque in the results of both domains
+/// (docs/notation.md, "Transmitted torque"): a lumped shaft (one element, not an FE shaft) with
+/// viscous damping c > 0 or a loss factor η > 0 that has coupling limits (`limits.couplings`) or
+/// stiffness 0 (a viscous damper or coupling, whose elastic torque is 0).
+bool reports_transmitted_torque(const models::Model& model, std::size_t shaft);
+
+struct ForcedResult {
+  std::vector<double> speeds;
+  std::vector<double> orders;
+  double revolutions_per_cycle = 1;
+  bool periodic = true;  ///< every order whole in the synthesis window
+  std::vector<ShaftResponse> shafts;
+  std::vector<DiscResponse> discs;
+  std::vector<GearResponse> gears;   ///< per model gear
+  Eigen::MatrixXd input_power;       ///< ½·Re(Σ T̂·conj(iωθ̂)) (speeds × orders) [W]
+  Eigen::MatrixXd dissipated_power;  ///< all dampers, modal damping included (speeds × orders) [W]
+};
+
+/// The steady state at every speed and order.
+/// \throws NumericalError when the dynamic stiffness is singular (an undamped resonance
+///         exactly on a scan point) or the solution is not finite.
+ForcedResult compute_forced(const models::Model& model, const ForcedOptions& options,
+                            const LoadFunction& loads);
+
+}  // namespace torsim::engine

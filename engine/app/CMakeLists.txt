@@ -1,0 +1,17 @@
+# The torsim command: options, dispatch, text output; main() catches what is thrown.
+torsim_engine_library(app cli.cpp)
+target_link_libraries(torsim_app PUBLIC torsim::output PRIVATE CLI11::CLI11)
+
+add_executable(torsim main.cpp)
+target_link_libraries(torsim PRIVATE torsim::app torsim::sweep_local torsim_warnings)
+set_target_properties(torsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+torsim_startup_link(torsim)  # static PIE (cmake/TorsimStartup.cmake)
+
+# `torsim sweep` under mpirun replaces itself by torsim-mpi (engine/jobs/sweep_mpi.hpp,
+# docs/architecture.md): the same program with the MPI backend.
+if(TORSIM_HAVE_MPI)
+  add_executable(torsim-mpi main.cpp)
+  target_link_libraries(torsim-mpi PRIVATE torsim::app torsim::sweep_mpi torsim_warnings)
+  set_target_properties(torsim-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+  add_dependencies(torsim torsim-mpi)  # building torsim builds the backend `torsim sweep` uses
+endif()

@@ -1,0 +1,208 @@
+#include "engine/jobs/run_job.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include <fmt/format.h>
+
+#include "engine/jobs/interrupt.hpp"
+#include "engine/jobs/load_case.hpp"
+#include "excitation/engine_excitation.hpp"
+#include "models/core/errors.hpp"
+#include "models/core/units.hpp"
+
+namespace torsim::engine {
+
+namespace {
+
+/// Worst misfire case per check: the largest ratio over the cylinders and the cylinder that
+/// gives it, for every check of any misfire case (the base assessment's order first, then the
+/// checks that only misfire produces, e.g. a barred range that normal firing does not have).
+std::vector<MisfireCase> worst_misfire_cases(const RunJobResults& r) {
+  std::vector<std::pair<std::string, std::string>> keys;
+  auto add = [&](const Check& c) {
+    for (const auto& k : keys) {
+      if (k.first == c.kind && k.second == c.element) return;
+    }
+    keys.emplace_back(c.kind, c.element);
+  };
+  for (const Check& c : r.assessment.checks) add(c);
+  for (const auto& [cylinder, a] : r.misfire) {
+    for (const Check& c : a.checks) add(c);
+  }
+  std::vector<MisfireCase> cases;
+  for (const auto& [kind, element] : keys) {
+    MisfireCase m{kind, element,
+                  true, -std::numeric_limits<double>::infinity(),
+                  0,    std::numeric_limits<double>::quiet_NaN()};
+    for (const auto& [cylinder, a] : r.misfire) {
+      for (const Check& c : a.checks) {
+        if (c.kind != kind || c.element != element) continue;
+        m.pass = m.pass && c.pass;
+        if (c.worst_ratio > m.worst_ratio) {
+          m.worst_ratio = c.worst_ratio;
+          m.cylinder = cylinder;
+          m.at_speed = c.at_speed;
+        }
+      }
+    }
+    if (m.cylinder != 0) cases.push_back(m);
+  }
+  return cases;
+}
+
+/// Between stages: on SIGINT/SIGTERM keep what is finished (results.json marked incomplete).
+void check_interrupt(const models::Model& model, const RunJobResults& r, const RunJobOptions& o,
+                     RunSink& sink, const char* next) {
+  const int signal = interrupt_signal();
+  if (signal == 0) return;
+  RunJobResults partial = r;
+  partial.verdict =
+      job_verdict(r, false, fmt::format("interrupted by signal {} before {}", signal, next));
+  sink.write_results(model, partial, false);
+  throw Interrupted(
+      fmt::format("interrupted by signal {} before {}: {}/results.json holds what was finished "
+                  "(\"complete\": false); the report was not written",
+                  signal, next, o.out_dir));
+}
+
+/// The stages of the job, filling r as they finish (run_job keeps r when one fails);
+/// `before_time_domain` is set when every stage before the time domain has finished.
+void run_stages(const models::Model& model, const RunJobOptions& options, RunSink& sink,
+                RunJobResults& r, bool& before_time_domain);
+
+}  // namespace
+
+Verdict job_verdict(const RunJobResults& r, bool complete, const std::string& incomplete_reason) {
+  std::vector<AssessedCase> cases;
+  if (!r.assessment.checks.empty() || complete) cases.push_back({"normal firing", &r.assessment});
+  for (const auto& [cylinder, a] : r.misfire) {
+    cases.push_back({fmt::format("cylinder {} misfiring", cylinder), &a});
+  }
+  return compute_verdict(cases, complete, incomplete_reason);
+}
+
+RunJobResults run_job(const models::Model& model, const RunJobOptions& options, RunSink& sink) {
+  if (!model.operating) {
+    throw InputError(model.source_file, "/operating",
+                     "an \"operating\" object (speed range and rated speed) for torsim run",
+                     "none");
+  }
+  sink.prepare();
+  RunJobResults r;
+  r.warnings = options.warnings;
+  bool before_time_domain = false;
+  try {
+    run_stages(model, options, sink, r, before_time_domain);
+  } catch (const NumericalError& e) {
+    // Keep what was finished: the partial results, marked incomplete, then report the
+    // failure as usual (exit 3 in main).
+    r.notes.push_back(std::string("stopped by a numerical failure: ") + e.what());
+    r.verdict =
+        job_verdict(r, false,
+                    std::string("the job stopped with a numerical failure (") +
+                        (before_time_domain ? "in the time domain" : "before the time domain") +
+                        "); the results shown are those of the stages that finished");
+    if (before_time_domain) {
+      // The frequency-domain stages are complete: their CSVs and the report (which shows what
+      // is there, with this note), written as after a full run.
+      const WrittenFiles report = sink.write_report(model, r);
+      r.files = report.files;
+      r.plots_drawn = report.plots_drawn;
+      for (const std::string& n : report.notes) r.notes.push_back(n);
+      r.files.push_back("results.json");
+    }
+    sink.write_results(model, r, false);
+    throw;
+  }
+  return r;
+}
+
+namespace {
+
+void run_stages(const models::Model& model, const RunJobOptions& options, RunSink& sink,
+                RunJobResults& r, bool& before_time_domain) {
+  const models::OperatingSpec& op = *model.operating;
+
+  ModesOptions mo;
+  mo.count = model.analyses.mode_count;
+  r.modes = compute_modes(model, mo);
+  check_interrupt(model, r, options, sink, "the Campbell diagram");
+  r.campbell = run_campbell(model);
+  check_interrupt(model, r, options, sink, "the forced scan");
+
+  r.grid = default_speed_grid(model, "run");
+  const std::vector<double> speeds = r.grid.speeds();
+  LoadCaseResult normal = compute_load_case(model, speeds, std::nullopt, options.threads);
+  r.forced = std::move(normal.forced);
+  r.mean = std::move(normal.mean);
+  r.assessment = std::move(normal.assessment);
+  r.rated = run_forced(model, {op.rated_speed}, std::nullopt, true, options.threads);
+  const bool misfire_cases = options.misfire_cases || model.analyses.misfire_cases;
+  const bool time_domain = options.time_domain && model.analyses.time_domain;
+  const double runup_rate = options.runup_rate > 0          ? options.runup_rate
+                            : model.analyses.runup_rate > 0 ? model.analyses.runup_rate
+                                                            : (op.speed_max - op.speed_min) / 20.0;
+  check_interrupt(model, r, options, sink, "the misfire cases");
+
+  if (misfire_cases) {
+    if (!model.engine) {
+      r.notes.push_back("misfire cases asked for, but the scenario has no engine: skipped");
+    } else {
+      // Each cylinder misfiring, against the misfire limits (docs/assessment.md).
+      for (std::size_t j = 1; j <= model.engine->throws.size(); ++j) {
+        const std::vector<int> misfiring = {static_cast<int>(j)};
+        LoadCaseResult c = compute_load_case(model, speeds, misfiring, options.threads);
+        check_interrupt(model, r, options, sink, "the next misfire case");
+        r.misfire.emplace_back(static_cast<int>(j), std::move(c.assessment));
+      }
+      r.misfire_worst = worst_misfire_cases(r);
+    }
+  }
+
+  before_time_domain = true;
+  if (time_domain) {
+    TimeDomainOptions td;
+    td.fe_reduction = model.analyses.fe_reduction;
+    td.fe_cutoff_ratio = model.analyses.fe_cutoff_ratio;
+    if (model.analyses.time_domain_max_steps > 0) {
+      td.max_steps = model.analyses.time_domain_max_steps;
+      td.max_steps_source = "analyses.time_domain_max_steps";
+    }
+    SimulateOptions so;
+    so.speed = op.rated_speed;
+    so.time_domain = td;
+    check_interrupt(model, r, options, sink, "the steady state at rated speed");
+    r.simulate = run_simulate(model, so);
+    check_interrupt(model, r, options, sink, "the run-up");
+    RunupOptions ro;
+    ro.progress = [&](double, double) {
+      check_interrupt(model, r, options, sink, "the run-up's end");
+    };
+    ro.from = op.speed_min;
+    ro.to = op.speed_max;
+    ro.rate = runup_rate;
+    ro.window_revolutions = model.analyses.runup_window_revolutions;
+    ro.time_domain = td;
+    r.runup = run_runup(model, ro);
+    for (const std::string& w : r.runup->warnings) r.warnings.push_back(w);
+  } else {
+    r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
+  }
+
+  check_interrupt(model, r, options, sink, "the report");
+  r.verdict = job_verdict(r, true);
+  // Files: CSVs and the report first, results.json last.
+  const WrittenFiles report = sink.write_report(model, r);
+  r.files = report.files;
+  r.plots_drawn = report.plots_drawn;
+  for (const std::string& n : report.notes) r.notes.push_back(n);
+
+  r.files.push_back("results.json");
+  sink.write_results(model, r, true);
+}
+
+}  // namespace
+
+}  // namespace torsim::engine

@@ -1,0 +1,106 @@
+#pragma once
+/// \file
+/// `torsim run SCENARIO --out DIR`, the main job (docs/run.md "run"; docs/run.md): modes,
+/// Campbell, forced scan over the operating range (with the misfire cases when asked), steady
+/// state at rated speed in the time domain, run-up over the range, assessment against `limits`;
+/// writes results.json, a CSV file per curve and report.html (self-contained, gnuplot SVGs).
+///
+/// Every file is written under a temporary name and renamed when complete; results.json is
+/// written last, so a results.json in DIR always belongs to a finished run.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/frequency/analyses.hpp"
+#include "engine/analysis/frequency/campbell.hpp"
+#include "engine/analysis/frequency/forced.hpp"
+#include "engine/analysis/modes/modes.hpp"
+#include "engine/analysis/time/time_domain.hpp"
+#include "engine/assessment/assessment.hpp"
+#include "engine/assessment/verdict.hpp"
+#include "models/core/atomic_file.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+struct RunJobOptions {
+  std::string out_dir;      ///< named in messages; the sink writes there.
+  bool time_domain = true;  ///< simulate at rated speed and run up over the range.
+  /// Run-up rate [rad/s²]; 0: the range in 20 s ((max − min)/20 s), a typical test-bed ramp.
+  double runup_rate = 0;
+  bool misfire_cases = false;  ///< forced scan with each cylinder misfiring in turn.
+  bool plots = true;           ///< draw the report's plots with gnuplot.
+  int threads = 0;             ///< of the forced scans (ForcedOptions::threads); 0: all cores.
+  /// Warnings about the input (models::plausibility_warnings), kept in results.json and shown
+  /// at the top of the report.
+  std::vector<std::string> warnings;
+};
+
+/// The worst misfire case of one check (RunJobOptions::misfire_cases).
+struct MisfireCase {
+  std::string kind;
+  std::string element;
+  bool pass = true;        ///< the check passes with every cylinder misfiring in turn.
+  double worst_ratio = 0;  ///< the largest ratio over the cylinders (+∞ possible).
+  int cylinder = 0;        ///< 1-based, the one that gives it.
+  double at_speed = 0;     ///< [rad/s]; NaN when the check has no speed.
+};
+
+/// Everything the job computed (kept for the report).
+struct RunJobResults {
+  ModesResult modes;
+  CampbellResult campbell;
+  SpeedGrid grid;
+  ForcedResult forced;
+  ForcedResult rated;  ///< the forced response at rated speed alone, with phasors.
+  std::vector<MeanTorques> mean;
+  Assessment assessment;
+  /// Misfire cases: cylinder (1-based) and its assessment; the worst per check is reported.
+  std::vector<std::pair<int, Assessment>> misfire;
+  std::vector<MisfireCase> misfire_worst;  ///< per check of `assessment`, from `misfire`.
+  std::optional<SimulateResult> simulate;
+  std::optional<RunupResult> runup;
+  /// Computed once from every assessed case and whether the job finished
+  /// (engine/assessment/verdict.hpp); the report's headline, results.json, the summary and
+  /// `--strict` all use it.
+  Verdict verdict;
+  /// Input warnings (RunJobOptions::warnings) and those of the stages (the run-up's windows).
+  std::vector<std::string> warnings;
+  std::vector<std::string> notes;  ///< what was skipped and why, assumptions of the job.
+  std::vector<std::string> files;  ///< written, relative to out_dir.
+  bool plots_drawn = false;
+};
+
+/// What the sink wrote of a stage.
+struct WrittenFiles {
+  std::vector<std::string> files;  ///< written, relative to the output directory.
+  bool plots_drawn = false;
+  std::vector<std::string> notes;  ///< e.g. why plots are missing.
+};
+
+/// Where the job's results go. The job decides what is finished and when it is written (after
+/// the last stage, on an interrupt, on a numerical failure); the sink writes it
+/// (engine/output/run_files.hpp: the CSVs, report.html and results.json of `--out DIR`).
+class RunSink {
+ public:
+  virtual ~RunSink() = default;
+  /// Before the first stage. \throws InputError when the results cannot be written there.
+  virtual void prepare() = 0;
+  /// The CSVs and the report of the finished frequency-domain and time-domain stages.
+  virtual WrittenFiles write_report(const models::Model& model, const RunJobResults& r) = 0;
+  /// The machine-readable results of what `r` holds; `complete` false marks them partial.
+  virtual void write_results(const models::Model& model, const RunJobResults& r, bool complete) = 0;
+};
+
+/// Runs the job; `sink` writes its results. \throws InputError (bad scenario for the job,
+/// output not writable), NumericalError (a solver failed; what finished is written first),
+/// Interrupted (SIGINT/SIGTERM between stages; what finished is written first).
+RunJobResults run_job(const models::Model& model, const RunJobOptions& options, RunSink& sink);
+
+/// The verdict over the cases in `r` (normal firing, then each misfire case in turn).
+/// \param complete every stage finished; \param incomplete_reason said otherwise.
+Verdict job_verdict(const RunJobResults& r, bool complete,
+                    const std::string& incomplete_reason = {});
+
+}  // namespace torsim::engine

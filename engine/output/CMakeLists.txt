@@ -1,0 +1,10 @@
+# Output: results JSON, the files of `torsim run` and `torsim sweep`, the report.
+torsim_engine_library(output
+  assessment_json.cpp
+  json_writer.cpp
+  report/report.cpp
+  report/report_files.cpp
+  results_json.cpp
+  run_files.cpp
+  sweep_report.cpp)
+target_link_libraries(torsim_output PUBLIC torsim::jobs)

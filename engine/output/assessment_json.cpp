@@ -1,0 +1,77 @@
+#include "engine/output/assessment_json.hpp"
+
+#include <cmath>
+#include <utility>
+
+#include "models/core/units.hpp"
+
+namespace torsim::engine {
+
+nlohmann::ordered_json assessment_to_json(const Assessment& a) {
+  using nlohmann::ordered_json;
+  const auto number = [](double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(); };
+  const auto rpm = [&](double speed) { return number(units::rad_per_s_to_rpm(speed)); };
+  ordered_json checks = ordered_json::array();
+  for (const Check& c : a.checks) {
+    ordered_json j;
+    j["kind"] = c.kind;
+    j["element"] = c.element;
+    j["pass"] = c.pass;
+    j["worst_ratio"] = number(c.worst_ratio);
+    j["at_rpm"] = rpm(c.at_speed);
+    j["peak_ratio"] = number(c.peak_ratio);
+    j["peak_at_rpm"] = rpm(c.peak_at_speed);
+    if (!c.section.empty()) j["section"] = c.section;
+    j["note"] = c.note;
+    checks.push_back(std::move(j));
+  }
+  ordered_json ranges = ordered_json::array();
+  for (const SpeedRange& r : a.barred_ranges) ranges.push_back({rpm(r.from), rpm(r.to)});
+  ordered_json curves = ordered_json::object();
+  for (const auto& [id, c] : a.limit_curves) {
+    ordered_json speeds = ordered_json::array(), tau_c = ordered_json::array(),
+                 tau_t = ordered_json::array();
+    for (std::size_t i = 0; i < c.speeds.size(); ++i) {
+      speeds.push_back(rpm(c.speeds[i]));
+      tau_c.push_back(number(c.tau_c[i] / units::kMpaToPa));
+      tau_t.push_back(number(c.tau_t[i] / units::kMpaToPa));
+    }
+    curves[id] = {{"speeds_rpm", speeds}, {"tau_c_mpa", tau_c}, {"tau_t_mpa", tau_t}};
+    const auto stress = a.section_stress.find(id);
+    if (stress != a.section_stress.end()) curves[id]["section"] = stress->second.section;
+  }
+  ordered_json out;
+  out["checks"] = std::move(checks);
+  out["barred_speed_ranges_rpm"] = std::move(ranges);
+  out["limit_curves"] = std::move(curves);
+  out["assumptions"] = a.assumptions;
+  out["pass"] = a.pass();
+  return out;
+}
+
+nlohmann::ordered_json verdict_to_json(const Verdict& v) {
+  using Json = nlohmann::ordered_json;
+  auto finite = [](double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); };
+  Json j;
+  j["status"] = v.status_name();
+  j["pass"] = v.pass();
+  j["complete"] = v.status != Verdict::Status::kIncomplete;
+  j["cases"] = v.cases;
+  j["checks"] = v.checks;
+  j["failed"] = v.failed;
+  j["headline"] = v.headline();
+  Json failures = Json::array();
+  for (const VerdictFailure& f : v.failures) {
+    Json e;
+    e["case"] = f.case_name;
+    e["kind"] = f.kind;
+    e["element"] = f.element;
+    e["worst_ratio"] = finite(f.worst_ratio);
+    e["at_rpm"] = finite(units::rad_per_s_to_rpm(f.at_speed));
+    failures.push_back(e);
+  }
+  j["failures"] = failures;
+  return j;
+}
+
+}  // namespace torsim::engine

@@ -1,0 +1,30 @@
+#pragma once
+/// \file
+/// What the report writers share (engine/output/report/report.cpp for `run`,
+/// engine/output/sweep_report.cpp for `sweep`): HTML and gnuplot quoting, running gnuplot, inlining
+/// its SVG output.
+
+#include <string>
+
+namespace torsim::engine {
+
+/// Text for HTML element content and attribute values (& < > " escaped).
+std::string html_escape(const std::string& s);
+
+/// The start of a self-contained HTML report up to <body>: the page title (escaped here) and
+/// the one style sheet of the run and sweep reports (screen and print).
+std::string html_head(const std::string& title);
+
+/// A gnuplot string literal: single quotes, embedded ones doubled.
+std::string gp_string(const std::string& s);
+
+/// Runs `gnuplot SCRIPT` with stdout and stderr to `log`, in directory `dir` when it is not
+/// empty (then `script` and `log` are relative to it). False with the reason in `why` when
+/// gnuplot fails or is missing (then `why` ends with `without_plots`, where the curves are).
+bool run_gnuplot(const std::string& dir, const std::string& script, const std::string& log,
+                 const std::string& without_plots, std::string& why);
+
+/// The <svg> element of an SVG file (everything from "<svg" on), empty when there is none.
+std::string read_svg(const std::string& path);
+
+}  // namespace torsim::engine

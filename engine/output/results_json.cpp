@@ -1,0 +1,312 @@
+#include "engine/output/results_json.hpp"
+
+#include <cmath>
+#include <span>
+#include <sstream>
+
+#include "engine/output/json_writer.hpp"
+#include "models/core/units.hpp"
+
+namespace torsim::engine {
+
+using models::Model;
+
+Json check_to_json(const Model& model) {
+  Json j;
+  j["name"] = model.name;
+  Json discs = Json::object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    const models::DiscData& d = model.discs[i];
+    discs[d.id] = {{"inertia", d.inertia},
+                   {"damping", d.damping},
+                   {"speed_factor", model.stations[i].speed_factor}};
+  }
+  j["discs"] = discs;
+  Json shafts = Json::object();
+  for (const models::ShaftData& s : model.shafts) {
+    Json e = {{"stiffness", s.stiffness},
+              {"from", model.discs[static_cast<std::size_t>(s.from)].id},
+              {"to", s.to == models::kGround ? std::string(models::kGroundId)
+                                             : model.discs[static_cast<std::size_t>(s.to)].id},
+              {"damping", s.damping},
+              {"loss_factor", s.loss_factor}};
+    if (s.inertia > 0) {
+      e["inertia"] = s.inertia;
+      e["elements"] = s.element_count;
+    }
+    if (s.has_geometry()) e["length_m"] = s.length();
+    shafts[s.id] = e;
+  }
+  j["shafts"] = shafts;
+  Json gears = Json::object();
+  for (const models::GearData& g : model.gears) {
+    gears[g.id] = {{"from", model.discs[static_cast<std::size_t>(g.from)].id},
+                   {"to", model.discs[static_cast<std::size_t>(g.to)].id},
+                   {"speed_ratio", g.speed_ratio},
+                   {"reverses", g.reverses}};
+  }
+  j["gears"] = gears;
+  j["dofs"] = model.dynamic_dofs.size();
+  j["condensed_dofs"] = model.massless_dofs.size();
+  j["rigid_body_modes"] = model.rigid_body_modes;
+  j["total_inertia"] = model.total_inertia();
+  j["reference_disc"] = model.discs[static_cast<std::size_t>(model.reference_disc)].id;
+  j["load_disc"] = model.discs[static_cast<std::size_t>(model.load_disc)].id;
+  return j;
+}
+
+Json modes_to_json(const Model& model, const ModesResult& result) {
+  Json j;
+  j["name"] = model.name;
+  j["method"] = result.method == ModesMethod::kEigen ? "eigen" : "holzer";
+  Json modes = Json::array();
+  for (std::size_t i = 0; i < result.modes.size(); ++i) {
+    const Mode& m = result.modes[i];
+    Json e;
+    e["mode"] = i + 1;
+    e["frequency_hz"] = units::rad_per_s_to_hz(m.omega);
+    e["omega_rad_s"] = m.omega;
+    e["rigid_body"] = m.rigid_body;
+    Json shape = Json::object();
+    for (std::size_t d = 0; d < model.discs.size(); ++d)
+      shape[model.discs[d].id] = m.shape[static_cast<Eigen::Index>(d)];
+    e["shape"] = shape;
+    // Inner nodes of distributed-inertia shafts, from "from" to "to".
+    Json inner = Json::object();
+    for (std::size_t s = model.discs.size(); s < model.stations.size(); ++s) {
+      const models::Station& st = model.stations[s];
+      inner[model.shafts[static_cast<std::size_t>(st.shaft)].id].push_back(
+          m.shape[static_cast<Eigen::Index>(s)]);
+    }
+    if (!inner.empty()) e["shaft_inner_shape"] = inner;
+    Json nodes = Json::array();
+    for (const ModeNode& n : m.nodes) {
+      Json node = {{"shaft", model.shafts[static_cast<std::size_t>(n.shaft)].id},
+                   {"flexibility_fraction", n.flexibility_fraction}};
+      if (n.position >= 0) node["position_m"] = n.position;
+      nodes.push_back(node);
+    }
+    e["nodes"] = nodes;
+    modes.push_back(e);
+  }
+  j["modes"] = modes;
+  return j;
+}
+
+namespace {
+std::vector<double> rpm(const std::vector<double>& speeds) {
+  std::vector<double> out;
+  for (double w : speeds) out.push_back(units::rad_per_s_to_rpm(w));
+  return out;
+}
+}  // namespace
+
+void write_forced_json(std::ostream& out, const Model& model, const ForcedResult& r) {
+  JsonWriter w(out);
+  w.begin_object();
+  w.key("name");
+  w.value(model.name);
+  w.key("speeds_rpm");
+  w.numbers(rpm(r.speeds));
+  w.key("orders");
+  w.numbers(r.orders);
+  w.key("revolutions_per_cycle");
+  w.value(r.revolutions_per_cycle);
+  w.key("periodic");
+  w.value(r.periodic);
+  const auto series = [&w](const char* name, const Eigen::VectorXd& v, double scale = 1.0) {
+    w.key(name);
+    w.numbers(std::span<const double>(v.data(), static_cast<std::size_t>(v.size())), scale);
+  };
+  w.key("shafts");
+  w.begin_object();
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const ShaftResponse& s = r.shafts[i];
+    w.key(model.shafts[i].id);
+    w.begin_object();
+    series("vibratory_torque_nm", s.vibratory_torque);
+    if (s.transmitted_torque.size() > 0) series("transmitted_torque_nm", s.transmitted_torque);
+    series("amplitude_sum_nm", s.amplitude_sum);
+    if (s.stress.size() > 0) series("stress_mpa", s.stress, 1e-6);
+    series("dissipated_power_w", s.dissipated_power);
+    w.end_object();
+  }
+  w.end_object();
+  w.key("discs");
+  w.begin_object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    const DiscResponse& d = r.discs[i];
+    w.key(model.discs[i].id);
+    w.begin_object();
+    series("amplitude_rad", d.amplitude);
+    series("cyclic_irregularity", d.cyclic_irregularity);
+    w.end_object();
+  }
+  w.end_object();
+  w.end_object();
+}
+
+Json forced_to_json(const Model& model, const ForcedResult& r) {
+  std::ostringstream text;
+  write_forced_json(text, model, r);
+  return Json::parse(text.str());
+}
+
+Json campbell_to_json(const Model& model, const CampbellResult& r) {
+  Json j;
+  j["name"] = model.name;
+  Json list = Json::array();
+  for (const CriticalSpeed& c : r.critical_speeds) {
+    list.push_back({{"mode", c.mode},
+                    {"frequency_hz", units::rad_per_s_to_hz(c.omega)},
+                    {"order", c.order},
+                    {"speed_rpm", units::rad_per_s_to_rpm(c.speed)},
+                    {"relative_excitation", c.relative_excitation},
+                    {"major", c.major},
+                    {"source", c.source}});
+  }
+  j["critical_speeds"] = list;
+  Json diagram;
+  diagram["speed_range_rpm"] = {units::rad_per_s_to_rpm(r.speed_min),
+                                units::rad_per_s_to_rpm(r.speed_max)};
+  std::vector<double> hz;
+  for (double w : r.natural_frequencies) hz.push_back(units::rad_per_s_to_hz(w));
+  diagram["natural_frequencies_hz"] = hz;
+  diagram["orders"] = r.orders;
+  diagram["order_sources"] = r.order_sources;
+  j["diagram"] = diagram;
+  return j;
+}
+
+Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engine_torque) {
+  Json j;
+  j["speed_rpm"] = units::rad_per_s_to_rpm(h.reference_speed);
+  j["crank_speed_rpm"] = units::rad_per_s_to_rpm(h.crank_speed);
+  j["orders"] = h.orders;
+  auto amplitudes = [](const std::vector<std::complex<double>>& v) {
+    std::vector<double> out;
+    for (const auto& z : v) out.push_back(std::abs(z));
+    return out;
+  };
+  auto phases = [](const std::vector<std::complex<double>>& v) {
+    std::vector<double> out;
+    for (const auto& z : v) out.push_back(std::arg(z) / units::kDegToRad);
+    return out;
+  };
+  j["gas_nm"] = amplitudes(h.gas);
+  j["inertia_nm"] = amplitudes(h.inertia);
+  j["total_nm"] = amplitudes(h.total);
+  j["gas_phase_deg"] = phases(h.gas);
+  j["inertia_phase_deg"] = phases(h.inertia);
+  j["total_phase_deg"] = phases(h.total);
+  j["mean_torque_nm"] = h.mean_torque;
+  j["mean_engine_torque_nm"] = mean_engine_torque;
+  j["gas_scale"] = h.gas_scale;
+  j["misfire"] = h.misfire;
+  return j;
+}
+
+namespace {
+
+Json solver_to_json(const SolverStatistics& s) {
+  const integrators::IntegratorStatistics& c = s.counts;
+  Json j = {{"steps", c.steps},
+            {"rhs_evaluations", c.rhs_evaluations},
+            {"jacobian_evaluations", c.jacobian_evaluations},
+            {"linear_solver", s.linear_solver},
+            {"linear_solver_setups", c.linear_solver_setups},
+            {"linear_solves", c.linear_solves},
+            {"nonlinear_iterations", c.nonlinear_iterations},
+            {"nonlinear_convergence_failures", c.nonlinear_convergence_failures},
+            {"error_test_failures", c.error_test_failures},
+            {"relative_tolerance", s.relative_tolerance}};
+  if (s.hysteretic_frequency > 0) {
+    j["hysteretic_equivalent_frequency_hz"] = units::rad_per_s_to_hz(s.hysteretic_frequency);
+  }
+  if (!s.loss_factor_model.empty()) j["loss_factor_model"] = s.loss_factor_model;
+  if (!s.reduced_shafts.empty()) {  // Craig–Bampton reduced FE shafts (docs/time-domain.md)
+    Json reduced = Json::array();
+    for (const ReducedShaft& r : s.reduced_shafts) {
+      reduced.push_back({{"shaft", r.id},
+                         {"inner_nodes", r.inner_nodes},
+                         {"modes", r.modes},
+                         {"highest_kept_hz", units::rad_per_s_to_hz(r.highest_kept)},
+                         {"first_omitted_hz", units::rad_per_s_to_hz(r.first_omitted)}});
+    }
+    j["fe_reduction"] = {{"cutoff_hz", units::rad_per_s_to_hz(s.fe_cutoff)}, {"shafts", reduced}};
+  }
+  return j;
+}
+
+}  // namespace
+
+Json simulate_to_json(const Model& model, const SimulateResult& r) {
+  Json j;
+  j["speed_rpm"] = units::rad_per_s_to_rpm(r.speed);
+  j["duration_s"] = r.duration;
+  j["cycles"] = r.cycles;
+  if (r.sample_interval > 0) j["sample_interval_s"] = r.sample_interval;
+  j["revolutions_per_cycle"] = r.revolutions_per_cycle;
+  j["converged"] = r.converged;
+  j["cycle_change"] = r.cycle_change;
+  Json shafts = Json::object();
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const ShaftSteady& s = r.shafts[i];
+    Json e = {{"vibratory_torque_nm", s.vibratory_torque}};
+    if (s.transmitted_torque >= 0) e["transmitted_torque_nm"] = s.transmitted_torque;
+    e["mean_torque_nm"] = s.mean_torque;
+    if (s.stress >= 0) e["stress_mpa"] = s.stress * 1e-6;
+    if (s.peak_torque >= 0) e["peak_torque_nm"] = s.peak_torque;
+    if (s.peak_transmitted_torque >= 0) {
+      e["peak_transmitted_torque_nm"] = s.peak_transmitted_torque;
+    }
+    shafts[model.shafts[i].id] = e;
+  }
+  j["shafts"] = shafts;
+  Json discs = Json::object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    discs[model.discs[i].id] = {{"cyclic_irregularity", r.discs[i].cyclic_irregularity},
+                                {"amplitude_rad", r.discs[i].amplitude}};
+  }
+  j["discs"] = discs;
+  j["solver"] = solver_to_json(r.solver);
+  return j;
+}
+
+Json runup_to_json(const Model& model, const RunupResult& r) {
+  Json j;
+  Json speeds = Json::array();
+  for (double s : r.speeds) speeds.push_back(units::rad_per_s_to_rpm(s));
+  j["speeds_rpm"] = speeds;
+  j["duration_s"] = r.duration;
+  j["revolutions_per_cycle"] = r.revolutions_per_cycle;
+  j["warnings"] = r.warnings;
+  Json shafts = Json::object();
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const RunupResult::Shaft& s = r.shafts[i];
+    Json e = {{"vibratory_torque_nm", s.vibratory_torque}};
+    if (!s.transmitted_torque.empty()) e["transmitted_torque_nm"] = s.transmitted_torque;
+    e["peak_vibratory_torque_nm"] = s.peak;
+    e["peak_at_rpm"] = units::rad_per_s_to_rpm(s.peak_speed);
+    if (!s.transmitted_torque.empty()) {
+      e["peak_transmitted_torque_nm"] = s.peak_transmitted;
+      e["peak_transmitted_at_rpm"] = units::rad_per_s_to_rpm(s.peak_transmitted_speed);
+    }
+    if (!s.stress.empty()) {
+      Json stress = Json::array();
+      for (double x : s.stress) stress.push_back(x * 1e-6);
+      e["stress_mpa"] = stress;
+    }
+    shafts[model.shafts[i].id] = e;
+  }
+  j["shafts"] = shafts;
+  Json discs = Json::object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    discs[model.discs[i].id] = {{"cyclic_irregularity", r.cyclic_irregularity[i]}};
+  }
+  j["discs"] = discs;
+  j["solver"] = solver_to_json(r.solver);
+  return j;
+}
+
+}  // namespace torsim::engine

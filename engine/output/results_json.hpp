@@ -1,0 +1,45 @@
+#pragma once
+/// \file
+/// The JSON results of docs/cli.md ("JSON results"), with units in the keys.
+
+#include <ostream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/analysis/frequency/campbell.hpp"
+#include "engine/analysis/frequency/forced.hpp"
+#include "engine/analysis/modes/modes.hpp"
+#include "engine/analysis/time/time_domain.hpp"
+#include "excitation/engine_excitation.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+using Json = nlohmann::ordered_json;
+
+/// `torsim check`: the model as used, after derivation from geometry and engine data.
+Json check_to_json(const models::Model& model);
+
+/// `torsim modes`.
+Json modes_to_json(const models::Model& model, const ModesResult& result);
+
+/// `torsim forced`: curves over speed (rpm), torques N·m, stresses MPa, powers W. The text of
+/// forced_to_json(...).dump(2) (shortest digits), written to `out` as it is produced, without
+/// building the document (tens of thousands of numbers; engine/output/json_writer.hpp);
+/// forced_to_json parses it.
+void write_forced_json(std::ostream& out, const models::Model& model, const ForcedResult& result);
+Json forced_to_json(const models::Model& model, const ForcedResult& result);
+
+/// `torsim campbell`: critical speeds and the diagram's lines.
+Json campbell_to_json(const models::Model& model, const CampbellResult& result);
+
+/// `torsim excitation`: one cylinder's harmonics (amplitudes per cylinder) at one speed.
+Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engine_torque);
+
+/// `torsim simulate`: the last working cycle of the time-domain steady state (docs/cli.md).
+Json simulate_to_json(const models::Model& model, const SimulateResult& result);
+
+/// `torsim runup`: per working cycle vs its mean speed, peaks per shaft (docs/cli.md).
+Json runup_to_json(const models::Model& model, const RunupResult& result);
+
+}  // namespace torsim::engine

@@ -1,0 +1,88 @@
+#include "engine/output/run_files.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+
+#include "engine/output/assessment_json.hpp"
+#include "engine/output/report/report.hpp"
+#include "engine/output/results_json.hpp"
+#include "models/core/atomic_file.hpp"
+#include "models/core/errors.hpp"
+#include "models/core/units.hpp"
+
+namespace torsim::engine {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+Json misfire_to_json(const RunJobResults& r) {
+  Json cases = Json::array();
+  for (const MisfireCase& m : r.misfire_worst) {
+    Json j;
+    j["kind"] = m.kind;
+    j["element"] = m.element;
+    j["pass"] = m.pass;
+    j["worst_ratio"] = std::isfinite(m.worst_ratio) ? Json(m.worst_ratio) : Json(nullptr);
+    j["at_rpm"] =
+        std::isfinite(m.at_speed) ? Json(units::rad_per_s_to_rpm(m.at_speed)) : Json(nullptr);
+    j["misfiring_cylinder"] = m.cylinder;
+    cases.push_back(j);
+  }
+  return cases;
+}
+
+}  // namespace
+
+Json run_results_json(const models::Model& model, const RunJobResults& r, bool complete) {
+  Json j;
+  j["torsim"] = 1;
+  j["name"] = model.name;
+  j["scenario"] = model.source_file;
+  j["complete"] = complete;
+  if (!r.modes.modes.empty()) j["modes"] = modes_to_json(model, r.modes);
+  if (!r.campbell.natural_frequencies.empty() || !r.campbell.critical_speeds.empty())
+    j["campbell"] = campbell_to_json(model, r.campbell);
+  if (!r.forced.speeds.empty()) j["forced"] = forced_to_json(model, r.forced);
+  if (r.simulate) j["simulate"] = simulate_to_json(model, *r.simulate);
+  if (r.runup) j["runup"] = runup_to_json(model, *r.runup);
+  if (complete || !r.assessment.checks.empty()) {
+    j["assessment"] = assessment_to_json(r.assessment);
+    if (!r.misfire.empty()) j["assessment"]["misfire"] = misfire_to_json(r);
+    j["assessment"]["pass"] = r.verdict.pass();
+  }
+  j["verdict"] = verdict_to_json(r.verdict);
+  j["warnings"] = r.warnings;
+  j["notes"] = r.notes;
+  j["files"] = r.files;
+  return j;
+}
+
+void RunFiles::prepare() {
+  std::error_code ec;
+  fs::create_directories(out_dir_, ec);
+  if (ec || !fs::is_directory(out_dir_)) {
+    throw InputError(out_dir_, "", "a directory for the results (--out)",
+                     ec ? ec.message() : "not a directory");
+  }
+  // A results.json in DIR must belong to this run: remove the one of an earlier run first.
+  fs::remove(fs::path(out_dir_) / "results.json", ec);
+}
+
+WrittenFiles RunFiles::write_report(const models::Model& model, const RunJobResults& r) {
+  return engine::write_report(model, r, out_dir_, plots_);
+}
+
+void RunFiles::write_results(const models::Model& model, const RunJobResults& r, bool complete) {
+  write_file_atomically((fs::path(out_dir_) / "results.json").string(),
+                        run_results_json(model, r, complete).dump(1) + "\n");
+}
+
+RunJobResults run_job_to_files(const models::Model& model, const RunJobOptions& options) {
+  RunFiles files(options.out_dir, options.plots);
+  return run_job(model, options, files);
+}
+
+}  // namespace torsim::engine

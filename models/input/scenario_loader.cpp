@@ -1,0 +1,793 @@
+#include "models/input/scenario_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "models/core/errors.hpp"
+#include "models/core/units.hpp"
+#include "models/input/json_reader.hpp"
+
+namespace torsim::models {
+
+namespace {
+
+using json::Bound;
+using json::Object;
+using json::Value;
+
+constexpr double kMm = units::kMmToM;
+
+/// What every id-referencing key may point at.
+enum class IdKind { kDisc, kShaft, kGear };
+
+struct IdTable {
+  std::map<std::string, std::pair<IdKind, std::string>> ids;  // id -> kind, path of definition
+
+  void add(const Value& v, const std::string& id, IdKind kind) {
+    if (id == kGroundId) v.fail("an id other than \"ground\" (reserved for the fixed end)");
+    const auto [it, inserted] = ids.emplace(id, std::make_pair(kind, v.path()));
+    if (!inserted) {
+      v.fail("an id unique across discs, shafts and gears",
+             fmt::format("\"{}\" is already used at {}", id, it->second.second));
+    }
+  }
+  bool is(const std::string& id, IdKind kind) const {
+    const auto it = ids.find(id);
+    return it != ids.end() && it->second.first == kind;
+  }
+  /// Reads a string that must name an existing id of the given kind.
+  std::string reference(const Value& v, IdKind kind, bool allow_ground = false) const {
+    if (!v.json().is_string()) v.fail(expected(kind, allow_ground));
+    const std::string id = v.json().get<std::string>();
+    if (allow_ground && id == kGroundId) return id;
+    if (!is(id, kind)) v.fail(expected(kind, allow_ground), hint_for(id, kind));
+    return id;
+  }
+  static std::string expected(IdKind kind, bool allow_ground) {
+    const char* what = kind == IdKind::kDisc    ? "the id of a disc"
+                       : kind == IdKind::kShaft ? "the id of a shaft"
+                                                : "the id of a gear";
+    return allow_ground ? fmt::format("{} or \"ground\"", what) : std::string(what);
+  }
+  std::string hint_for(const std::string& id, IdKind kind) const {
+    const auto it = ids.find(id);
+    if (it == ids.end()) return "no disc, shaft or gear has this id";
+    (void)kind;
+    const char* actual = it->second.first == IdKind::kDisc    ? "disc"
+                         : it->second.first == IdKind::kShaft ? "shaft"
+                                                              : "gear";
+    return fmt::format("\"{}\" is a {} (defined at {})", id, actual, it->second.second);
+  }
+};
+
+ShaftSection read_section(const Value& v) {
+  const Object o(v, {"length_mm", "outer_diameter_mm", "inner_diameter_mm"});
+  ShaftSection s;
+  s.length = o.number("length_mm", json::positive()) * kMm;
+  s.outer_diameter = o.number("outer_diameter_mm", json::positive()) * kMm;
+  const double di_mm = o.number_or("inner_diameter_mm", 0.0, json::non_negative());
+  if (!(di_mm < s.outer_diameter / kMm)) {
+    o.fail_key("inner_diameter_mm",
+               fmt::format("a bore smaller than outer_diameter_mm ({:g})", s.outer_diameter / kMm));
+  }
+  s.inner_diameter = di_mm * kMm;
+  o.finish();
+  return s;
+}
+
+CrankThrowGeometry read_crank_throw(const Value& v) {
+  const Object o(v, {"formula", "journal_diameter_mm", "journal_bore_mm", "journal_length_mm",
+                     "pin_diameter_mm", "pin_bore_mm", "pin_length_mm", "web_thickness_mm",
+                     "web_width_mm", "crank_radius_mm"});
+  CrankThrowGeometry g;
+  const std::string formula = o.string_or("formula", "carter");
+  if (formula == "carter") {
+    g.formula = CrankThrowFormula::kCarter;
+  } else if (formula == "wilson") {
+    g.formula = CrankThrowFormula::kKerWilson;
+  } else {
+    o.fail_key("formula", "\"carter\" or \"wilson\"");
+  }
+  const Bound pos = json::positive();
+  g.journal_diameter = o.number("journal_diameter_mm", pos) * kMm;
+  g.journal_length = o.number("journal_length_mm", pos) * kMm;
+  g.pin_diameter = o.number("pin_diameter_mm", pos) * kMm;
+  g.pin_length = o.number("pin_length_mm", pos) * kMm;
+  g.web_thickness = o.number("web_thickness_mm", pos) * kMm;
+  g.web_width = o.number("web_width_mm", pos) * kMm;
+  g.crank_radius = o.number("crank_radius_mm", pos) * kMm;
+  g.journal_bore =
+      o.number_or("journal_bore_mm", 0.0, json::half_open(0.0, g.journal_diameter / kMm)) * kMm;
+  g.pin_bore = o.number_or("pin_bore_mm", 0.0, json::half_open(0.0, g.pin_diameter / kMm)) * kMm;
+  if (g.formula == CrankThrowFormula::kKerWilson &&
+      !(g.crank_radius > 0.2 * (g.journal_diameter + g.pin_diameter))) {
+    o.fail_key("crank_radius_mm",
+               fmt::format("a crank radius > 0.2·(journal + pin diameter) = {:g} mm for Ker "
+                           "Wilson's web term",
+                           0.2 * (g.journal_diameter + g.pin_diameter) / kMm),
+               "use formula \"carter\" or give the stiffness");
+  }
+  o.finish();
+  return g;
+}
+
+DiscSpec read_disc(const Value& v, IdTable& ids) {
+  const Object o(v, {"id", "inertia", "damping"});
+  DiscSpec d;
+  const Value id = o.required("id");
+  d.id = id.string();
+  ids.add(id, d.id, IdKind::kDisc);
+  d.inertia = o.optional_number("inertia", json::non_negative());
+  d.damping = o.number_or("damping", 0.0, json::non_negative());
+  o.finish();
+  return d;
+}
+
+ShaftSpec read_shaft(const Value& v, IdTable& ids) {
+  const Object o(v, {"id", "from", "to", "stiffness", "sections", "crank_throw", "damping",
+                     "loss_factor", "relative_damping", "shear_modulus", "density",
+                     "distributed_inertia", "elements", "backlash_deg", "characteristic"});
+  ShaftSpec s;
+  const Value id = o.required("id");
+  s.id = id.string();
+  ids.add(id, s.id, IdKind::kShaft);
+  // Ends are resolved in parse_scenario, once all ids are known.
+  o.required("from");
+  o.required("to");
+
+  const int given = int(o.has("stiffness")) + int(o.has("sections")) + int(o.has("crank_throw"));
+  if (given != 1) {
+    throw InputError(v.file(), v.path(),
+                     "exactly one of \"stiffness\", \"sections\" or \"crank_throw\"",
+                     given == 0 ? std::string("none of them") : fmt::format("{} of them", given));
+  }
+  s.stiffness = o.optional_number("stiffness", json::non_negative());
+  if (const auto sections = o.optional("sections")) {
+    for (const Value& sv : sections->array(1)) s.sections.push_back(read_section(sv));
+  }
+  if (const auto ct = o.optional("crank_throw")) s.crank_throw = read_crank_throw(*ct);
+
+  s.damping = o.number_or("damping", 0.0, json::non_negative());
+  s.loss_factor = o.number_or("loss_factor", 0.0, json::non_negative());
+  s.relative_damping = o.number_or("relative_damping", 0.0, json::non_negative());
+  if (s.loss_factor > 0 && s.relative_damping > 0) {
+    o.fail_key("relative_damping", "either loss_factor or relative_damping, not both",
+               "η = ψ/2π: they describe the same hysteretic damping");
+  }
+  const bool geometric = !s.sections.empty() || s.crank_throw.has_value();
+  if (const auto g = o.optional("shear_modulus")) {
+    if (!geometric) g->fail("no shear_modulus (it is used only with sections or crank_throw)");
+    s.shear_modulus = g->number(json::positive());
+  }
+  s.distributed_inertia = o.boolean_or("distributed_inertia", false);
+  if (s.distributed_inertia && s.sections.empty()) {
+    o.fail_key("distributed_inertia", "false, or \"sections\" giving the shaft's geometry",
+               "distributed inertia is computed from the sections and the density");
+  }
+  if (const auto d = o.optional("density")) {
+    if (!s.distributed_inertia) d->fail("no density (it is used only with distributed_inertia)");
+    s.density = d->number(json::positive());
+  }
+  if (s.distributed_inertia)
+    s.elements = static_cast<int>(s.sections.size());  // default: one per section
+  if (const auto e = o.optional("elements")) {
+    if (!s.distributed_inertia) e->fail("no elements (used only with distributed_inertia)");
+    s.elements = e->integer(1, 100000);
+    if (s.elements < static_cast<int>(s.sections.size())) {
+      e->fail(fmt::format("at least one element per section ({})", s.sections.size()));
+    }
+  }
+  if (s.stiffness && *s.stiffness == 0.0 && s.damping == 0.0) {
+    o.fail_key("stiffness", "a stiffness > 0, or a damping > 0 for a viscous coupling",
+               "a shaft with neither stiffness nor damping connects nothing");
+  }
+  // Nonlinear elements (time domain): on single-element shafts with a stiffness.
+  const bool nonlinear = o.has("backlash_deg") || o.has("characteristic");
+  if (nonlinear && s.distributed_inertia) {
+    o.fail_key(o.has("backlash_deg") ? "backlash_deg" : "characteristic",
+               "no nonlinear characteristic on a shaft with distributed_inertia",
+               "model the nonlinear coupling as its own shaft between two discs");
+  }
+  if (nonlinear && !(s.stiffness && *s.stiffness > 0)) {
+    o.fail_key(o.has("backlash_deg") ? "backlash_deg" : "characteristic",
+               "a shaft with \"stiffness\" > 0 (the linear stiffness the frequency domain uses)");
+  }
+  if (o.has("backlash_deg") && o.has("characteristic")) {
+    o.fail_key("characteristic", "either backlash_deg or characteristic, not both",
+               "a characteristic can include a dead zone itself");
+  }
+  s.backlash = o.number_or("backlash_deg", 0.0, json::closed(0.0, 360.0)) * units::kDegToRad;
+  if (const auto c = o.optional("characteristic")) {
+    const Object co(*c, {"twist_deg", "torque_nm"});
+    const Value twist = co.required("twist_deg");
+    const Value torque = co.required("torque_nm");
+    TorqueCharacteristic t;
+    t.twist = twist.number_array(json::closed(-360.0, 360.0), 2);
+    t.torque = torque.number_array(json::any_number(), 2);
+    if (t.twist.size() != t.torque.size()) {
+      torque.fail(fmt::format("an array of {} torques, one per twist", t.twist.size()));
+    }
+    for (std::size_t i = 1; i < t.twist.size(); ++i) {
+      if (!(t.twist[i] > t.twist[i - 1])) {
+        Value(twist.json()[i], json::child_path(twist.path(), i), c->file())
+            .fail(fmt::format("a twist > {:g} (strictly ascending)", t.twist[i - 1]));
+      }
+      if (!(t.torque[i] > t.torque[i - 1])) {
+        Value(torque.json()[i], json::child_path(torque.path(), i), c->file())
+            .fail(fmt::format("a torque > {:g} (strictly ascending: a spring)", t.torque[i - 1]));
+      }
+    }
+    if (!(t.twist.front() <= 0.0 && t.twist.back() >= 0.0)) {
+      twist.fail("twists from <= 0 to >= 0 (the characteristic around the unloaded state)");
+    }
+    // T(0) = 0 by interpolation.
+    std::size_t i = 1;
+    while (i + 1 < t.twist.size() && t.twist[i] < 0.0) ++i;
+    const double w = (0.0 - t.twist[i - 1]) / (t.twist[i] - t.twist[i - 1]);
+    const double t0 = t.torque[i - 1] + w * (t.torque[i] - t.torque[i - 1]);
+    const double scale = std::max(std::abs(t.torque.front()), std::abs(t.torque.back()));
+    if (std::abs(t0) > 1e-9 * scale) {
+      torque.fail("torques through T = 0 at zero twist",
+                  fmt::format("the table gives {:g} N·m at 0°", t0));
+    }
+    for (double& x : t.twist) x *= units::kDegToRad;
+    co.finish();
+    s.characteristic = t;
+  }
+  o.finish();
+  return s;
+}
+
+EventSpec read_event(const Value& v, const IdTable& ids) {
+  const Object o(v, {"disc", "start_s", "time_s", "torque_nm"});
+  EventSpec e;
+  e.disc = ids.reference(o.required("disc"), IdKind::kDisc);
+  e.start = o.number("start_s", json::non_negative());
+  const Value time = o.required("time_s");
+  const Value torque = o.required("torque_nm");
+  e.time = time.number_array(json::non_negative(), 2);
+  e.torque = torque.number_array(json::any_number(), 2);
+  if (e.time.size() != e.torque.size()) {
+    torque.fail(fmt::format("an array of {} torques, one per time", e.time.size()));
+  }
+  if (e.time.front() != 0.0) {
+    Value(time.json()[0], json::child_path(time.path(), 0), v.file())
+        .fail("0 (times are counted from start_s)");
+  }
+  for (std::size_t i = 1; i < e.time.size(); ++i) {
+    if (!(e.time[i] > e.time[i - 1])) {
+      Value(time.json()[i], json::child_path(time.path(), i), v.file())
+          .fail(fmt::format("a time > {:g} (strictly ascending)", e.time[i - 1]));
+    }
+  }
+  if (e.torque.front() != 0.0) {
+    Value(torque.json()[0], json::child_path(torque.path(), 0), v.file())
+        .fail("0 (the torque starts from zero: ramp it up over the first interval)");
+  }
+  o.finish();
+  return e;
+}
+
+InitialSpec read_initial(const Value& v, const IdTable& ids) {
+  const Object o(v, {"angles_rad", "speeds_rad_s"});
+  InitialSpec init;
+  for (const auto& [key, target] :
+       {std::pair{"angles_rad", &init.angle}, std::pair{"speeds_rad_s", &init.speed}}) {
+    const auto m = o.optional(key);
+    if (!m) continue;
+    const Object mo(*m);
+    for (const auto& item : m->json().items()) {
+      const Value entry = mo.required(item.key());
+      if (!ids.is(item.key(), IdKind::kDisc)) {
+        throw InputError(v.file(), entry.path(),
+                         std::string("a key that is ") + IdTable::expected(IdKind::kDisc, false),
+                         fmt::format("\"{}\"", item.key()),
+                         ids.hint_for(item.key(), IdKind::kDisc));
+      }
+      (*target)[item.key()] = entry.number(json::any_number());
+    }
+  }
+  o.finish();
+  return init;
+}
+
+GearSpec read_gear(const Value& v, IdTable& ids) {
+  const Object o(v, {"id", "from", "to", "speed_ratio", "reverses"});
+  GearSpec g;
+  const Value id = o.required("id");
+  g.id = id.string();
+  ids.add(id, g.id, IdKind::kGear);
+  // Ends are resolved in parse_scenario, once all ids are known.
+  o.required("from");
+  o.required("to");
+  g.speed_ratio = o.number("speed_ratio", json::positive());
+  g.reverses = o.boolean_or("reverses", true);
+  o.finish();
+  return g;
+}
+
+PeakPressureTable read_peak_table(const Value& v) {
+  const Object o(v, {"speed_rpm", "peak_pressure_bar"});
+  PeakPressureTable t;
+  const Value speeds = o.required("speed_rpm");
+  const Value peaks = o.required("peak_pressure_bar");
+  t.speed = speeds.number_array(json::positive(), 1);
+  t.peak_pressure = peaks.number_array(json::positive(), 1);
+  if (t.speed.size() != t.peak_pressure.size()) {
+    peaks.fail(fmt::format("an array of {} pressures, one per speed", t.speed.size()));
+  }
+  for (std::size_t i = 1; i < t.speed.size(); ++i) {
+    if (!(t.speed[i] > t.speed[i - 1])) {
+      Value(speeds.json()[i], json::child_path(speeds.path(), i), v.file())
+          .fail(fmt::format("a speed > {:g} (speeds strictly ascending)", t.speed[i - 1]));
+    }
+  }
+  for (double& s : t.speed) s = units::rpm_to_rad_per_s(s);
+  for (double& p : t.peak_pressure) p *= units::kBarToPa;
+  o.finish();
+  return t;
+}
+
+GasPressureTrace read_gas_pressure(const Value& v, double cycle_deg) {
+  const Object o(
+      v, {"crank_angle_deg", "pressure_bar", "firing_tdc_deg", "peak_pressure_bar_vs_speed"});
+  GasPressureTrace g;
+  const Value angles = o.required("crank_angle_deg");
+  const Value pressures = o.required("pressure_bar");
+  const std::vector<double> a = angles.number_array(json::closed(0.0, cycle_deg), 8);
+  const std::vector<double> p = pressures.number_array(json::non_negative(), 8);
+  if (a.size() != p.size()) {
+    pressures.fail(fmt::format("an array of {} pressures, one per crank angle", a.size()));
+  }
+  for (std::size_t i = 1; i < a.size(); ++i) {
+    if (!(a[i] > a[i - 1])) {
+      Value(angles.json()[i], json::child_path(angles.path(), i), v.file())
+          .fail(fmt::format("an angle > {:g} (crank angles strictly ascending)", a[i - 1]));
+    }
+  }
+  if (!(a.back() - a.front() > 0.5 * cycle_deg)) {
+    angles.fail(
+        fmt::format("crank angles spanning at least half of the {:g}° working cycle", cycle_deg),
+        "the trace is repeated every working cycle; gaps, also across the cycle's end, "
+        "are interpolated linearly");
+  }
+  g.firing_tdc =
+      o.number_or("firing_tdc_deg", 360.0, json::closed(0.0, cycle_deg)) * units::kDegToRad;
+  for (double x : a) g.crank_angle.push_back(x * units::kDegToRad);
+  for (double x : p) g.pressure.push_back(x * units::kBarToPa);
+  if (const auto t = o.optional("peak_pressure_bar_vs_speed")) {
+    g.peak_pressure_vs_speed = read_peak_table(*t);
+  }
+  o.finish();
+  return g;
+}
+
+EngineSpec read_engine(const Value& v, const IdTable& ids) {
+  const Object o(v, {"cycle", "throws", "firing_order", "firing_angles_deg", "bore_mm", "stroke_mm",
+                     "conrod_length_mm", "reciprocating_mass", "crank_inertia", "rotating_mass",
+                     "crankcase_pressure_bar", "gas_pressure", "tangential_harmonics", "misfire",
+                     "mean_indicated_pressure_bar"});
+  EngineSpec e;
+  const std::string cycle = o.string_or("cycle", "four-stroke");
+  if (cycle == "four-stroke") {
+    e.cycle = EngineCycle::kFourStroke;
+  } else if (cycle == "two-stroke") {
+    e.cycle = EngineCycle::kTwoStroke;
+  } else {
+    o.fail_key("cycle", "\"four-stroke\" or \"two-stroke\"");
+  }
+  const double cycle_deg = e.cycle == EngineCycle::kFourStroke ? 720.0 : 360.0;
+
+  const Value throws = o.required("throws");
+  std::set<std::string> seen;
+  for (const Value& t : throws.array(1)) {
+    const std::string id = ids.reference(t, IdKind::kDisc);
+    if (!seen.insert(id).second) t.fail("a disc not already listed as a throw");
+    e.throws.push_back(id);
+  }
+  const std::size_t z = e.throws.size();
+
+  const bool has_order = o.has("firing_order");
+  const bool has_angles = o.has("firing_angles_deg");
+  if (has_order == has_angles) {
+    throw InputError(v.file(), v.path(), "exactly one of \"firing_order\" or \"firing_angles_deg\"",
+                     has_order ? std::string("both") : std::string("neither"));
+  }
+  if (has_order) {
+    const Value fo = o.required("firing_order");
+    const auto items = fo.array();
+    if (items.size() != z)
+      fo.fail(fmt::format("an array of exactly {} cylinder numbers, one per throw", z));
+    std::set<int> used;
+    for (const Value& item : items) {
+      const int c = item.integer(1, static_cast<int>(z));
+      if (!used.insert(c).second) item.fail("a cylinder number not already in the firing order");
+      e.firing_order.push_back(c);
+    }
+    if (e.firing_order.front() != 1) {
+      items.front().fail("1 (the firing order starts with cylinder 1, the crank-angle reference)");
+    }
+    // Even firing intervals: cylinder at position p fires p·cycle/z after cylinder 1.
+    e.firing_angles.assign(z, 0.0);
+    for (std::size_t p = 0; p < z; ++p) {
+      e.firing_angles[static_cast<std::size_t>(e.firing_order[p] - 1)] =
+          static_cast<double>(p) * cycle_deg / static_cast<double>(z) * units::kDegToRad;
+    }
+  } else {
+    const Value fa = o.required("firing_angles_deg");
+    const auto items = fa.array();
+    if (items.size() != z)
+      fa.fail(fmt::format("an array of exactly {} firing angles, one per throw", z));
+    for (const Value& item : items) {
+      e.firing_angles.push_back(item.number(json::half_open(0.0, cycle_deg)) * units::kDegToRad);
+    }
+    if (e.firing_angles.front() != 0.0) items.front().fail("0 (angles are after cylinder 1)");
+  }
+
+  e.bore = o.number("bore_mm", json::positive()) * kMm;
+  e.stroke = o.number("stroke_mm", json::positive()) * kMm;
+  e.conrod_length = o.number("conrod_length_mm", json::positive()) * kMm;
+  if (!(e.conrod_length > 0.5 * e.stroke)) {
+    o.fail_key("conrod_length_mm", fmt::format("a con-rod longer than the crank radius ({:g} mm)",
+                                               0.5 * e.stroke / kMm));
+  }
+  e.reciprocating_mass = o.number_or("reciprocating_mass", 0.0, json::non_negative());
+  e.crank_inertia = o.optional_number("crank_inertia", json::non_negative());
+  if (const auto rm = o.optional("rotating_mass")) {
+    if (!e.crank_inertia) rm->fail("no rotating_mass (it is used only with crank_inertia)");
+    e.rotating_mass = rm->number(json::non_negative());
+  }
+  e.crankcase_pressure =
+      o.number_or("crankcase_pressure_bar", 1.0, json::non_negative()) * units::kBarToPa;
+
+  const bool has_trace = o.has("gas_pressure");
+  const bool has_harmonics = o.has("tangential_harmonics");
+  if (has_trace == has_harmonics) {
+    throw InputError(v.file(), v.path(),
+                     "exactly one of \"gas_pressure\" or \"tangential_harmonics\"",
+                     has_trace ? std::string("both") : std::string("neither"));
+  }
+  if (has_trace) e.gas_pressure = read_gas_pressure(o.required("gas_pressure"), cycle_deg);
+  if (has_harmonics) {
+    std::set<double> orders;
+    for (const Value& h : o.required("tangential_harmonics").array(1)) {
+      const Object ho(h, {"order", "amplitude_bar", "phase_deg"});
+      TangentialHarmonic th;
+      const Value order = ho.required("order");
+      th.order = order.number(json::positive());
+      const double step = e.cycle == EngineCycle::kFourStroke ? 0.5 : 1.0;
+      if (std::abs(th.order / step - std::round(th.order / step)) > 1e-9) {
+        order.fail(e.cycle == EngineCycle::kFourStroke
+                       ? "an order that is a multiple of 0.5 (four-stroke)"
+                       : "a whole order (two-stroke)");
+      }
+      th.order = std::round(th.order / step) * step;
+      if (th.order <= 0.0) order.fail(fmt::format("an order >= {:g}", step));
+      if (!orders.insert(th.order).second) order.fail("an order not already listed");
+      th.amplitude = ho.number("amplitude_bar", json::non_negative()) * units::kBarToPa;
+      th.phase = ho.number_or("phase_deg", 0.0, json::any_number()) * units::kDegToRad;
+      ho.finish();
+      e.tangential_harmonics.push_back(th);
+    }
+  }
+  if (const auto pmi = o.optional("mean_indicated_pressure_bar")) {
+    if (!has_harmonics)
+      pmi->fail(
+          "no \"mean_indicated_pressure_bar\" with a \"gas_pressure\" trace (its mean torque comes "
+          "from the trace)");
+    e.mean_indicated_pressure = pmi->number(json::positive()) * units::kBarToPa;
+  }
+  if (const auto mf = o.optional("misfire")) {
+    std::set<int> used;
+    for (const Value& item : mf->array()) {
+      const int c = item.integer(1, static_cast<int>(z));
+      if (!used.insert(c).second) item.fail("a cylinder number not already listed");
+      e.misfire.push_back(c);
+    }
+  }
+  o.finish();
+  return e;
+}
+
+ExcitationSpec read_excitation(const Value& v, const IdTable& ids) {
+  const Object o(v, {"disc", "order", "amplitude", "phase_deg", "scaling", "reference_speed_rpm"});
+  ExcitationSpec x;
+  x.disc = ids.reference(o.required("disc"), IdKind::kDisc);
+  x.order = o.number("order", json::positive());
+  x.amplitude = o.number("amplitude", json::non_negative());
+  x.phase = o.number_or("phase_deg", 0.0, json::any_number()) * units::kDegToRad;
+  const std::string scaling = o.string_or("scaling", "constant");
+  if (scaling == "constant") {
+    x.scaling = ExcitationScaling::kConstant;
+  } else if (scaling == "speed_squared") {
+    x.scaling = ExcitationScaling::kSpeedSquared;
+  } else {
+    o.fail_key("scaling", "\"constant\" or \"speed_squared\"");
+  }
+  if (const auto r = o.optional("reference_speed_rpm")) {
+    if (x.scaling != ExcitationScaling::kSpeedSquared) {
+      r->fail("no reference_speed_rpm (it is used only with \"scaling\": \"speed_squared\")");
+    }
+    x.reference_speed = units::rpm_to_rad_per_s(r->number(json::positive()));
+  } else if (x.scaling == ExcitationScaling::kSpeedSquared) {
+    o.required("reference_speed_rpm");
+  }
+  o.finish();
+  return x;
+}
+
+OperatingSpec read_operating(const Value& v, const IdTable& ids) {
+  const Object o(
+      v, {"reference_disc", "speed_min_rpm", "speed_max_rpm", "rated_speed_rpm", "load_disc"});
+  OperatingSpec op;
+  if (const auto r = o.optional("reference_disc"))
+    op.reference_disc = ids.reference(*r, IdKind::kDisc);
+  if (const auto l = o.optional("load_disc")) op.load_disc = ids.reference(*l, IdKind::kDisc);
+  const double lo = o.number("speed_min_rpm", json::positive());
+  const Value hi_v = o.required("speed_max_rpm");
+  const double hi = hi_v.number(Bound{lo, true});
+  const double rated = o.number("rated_speed_rpm", json::closed(lo, hi));
+  op.speed_min = units::rpm_to_rad_per_s(lo);
+  op.speed_max = units::rpm_to_rad_per_s(hi);
+  op.rated_speed = units::rpm_to_rad_per_s(rated);
+  o.finish();
+  return op;
+}
+
+LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
+  const Object o(v, {"shafts", "couplings", "gears", "discs", "dampers"});
+  LimitsSpec lim;
+  // Map-like objects: each key is an element id.
+  auto each = [&](const char* key, IdKind kind, auto&& read) {
+    const auto m = o.optional(key);
+    if (!m) return;
+    const Object mo(*m);
+    for (const auto& item : m->json().items()) {
+      const Value entry = mo.required(item.key());
+      if (!ids.is(item.key(), kind)) {
+        throw InputError(v.file(), entry.path(),
+                         std::string("a key that is ") + IdTable::expected(kind, false),
+                         fmt::format("\"{}\"", item.key()), ids.hint_for(item.key(), kind));
+      }
+      read(item.key(), entry);
+    }
+  };
+  each("shafts", IdKind::kShaft, [&](const std::string& id, const Value& e) {
+    const Object so(e, {"rule", "tensile_strength_mpa", "ck", "diameter_mm", "inner_diameter_mm",
+                        "allowable_stress_mpa", "allowable_torque_nm"});
+    ShaftLimit l;
+    const ShaftSpec& shaft = *std::find_if(sc.shafts.begin(), sc.shafts.end(),
+                                           [&](const ShaftSpec& s) { return s.id == id; });
+    const int kinds = int(so.has("rule")) + int(so.has("allowable_stress_mpa")) +
+                      int(so.has("allowable_torque_nm"));
+    if (kinds != 1) {
+      throw InputError(
+          e.file(), e.path(),
+          "exactly one of \"rule\", \"allowable_stress_mpa\" or \"allowable_torque_nm\"",
+          kinds == 0 ? std::string("none of them") : fmt::format("{} of them", kinds));
+    }
+    if (so.has("rule")) {
+      if (so.string("rule") != "iacs-m68") so.fail_key("rule", "\"iacs-m68\"");
+      l.rule = ShaftRule::kIacsM68;
+      l.tensile_strength = so.number("tensile_strength_mpa", json::positive()) * units::kMpaToPa;
+      l.ck = so.number_or("ck", 1.0, Bound{0.0, true, 1.0, false});
+    }
+    for (const char* key : {"tensile_strength_mpa", "ck"}) {
+      if (l.rule == ShaftRule::kNone && so.has(key))
+        so.fail_key(key, fmt::format("no {} without \"rule\"", key));
+    }
+    l.allowable_stress = so.optional_number("allowable_stress_mpa", json::positive());
+    if (l.allowable_stress) *l.allowable_stress *= units::kMpaToPa;
+    l.allowable_torque = so.optional_number("allowable_torque_nm", json::positive());
+    // Diameter for the nominal stress: given here, else every section of the shaft is checked
+    // with its own geometry (models/section_stress.hpp).
+    if (const auto d = so.optional("diameter_mm")) {
+      l.diameter = d->number(json::positive()) * kMm;
+      l.inner_diameter =
+          so.number_or("inner_diameter_mm", 0.0, json::half_open(0.0, l.diameter / kMm)) * kMm;
+    } else if (so.has("inner_diameter_mm")) {
+      so.fail_key("inner_diameter_mm", "no inner_diameter_mm without diameter_mm");
+    } else if (shaft.sections.empty() && !l.allowable_torque) {
+      so.fail_key("diameter_mm", "the shaft diameter (or \"sections\" on the shaft)",
+                  "the nominal stress τ = 16·T·d/(π(d⁴ − dᵢ⁴)) needs it");
+    }
+    so.finish();
+    lim.shafts.emplace(id, l);
+  });
+  each("couplings", IdKind::kShaft, [&](const std::string& id, const Value& e) {
+    const Object co(e, {"tkw_nm", "pkw_w", "tkmax_nm"});
+    CouplingLimit l;
+    l.tkw = co.optional_number("tkw_nm", json::positive());
+    l.pkw = co.optional_number("pkw_w", json::positive());
+    l.tkmax = co.optional_number("tkmax_nm", json::positive());
+    if (!l.tkw && !l.pkw && !l.tkmax) e.fail("at least one of tkw_nm, pkw_w, tkmax_nm");
+    co.finish();
+    lim.couplings.emplace(id, l);
+  });
+  each("gears", IdKind::kGear, [&](const std::string& id, const Value& e) {
+    const Object go(e, {"hammering"});
+    GearLimit l;
+    l.hammering = go.boolean_or("hammering", false);
+    go.finish();
+    lim.gears.emplace(id, l);
+  });
+  each("discs", IdKind::kDisc, [&](const std::string& id, const Value& e) {
+    const Object dob(e, {"max_cyclic_irregularity", "pole_pairs", "max_electrical_deg"});
+    DiscLimit l;
+    l.max_cyclic_irregularity = dob.optional_number("max_cyclic_irregularity", json::positive());
+    if (const auto p = dob.optional("pole_pairs")) l.pole_pairs = p->integer(1, 1000);
+    if (const auto a = dob.optional("max_electrical_deg")) {
+      if (!l.pole_pairs) a->fail("no max_electrical_deg without pole_pairs");
+      l.max_electrical_angle = a->number(json::positive()) * units::kDegToRad;
+    }
+    if (!l.max_cyclic_irregularity && !l.max_electrical_angle) {
+      e.fail("at least one of max_cyclic_irregularity, max_electrical_deg");
+    }
+    dob.finish();
+    lim.discs.emplace(id, l);
+  });
+  if (const auto m = o.optional("dampers")) {
+    // Keyed by a shaft id (damper between discs) or a disc id (damper to ground).
+    const Object mo(*m);
+    for (const auto& item : m->json().items()) {
+      const Value entry = mo.required(item.key());
+      if (!ids.is(item.key(), IdKind::kShaft) && !ids.is(item.key(), IdKind::kDisc)) {
+        throw InputError(v.file(), entry.path(), "a key that is the id of a shaft or a disc",
+                         fmt::format("\"{}\"", item.key()),
+                         ids.hint_for(item.key(), IdKind::kShaft));
+      }
+      const Object eo(entry, {"max_power_kw"});
+      lim.damper_max_power.emplace(item.key(), eo.number("max_power_kw", json::positive()) * 1e3);
+      eo.finish();
+    }
+  }
+  o.finish();
+  return lim;
+}
+
+AnalysesSpec read_analyses(const Value& v) {
+  const Object o(v, {"mode_count", "speed_step_rpm", "max_order", "misfire_cases", "time_domain",
+                     "runup_rate_rpm_per_s", "barred_speed_margin", "time_domain_max_steps",
+                     "fe_reduction", "fe_cutoff_ratio", "max_barred_lambda", "misfire_limit_factor",
+                     "runup_window_revolutions"});
+  AnalysesSpec a;
+  a.mode_count = o.integer_or("mode_count", 0, 0, 1000000);
+  a.speed_step = units::rpm_to_rad_per_s(o.number_or("speed_step_rpm", 0.0, json::positive()));
+  a.max_order = o.number_or("max_order", 12.0, json::closed(0.5, 100.0));
+  a.misfire_cases = o.boolean_or("misfire_cases", false);
+  a.time_domain = o.boolean_or("time_domain", true);
+  // rpm/s of the reference disc -> rad/s².
+  a.runup_rate =
+      units::rpm_to_rad_per_s(o.number_or("runup_rate_rpm_per_s", 0.0, json::positive()));
+  a.barred_speed_margin = o.number_or("barred_speed_margin", 0.03, json::half_open(0.0, 0.5));
+  a.runup_window_revolutions = o.number_or("runup_window_revolutions", 0.0, json::positive());
+  a.max_barred_lambda = o.number_or("max_barred_lambda", 0.8, json::positive());
+  a.misfire_limit_factor = o.number_or("misfire_limit_factor", 1.0, json::positive());
+  a.time_domain_max_steps = o.integer_or("time_domain_max_steps", 0, 1, 2'000'000'000);
+  a.fe_reduction = o.boolean_or("fe_reduction", true);
+  a.fe_cutoff_ratio = o.number_or("fe_cutoff_ratio", 4.0, json::closed(1.0, 1e6));
+  o.finish();
+  return a;
+}
+
+std::string resolve_end(const Value& shaft, const char* key, const IdTable& ids,
+                        bool allow_ground) {
+  const Object o(shaft);
+  return ids.reference(o.required(key), IdKind::kDisc, allow_ground);
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::string& file) {
+  const json::Json doc = json::parse_strict(text, file);
+  const Value root(doc, "", file);
+  const Object o(
+      root, {"torsim", "name", "description", "discs", "shafts", "gears", "modal_damping_ratio",
+             "engine", "excitations", "events", "initial", "operating", "limits", "analyses"});
+  Scenario sc;
+  sc.source_file = file;
+
+  const Value version = o.required("torsim");
+  if (!version.json().is_number() || version.json().get<double>() != 1.0) {
+    version.fail("1 (the scenario format version this torsim reads)");
+  }
+  sc.name = o.string("name");
+  sc.description = o.string_or("description", "");
+
+  IdTable ids;
+  for (const Value& d : o.required("discs").array(1)) sc.discs.push_back(read_disc(d, ids));
+  std::vector<Value> shaft_values;
+  if (const auto shafts = o.optional("shafts")) {
+    shaft_values = shafts->array();
+    for (const Value& s : shaft_values) sc.shafts.push_back(read_shaft(s, ids));
+  }
+  std::vector<Value> gear_values;
+  if (const auto gears = o.optional("gears")) {
+    gear_values = gears->array();
+    for (const Value& g : gear_values) sc.gears.push_back(read_gear(g, ids));
+  }
+  // References between elements, now that all ids are known.
+  for (std::size_t i = 0; i < sc.shafts.size(); ++i) {
+    sc.shafts[i].from = resolve_end(shaft_values[i], "from", ids, false);
+    sc.shafts[i].to = resolve_end(shaft_values[i], "to", ids, true);
+    if (sc.shafts[i].from == sc.shafts[i].to) {
+      Object(shaft_values[i]).fail_key("to", "a disc other than \"from\"");
+    }
+  }
+  for (std::size_t i = 0; i < sc.gears.size(); ++i) {
+    const Object go(gear_values[i]);
+    sc.gears[i].from = ids.reference(go.required("from"), IdKind::kDisc);
+    sc.gears[i].to = ids.reference(go.required("to"), IdKind::kDisc);
+    if (sc.gears[i].from == sc.gears[i].to) go.fail_key("to", "a disc other than \"from\"");
+  }
+
+  // A number (every elastic mode) or a list, one ζ per elastic mode in ascending order.
+  if (const auto z = o.optional("modal_damping_ratio")) {
+    if (z->json().is_array()) {
+      sc.modal_damping_ratio = z->number_array(json::half_open(0.0, 1.0), 1);
+    } else if (!z->json().is_number()) {
+      z->fail("a number >= 0 and < 1, or a list of them (one per elastic mode)");
+    } else {
+      sc.modal_damping_ratio = {z->number(json::half_open(0.0, 1.0))};
+    }
+  }
+
+  if (const auto e = o.optional("engine")) sc.engine = read_engine(*e, ids);
+  // Throw inertias: either every disc gives "inertia", or engine.crank_inertia derives the throws'.
+  for (std::size_t i = 0; i < sc.discs.size(); ++i) {
+    const DiscSpec& d = sc.discs[i];
+    const bool derived = sc.engine && sc.engine->crank_inertia &&
+                         std::find(sc.engine->throws.begin(), sc.engine->throws.end(), d.id) !=
+                             sc.engine->throws.end();
+    const std::string path = json::child_path(json::child_path("/discs", i), "inertia");
+    if (derived && d.inertia) {
+      throw InputError(file, path, "no inertia on a throw disc when engine.crank_inertia is given",
+                       json::describe(doc["discs"][i]["inertia"]),
+                       "its inertia is crank_inertia + m_rot·r² + ½·m_rec·r²");
+    }
+    if (!derived && !d.inertia) {
+      throw InputError(
+          file, path, "the required key \"inertia\"", "nothing",
+          sc.engine ? "only throw discs may omit it, when engine.crank_inertia is given" : "");
+    }
+  }
+
+  if (const auto x = o.optional("excitations")) {
+    for (const Value& item : x->array()) sc.excitations.push_back(read_excitation(item, ids));
+  }
+  if (const auto ev = o.optional("events")) {
+    for (const Value& item : ev->array()) sc.events.push_back(read_event(item, ids));
+  }
+  if (const auto in = o.optional("initial")) sc.initial = read_initial(*in, ids);
+  if (const auto op = o.optional("operating")) sc.operating = read_operating(*op, ids);
+  if (const auto lim = o.optional("limits")) sc.limits = read_limits(*lim, sc, ids);
+  if (const auto an = o.optional("analyses")) sc.analyses = read_analyses(*an);
+  o.finish();
+  return sc;
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "/", "a readable scenario file", "none (cannot open it)");
+  in.seekg(0, std::ios::end);
+  const auto size = static_cast<std::streamoff>(in.tellg());
+  if (size < 0) throw InputError(path, "/", "a readable scenario file", "an unreadable file");
+  if (static_cast<std::size_t>(size) > kMaxScenarioBytes) {
+    throw InputError(path, "/",
+                     fmt::format("a scenario file of at most {} MiB", kMaxScenarioBytes >> 20),
+                     fmt::format("{} bytes", size));
+  }
+  in.seekg(0, std::ios::beg);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), size);
+  if (!in) throw InputError(path, "/", "a readable scenario file", "a read error");
+  return parse_scenario(text, path);
+}
+
+}  // namespace torsim::models
