@@ -41,7 +41,7 @@ set_tests_properties(layers.tree layers.wrong_way_include_fails PROPERTIES LABEL
 set_tests_properties(layers.wrong_way_include_fails PROPERTIES
                      PASS_REGULAR_EXPRESSION "models/core/errors.cpp: #include \"engine/app/cli.hpp\"")
 
-# The sweep's mpirun test (tests/test_sweep.cpp) needs the launcher of the MPI it was built with.
+# The sweep's mpirun test (tests/regression/test_sweep.cpp) needs the launcher of the MPI it was built with.
 if(TORSIM_HAVE_MPI AND TARGET test_sweep)
   target_compile_definitions(test_sweep PRIVATE TORSIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()

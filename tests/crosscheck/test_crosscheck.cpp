@@ -9,7 +9,6 @@
 ///   6. assessment ratios = ratios recomputed from the forced results and the section geometry;
 ///   7. `simulate --duration` with a CSV covers the duration, and its peaks bound the history.
 /// Every failure prints the seed, the model index and the scenario JSON.
-// ctest-label: crosscheck
 
 #include <algorithm>
 #include <cmath>
@@ -313,8 +312,8 @@ Model build(const RandomModel& rm) {
 // ---------------------------------------------------------------------------------------------
 // 1. eigen = Holzer
 
-/// The project's requirement for the two methods (tests/test_tiwari_examples.cpp kMethodsAgree):
-/// frequencies relative, shapes (max-normalised) absolute.
+/// The project's requirement for the two methods (tests/validation/test_tiwari_examples.cpp
+/// kMethodsAgree): frequencies relative, shapes (max-normalised) absolute.
 constexpr double kMethodsAgree = 1e-6;
 /// Shapes of modes closer than this (relative frequency gap) are not compared: a shape is
 /// determined only to ~ε·‖K‖/gap, and for a near-repeated pair any combination is a shape.
@@ -368,8 +367,8 @@ constexpr double kModalAgreement = 1e-7;
 /// Taylor expansion, ≤ 2e-10·Σ|X̂|; here golden section, ~ε), on top of kModalAgreement.
 constexpr double kHalfRangeAgreement = 2e-7;
 /// Input power against dissipation per order: an identity of the exact solution; the engine's own
-/// two sums agree to rounding (1e-9 in tests/test_forced.cpp), against this file's independent
-/// solution to kModalAgreement squared-amplitude-relative.
+/// two sums agree to rounding (1e-9 in tests/verification/test_forced.cpp), against this file's
+/// independent solution to kModalAgreement squared-amplitude-relative.
 constexpr double kPowerSelf = 1e-9;
 constexpr double kPowerAgreement = 1e-6;
 
@@ -545,7 +544,7 @@ TEST(Crosscheck, EnergyBalancePerOrder) {
 // ---------------------------------------------------------------------------------------------
 // 4. time-domain steady state (prescribed angles) = forced
 
-/// The existing agreement of the time domain with `forced` (tests/test_time_domain.cpp
+/// The existing agreement of the time domain with `forced` (tests/verification/test_time_domain.cpp
 /// kAgreement: 0.1 % at rtol 1e-6; measured 1.5e-5 on genset6).
 constexpr double kTimeDomainAgreement = 1e-3;
 /// A shaft twist is a small difference of absolute angles whose errors CVODE controls relative

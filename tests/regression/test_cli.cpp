@@ -1,6 +1,5 @@
 /// Regression tests of the torsim command: exit codes, --json output, error messages
 /// (docs/cli.md "Command line"; docs/cli.md).
-// ctest-label: regression
 
 #include <sys/wait.h>
 #include <unistd.h>

@@ -4,7 +4,6 @@
 /// code 2, nothing on stdout). Plus generated hostile inputs: every prefix of a real scenario,
 /// every value of a real scenario replaced by one of the wrong type, 10 MB files, deep nesting,
 /// huge arrays, 1 MB strings and keys, a byte-order mark and CRLF line ends.
-// ctest-label: regression
 
 #include <sys/wait.h>
 

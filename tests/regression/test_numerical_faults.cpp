@@ -2,7 +2,6 @@
 /// simulated time, the speed, the state component that dominates the weighted local error (by
 /// its scenario id) and a hint, exit 3; `torsim run` keeps what was finished (results.json with
 /// "complete": false and the earlier stages, their CSVs complete).
-// ctest-label: regression
 
 #include <sys/wait.h>
 #include <unistd.h>

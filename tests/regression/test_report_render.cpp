@@ -3,7 +3,6 @@
 /// so is an empty page of the same size. A blank or broken report renders to a PNG about as
 /// small as the empty page (uniform colour compresses to ~15 kB at 1000×3000); the report with
 /// tables and inline SVG plots compresses far worse. Skipped, saying so, without chromium.
-// ctest-label: regression
 
 #include <unistd.h>
 

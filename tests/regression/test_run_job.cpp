@@ -1,7 +1,6 @@
 /// Regression tests of the main job (engine/jobs/run_job.hpp, `torsim run`): the files it writes,
 /// the contract keys of results.json (docs/run.md "run"), the consistency of the CSV files with
 /// the JSON, and the report (self-contained, with the plots when gnuplot is installed).
-// ctest-label: regression
 
 #include <algorithm>
 #include <cstdio>

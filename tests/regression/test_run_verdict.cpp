@@ -8,7 +8,6 @@
 /// command-line ones): main's `--strict` exited 0 with the misfire failures, its incomplete
 /// report said "every check passes", its run-up of the geared plant had 50-revolution windows,
 /// and it printed no warning.
-// ctest-label: regression
 
 #include <unistd.h>
 
@@ -120,7 +119,7 @@ TEST(RunVerdict, TheMisfireLimitFactorRaisesTheMisfireLimits) {
 
 TEST(RunVerdict, AnIncompleteRunShowsNoPass) {
   // 200 CVODE steps are far too few for the steady state at rated speed (about 5.5 k per
-  // second, tests/test_numerical_faults.cpp): exit 3 after the frequency-domain stages.
+  // second, tests/regression/test_numerical_faults.cpp): exit 3 after the frequency-domain stages.
   const fs::path dir = scratch("incomplete");
   Json j = shipped("genset_6l.json");
   j["analyses"]["time_domain_max_steps"] = 200;

@@ -1,7 +1,6 @@
 /// Singular and ill-conditioned systems through the command: a model that is wrong is
 /// an InputError (exit 2) naming the key, a solve that is singular is a NumericalError (exit 3)
 /// saying where and why, and no command ever prints inf or NaN, in its text or its JSON.
-// ctest-label: regression
 
 #include <sys/wait.h>
 #include <unistd.h>

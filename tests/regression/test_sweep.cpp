@@ -4,7 +4,6 @@
 /// errors, cases equal to independent runs of the same scenarios, envelopes equal to independently
 /// computed min/max, results byte-identical for 1 and 2 threads and under `mpirun -np 2`, and
 /// resume after a stop.
-// ctest-label: regression
 
 #include <sys/wait.h>
 #include <unistd.h>

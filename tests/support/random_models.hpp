@@ -1,10 +1,10 @@
 #pragma once
 /// \file
 /// A seeded generator of random, physical scenarios for the cross-method suite
-/// (tests/test_crosscheck.cpp, docs/testing.md): chains and branched gear trees, lumped shafts
-/// given by stiffness or by stepped hollow sections, FE shafts (distributed inertia), zero-inertia
-/// coupling hubs, viscous (relative and absolute), hysteretic (loss factor or relative damping)
-/// and modal damping, generic excitations and events.
+/// (tests/crosscheck/test_crosscheck.cpp, docs/testing.md): chains and branched gear trees, lumped
+/// shafts given by stiffness or by stepped hollow sections, FE shafts (distributed inertia),
+/// zero-inertia coupling hubs, viscous (relative and absolute), hysteretic (loss factor or relative
+/// damping) and modal damping, generic excitations and events.
 ///
 /// Deterministic (STYLE.md 16): the model depends only on (seed, index) and the options; the
 /// random numbers come from std::mt19937_64, whose output sequence the C++ standard fixes, turned

@@ -6,7 +6,6 @@
 /// the sample scenarios (the shipped ones and kSamples below) use every documented key and are
 /// accepted. A documented key that no sample uses fails the test too: add it to a sample.
 /// Also the plausibility warnings (models/plausibility.hpp) of typical unit slips.
-// ctest-label: unit
 
 #include <filesystem>
 #include <fstream>

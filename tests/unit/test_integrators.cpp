@@ -1,6 +1,5 @@
 /// Unit tests of the CVODE layer (integrators/cvode_integrator.hpp): closed-form solutions with
 /// each linear solver, exceptions across the C callbacks, failures reported by flag name.
-// ctest-label: unit
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,3 @@
-// ctest-label: unit
 // The streaming JSON writer (engine/output/json_writer.hpp) against nlohmann::json, whose dump(2)
 // text it replaces for `torsim forced`: the same layout, numbers that read back exactly.
 

@@ -18,7 +18,6 @@
 /// shafts to the reference shaft without the reversal (as if an idler were fitted), so every
 /// angle the notes print for a disc behind an odd number of meshes has the opposite sign in
 /// torsim: notes' θ_geared ↔ torsim's −θ_geared.
-// ctest-label: validation
 
 #include <cmath>
 #include <numbers>

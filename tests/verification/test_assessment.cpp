@@ -2,7 +2,6 @@
 /// IACS UR M68 τ_C, τ_T and C_D (docs/references.md §1.3), barred speed ranges (§1.7), couplings
 /// (§2.4), gear hammering (§2.3), generators (§2.5, §3.1), damper heat, and the static mean
 /// torques. Every expected value is worked out in the comment next to it.
-// ctest-label: verification
 
 #include <algorithm>
 #include <cmath>

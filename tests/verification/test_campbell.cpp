@@ -1,7 +1,6 @@
 /// Verification of the Campbell analysis (engine/analysis/frequency/campbell.hpp): critical speeds
 /// n = ω/q, relative excitation as the phase vector sum at the throws, major orders
 /// (docs/references.md §4.6).
-// ctest-label: verification
 
 #include <cmath>
 #include <complex>

@@ -14,7 +14,6 @@
 ///
 /// The free ends are discs of inertia 0: the loader accepts them because the FE consistent mass
 /// gives those coordinates inertia (checked below), so no artificial end inertia is needed.
-// ctest-label: verification
 
 #include <cmath>
 #include <numbers>

@@ -1,7 +1,6 @@
 /// Verification of the frequency-domain steady state (engine/analysis/frequency/forced.hpp) and of
 /// the phase-correct synthesis (engine/analysis/frequency/synthesis.hpp) against closed forms,
 /// brute force, modal superposition and energy balance.
-// ctest-label: verification
 
 #include <cmath>
 #include <complex>

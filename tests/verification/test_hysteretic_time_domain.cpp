@@ -6,7 +6,6 @@
 /// hand-built line with η up to 0.2, and a slow run-up's resonance peak against the
 /// frequency-domain peak. On main before this change (c = η·k/ω₁) these deviations were 14.9 %, 47
 /// %, 25 %, 64 % and 42 %.
-// ctest-label: verification
 
 #include <algorithm>
 #include <cmath>

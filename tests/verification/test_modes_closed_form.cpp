@@ -1,6 +1,5 @@
 /// Verification of the free-vibration solvers against closed forms, with both methods
 /// (eigen and Holzer), which must agree to kMethodsAgree on every model.
-// ctest-label: verification
 
 #include <cmath>
 #include <numbers>

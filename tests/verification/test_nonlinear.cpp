@@ -2,7 +2,6 @@
 /// and transient torque events ("events"): linear limits against the linear model and the
 /// frequency domain, energy conservation of undamped nonlinear free vibration, the step response
 /// of an oscillator against its closed form, and the loader's checks of the new keys.
-// ctest-label: verification
 
 #include <cmath>
 #include <string>

@@ -2,7 +2,6 @@
 /// single-degree-of- freedom line: passage through resonance against the undamped asymptote of
 /// docs/references.md §5 (run-up and run-down), and a damped passage against an
 /// independent fixed-step RK4 integration of the same equation.
-// ctest-label: verification
 
 #include <algorithm>
 #include <cmath>

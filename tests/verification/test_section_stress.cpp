@@ -4,7 +4,6 @@
 /// solid section and a 110/80 mm hollow one: the hollow section has the smaller section modulus
 /// though its outer diameter is larger, so "the section of smallest outer diameter" (what the
 /// assessment took before) under-reports the stress by 4.3 %.
-// ctest-label: verification
 
 #include <algorithm>
 #include <cmath>
@@ -28,7 +27,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kHand = 1e-6;
 /// The same double-precision formula evaluated on two routes: rounding only.
 constexpr double kExact = 1e-12;
-/// Time domain against the frequency domain at rtol 1e-6 (tests/test_time_domain.cpp).
+/// Time domain against the frequency domain at rtol 1e-6 (tests/verification/test_time_domain.cpp).
 constexpr double kTimeDomain = 1e-3;
 
 /// Two discs on a stepped shaft (500 mm of Ø100 solid, then 500 mm of Ø110/80 hollow; steel),

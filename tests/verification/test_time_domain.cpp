@@ -4,7 +4,6 @@
 /// lines (lumped, geared and branched, zero-inertia discs, FE shafts), the equivalent viscous form
 /// of a loss factor against its closed form, energy conservation of undamped free vibration, and
 /// the command's JSON.
-// ctest-label: verification
 
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,6 @@
 /// pressure trace: scenarios/genset_mwm6_trace.json (the MWM trace of
 /// scenarios/data/mwm6_pressure.csv in bar, scaled by mwm6_peak_pressure.csv), loaded
 /// through the scenario loader, then excitation, forced response and Campbell.
-// ctest-label: verification
 
 #include <cmath>
 #include <numbers>

@@ -3,7 +3,6 @@
 /// engine and excitations runs `simulate --duration` without a speed, and a scenario can start from
 /// given disc angles and speeds. Closed forms of the single-degree-of-freedom oscillator J θ̈ + c θ̇
 /// + k θ = T(t): step response and free decay.
-// ctest-label: verification
 
 #include <cmath>
 #include <numbers>

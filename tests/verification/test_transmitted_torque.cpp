@@ -5,7 +5,6 @@
 /// form here (not by torsim's forced response): a viscous coupling (c only), a rubber coupling
 /// with relative damping ψ (η = ψ/2π = 0.16) and a viscous damper of stiffness 0, at the
 /// prescribed excitation angle (the linear model of the frequency domain).
-// ctest-label: verification
 
 #include <cmath>
 #include <complex>
