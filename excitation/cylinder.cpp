@@ -322,7 +322,9 @@ double Cylinder::mean_gas_torque(double gas_scale, bool misfire) const {
 }
 
 double Cylinder::max_order() const {
-  return static_cast<double>(kSamplesPerCycle / 2 - 1) / revolutions_;
+  // The highest order below Nyquist of the cycle sampling: N/2 − 1 harmonics per cycle.
+  const int highest_harmonic = kSamplesPerCycle / 2 - 1;  // N even: exact
+  return static_cast<double>(highest_harmonic) / revolutions_;
 }
 
 }  // namespace torsim::excitation
