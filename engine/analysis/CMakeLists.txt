@@ -12,5 +12,13 @@ torsim_engine_library(analysis_frequency
   frequency/synthesis.cpp)
 target_link_libraries(torsim_analysis_frequency PUBLIC torsim::analysis_modes torsim::excitation)
 
-torsim_engine_library(analysis_time time/time_domain.cpp)
+torsim_engine_library(analysis_time
+  time/craig_bampton.cpp
+  time/extremes.cpp
+  time/initial_state.cpp
+  time/run_common.cpp
+  time/runup.cpp
+  time/shaft_line_setup.cpp
+  time/shaft_line_system.cpp
+  time/simulate.cpp)
 target_link_libraries(torsim_analysis_time PUBLIC torsim::analysis_frequency torsim::integrators)

@@ -134,7 +134,7 @@ TEST(EventTransient, InitialStateCompletesFeNodesAndZeroInertiaDiscsStatically) 
   for (const bool reduce : {false, true}) {
     TimeDomainOptions td;
     td.fe_reduction = reduce;
-    const ShaftLineSystem system(m, td, SpeedProfile{0.0, 0.0}, 1e4);
+    ShaftLineSystem system(m, td, SpeedProfile{0.0, 0.0}, 1e4);  // outputs() works in its scratch
     std::vector<double> y0, scale;
     system.steady_state(y0, scale);
     system.initial_state(y0, scale);

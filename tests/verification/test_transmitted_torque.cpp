@@ -124,7 +124,7 @@ TEST(TransmittedTorque, NonlinearShaftKeepsItsCharacteristicPlusItsDamping) {
     "excitations": [{"disc": "a", "order": 1, "amplitude": 10}],
     "operating": {"speed_min_rpm": 300, "speed_max_rpm": 3000, "rated_speed_rpm": 1500},
     "limits": {"couplings": {"play": {"tkmax_nm": 1e4}}}})");
-  const ShaftLineSystem system(model, TimeDomainOptions{}, SpeedProfile{100.0, 0.0}, 100.0);
+  ShaftLineSystem system(model, TimeDomainOptions{}, SpeedProfile{100.0, 0.0}, 100.0);
   ASSERT_EQ(system.transmitted_shafts(), std::vector<int>{0});
   const std::vector<double> y{0.03, 2.0, 0.0, -1.0};  // (q_a, q̇_a, q_b, q̇_b)
   std::vector<double> signals(system.signal_count());

@@ -1,0 +1,547 @@
+/// \file
+/// The shaft line system's calls from the integrator (shaft_line_system.hpp, docs/time-domain.md):
+/// right-hand side (1), Jacobian, Newton matrix M + γC + γ²K and its solve, the sampled outputs,
+/// and the public ShaftLineSystem methods. The hot path, in one translation unit so that the
+/// right-hand side and the Newton solve inline their helpers; the set-up is in
+/// shaft_line_setup.cpp, the initial states in initial_state.cpp.
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "engine/analysis/time/shaft_line_system_impl.hpp"
+#include "models/core/errors.hpp"
+#include "models/core/units.hpp"
+
+namespace torsim::engine {
+
+using models::Model;
+
+namespace {
+
+/// y = A x for a symmetric matrix with tree pattern (diagonal d, couplings e to the parent).
+void tree_multiply(const std::vector<int>& parent, const Eigen::VectorXd& d,
+                   const Eigen::VectorXd& e, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const Eigen::Index n = d.size();
+  for (Eigen::Index v = 0; v < n; ++v) y[v] = d[v] * x[v];
+  for (Eigen::Index v = 0; v < n; ++v) {
+    const int p = parent[static_cast<std::size_t>(v)];
+    if (p < 0) continue;
+    y[v] += e[v] * x[p];
+    y[p] += e[v] * x[v];
+  }
+}
+
+/// y ← y − (A x + B z) for two symmetric matrices with the same tree pattern (diagonals a, b,
+/// couplings ae, be to the parent): K q + C q̇ of the right-hand side, and M v − γ K q of the
+/// Newton solve, in one pass over the tree.
+void tree_subtract_two(const std::vector<int>& parent, const Eigen::VectorXd& a,
+                       const Eigen::VectorXd& ae, const Eigen::VectorXd& x,
+                       const Eigen::VectorXd& b, const Eigen::VectorXd& be,
+                       const Eigen::VectorXd& z, Eigen::VectorXd& y) {
+  const Eigen::Index n = a.size();
+  for (Eigen::Index v = 0; v < n; ++v) {
+    double sum = a[v] * x[v] + b[v] * z[v];
+    const int p = parent[static_cast<std::size_t>(v)];
+    if (p >= 0) {
+      sum += ae[v] * x[p] + be[v] * z[p];
+      y[p] -= ae[v] * x[v] + be[v] * z[v];
+    }
+    y[v] -= sum;
+  }
+}
+
+}  // namespace
+
+double SpeedProfile::time_at_angle(double angle) const {
+  if (acceleration == 0) return angle / initial_speed;
+  // ½αt² + Ω₀t − φ = 0, in the form without cancellation for either sign of α.
+  const double disc = initial_speed * initial_speed + 2.0 * acceleration * angle;
+  return 2.0 * angle / (initial_speed + std::sqrt(std::max(0.0, disc)));
+}
+
+/// Tangent stiffness at the state y (interleaved) into kd_t/ke_t or k_dense_t.
+inline void ShaftLineSystem::Impl::update_tangent(const double* y) {
+  if (nonlinear.empty()) return;
+  if (tree) {
+    kd_t = kd;
+    ke_t = ke;
+  } else {
+    k_dense_t = k_dense;
+  }
+  for (const Nonlinear& e : nonlinear) {
+    const double d = e.fa * y[2 * e.da] - (e.db >= 0 ? e.fb * y[2 * e.db] : 0.0);
+    const double dk = nonlinear_torque(e, d).second - e.k;
+    if (tree) {
+      kd_t[e.da] += dk * e.fa * e.fa;
+      if (e.db >= 0) {
+        kd_t[e.db] += dk * e.fb * e.fb;
+        ke_t[e.off] -= dk * e.fa * e.fb;
+      }
+    } else {
+      k_dense_t(e.da, e.da) += dk * e.fa * e.fa;
+      if (e.db >= 0) {
+        k_dense_t(e.db, e.db) += dk * e.fb * e.fb;
+        k_dense_t(e.da, e.db) -= dk * e.fa * e.fb;
+        k_dense_t(e.db, e.da) -= dk * e.fa * e.fb;
+      }
+    }
+  }
+}
+
+void ShaftLineSystem::Impl::multiply_mass(const Eigen::VectorXd& x, Eigen::VectorXd& y) const {
+  if (tree) {
+    tree_multiply(parent, md, me, x, y);
+    attached_multiply(mx, x, y);
+  } else {
+    y.noalias() = m_dense * x;
+  }
+}
+
+/// Generalized forces of (1) (right-hand side without −Kq − Cq̇) into f.
+inline void ShaftLineSystem::Impl::forces(double t, const Eigen::VectorXd& qv,
+                                          const Eigen::VectorXd& vv, Eigen::VectorXd& out) {
+  const double phi = profile.angle(t);
+  const double omega = profile.speed(t);
+  const bool actual = options.excitation_angle == ExcitationAngle::kActual;
+  if (profile.acceleration != 0) {
+    out = -profile.acceleration * mu;  // −M u α
+  } else {
+    out.setZero();
+  }
+  if (cylinder != nullptr && shared_recurrence) {
+    const std::size_t top_m = recurrence_c.size();
+    const double x = throws.front().speed * phi / cycle_revolutions;
+    const double c1 = std::cos(x), s1 = std::sin(x);
+    double c = 1.0, sn = 0.0;
+    for (std::size_t k = 1; k < top_m; ++k) {
+      const double cn = c * c1 - sn * s1;
+      sn = sn * c1 + c * s1;
+      c = cn;
+      recurrence_c[k] = c;
+      recurrence_s[k] = sn;
+    }
+    for (std::size_t j = 0; j < throws.size(); ++j) {
+      const Throw& th = throws[j];
+      const double* re = throw_re.data() + j * top_m;
+      const double* im = throw_im.data() + j * top_m;
+      double torque = 0;
+      for (std::size_t k = 1; k < top_m; ++k)
+        torque += re[k] * recurrence_c[k] - im[k] * recurrence_s[k];
+      if (has_inertia_torque) {
+        torque += cylinder->inertia_torque(th.speed * phi - th.firing, th.speed * omega);
+      }
+      out[th.dof] += th.factor * th.sense * torque;
+    }
+  } else if (cylinder != nullptr) {
+    const double scale = gas_scale(omega);
+    for (const Throw& th : throws) {
+      // Crank angle from this cylinder's firing TDC and crank speed, in its sense of rotation.
+      const double dq = actual ? th.sense * th.factor * qv[th.dof] : 0.0;
+      const double dv = actual ? th.sense * th.factor * vv[th.dof] : 0.0;
+      const double theta = th.speed * phi + dq - th.firing;
+      const double crank_speed = th.speed * omega + dv;
+      double torque = 0;
+      if (has_trace) {
+        torque = cylinder->gas_torque(theta, scale, th.misfire);
+      } else if (!th.misfire) {
+        // Σ_m Re(T̂_m e^{imθ/P}) (docs/scenario-format.md: p_q·A_p·r·cos(qθ + φ_q), q = m/P), by
+        // the recurrence of e^{iθ/P} in real arithmetic: one sin/cos per throw.
+        const double x = theta / cycle_revolutions;
+        const double c1 = std::cos(x), s1 = std::sin(x);
+        double c = 1.0, sn = 0.0;
+        for (std::size_t k = 1; k < gas_re.size(); ++k) {
+          const double cn = c * c1 - sn * s1;
+          sn = sn * c1 + c * s1;
+          c = cn;
+          torque += gas_re[k] * c - gas_im[k] * sn;
+        }
+      }
+      if (has_inertia_torque) torque += cylinder->inertia_torque(theta, crank_speed);
+      out[th.dof] += th.factor * th.sense * torque;  // virtual work f_s·T_s, common sense
+    }
+  }
+  for (const Generic& g : generic) {
+    // T = A·cos(q·φ_disc + phase), φ_disc = s_d·φ_ref + θ_d (engine_excitation.hpp)
+    const double angle = g.g.speed_factor * phi + (actual ? g.factor * qv[g.dof] : 0.0);
+    out[g.dof] += g.factor * g.g.amplitude_at(omega) * std::cos(g.g.order * angle + g.g.phase);
+  }
+  out[load_dof] += load_factor * load_torque(omega);
+  if (governor_stiffness > 0) {
+    // Mean-speed governor at the load disc (docs/time-domain.md): on the rigid-body angle
+    // θ_rb = uᵀMq/J_tot, the torque −(k_g θ_rb + c_g θ̇_rb), k_g = J_tot ω_g², c_g = 2 J_tot ω_g.
+    const double angle = mu.dot(qv) / total_inertia;
+    const double rate = mu.dot(vv) / total_inertia;
+    out[load_dof] -=
+        load_factor * (governor_stiffness * angle + governor_damping * rate) / load_speed;
+  }
+  for (const Event& ev : events) {
+    // EventSpec: piecewise linear in t − start, 0 before, the last value after.
+    const double tau = t - ev.spec->start;
+    if (tau <= 0) continue;
+    const std::vector<double>& x = ev.spec->time;
+    const std::vector<double>& y = ev.spec->torque;
+    double torque = y.back();
+    if (tau < x.back()) {
+      const auto i =
+          static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), tau) - x.begin());
+      torque = y[i - 1] + (y[i] - y[i - 1]) * (tau - x[i - 1]) / (x[i] - x[i - 1]);
+    }
+    out[ev.dof] += ev.factor * torque;
+  }
+}
+
+inline void ShaftLineSystem::Impl::rhs(double t, const double* y, double* ydot) {
+  unpack(y);
+  forces(t, q, v, f);
+  // f − K q − C q̇
+  if (tree) {
+    tree_subtract_two(parent, kd, ke, q, cd, ce, v, f);
+    for (int a : attached) {  // the CB modes' couplings to their shaft's second end
+      const int sc = tree->second(a);
+      f[a] -= kx[a] * q[sc] + cx[a] * v[sc];
+      f[sc] -= kx[a] * q[a] + cx[a] * v[a];
+    }
+  } else {
+    f.noalias() -= k_dense * q;
+    f.noalias() -= c_dense * v;
+  }
+  if (rank() > 0) {
+    // Loss factors' rank-r part: −U(K_r Uᵀ(q − q̄(t)) + C_r Uᵀq̇).
+    lr_a.noalias() = lr_u.transpose() * q;
+    lr_b.noalias() = lr_k * lr_a;
+    lr_a.noalias() = lr_u.transpose() * v;
+    lr_b.noalias() += lr_c * lr_a;
+    lr_b -=
+        gas_scale(profile.speed(t)) * lr_static_gas + profile.acceleration * lr_static_acceleration;
+    f.noalias() -= lr_u * lr_b;
+  }
+  // Nonlinear shafts: the elastic torque T(Δθ) instead of k·Δθ (virtual work: −T·f_a on a,
+  // +T·f_b on b).
+  for (const Nonlinear& e : nonlinear) {
+    const double d = twist(e, q);
+    const double correction = nonlinear_torque(e, d).first - e.k * d;
+    f[e.da] -= e.fa * correction;
+    if (e.db >= 0) f[e.db] += e.fb * correction;
+  }
+  solve_mass(f);  // q̈ = M⁻¹(…)
+  for (int i = 0; i < n; ++i) {
+    ydot[2 * i] = v[i];
+    ydot[2 * i + 1] = f[i];
+  }
+}
+
+/// x ← M⁻¹x: diagonal, tree LDLᵀ or Cholesky solves (never an inverse).
+inline void ShaftLineSystem::Impl::solve_mass(Eigen::VectorXd& x) const {
+  if (lumped && tree) {
+    x.array() /= md.array();
+  } else if (tree) {
+    mass_ldl->solve(x);
+  } else {
+    mass_llt.matrixL().solveInPlace(x);
+    mass_llt.matrixU().solveInPlace(x);
+  }
+}
+
+/// Column j of M⁻¹A for A given by its action (for the dense/band Jacobian).
+inline void ShaftLineSystem::Impl::jacobian(const double* y,
+                                            const integrators::JacobianWriter& set) {
+  update_tangent(y);
+  for (int i = 0; i < n; ++i) set(2 * i, 2 * i + 1, 1.0);  // d q/dt = q̇
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int j = 0; j < n; ++j) {
+      w.setZero();
+      w[j] = 1.0;
+      if (tree) {
+        tree_multiply(parent, pass == 0 ? kd_t : cd, pass == 0 ? ke_t : ce, w, r);
+        attached_multiply(pass == 0 ? kx : cx, w, r);
+      } else {
+        r.noalias() = (pass == 0 ? k_dense_t : c_dense) * w;
+      }
+      if (rank() > 0) {  // the loss factors' U K_r Uᵀ, U C_r Uᵀ
+        r.noalias() += lr_u * ((pass == 0 ? lr_k : lr_c) * lr_u.row(j).transpose());
+      }
+      solve_mass(r);
+      // ∂q̈/∂q = −M⁻¹K, ∂q̈/∂q̇ = −M⁻¹C
+      for (int i = 0; i < n; ++i) {
+        if (r[i] != 0) set(2 * i + 1, 2 * j + pass, -r[i]);
+      }
+    }
+  }
+}
+
+inline void ShaftLineSystem::Impl::newton_factor(const double* y, double g) {
+  // I − γJ reduces to M + γC + γ²K (docs/time-domain.md, "Newton matrix"), K the tangent
+  // stiffness at y for nonlinear shafts.
+  update_tangent(y);
+  gamma = g;
+  w = md + g * cd + (g * g) * kd_t;
+  r = me + g * ce + (g * g) * ke_t;
+  if (attached.empty()) {
+    newton_ldl->factor(w, r);
+  } else {
+    newton_ldl->factor(w, r, mx + g * cx + (g * g) * kx, 0.0);
+  }
+  if (newton_ldl->replaced_zero_pivot()) {
+    throw NumericalError(
+        fmt::format("time domain: the Newton matrix M + γC + γ²K is singular at γ = {:.6g} s", g));
+  }
+  if (rank() > 0) {
+    // + U(γC_r + γ²K_r)Uᵀ of the loss factors, by Sherman–Morrison–Woodbury (O(n·r)).
+    newton_lr.factor(lr_u, g * lr_c + (g * g) * lr_k,
+                     [this](Eigen::VectorXd& x) { newton_ldl->solve(x); });
+  }
+}
+
+inline void ShaftLineSystem::Impl::newton_solve(double* b) {
+  // x_q − γ x_v = b_q;  (M + γC + γ²K) x_v = M b_v − γ K b_q;  x_q = b_q + γ x_v.
+  unpack(b);
+  // f = M b_v − γ K b_q = −((−M) b_v + K (γ b_q)): w = γ b_q, then one pass.
+  w = gamma * q;
+  f.setZero();
+  tree_subtract_two(parent, kd_t, ke_t, w, negative_md, negative_me, v, f);
+  for (int a : attached) {
+    const int sc = tree->second(a);
+    f[a] -= kx[a] * w[sc] + negative_mx[a] * v[sc];
+    f[sc] -= kx[a] * w[a] + negative_mx[a] * v[a];
+  }
+  if (rank() > 0) {  // − γ U K_r Uᵀ b_q
+    lr_a.noalias() = lr_u.transpose() * w;
+    lr_b.noalias() = lr_k * lr_a;
+    f.noalias() -= lr_u * lr_b;
+  }
+  newton_ldl->solve(f);
+  if (rank() > 0) newton_lr.correct(f);
+  for (int i = 0; i < n; ++i) {
+    b[2 * i] = q[i] + gamma * f[i];
+    b[2 * i + 1] = f[i];
+  }
+}
+
+ShaftLineSystem::ShaftLineSystem(const Model& model, const TimeDomainOptions& options,
+                                 const SpeedProfile& profile, double max_excitation_frequency)
+    : impl_(std::make_unique<Impl>(model, options, profile, max_excitation_frequency)) {}
+
+ShaftLineSystem::~ShaftLineSystem() = default;
+
+int ShaftLineSystem::size() const {
+  return 2 * impl_->n;
+}
+
+void ShaftLineSystem::rhs(double t, const double* y, double* ydot) {
+  impl_->rhs(t, y, ydot);
+}
+
+void ShaftLineSystem::jacobian(double, const double* y, const integrators::JacobianWriter& set) {
+  impl_->jacobian(y, set);
+}
+
+bool ShaftLineSystem::jacobian_depends_on_state() const {
+  return !impl_->nonlinear.empty();
+}
+
+std::string ShaftLineSystem::state_name(int i) const {
+  const Model& m = impl_->model;
+  int dof = i / 2;
+  const char* kind = i % 2 == 0 ? "vibratory angle" : "vibratory speed";
+  if (impl_->cb) {
+    const CbReduction& cb = *impl_->cb;
+    if (dof >= cb.kept) {
+      const CbReduction::Modal& mo = cb.modal[static_cast<std::size_t>(dof - cb.kept)];
+      return fmt::format("{} of fixed-interface mode {} ({:.5g} Hz) of shaft \"{}\"",
+                         i % 2 == 0 ? "modal coordinate" : "modal velocity", mo.number,
+                         units::rad_per_s_to_hz(mo.omega),
+                         m.shafts[static_cast<std::size_t>(mo.shaft)].id);
+    }
+    dof = cb.model_dof[static_cast<std::size_t>(dof)];
+  }
+  // A coordinate may carry several stations (a gear group): name its first disc, else its
+  // first FE inner node.
+  const models::Station* node = nullptr;
+  for (const models::Station& st : m.stations) {
+    if (st.dof != dof) continue;
+    if (st.disc >= 0) {
+      return fmt::format("{} of disc \"{}\"", kind, m.discs[static_cast<std::size_t>(st.disc)].id);
+    }
+    if (node == nullptr) node = &st;
+  }
+  if (node != nullptr) {
+    return fmt::format("{} of node {} of shaft \"{}\"", kind, node->node,
+                       m.shafts[static_cast<std::size_t>(node->shaft)].id);
+  }
+  return fmt::format("{} of coordinate {}", kind, dof);
+}
+
+std::string ShaftLineSystem::describe_time(double t) const {
+  return fmt::format("reference disc at {:.6g} rpm",
+                     units::rad_per_s_to_rpm(impl_->profile.speed(t)));
+}
+
+bool ShaftLineSystem::is_affine() const {
+  // (1) is affine in (q, q̇) when the excitation does not depend on the state (prescribed
+  // angles: no crank-angle feedback, hence no governor either) and every shaft is linear; the
+  // structured solver then solves the exact Newton matrix M + γC + γ²K.
+  const Impl& s = *impl_;
+  return s.tree && s.nonlinear.empty() && s.governor_stiffness == 0 &&
+         s.options.excitation_angle == ExcitationAngle::kPrescribed;
+}
+
+std::pair<int, int> ShaftLineSystem::bandwidths() const {
+  // Interleaved states: coordinate coupling b gives lower 2b + 1, upper 2b (and ≥ 1 for q̇).
+  int b = 0;
+  for (const Eigen::SparseMatrix<double>* a :
+       {&impl_->model.stiffness, &impl_->model.damping, &impl_->model.hysteretic}) {
+    for (int col = 0; col < a->outerSize(); ++col) {
+      for (Eigen::SparseMatrix<double>::InnerIterator it(*a, col); it; ++it) {
+        b = std::max(b, std::abs(static_cast<int>(it.row()) - col));
+      }
+    }
+  }
+  return {2 * b + 1, std::max(1, 2 * b)};
+}
+
+bool ShaftLineSystem::has_newton_solver() const {
+  return impl_->tree.has_value();
+}
+
+void ShaftLineSystem::newton_factor(double, const double* y, double gamma) {
+  impl_->newton_factor(y, gamma);
+}
+
+void ShaftLineSystem::newton_solve(double* b) {
+  impl_->newton_solve(b);
+}
+
+const Model& ShaftLineSystem::model() const {
+  return impl_->model;
+}
+
+const std::vector<ReducedShaft>& ShaftLineSystem::reduced_shafts() const {
+  static const std::vector<ReducedShaft> none;
+  return impl_->cb ? impl_->cb->shafts : none;
+}
+
+double ShaftLineSystem::fe_cutoff() const {
+  return impl_->cb ? impl_->fe_cutoff : 0.0;
+}
+
+double ShaftLineSystem::hysteretic_frequency() const {
+  return impl_->omega_eq;
+}
+
+const LossFactorModel& ShaftLineSystem::loss_factor_model() const {
+  return impl_->loss;
+}
+
+integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested) const {
+  using K = integrators::LinearSolverKind;
+  switch (requested) {
+    case TimeSolver::kAuto:
+      return impl_->tree ? K::kStructured : K::kDense;
+    case TimeSolver::kStructured:
+      if (!impl_->tree) {
+        throw InputError(
+            impl_->model.source_file, "--linear-solver",
+            "a model whose couplings form a tree, without modal damping (structured)",
+            impl_->model.has_modal_damping() ? "modal_damping_ratio > 0" : "a loop of shafts",
+            "use --linear-solver dense");
+      }
+      return K::kStructured;
+    case TimeSolver::kDense:
+      return K::kDense;
+    case TimeSolver::kBand:
+      if (impl_->rank() > 0) {
+        throw InputError(impl_->model.source_file, "--linear-solver",
+                         "a banded Newton matrix for the band solver",
+                         "loss factors (their modal representation couples every coordinate)",
+                         "use --linear-solver structured or dense, or --hysteretic-frequency-hz "
+                         "for the equivalent viscous model");
+      }
+      if (!impl_->lumped || !impl_->tree) {
+        throw InputError(impl_->model.source_file, "--linear-solver",
+                         "lumped (diagonal) masses and a tree for the band solver",
+                         "consistent-mass FE shafts or a dense damping matrix",
+                         "use --linear-solver structured or dense");
+      }
+      return K::kBand;
+  }
+  return K::kDense;
+}
+
+std::size_t ShaftLineSystem::signal_count() const {
+  return impl_->model.elements.size() + 2 * impl_->model.discs.size() + impl_->transmitted.size();
+}
+
+bool ShaftLineSystem::outputs_need_rate() const {
+  return !impl_->recovered_blocks.empty();
+}
+
+void ShaftLineSystem::outputs(double t, const double* y, const double* ydot,
+                              std::span<double> signals) {
+  Impl& s = *impl_;
+  const Model& m = s.model;
+  const std::size_t ne = m.elements.size(), nd = m.discs.size();
+  double* torque = signals.data();
+  for (const Impl::Twist& o : s.coupled_output) {
+    torque[o.out] = o.k * (o.fa * y[o.ya] - o.fb * y[o.yb]);
+  }
+  for (const Impl::Twist& o : s.grounded_output) torque[o.out] = o.k * (o.fa * y[o.ya]);
+  if (!s.recovered_blocks.empty()) {
+    // Inner elements of reduced FE shafts: (6) with q̈ from the integrator's interpolated ẏ
+    // (or, without one, from the right-hand side at (t, y)).
+    if (ydot == nullptr) {
+      s.rhs(t, y, s.output_rate.data());
+      ydot = s.output_rate.data();
+    }
+    const int top = 2 * s.n;
+    for (Impl::RecoveredBlock& block : s.recovered_blocks) {
+      for (std::size_t c = 0; c < block.columns.size(); ++c) {
+        const int j = block.columns[c];
+        block.input[static_cast<Eigen::Index>(c)] = j < top ? y[j] : ydot[j - top];
+      }
+      block.output.noalias() = block.map * block.input;
+      for (std::size_t r = 0; r < block.elements.size(); ++r) {
+        torque[block.elements[r]] = block.output[static_cast<Eigen::Index>(r)];
+      }
+    }
+  }
+  for (const Impl::Nonlinear& nl : s.nonlinear) {
+    // T(Δθ), not k·Δθ (a nonlinear shaft is never reduced: its ends are coordinates).
+    double d = nl.fa * y[2 * nl.da];
+    if (nl.db >= 0) d -= nl.fb * y[2 * nl.db];
+    torque[nl.element] = Impl::nonlinear_torque(nl, d).first;
+  }
+  double* angle = torque + ne;
+  double* velocity = angle + nd;
+  for (std::size_t d = 0; d < nd; ++d) {
+    const Impl::DiscOutput& o = s.disc_output[d];
+    angle[d] = o.f * y[o.y];
+    velocity[d] = o.f * y[o.y + 1];
+  }
+  if (s.transmitted.empty()) return;
+  // T = T_elastic + (c + ηk/ω_c)·Δθ̇ + Σ_r ηk·d_r·(1/ω_r − 1/ω_c)·ṗ_r (docs/time-domain.md).
+  double* transmitted = velocity + nd;
+  for (const Impl::Twist& o : s.coupled_transmitted) {
+    transmitted[o.out] = torque[s.transmitted_element[static_cast<std::size_t>(o.out)]] +
+                         o.k * (o.fa * y[o.ya + 1] - o.fb * y[o.yb + 1]);
+  }
+  for (const Impl::Twist& o : s.grounded_transmitted) {
+    transmitted[o.out] =
+        torque[s.transmitted_element[static_cast<std::size_t>(o.out)]] + o.k * (o.fa * y[o.ya + 1]);
+  }
+  if (s.transmitted_modal.size() > 0) {
+    s.unpack(y);
+    s.modal_velocity.noalias() = s.lr_u.transpose() * s.v;
+    for (std::size_t j = 0; j < s.transmitted.size(); ++j) {
+      transmitted[j] += s.transmitted_modal.row(static_cast<Eigen::Index>(j)).dot(s.modal_velocity);
+    }
+  }
+}
+
+const std::vector<int>& ShaftLineSystem::transmitted_shafts() const {
+  return impl_->transmitted_shafts;
+}
+
+}  // namespace torsim::engine

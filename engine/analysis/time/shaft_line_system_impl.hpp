@@ -1,0 +1,274 @@
+#pragma once
+/// \file
+/// ShaftLineSystem::Impl (shaft_line_system.hpp): the state layout, matrices, excitation sources
+/// and output maps of the shaft line system. Private to engine/analysis/time: set up in
+/// shaft_line_setup.cpp; right-hand side, Jacobian, Newton matrix and outputs in
+/// shaft_line_system.cpp (the integrator's hot path, one translation unit); initial states in
+/// initial_state.cpp.
+
+#include <algorithm>
+#include <complex>
+#include <cstddef>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "engine/analysis/modes/damping_representation.hpp"
+#include "engine/analysis/time/craig_bampton.hpp"
+#include "engine/analysis/time/shaft_line_system.hpp"
+#include "excitation/engine_excitation.hpp"
+#include "models/core/errors.hpp"
+#include "models/model.hpp"
+#include "models/numerics/tree_solver.hpp"
+
+namespace torsim::engine {
+
+struct ShaftLineSystem::Impl {
+  const models::Model& model;
+  TimeDomainOptions options;
+  SpeedProfile profile;
+  int n = 0;
+
+  // Craig–Bampton reduced FE shafts (CbReduction; nullopt: the coordinates are the model's).
+  std::optional<CbReduction> cb;
+  double fe_cutoff = 0;
+  std::vector<double> output_rate;  // ẏ at an output when the caller gives none (outputs())
+
+  // Matrices: tree form (diagonal + coupling to the parent, and to the second coordinate of
+  // attached leaves: the CB modes) or dense.
+  std::optional<models::TreeStructure> tree;
+  std::vector<int> parent;
+  std::vector<int> attached;  // coordinates with a second coupling
+  Eigen::VectorXd md, me, cd, ce, kd, ke;
+  Eigen::VectorXd mx, cx, kx;                             // couplings to the second coordinate
+  Eigen::VectorXd negative_md, negative_me, negative_mx;  // −M (tree form), for the Newton solve
+  Eigen::MatrixXd m_dense, c_dense, k_dense;
+  Eigen::LLT<Eigen::MatrixXd> mass_llt;
+  bool lumped = true;  // M diagonal
+  std::optional<models::TreeLdl<double>> mass_ldl, newton_ldl;
+  double omega_eq = 0;
+  double gamma = 0;
+
+  // Loss factors (engine/analysis/modes/damping_representation.hpp): the local part is in C; the
+  // modal part is −U(K_r Uᵀ(q − q̄(t)) + C_r Uᵀq̇), U = TᵀV in the integrated coordinates (rank r, 0
+  // without).
+  LossFactorModel loss;
+  Eigen::MatrixXd lr_u, lr_c, lr_k;
+  Eigen::VectorXd lr_static_gas, lr_static_acceleration;  // K_r Uᵀq̄ per unit gas scale, per α
+  Eigen::VectorXd lr_a, lr_b;                             // scratch, size r
+  LowRankSolver<double> newton_lr;
+  Eigen::Index rank() const { return lr_u.cols(); }
+
+  // Rigid-body mode u (dof speed factors) and M·u.
+  Eigen::VectorXd u, mu;
+  double total_inertia = 0;
+
+  // Excitation.
+  std::optional<excitation::LineExcitation> line;
+  const excitation::Cylinder* cylinder = nullptr;
+  struct Throw {
+    int dof = 0;
+    double factor = 1;  // dof factor f_s
+    double speed = 1;   // |s_j|
+    double sense = 1;   // sign(s_j)
+    double firing = 0;  // δ_j
+    bool misfire = false;
+  };
+  std::vector<Throw> throws;
+  bool has_trace = false;
+  bool has_inertia_torque = false;
+  double cycle_revolutions = 2;                     // of the engine's working cycle
+  std::vector<std::complex<double>> gas_harmonics;  // index m: order m/P (tangential harmonics)
+  std::vector<double> gas_re, gas_im;               // the same, split
+  bool shared_recurrence = false;                   // prescribed angles, one crank speed
+  std::vector<double> throw_re, throw_im;           // [j·M + m]: T̂_m e^{−imδ_j/P} per throw
+  std::vector<double> recurrence_c, recurrence_s;   // cos, sin of m·s·φ/P (scratch)
+  double mean_unit = 0;                             // Σ_j |s_j|·T̄_j at gas scale 1
+  double mean_firing = 0, mean_misfire = 0;         // T̄ of one cylinder at gas scale 1
+  struct Generic {
+    int dof = 0;
+    double factor = 1;
+    excitation::GenericExcitation g;
+  };
+  std::vector<Generic> generic;
+  int load_dof = 0;
+  double load_factor = 1;
+  double load_speed = 1;
+  double governor_stiffness = 0, governor_damping = 0;  // k_g, c_g (actual angles only)
+
+  // Nonlinear shafts (backlash, tabulated characteristic): T(Δθ) replaces k·Δθ.
+  struct Nonlinear {
+    int da = 0, db = -1;  // dofs (db −1: ground)
+    double fa = 1, fb = 1;
+    double k = 0;          // linear stiffness in K
+    double half_play = 0;  // backlash/2 [rad]
+    const models::TorqueCharacteristic* table = nullptr;
+    int off = -1;  // tree: index of the coupling in ke (the child's)
+    std::size_t element = 0;
+  };
+  std::vector<Nonlinear> nonlinear;
+  Eigen::VectorXd kd_t, ke_t;  // tangent stiffness (tree), = kd, ke for linear lines
+  Eigen::MatrixXd k_dense_t;   // tangent stiffness (dense)
+  // Events: time-defined torques at discs.
+  struct Event {
+    int dof = 0;
+    double factor = 1;
+    const models::EventSpec* spec = nullptr;
+  };
+  std::vector<Event> events;
+
+  // Transmitted torque of lumped damped shafts (reports_transmitted_torque; docs/time-domain.md
+  // "Transmitted torque"): T(Δθ) or k·Δθ, + (c + ηk/ω_c)·Δθ̇ (ω_eq for the equivalent viscous
+  // model), + the loss factor's modal share Σ_r ηk·d_r·(1/ω_r − 1/ω_c)·ṗ_r, ṗ = Uᵀq̇.
+  struct Transmitted {
+    int shaft = 0;
+    std::size_t element = 0;
+    int da = 0, db = -1;  // model dofs of the ends (db −1: ground)
+    int ya = 0, yb = -1;  // their angles' index in the (integrated) state y
+    double fa = 1, fb = 1;
+    double damping = 0;  // c + the loss factor's element-local part [N·m·s/rad]
+  };
+  std::vector<Transmitted> transmitted;
+  std::vector<int> transmitted_shafts;
+  Eigen::MatrixXd transmitted_modal;  // row j: ηk·d_r·(1/ω_r − 1/ω_c) [N·m·s/rad per modal unit]
+  Eigen::VectorXd modal_velocity;  // ṗ (scratch of outputs())
+
+  // The sampled outputs (ShaftLineSystem::outputs), precomputed on the integrated state y, in
+  // flat lists without branches per sample: the torque k·(f_a y_a − f_b y_b) of every element
+  // between two integrated coordinates (or k·f_a y_a to ground), and for the inner elements of
+  // reduced FE shafts the row k·(f_a e_a − f_b e_b)ᵀ(T q + R_v q̇ + R_a q̈) over x = (q, q̇, q̈):
+  // the static, modal and residual-flexibility parts of the recovery (6), of these elements only.
+  struct Twist {
+    int out = 0;         // signal
+    int ya = 0, yb = 0;  // indices of the angles in y
+    double fa = 1, fb = 1, k = 0;
+  };
+  std::vector<Twist> coupled_output, grounded_output;
+  // Inner elements of reduced FE shafts, one dense block per shaft over the entries of
+  // x = (q, q̇, q̈) its rows use (the shaft's ends and modes): element torques = map · x_columns.
+  struct RecoveredBlock {
+    std::vector<std::size_t> elements;  // signals (model elements)
+    std::vector<int> columns;           // 2c, 2c + 1: y's angle, velocity of coordinate c;
+                                        // 2n + 2c + 1: ẏ's 2c + 1 (its acceleration)
+    Eigen::MatrixXd map;                // elements × columns
+    Eigen::VectorXd input, output;
+  };
+  std::vector<RecoveredBlock> recovered_blocks;
+  struct DiscOutput {
+    int y = 0;  // index of the angle in y
+    double f = 1;
+  };
+  std::vector<DiscOutput> disc_output;
+  // Transmitted torques: signal j (of the transmitted block), its element, the twist rate's
+  // coefficients and c + the loss factor's local part (k: that damping).
+  std::vector<Twist> coupled_transmitted, grounded_transmitted;
+  std::vector<std::size_t> transmitted_element;
+
+  // Scratch (no allocation in rhs).
+  Eigen::VectorXd q, v, f, w, r;
+
+  // --- Set-up (shaft_line_setup.cpp) ---
+
+  Impl(const models::Model& m, const TimeDomainOptions& o, const SpeedProfile& p,
+       double max_frequency);
+  Eigen::SparseMatrix<double> regularised_mass(double max_frequency) const;
+  void set_up_matrices(const Eigen::SparseMatrix<double>& mass,
+                       const Eigen::SparseMatrix<double>& damping,
+                       const Eigen::SparseMatrix<double>& stiffness);
+  void reduce(Eigen::SparseMatrix<double>& mass, Eigen::SparseMatrix<double>& damping,
+              Eigen::SparseMatrix<double>& stiffness);
+  void set_up_rigid_body_mode();
+  void set_up_excitation();
+  void set_up_harmonic_tables();
+  void set_up_trace_means();
+  void set_up_nonlinear_and_events();
+  void set_up_governor();
+  double static_shift() const;
+  void set_up_loss_factor_statics();
+  void set_up_transmitted();
+  void set_up_outputs();
+
+  /// Coordinate of model dof d (a disc's: never condensed).
+  int coordinate(int d) const {
+    if (!cb) return d;
+    const int c = cb->index[static_cast<std::size_t>(d)];
+    TORSIM_ASSERT(c >= 0);
+    return c;
+  }
+
+  /// Index of station st's angle in the integrated state, −1 for a condensed inner node.
+  int state_index(const models::Station& st) const {
+    if (cb && cb->index[static_cast<std::size_t>(st.dof)] < 0) return -1;
+    return 2 * coordinate(st.dof);
+  }
+
+  // --- The integrator's calls (shaft_line_system.cpp) ---
+
+  /// T(Δθ) and dT/dΔθ of a nonlinear shaft (ShaftSpec::backlash, ::characteristic).
+  static std::pair<double, double> nonlinear_torque(const Nonlinear& e, double twist) {
+    if (e.table == nullptr) {
+      // Dead zone of total width 2·half_play, then the linear stiffness.
+      if (twist > e.half_play) return {e.k * (twist - e.half_play), e.k};
+      if (twist < -e.half_play) return {e.k * (twist + e.half_play), e.k};
+      return {0.0, 0.0};
+    }
+    const std::vector<double>& x = e.table->twist;
+    const std::vector<double>& y = e.table->torque;
+    // Segment by binary search; outside the table the end segments extend.
+    const auto it = std::upper_bound(x.begin() + 1, x.end() - 1, twist);
+    const auto i = static_cast<std::size_t>(it - x.begin());  // 1 .. size−1
+    const double slope = (y[i] - y[i - 1]) / (x[i] - x[i - 1]);
+    return {y[i - 1] + slope * (twist - x[i - 1]), slope};
+  }
+
+  double twist(const Nonlinear& e, const Eigen::VectorXd& qv) const {
+    return e.fa * qv[e.da] - (e.db >= 0 ? e.fb * qv[e.db] : 0.0);
+  }
+
+  /// Tangent stiffness at the state y (interleaved) into kd_t/ke_t or k_dense_t.
+  void update_tangent(const double* y);
+
+  /// y += A x for the couplings of attached leaves (x_s: A(v, second(v))).
+  void attached_multiply(const Eigen::VectorXd& xs, const Eigen::VectorXd& x,
+                         Eigen::VectorXd& y) const {
+    for (int a : attached) {
+      const int s = tree->second(a);
+      y[a] += xs[a] * x[s];
+      y[s] += xs[a] * x[a];
+    }
+  }
+
+  /// y = M x.
+  void multiply_mass(const Eigen::VectorXd& x, Eigen::VectorXd& y) const;
+
+  double gas_scale(double omega) const { return has_trace ? cylinder->gas_scale(omega) : 1.0; }
+
+  /// Load torque T_L of (3) at speed Ω [N·m].
+  double load_torque(double omega) const {
+    return (total_inertia * profile.acceleration - gas_scale(omega) * mean_unit) / load_speed;
+  }
+
+  /// Generalized forces of (1) (right-hand side without −Kq − Cq̇) into f.
+  void forces(double t, const Eigen::VectorXd& qv, const Eigen::VectorXd& vv, Eigen::VectorXd& out);
+
+  void unpack(const double* y) {
+    for (int i = 0; i < n; ++i) {
+      q[i] = y[2 * i];
+      v[i] = y[2 * i + 1];
+    }
+  }
+
+  void rhs(double t, const double* y, double* ydot);
+  /// x ← M⁻¹x: diagonal, tree LDLᵀ or Cholesky solves (never an inverse).
+  void solve_mass(Eigen::VectorXd& x) const;
+  /// Column j of M⁻¹A for A given by its action (for the dense/band Jacobian).
+  void jacobian(const double* y, const integrators::JacobianWriter& set);
+  void newton_factor(const double* y, double g);
+  void newton_solve(double* b);
+};
+
+}  // namespace torsim::engine

@@ -1,0 +1,383 @@
+/// \file
+/// Time-domain steady state at constant speed (simulate.hpp, docs/time-domain.md): set-up,
+/// sampling of the whole run or of consecutive working cycles, half-ranges and peaks.
+
+#include "engine/analysis/time/simulate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <fstream>
+#include <limits>
+
+#include <fmt/format.h>
+#include <Eigen/Core>
+
+#include "engine/analysis/frequency/synthesis.hpp"
+#include "engine/analysis/time/extremes.hpp"
+#include "models/core/errors.hpp"
+#include "models/core/units.hpp"
+#include "models/section_stress.hpp"
+
+namespace torsim::engine {
+
+using Complex = std::complex<double>;
+using models::Model;
+
+namespace {
+
+/// Samples per working cycle of the steady-state analysis (orders up to N/(2P) resolved;
+/// the synthesis then finds the extremes of the resolved signal exactly).
+constexpr int kSteadySamples = 256;
+/// Samples handed to the whole run's extremes at a time (simulate --duration).
+constexpr int kExtremesBlock = 64;
+/// Event-only runs (no working cycle): samples per period of the highest natural frequency, so
+/// that the fastest mode's extremes, refined by parabolas, are within ≈ (2π/32)⁴/24 ≈ 6e-5 of
+/// its amplitude.
+constexpr double kEventSamplesPerPeriod = 32;
+/// ... and at most this many samples per run (a stiff FE model over a long duration); the
+/// interval used is in the result (sample_interval_s).
+constexpr double kMaxEventSamples = 1e6;
+
+/// An upper bound of the highest natural frequency [rad/s]: Gershgorin's bound on M_d⁻¹K over
+/// the coordinates with inertia, max_i Σ_j |K_ij| / M_ii (M's diagonal only, which for
+/// consistent-mass FE elements is 2/3 of the row sum, so the bound only grows).
+double highest_frequency_bound(const Model& model) {
+  double top = 0;
+  for (int i = 0; i < model.dof_count; ++i) {
+    const double mi = model.mass.coeff(i, i);
+    if (!(mi > 0)) continue;
+    double row = 0;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(model.stiffness, i); it; ++it)
+      row += std::abs(it.value());
+    top = std::max(top, row / mi);
+  }
+  if (!(top > 0)) {
+    throw InputError(model.source_file, "/shafts",
+                     "an elastic element for an event-only run (its sampling follows the highest "
+                     "natural frequency)",
+                     "none with stiffness");
+  }
+  return std::sqrt(top);
+}
+
+/// The sampling of one simulate run. One sample at time tk: the signals
+/// (ShaftLineSystem::outputs) into a block of rows, which the whole run's extremes take
+/// kExtremesBlock at a time (fixed duration), into row `row` of the cycle's samples (row < 0:
+/// none), the peaks (without a fixed duration: with one they are the extremes'), and the CSV
+/// row. The state comes from Integrator::sample (one call of CVODE's normal mode per sample, not
+/// one per internal step); reduced FE shafts need q̈: the integrator's interpolated derivative
+/// (no right-hand side per sample).
+struct Sampling {
+  const Model& model;
+  ShaftLineSystem& system;
+  integrators::Integrator& integrator;
+  double speed = 0;
+  bool fixed = false;    // a stated duration: the whole run's extremes
+  bool history = false;  // events or a CSV history: peaks over every cycle
+  std::size_t ne = 0, nd = 0, nt = 0;
+  std::size_t nsig = 0;    // element torques, disc angles, disc speeds, transmitted torques
+  std::size_t stride = 0;  // rows padded to whole groups of 4 signals
+  Eigen::MatrixXd samples;
+  std::vector<double> y;
+  std::vector<double> peak, peak_transmitted;
+  std::ofstream csv;
+  std::vector<double> block;
+  int filled = 0;
+  RunningExtremes extremes;  // the padding repeats the last signal
+  bool rate = false;
+  std::vector<double> ydot;
+
+  Sampling(const Model& m, ShaftLineSystem& s, integrators::Integrator& i, double run_speed,
+           bool fixed_duration, bool with_history, std::size_t states)
+      : model(m),
+        system(s),
+        integrator(i),
+        speed(run_speed),
+        fixed(fixed_duration),
+        history(with_history),
+        ne(m.elements.size()),
+        nd(m.discs.size()),
+        nt(s.transmitted_shafts().size()),
+        nsig(ne + 2 * nd + nt),
+        stride((nsig + 3) / 4 * 4),
+        samples(kSteadySamples, static_cast<Eigen::Index>(nsig)),
+        y(states),
+        peak(m.shafts.size(), 0.0),
+        peak_transmitted(nt, 0.0),
+        block(static_cast<std::size_t>(fixed ? kExtremesBlock : 1) * stride),
+        extremes(fixed ? stride : 0),
+        rate(s.outputs_need_rate()),
+        ydot(rate ? states : 0) {}
+
+  /// The CSV time history (time, shaft torques, disc speeds, transmitted torques).
+  void open_csv(const std::string& path) {
+    csv.open(path);
+    if (!csv) throw InputError("command line", "--csv", "a writable file", path);
+    csv << "time_s";
+    for (const models::ShaftData& sd : model.shafts) csv << ",torque_" << sd.id << "_nm";
+    for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
+    for (const int sh : system.transmitted_shafts()) {
+      csv << ",transmitted_torque_" << model.shafts[static_cast<std::size_t>(sh)].id << "_nm";
+    }
+    csv << '\n';
+  }
+
+  void write_csv_row(double tk, const double* signal) {
+    csv << fmt::format("{:.9g}", tk);
+    for (const models::ShaftData& sd : model.shafts) {
+      csv << fmt::format(",{:.6g}", signal[static_cast<std::size_t>(sd.first_element)]);
+    }
+    for (std::size_t d = 0; d < nd; ++d) {
+      const double own = std::abs(model.stations[d].speed_factor) * speed +
+                         sign_of(model.stations[d].speed_factor) * signal[ne + nd + d];
+      csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
+    }
+    for (std::size_t j = 0; j < nt; ++j) csv << fmt::format(",{:.6g}", signal[ne + 2 * nd + j]);
+    csv << '\n';
+  }
+
+  void sample(double tk, double stop, int row) {
+    integrator.sample(tk, stop, y);
+    if (rate) integrator.derivative_at(tk, ydot);
+    double* signal = block.data() + static_cast<std::size_t>(filled) * stride;
+    system.outputs(tk, y.data(), rate ? ydot.data() : nullptr, {signal, nsig});
+    std::fill(signal + nsig, signal + stride, signal[nsig - 1]);
+    if (!fixed && history) {
+      for (std::size_t e = 0; e < ne; ++e) {
+        const auto sh = static_cast<std::size_t>(model.elements[e].shaft);
+        peak[sh] = std::max(peak[sh], std::abs(signal[e]));
+      }
+      for (std::size_t j = 0; j < nt; ++j) {
+        peak_transmitted[j] = std::max(peak_transmitted[j], std::abs(signal[ne + 2 * nd + j]));
+      }
+    }
+    if (row >= 0) {
+      for (std::size_t i = 0; i < nsig; ++i) samples(row, static_cast<Eigen::Index>(i)) = signal[i];
+    }
+    if (csv.is_open()) write_csv_row(tk, signal);
+    if (fixed && ++filled == kExtremesBlock) {
+      extremes.add_block(block.data(), filled, stride);
+      filled = 0;
+    }
+  }
+
+  /// The samples not yet handed to the extremes.
+  void flush() {
+    if (filled > 0) extremes.add_block(block.data(), filled, stride);
+  }
+};
+
+/// A fixed duration: the whole run sampled (Sampling::sample), sample interval and cycles into
+/// `result`.
+void sample_duration(Sampling& s, const SimulateOptions& options, bool event_only,
+                     double cycle_time, double max_frequency, SimulateResult& result) {
+  const int ns = kSteadySamples;
+  // The whole duration on one uniform grid of ns samples per working cycle that ends at the
+  // duration: t_k = D − k·h, k = K … 0, the first sample in [0, h). The leading partial cycle
+  // is sampled like the others; the last full cycle [D − T, D) also fills the DFT samples.
+  double h =
+      event_only ? 2.0 * units::kPi / (kEventSamplesPerPeriod * max_frequency) : cycle_time / ns;
+  if (event_only && options.duration / h > kMaxEventSamples)
+    h = options.duration / kMaxEventSamples;
+  result.sample_interval = h;
+  const auto count = static_cast<long>(std::floor(options.duration / h * (1.0 + 1e-12)));
+  for (long k = count; k >= 0; --k) {
+    const double tk = std::max(0.0, options.duration - static_cast<double>(k) * h);
+    const int row = !event_only && k >= 1 && k <= ns ? ns - static_cast<int>(k) : -1;
+    s.sample(tk, options.duration, row);
+  }
+  s.flush();
+  // Working cycles sampled: the whole ones and a leading partial one (none without a cycle).
+  result.cycles =
+      event_only ? 0 : static_cast<int>(std::ceil(options.duration / cycle_time * (1.0 - 1e-12)));
+}
+
+/// Without a duration: working cycle after working cycle until the half-ranges of consecutive
+/// cycles agree (options.cycle_tolerance) or options.max_cycles.
+void sample_until_steady(Sampling& s, const SimulateOptions& options, double cycle_time,
+                         SimulateResult& result) {
+  const int ns = kSteadySamples;
+  const std::size_t ne = s.ne;
+  std::vector<double> previous(ne, -1.0), current(ne);
+  for (int c = 0; c < options.max_cycles; ++c) {
+    const double cycle_start = c * cycle_time, stop = cycle_start + cycle_time;
+    for (int k = 0; k < ns; ++k) s.sample(cycle_start + cycle_time * k / ns, stop, k);
+    if (s.integrator.time() < stop) s.integrator.advance_to(stop);
+    result.cycles = c + 1;
+    result.duration = stop;
+    // Convergence: half-ranges of the element torques, relative to the largest.
+    double top = 0, change = 0;
+    for (std::size_t e = 0; e < ne; ++e) {
+      const auto col = s.samples.col(static_cast<Eigen::Index>(e));
+      current[e] = 0.5 * (col.maxCoeff() - col.minCoeff());
+      top = std::max(top, current[e]);
+    }
+    for (std::size_t e = 0; e < ne; ++e) {
+      change = std::max(change, previous[e] < 0 ? 1.0 : std::abs(current[e] - previous[e]));
+    }
+    result.cycle_change = top > 0 ? change / top : 0.0;
+    if (c > 0 && result.cycle_change < options.cycle_tolerance) break;
+    previous = current;
+    if (c == options.max_cycles - 1) result.converged = false;
+  }
+}
+
+/// A fixed duration: the peaks and half-ranges of the whole run from the refined extremes; the
+/// means of the last whole working cycle (without a cycle: of the whole run).
+void whole_run_half_ranges(Sampling& s, bool event_only, Eigen::VectorXd& half_range,
+                           Eigen::VectorXd& means) {
+  const std::size_t ne = s.ne, nd = s.nd;
+  // Peaks of the whole run from the refined extremes (the samples alone miss up to
+  // 1 − cos(π/16) of a fast mode's peak at 32 samples per period).
+  for (std::size_t e = 0; e < ne; ++e) {
+    double& p = s.peak[static_cast<std::size_t>(s.model.elements[e].shaft)];
+    p = std::max({p, s.extremes.high(e), -s.extremes.low(e)});
+  }
+  for (std::size_t j = 0; j < s.nt; ++j) {
+    const std::size_t i = ne + 2 * nd + j;
+    s.peak_transmitted[j] =
+        std::max({s.peak_transmitted[j], s.extremes.high(i), -s.extremes.low(i)});
+  }
+  // A fixed duration (events, a start from rest): the half-ranges of the whole run; the means
+  // of the last whole working cycle (without a cycle: of the whole run).
+  for (std::size_t i = 0; i < s.nsig; ++i) {
+    const auto ii = static_cast<Eigen::Index>(i);
+    half_range[ii] = s.extremes.half_range(i);
+    means[ii] = event_only ? s.extremes.mean(i) : s.samples.col(ii).mean();
+  }
+}
+
+/// Steady state: the harmonics of the last cycle's samples (DFT), then the phase-correct
+/// synthesis of their extremes.
+void cycle_half_ranges(const Eigen::MatrixXd& samples, double revolutions,
+                       Eigen::VectorXd& half_range, Eigen::VectorXd& means) {
+  const int ns = kSteadySamples;
+  // Harmonics of the last cycle (DFT), then the phase-correct synthesis of their extremes.
+  const int top_harmonic = ns / 2 - 1;
+  std::vector<double> orders;
+  for (int h = 1; h <= top_harmonic; ++h) orders.push_back(h / revolutions);
+  // X̂_h = (2/N) Σ_k x_k e^{−2πihk/N}, real and imaginary parts by two real products (the
+  // samples are real: a complex product would cost twice as much).
+  Eigen::MatrixXd cosine(top_harmonic, ns), sine(top_harmonic, ns);
+  for (int h = 1; h <= top_harmonic; ++h) {
+    for (int k = 0; k < ns; ++k) {
+      const Complex b = std::polar(2.0 / ns, -2.0 * units::kPi * h * k / ns);
+      cosine(h - 1, k) = b.real();
+      sine(h - 1, k) = b.imag();
+    }
+  }
+  Eigen::MatrixXcd amplitudes(top_harmonic, samples.cols());
+  amplitudes.real().noalias() = cosine * samples;
+  amplitudes.imag().noalias() = sine * samples;
+  means = samples.colwise().mean();
+  const Synthesis synthesis(orders, revolutions);
+  Eigen::MatrixXd work;
+  synthesis.half_ranges(amplitudes, half_range, work);
+}
+
+/// Shafts (largest half-range over their elements, its mean, stress, transmitted torque and
+/// peaks) and discs (amplitude, cyclic irregularity) of the result.
+void fill_result(const Sampling& s, const Eigen::VectorXd& half_range, const Eigen::VectorXd& means,
+                 SimulateResult& result) {
+  const Model& model = s.model;
+  const std::size_t ne = s.ne, nd = s.nd;
+  const std::vector<double> inverse_modulus = element_stress_factors(model);
+  result.shafts.resize(model.shafts.size());
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    if (model.shafts[i].has_geometry()) result.shafts[i].stress = 0;
+  }
+  std::vector<double> best(model.shafts.size(), -1.0);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const models::Element& el = model.elements[e];
+    ShaftSteady& sh = result.shafts[static_cast<std::size_t>(el.shaft)];
+    const double hr = half_range[static_cast<Eigen::Index>(e)];
+    if (hr > best[static_cast<std::size_t>(el.shaft)]) {
+      best[static_cast<std::size_t>(el.shaft)] = hr;
+      sh.vibratory_torque = hr;
+      sh.mean_torque = means[static_cast<Eigen::Index>(e)];
+    }
+    if (sh.stress >= 0) sh.stress = std::max(sh.stress, hr * inverse_modulus[e]);
+  }
+  result.discs.resize(nd);
+  for (std::size_t d = 0; d < nd; ++d) {
+    const double mean_speed = std::abs(model.stations[d].speed_factor) * s.speed;
+    result.discs[d].amplitude = half_range[static_cast<Eigen::Index>(ne + d)];
+    // (ω_max − ω_min)/ω_mean: undefined without rotation (an event-only run at rest).
+    result.discs[d].cyclic_irregularity =
+        mean_speed > 0 ? 2.0 * half_range[static_cast<Eigen::Index>(ne + nd + d)] / mean_speed
+                       : std::numeric_limits<double>::quiet_NaN();
+  }
+  const std::vector<int>& transmitted_shafts = s.system.transmitted_shafts();
+  for (std::size_t j = 0; j < s.nt; ++j) {
+    ShaftSteady& sh = result.shafts[static_cast<std::size_t>(transmitted_shafts[j])];
+    sh.transmitted_torque = half_range[static_cast<Eigen::Index>(ne + 2 * nd + j)];
+    if (s.fixed || s.history) sh.peak_transmitted_torque = s.peak_transmitted[j];
+  }
+  if (s.fixed || s.history) {
+    for (std::size_t i = 0; i < model.shafts.size(); ++i) result.shafts[i].peak_torque = s.peak[i];
+  }
+}
+
+}  // namespace
+
+SimulateResult run_simulate(const Model& model, const SimulateOptions& options) {
+  const double speed = options.speed;
+  // A line driven by events only (no engine, no excitations) has no working cycle and may stand
+  // still: the duration is sampled at kEventSamplesPerPeriod per period of the highest natural
+  // frequency (a bound), and the system's highest frequency is that bound.
+  const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
+  if (event_only && options.duration <= 0) {
+    throw InputError("command line", "--duration",
+                     "a duration (the scenario is driven by \"events\" only)", "none");
+  }
+  const RunSetup setup = event_only ? RunSetup{} : run_setup(model, speed, "simulate");
+  const double cycle_time = event_only ? 0.0 : 2.0 * units::kPi * setup.revolutions / speed;
+  if (options.duration > 0 && options.duration < cycle_time) {
+    throw InputError("command line", "--duration",
+                     fmt::format("at least one working cycle ({:.6g} s at {:.6g} rpm)", cycle_time,
+                                 units::rad_per_s_to_rpm(speed)),
+                     fmt::format("{:g} s", options.duration));
+  }
+  const bool history = !model.events.empty() || !options.csv_path.empty();
+  if (!model.events.empty() && options.duration <= 0) {
+    throw InputError("command line", "--duration",
+                     "a duration (the scenario has \"events\": the response is not periodic)",
+                     "none");
+  }
+  const double max_frequency =
+      event_only ? highest_frequency_bound(model) : setup.max_order * speed;
+  const SpeedProfile profile{speed, 0.0};
+  ShaftLineSystem system(model, options.time_domain, profile, max_frequency);
+  std::vector<double> y0, scale;
+  system.steady_state(y0, scale);
+  if (options.initial == InitialState::kRest) std::fill(y0.begin(), y0.end(), 0.0);
+  if (options.initial == InitialState::kScenario) system.initial_state(y0, scale);
+  integrators::Integrator integrator(system, 0.0, y0,
+                                     integrator_options(system, options.time_domain, scale));
+
+  const bool fixed = options.duration > 0;
+  Sampling sampling(model, system, integrator, speed, fixed, history, y0.size());
+  if (!options.csv_path.empty()) sampling.open_csv(options.csv_path);
+  SimulateResult result;
+  result.speed = speed;
+  result.revolutions_per_cycle = setup.revolutions;
+  if (fixed) {
+    sample_duration(sampling, options, event_only, cycle_time, max_frequency, result);
+  } else {
+    sample_until_steady(sampling, options, cycle_time, result);
+  }
+  if (fixed) result.duration = options.duration;
+
+  Eigen::VectorXd half_range(static_cast<Eigen::Index>(sampling.nsig)), means(half_range.size());
+  if (fixed) {
+    whole_run_half_ranges(sampling, event_only, half_range, means);
+  } else {
+    cycle_half_ranges(sampling.samples, setup.revolutions, half_range, means);
+  }
+  fill_result(sampling, half_range, means, result);
+  result.solver = statistics(integrator, system, options.time_domain);
+  return result;
+}
+
+}  // namespace torsim::engine

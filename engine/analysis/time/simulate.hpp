@@ -1,0 +1,66 @@
+#pragma once
+/// \file
+/// Time-domain steady state at constant speed (`torsim simulate`; docs/time-domain.md): the
+/// shaft line system (shaft_line_system.hpp) integrated until consecutive working cycles agree,
+/// or over a stated duration (events, starts from rest), sampled into half-ranges, peaks and a
+/// CSV time history.
+
+#include <string>
+#include <vector>
+
+#include "engine/analysis/time/run_common.hpp"
+#include "engine/analysis/time/shaft_line_system.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+struct SimulateOptions {
+  double speed = 0;               ///< reference-disc speed [rad/s]; > 0.
+  double duration = 0;            ///< exact duration [s]; 0: until consecutive cycles agree.
+  double cycle_tolerance = 1e-4;  ///< relative change of the half-ranges between cycles.
+  int max_cycles = 2000;  ///< without duration: stop (not converged) after this many cycles.
+  InitialState initial = InitialState::kSteadyState;
+  TimeDomainOptions time_domain;
+  std::string csv_path;  ///< time history of shaft torques and disc speeds; empty: none.
+};
+
+struct ShaftSteady {
+  double vibratory_torque = 0;  ///< half-range of k·Δθ over the last cycle [N·m] (max over FE
+                                ///< elements), by phase-correct synthesis of its harmonics.
+  double mean_torque = 0;       ///< mean of k·Δθ [N·m].
+  double stress = -1;           ///< vibratory nominal stress [Pa]; < 0 without geometry.
+  double peak_torque = -1;      ///< max |k·Δθ| over the whole run [N·m] (with events or a CSV
+                                ///< history: every cycle sampled); < 0 when not tracked.
+  /// Half-range of the transmitted torque k·Δθ + c·Δθ̇ + the loss factor's share
+  /// (ShaftLineSystem::outputs, docs/time-domain.md "Transmitted torque"), like
+  /// vibratory_torque [N·m]; < 0: not reported (reports_transmitted_torque() false).
+  double transmitted_torque = -1;
+  double peak_transmitted_torque = -1;  ///< max |transmitted| over the whole run [N·m], where
+                                        ///< peak_torque is tracked; else < 0.
+};
+
+struct DiscSteady {
+  double amplitude = 0;            ///< half-range of the vibratory angle [rad], own coordinates.
+  double cyclic_irregularity = 0;  ///< (ω_max − ω_min)/ω_mean [-].
+};
+
+struct SimulateResult {
+  double speed = 0;                  ///< [rad/s]
+  double revolutions_per_cycle = 1;  ///< P of the working cycle.
+  int cycles = 0;              ///< working cycles sampled (with a duration: a leading partial one
+                               ///< included; 0 for an event-only run, which has no working cycle).
+  double sample_interval = 0;  ///< [s] of the whole-run samples (with a duration), else 0.
+  double duration = 0;         ///< [s]
+  bool converged = true;       ///< consecutive cycles agreed (always true with duration).
+  double cycle_change = 0;     ///< relative change in the last cycle comparison.
+  std::vector<ShaftSteady> shafts;
+  std::vector<DiscSteady> discs;
+  SolverStatistics solver;
+};
+
+/// Time-domain steady state at constant speed.
+/// \throws InputError without any excitation or for a duration shorter than one cycle;
+///   NumericalError when CVODE fails (time and reason).
+SimulateResult run_simulate(const models::Model& model, const SimulateOptions& options);
+
+}  // namespace torsim::engine
