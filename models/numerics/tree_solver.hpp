@@ -42,7 +42,7 @@ class TreeStructure {
   /// coordinate v coupled to exactly two coordinates (parent p and second w) that are adjacent
   /// in the forest, and to nothing else. Eliminating v first adds fill only at (p, w), which is
   /// an edge already: the factorization stays fill-in free. This is the pattern of a
-  /// Craig–Bampton reduced FE shaft (engine/analysis/time/time_domain.cpp): each fixed-interface
+  /// Craig–Bampton reduced FE shaft (engine/analysis/time/craig_bampton.cpp): each fixed-interface
   /// mode couples to the shaft's two end coordinates (by mass), which the static part couples
   /// directly. Attached leaves with a single coupling (w = -1) are ordinary leaves. Returns nullopt
   /// when the edges are not a forest, an attached leaf appears in `edges`, or its two couplings are

@@ -78,7 +78,7 @@ constexpr bool kReducedFeShaftsAccurate = false;
 ///    stiff and a soft spring was (k_stiff/k_soft)·(ω/Ω_reg)² (0.27 % at a ratio of 1500), and
 ///    between two stiff springs next to light discs ε/J (0.46 %, seed 11912009170470909681,
 ///    model 83); fixed by ε = min(k_soft/Ω_reg², 1e-6·J_min)
-///    (engine/analysis/time/time_domain.cpp).
+///    (ShaftLineSystem::Impl::regularised_mass, engine/analysis/time/shaft_line_setup.cpp).
 constexpr bool kZeroInertiaTimeDomainAccurate = true;
 
 // ---------------------------------------------------------------------------------------------

@@ -16,7 +16,7 @@
 /// Work budget: a valid command line may ask for any amount of work (a run-up at 1e-6 rpm/s).
 /// A watchdog raises the interrupt flag (as SIGTERM would) after kBudget; `run` and `runup` stop
 /// at their next check with Interrupted, the documented outcome of a signal. `simulate` has no
-/// interruption point (engine/analysis/time/time_domain.cpp), so command lines giving it
+/// interruption point (engine/analysis/time/simulate.cpp), so command lines giving it
 /// --duration,
 /// --max-cycles, --cycle-tolerance or --rtol are not run; `forced --speeds` is bounded by the
 /// command itself (at most 1e6 speeds).
