@@ -36,7 +36,7 @@ struct ShaftLineSystem::Impl {
   // Craig–Bampton reduced FE shafts (CbReduction; nullopt: the coordinates are the model's).
   std::optional<CbReduction> cb;
   double fe_cutoff = 0;
-  std::vector<double> output_rate;  // ẏ at an output when the caller gives none (outputs())
+  std::vector<double> output_rate;  // scratch of outputs(): ẏ when the caller gives none
 
   // Matrices: tree form (diagonal + coupling to the parent, and to the second coordinate of
   // attached leaves: the CB modes) or dense.
@@ -155,7 +155,7 @@ struct ShaftLineSystem::Impl {
     std::vector<int> columns;           // 2c, 2c + 1: y's angle, velocity of coordinate c;
                                         // 2n + 2c + 1: ẏ's 2c + 1 (its acceleration)
     Eigen::MatrixXd map;                // elements × columns
-    Eigen::VectorXd input, output;
+    Eigen::VectorXd input, output;      // scratch of outputs()
   };
   std::vector<RecoveredBlock> recovered_blocks;
   struct DiscOutput {
@@ -168,7 +168,8 @@ struct ShaftLineSystem::Impl {
   std::vector<Twist> coupled_transmitted, grounded_transmitted;
   std::vector<std::size_t> transmitted_element;
 
-  // Scratch (no allocation in rhs).
+  // Scratch (no allocation in rhs() or outputs()): the methods that use these, lr_a/lr_b,
+  // recurrence_c/s, output_rate, modal_velocity and the blocks' input/output are not const.
   Eigen::VectorXd q, v, f, w, r;
 
   // --- Set-up (shaft_line_setup.cpp) ---
