@@ -8,7 +8,11 @@ target_link_libraries(torsim_analysis_modes PUBLIC torsim::models)
 torsim_engine_library(analysis_frequency
   frequency/analyses.cpp
   frequency/campbell.cpp
+  frequency/dynamic_solver.cpp
+  frequency/element_refinement.cpp
   frequency/forced.cpp
+  frequency/mesh_torques.cpp
+  frequency/speed_response.cpp
   frequency/synthesis.cpp)
 target_link_libraries(torsim_analysis_frequency PUBLIC torsim::analysis_modes torsim::excitation)
 

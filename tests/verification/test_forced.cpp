@@ -421,9 +421,10 @@ TEST(Forced, MeshTorqueFromEitherWheelAgrees) {
 }
 
 TEST(Forced, ManyOrdersInBlocksAgainstDenseSolves) {
-  // The tree solve runs all orders of a speed at once, in blocks of at most 64 (forced.cpp,
-  // tree_solve_lanes); 150 orders make two full blocks and a part block. Reference: every
-  // order solved on its own by a dense complex LU of K + iH + iωC − ω²M; exact to rounding.
+  // The tree solve runs all orders of a speed at once, in blocks of at most 64
+  // (dynamic_solver.cpp, tree_solve_lanes); 150 orders make two full blocks and a part block.
+  // Reference: every order solved on its own by a dense complex LU of K + iH + iωC − ω²M; exact to
+  // rounding.
   const Model m = testing::model_from_json(R"({"torsim": 1, "name": "chain3",
     "discs": [{"id": "a", "inertia": 1.5, "damping": 4}, {"id": "b", "inertia": 0.7},
               {"id": "c", "inertia": 3.1}],
