@@ -663,9 +663,8 @@ int run_cli(int argc, char** argv) {
                                                        : engine::parse_speed_grid(speeds_text);
     // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
     // genset6's 400 speeds, 6 MB for shaftline80's).
-    const engine::ForcedResult result = engine::run_forced(model, grid.speeds(), std::nullopt,
-                                                           /*keep_phasors=*/false, /*threads=*/0,
-                                                           /*keep_orders=*/false);
+    const engine::ForcedResult result =
+        engine::run_forced(model, grid.speeds(), {.threads = 0, .keep_orders = false});
     if (json) {
       engine::write_forced_json(std::cout, model, result);
       std::cout << '\n';

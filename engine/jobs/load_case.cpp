@@ -11,7 +11,7 @@ namespace torsim::engine {
 LoadCaseResult compute_load_case(const models::Model& model, const std::vector<double>& speeds,
                                  const std::optional<std::vector<int>>& misfiring, int threads) {
   LoadCaseResult r;
-  r.forced = run_forced(model, speeds, misfiring, false, threads);
+  r.forced = run_forced(model, speeds, {.misfiring = misfiring, .threads = threads});
   r.mean = compute_mean_torques(model, speeds, misfiring);
   const bool misfire_case = misfiring && !misfiring->empty();
   const models::LimitsSpec limits =

@@ -20,12 +20,12 @@ struct LoadCaseResult {
   Assessment assessment;
 };
 
-/// Forced scan over `speeds` [rad/s] (engine/analysis/frequency/analyses.hpp run_forced, `threads`
-/// as there), mean torques (compute_mean_torques) and assessment: against the scenario's limits, or
-/// for a case with `misfiring` cylinders (1-based, non-empty) against the misfire limits
-/// (verdict.hpp misfire_limits, docs/assessment.md "Misfire cases"); damper limits and barred-range
-/// options from the scenario. nullopt: the scenario's own engine.misfire and limits. \throws
-/// InputError, NumericalError as the steps it runs.
+/// Forced scan over `speeds` [rad/s] (engine/analysis/frequency/analyses.hpp run_forced,
+/// `threads` as ForcedScanOptions::threads), mean torques (compute_mean_torques) and assessment:
+/// against the scenario's limits, or for a case with `misfiring` cylinders (1-based, non-empty)
+/// against the misfire limits (verdict.hpp misfire_limits, docs/assessment.md "Misfire cases");
+/// damper limits and barred-range options from the scenario. nullopt: the scenario's own
+/// engine.misfire and limits. \throws InputError, NumericalError as the steps it runs.
 LoadCaseResult compute_load_case(const models::Model& model, const std::vector<double>& speeds,
                                  const std::optional<std::vector<int>>& misfiring, int threads);
 

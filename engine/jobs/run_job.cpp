@@ -138,7 +138,7 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunSin
   r.forced = std::move(normal.forced);
   r.mean = std::move(normal.mean);
   r.assessment = std::move(normal.assessment);
-  r.rated = run_forced(model, {op.rated_speed}, std::nullopt, true, options.threads);
+  r.rated = run_forced(model, {op.rated_speed}, {.keep_phasors = true, .threads = options.threads});
   const bool misfire_cases = options.misfire_cases || model.analyses.misfire_cases;
   const bool time_domain = options.time_domain && model.analyses.time_domain;
   const double runup_rate = options.runup_rate > 0          ? options.runup_rate

@@ -616,7 +616,7 @@ void time_domain_equals_forced(std::uint64_t seed, const TimeDomainKinds& kinds)
     o.time_domain.relative_tolerance = kTimeDomainRtol;
     o.time_domain.excitation_angle = ExcitationAngle::kPrescribed;
     const SimulateResult td = run_simulate(model, o);
-    const ForcedResult fd = run_forced(model, {o.speed}, std::nullopt, false, 1);
+    const ForcedResult fd = run_forced(model, {o.speed}, {.threads = 1});
     ASSERT_TRUE(td.converged);
     double largest = 0;
     for (const ShaftResponse& s : fd.shafts) largest = std::max(largest, s.vibratory_torque[0]);
@@ -749,7 +749,7 @@ TEST(Crosscheck, SlowRunupPeakEqualsFrequencyDomainPeak) {
     std::vector<double> speeds;
     constexpr int kScan = 801;  // step 5ζω₁/800: the peak of the scan to ~1e-5
     for (int k = 0; k < kScan; ++k) speeds.push_back(o.from + (o.to - o.from) * k / (kScan - 1));
-    const ForcedResult fd = run_forced(model, speeds, std::nullopt, false, 1, false);
+    const ForcedResult fd = run_forced(model, speeds, {.threads = 1, .keep_orders = false});
     double largest = 0;
     for (const ShaftResponse& s : fd.shafts)
       largest = std::max(largest, s.vibratory_torque.maxCoeff());
@@ -815,7 +815,7 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
     const double lo = plain.operating->speed_min, hi = plain.operating->speed_max;
     constexpr int kSpeeds = 41;
     for (int k = 0; k < kSpeeds; ++k) speeds.push_back(lo + (hi - lo) * k / (kSpeeds - 1));
-    const ForcedResult first = run_forced(plain, speeds, std::nullopt, false, 1);
+    const ForcedResult first = run_forced(plain, speeds, {.threads = 1});
     Json shafts = Json::object(), couplings = Json::object();
     for (std::size_t s = 0; s < plain.shafts.size(); ++s) {
       const std::string id = plain.shafts[s].id;
@@ -845,7 +845,7 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
     if (!couplings.empty()) rm.scenario["limits"]["couplings"] = couplings;
     SCOPED_TRACE(rm.describe());
     const Model model = build(rm);
-    const ForcedResult f = run_forced(model, speeds, std::nullopt, /*keep_phasors=*/true, 1);
+    const ForcedResult f = run_forced(model, speeds, {.keep_phasors = true, .threads = 1});
     const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds);
     const Synthesis synthesis(f.orders, f.revolutions_per_cycle);
     const double rated = model.operating->rated_speed;

@@ -356,7 +356,8 @@ TEST_F(SweepRun, EnvelopesAreMinMaxOfIndependentScans) {
     const models::Model m = models::build_model(models::parse_scenario(sc.dump(), "hand"));
     const std::vector<double> speeds = default_speed_grid(m, "test").speeds();
     scans.push_back(run_forced(m, speeds));
-    for (int j = 1; j <= 6; ++j) scans.push_back(run_forced(m, speeds, std::vector<int>{j}));
+    for (int j = 1; j <= 6; ++j)
+      scans.push_back(run_forced(m, speeds, {.misfiring = std::vector<int>{j}}));
   }
   std::istringstream csv(slurp(*dir_ / "t1" / "envelopes.csv"));
   std::string line;

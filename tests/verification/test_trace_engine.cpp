@@ -107,7 +107,7 @@ TEST(TraceEngine, ForcedEnergyBalanceAndMisfireOrders) {
   const models::Model model = trace_model();
   const std::vector<double> speeds = {rpm(1200), rpm(1500)};
   const ForcedResult firing = run_forced(model, speeds);
-  const ForcedResult misfire = run_forced(model, speeds, std::vector<int>{1});
+  const ForcedResult misfire = run_forced(model, speeds, {.misfiring = std::vector<int>{1}});
   for (std::size_t v = 0; v < speeds.size(); ++v) {
     for (std::size_t k = 0; k < firing.orders.size(); ++k) {
       const auto vi = static_cast<Eigen::Index>(v), ki = static_cast<Eigen::Index>(k);

@@ -20,8 +20,7 @@ constexpr double kMaxWindow = 64.0;
 }  // namespace
 
 ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
-                        const std::optional<std::vector<int>>& misfiring, bool keep_phasors,
-                        int threads, bool keep_orders) {
+                        const ForcedScanOptions& scan) {
   const excitation::LineExcitation excitation(model);
   if (!excitation.engine() && excitation.generic().empty()) {
     throw InputError(model.source_file, "/",
@@ -29,13 +28,13 @@ ForcedResult run_forced(const models::Model& model, const std::vector<double>& s
   }
   // The loads split by their speed dependence once (LoadTable), evaluated per speed.
   const excitation::LoadTable table =
-      misfiring ? excitation.load_table(*misfiring, model.analyses.max_order)
-                : excitation.load_table(model.analyses.max_order);
+      scan.misfiring ? excitation.load_table(*scan.misfiring, model.analyses.max_order)
+                     : excitation.load_table(model.analyses.max_order);
   ForcedOptions options;
   options.speeds = speeds;
-  options.keep_phasors = keep_phasors;
-  options.keep_orders = keep_orders;
-  options.threads = threads;
+  options.keep_phasors = scan.keep_phasors;
+  options.keep_orders = scan.keep_orders;
+  options.threads = scan.threads;
   options.orders = table.orders();
   // One working cycle: 720° of the crank for four-stroke engines (half orders), one
   // revolution otherwise; longer when generic orders need it to repeat.

@@ -20,15 +20,23 @@ using models::parse_speed_grid;
 using models::rated_speed;
 using models::SpeedGrid;
 
+/// How run_forced scans (named fields: `run_forced(model, speeds, {.misfiring = ...})`).
+struct ForcedScanOptions {
+  /// Misfiring cylinders (1-based), overriding engine.misfire when given.
+  std::optional<std::vector<int>> misfiring = std::nullopt;
+  /// Keep the complex shaft-torque harmonics (ForcedOptions::keep_phasors).
+  bool keep_phasors = false;
+  /// As ForcedOptions::threads (0: all cores; the sweep runs each case on 1).
+  int threads = 0;
+  /// As ForcedOptions::keep_orders (the assessment and the report need the per-order
+  /// amplitudes; `torsim forced` prints none of them and skips them).
+  bool keep_orders = true;
+};
+
 /// Forced response to the model's whole excitation (engine with its misfires, generic
-/// excitations) over the given speeds; `misfiring` overrides engine.misfire when given.
-/// `keep_phasors` keeps the complex shaft-torque harmonics (ForcedOptions::keep_phasors);
-/// `threads` as ForcedOptions::threads (0: all cores; the sweep runs each case on 1);
-/// `keep_orders` as ForcedOptions::keep_orders (the assessment and the report need the
-/// per-order amplitudes; `torsim forced` prints none of them and skips them).
+/// excitations) over the given speeds, scanned as `options` say.
 ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
-                        const std::optional<std::vector<int>>& misfiring = std::nullopt,
-                        bool keep_phasors = false, int threads = 0, bool keep_orders = true);
+                        const ForcedScanOptions& options = {});
 
 /// Campbell over the operating range, from the eigen modes.
 CampbellResult run_campbell(const models::Model& model);
