@@ -9,6 +9,12 @@
 
 #include <fmt/format.h>
 
+#include "engine/assessment/rules/coupling.hpp"
+#include "engine/assessment/rules/damper.hpp"
+#include "engine/assessment/rules/gear_hammering.hpp"
+#include "engine/assessment/rules/generator.hpp"
+#include "engine/assessment/rules/iacs_m68.hpp"
+#include "engine/assessment/rules/ratio_series.hpp"
 #include "models/core/errors.hpp"
 #include "models/core/units.hpp"
 
@@ -17,13 +23,6 @@ namespace torsim::engine {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-/// M68 speed-ratio breakpoints (docs/references.md §1.3): the (3 − 2λ²) branch ends at 0.9, the
-/// rule's range at 1.05, τ_T is defined up to 0.8.
-constexpr double kM68PlateauStart = 0.9;
-constexpr double kM68RuleEnd = 1.05;
-constexpr double kM68TransientEnd = 0.8;
 
 /// A static solution whose residual ‖K·q − F‖ exceeds this fraction of ‖F‖ means the loads are
 /// not in equilibrium on the elastic structure (a free part carries a net torque): rounding of
@@ -34,163 +33,94 @@ constexpr double kStaticResidual = 1e-6;
 /// (models::TreeLdl::pin_pivots_below).
 constexpr double kPinnedPivot = 1e-9;
 
-double value_or_zero(const std::vector<double>& v, std::size_t i) {
-  return v.empty() ? 0.0 : v[i];
-}
-
-double speed_rpm(double speed) {
-  return units::rad_per_s_to_rpm(speed);
-}
-
-/// One limit over speed: ratio actual/allowable per speed (NaN: not applicable there).
-struct RatioSeries {
-  std::string kind;
-  std::string element;
-  std::vector<double> ratio;
-  bool continuous = true;  ///< exceedances form barred ranges.
-  std::string note;
-  std::vector<std::string> section;  ///< per speed, the governing stress section; empty: none.
-};
-
 bool inside(const std::vector<SpeedRange>& ranges, double speed) {
   return std::any_of(ranges.begin(), ranges.end(),
                      [&](const SpeedRange& r) { return speed >= r.from && speed <= r.to; });
 }
 
-void require_size(const std::vector<double>& v, std::size_t n, const std::string& path,
-                  const char* what) {
-  if (v.size() != n) {
-    throw InputError("", path, fmt::format("{} per speed ({} values)", what, n),
-                     fmt::format("{} values", v.size()),
-                     "the assessment input must come from the same scan as the speeds");
+/// The check of one ratio series: its worst ratio over the speeds outside the `permitted`
+/// barred ranges (every speed for a limit that holds at every speed), its peak over all.
+Check series_check(const RatioSeries& r, const std::vector<double>& speeds,
+                   const std::vector<SpeedRange>& permitted) {
+  const std::size_t nv = speeds.size();
+  Check c;
+  c.kind = r.kind;
+  c.element = r.element;
+  c.note = r.note;
+  bool any = false;
+  bool any_peak = false;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (std::isnan(r.ratio[v])) continue;
+    if (!any_peak || r.ratio[v] > c.peak_ratio) {
+      c.peak_ratio = r.ratio[v];
+      c.peak_at_speed = speeds[v];
+      any_peak = true;
+    }
+    if (r.continuous && inside(permitted, speeds[v])) continue;
+    if (!any || r.ratio[v] > c.worst_ratio) {
+      c.worst_ratio = r.ratio[v];
+      c.at_speed = speeds[v];
+      if (!r.section.empty()) c.section = r.section[v];
+      any = true;
+    }
   }
-}
-
-const ShaftSeries& shaft_series(const AssessmentInput& in, const std::string& id,
-                                const std::string& path) {
-  const auto it = in.shafts.find(id);
-  if (it == in.shafts.end()) {
-    throw InputError("", path, fmt::format("results for shaft \"{}\"", id), "none");
+  if (!any) {
+    const char* why = r.continuous ? "every speed lies in a barred range"
+                                   : "no speed of the scan where the limit is defined";
+    c.note = c.note.empty() ? why : c.note + "; " + why;
   }
-  require_size(it->second.vibratory_torque, in.speeds.size(), path, "vibratory torque");
-  return it->second;
-}
-
-const DiscSeries& disc_series(const AssessmentInput& in, const std::string& id,
-                              const std::string& path) {
-  const auto it = in.discs.find(id);
-  if (it == in.discs.end()) {
-    throw InputError("", path, fmt::format("results for disc \"{}\"", id), "none");
-  }
-  return it->second;
-}
-
-/// Mean torque may be absent (empty: 0) but not of the wrong length.
-void check_optional(const std::vector<double>& v, std::size_t n, const std::string& path,
-                    const char* what) {
-  if (!v.empty()) require_size(v, n, path, what);
-}
-
-}  // namespace
-
-// ---------------------------------------------------------------------------------------------
-
-double m68_size_factor(double diameter) {
-  // docs/references.md §1.3 [SRC S2]: C_D = 0.35 + 0.93·d^(−0.2), d in mm.
-  const double d_mm = diameter / units::kMmToM;
-  return 0.35 + 0.93 * std::pow(d_mm, -0.2);
-}
-
-double m68_continuous_limit(const M68Shaft& shaft, double lambda) {
-  // docs/references.md §1.3 [SRC S5]: τ_C = (σ_B + 160)/18 · C_K · C_D · (3 − 2λ²) for λ < 0.9,
-  // · 1.38 for 0.9 <= λ <= 1.05 (σ_B and τ in N/mm²); plateau kept above 1.05 (header).
-  const double sigma_b_mpa = shaft.tensile_strength / units::kMpaToPa;
-  const double base = (sigma_b_mpa + 160.0) / 18.0 * shaft.ck * m68_size_factor(shaft.diameter);
-  const double shape = lambda < kM68PlateauStart ? 3.0 - 2.0 * lambda * lambda : 1.38;
-  return base * shape * units::kMpaToPa;
-}
-
-double m68_transient_limit(const M68Shaft& shaft, double lambda) {
-  // docs/references.md §1.3 [SRC S5]: τ_T = 1.7·τ_C/√C_K for λ <= 0.8.
-  if (lambda > kM68TransientEnd) return kNaN;
-  return 1.7 * m68_continuous_limit(shaft, lambda) / std::sqrt(shaft.ck);
-}
-
-LimitCurves m68_limit_curves(const M68Shaft& shaft, std::span<const double> speeds,
-                             double rated_speed) {
-  LimitCurves c;
-  for (double n : speeds) {
-    const double lambda = n / rated_speed;
-    c.speeds.push_back(n);
-    c.tau_c.push_back(m68_continuous_limit(shaft, lambda));
-    c.tau_t.push_back(m68_transient_limit(shaft, lambda));
-  }
+  c.pass = c.worst_ratio <= 1.0;
   return c;
 }
 
-double coupling_permissible_vibratory_torque(double tkw, double frequency) {
-  // docs/references.md §2.4 [MEM]: T_KW(f) = T_KW·√(10 Hz/f) above 10 Hz.
-  if (frequency <= kCouplingReferenceFrequency) return tkw;
-  return tkw * std::sqrt(kCouplingReferenceFrequency / frequency);
-}
-
-// ---------------------------------------------------------------------------------------------
-
-std::vector<SpeedRange> exceedance_ranges(std::span<const double> speeds,
-                                          std::span<const double> ratio) {
-  TORSIM_ASSERT(speeds.size() == ratio.size());
-  std::vector<SpeedRange> out;
-  const auto over = [&](std::size_t i) { return ratio[i] > 1.0; };  // NaN > 1 is false.
-  // Where the straight line from (n_i, r_i) to (n_j, r_j) crosses r = 1; an infinite ratio
-  // crosses at its own grid speed.
-  const auto crossing = [&](std::size_t i, std::size_t j) {
-    if (std::isinf(ratio[i])) return speeds[i];
-    if (std::isinf(ratio[j])) return speeds[j];
-    if (std::isnan(ratio[i])) return speeds[j];
-    if (std::isnan(ratio[j])) return speeds[i];
-    const double t = (1.0 - ratio[i]) / (ratio[j] - ratio[i]);
-    return speeds[i] + t * (speeds[j] - speeds[i]);
-  };
-  std::size_t i = 0;
-  const std::size_t n = speeds.size();
-  while (i < n) {
-    if (!over(i)) {
-      ++i;
-      continue;
-    }
-    SpeedRange r;
-    r.from = i == 0 ? speeds[0] : crossing(i - 1, i);
-    std::size_t j = i;
-    while (j + 1 < n && over(j + 1)) ++j;
-    r.to = j + 1 == n ? speeds[j] : crossing(j, j + 1);
-    out.push_back(r);
-    i = j + 1;
-  }
-  return out;
-}
-
-std::vector<SpeedRange> merge_ranges(std::vector<SpeedRange> ranges) {
-  std::sort(ranges.begin(), ranges.end(),
-            [](const SpeedRange& a, const SpeedRange& b) { return a.from < b.from; });
-  std::vector<SpeedRange> out;
-  for (const SpeedRange& r : ranges) {
-    if (!out.empty() && r.from <= out.back().to) {
-      out.back().to = std::max(out.back().to, r.to);
-    } else {
-      out.push_back(r);
+/// The [MEM] values and choices the assessment used (Assessment::assumptions).
+void add_assumptions(const models::LimitsSpec& limits, const AssessmentOptions& options,
+                     const M68Shafts& m68, bool other_barred, Assessment& out) {
+  out.assumptions.push_back(fmt::format(
+      "barred speed ranges widened by +/-{:.1f} % of their edge speeds (docs/references.md §1.7, "
+      "[MEM] unverified: tolerance of 2-3 % of the critical speed)",
+      100.0 * options.barred_margin));
+  if (!m68.ids.empty()) {
+    out.assumptions.push_back(fmt::format(
+        "no barred range above lambda = {} on IACS UR M68 shafts (docs/references.md §1.7, [MEM] "
+        "unverified wording)",
+        options.max_barred_lambda_m68));
+    out.assumptions.push_back(
+        "IACS UR M68 tau_C, tau_T and C_D as docs/references.md §1.3 (SRC S2, S5); C_K as given; "
+        "for "
+        "propeller shafts sigma_B is not capped at 600 N/mm2 ([MEM], give it in "
+        "tensile_strength_mpa)");
+    if (m68.extrapolated) {
+      out.assumptions.push_back(
+          "tau_C above lambda = 1.05 (outside the rule) kept at the 1.38 "
+          "plateau");
     }
   }
-  return out;
+  if (other_barred) {
+    out.assumptions.push_back(fmt::format(
+        "no barred range above lambda = {} on couplings, gears, generators and dampers (torsim "
+        "default mirroring M68, no rule read)",
+        options.max_barred_lambda_other));
+  }
+  if (!limits.couplings.empty()) {
+    out.assumptions.push_back(
+        "coupling T_KW(f) = T_KW*sqrt(10 Hz/f) above 10 Hz, T_Kmax against |mean| + vibratory, "
+        "P_KW against the dissipated power (docs/references.md §2.4, [MEM] unverified)");
+  }
+  if (!limits.gears.empty()) {
+    out.assumptions.push_back(
+        "gear hammering: vibratory mesh torque < mean mesh torque over the continuous range "
+        "(docs/references.md §2.3, [MEM] unverified)");
+  }
+  if (!limits.discs.empty()) {
+    out.assumptions.push_back(
+        "generator: electrical angle = mechanical half-range x pole pairs; cyclic irregularity "
+        "(w_max - w_min)/w_mean; limits as given (docs/references.md §2.5, §3.1, [MEM] "
+        "unverified)");
+  }
 }
 
-std::vector<SpeedRange> widen_and_merge(std::vector<SpeedRange> ranges, double margin, double lo,
-                                        double hi) {
-  for (SpeedRange& r : ranges) {
-    r.from = std::max(lo, r.from * (1.0 - margin));
-    r.to = std::min(hi, r.to * (1.0 + margin));
-  }
-  return merge_ranges(std::move(ranges));
-}
+}  // namespace
 
 // ---------------------------------------------------------------------------------------------
 
@@ -473,223 +403,16 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
                      "strictly ascending speeds and a rated speed > 0 for the assessment",
                      fmt::format("{} speeds, rated {} rad/s", nv, input.rated_speed));
   }
-  const auto lambda = [&](std::size_t v) { return speeds[v] / input.rated_speed; };
 
+  // Every rule's ratios over speed (engine/assessment/rules/).
   Assessment out;
   std::vector<RatioSeries> series;
-  std::set<std::string> m68_elements;
-  bool extrapolated = false;
-
-  for (const auto& entry : limits.shafts) {
-    // Named references, not a structured binding: the lambdas below capture them (C++20
-    // compilers before clang 16 cannot capture a structured binding).
-    const std::string& id = entry.first;
-    const models::ShaftLimit& l = entry.second;
-    const std::string path = "/limits/shafts/" + id;
-    const ShaftSeries& s = shaft_series(input, id, path);
-    // The sections checked: the limit's own diameter, or every section of the shaft with its
-    // own geometry and torque (models/section_stress.hpp).
-    std::vector<SectionSeries> own;
-    if (l.diameter > 0) {
-      SectionSeries x;
-      x.where = limit_section(l.diameter, l.inner_diameter);
-      x.vibratory_torque = s.vibratory_torque;
-      own.push_back(std::move(x));
-    }
-    const std::vector<SectionSeries>& sections = l.diameter > 0 ? own : s.sections;
-    const bool stress_limit = l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress;
-    if (stress_limit && sections.empty()) {
-      throw InputError("", path, "a diameter_mm or a shaft with sections for the nominal stress",
-                       "neither");
-    }
-    for (const SectionSeries& x : sections) require_size(x.vibratory_torque, nv, path, "torque");
-    // τ of section x at speed v.
-    const auto tau = [&](const SectionSeries& x, std::size_t v) {
-      return nominal_shear_stress(x.vibratory_torque[v], x.where.outer_diameter,
-                                  x.where.inner_diameter);
-    };
-    // Per speed, the largest of `ratio(x, v)` over the sections, and which one (NaN ignored).
-    const auto governing = [&](RatioSeries& r, const auto& ratio) {
-      for (std::size_t v = 0; v < nv; ++v) {
-        double worst = kNaN;
-        std::string where;
-        for (const SectionSeries& x : sections) {
-          const double q = ratio(x, v);
-          if (!std::isnan(q) && !(q <= worst)) {
-            worst = q;
-            where = x.where.label;
-          }
-        }
-        r.ratio.push_back(worst);
-        r.section.push_back(where);
-      }
-    };
-    if (l.rule == models::ShaftRule::kIacsM68) {
-      m68_elements.insert(id);
-      const auto shaft = [&](const SectionSeries& x) {
-        return M68Shaft{l.tensile_strength, l.ck, x.where.outer_diameter};
-      };
-      RatioSeries c{"m68_continuous", id, {}, true, {}, {}};
-      RatioSeries t{"m68_transient", id, {}, false, {}, {}};
-      // Each section against its own τ_C and τ_T (its own C_D); NaN τ_T above λ = 0.8.
-      governing(c, [&](const SectionSeries& x, std::size_t v) {
-        return tau(x, v) / m68_continuous_limit(shaft(x), lambda(v));
-      });
-      governing(t, [&](const SectionSeries& x, std::size_t v) {
-        return tau(x, v) / m68_transient_limit(shaft(x), lambda(v));
-      });
-      for (std::size_t v = 0; v < nv; ++v) extrapolated = extrapolated || lambda(v) > kM68RuleEnd;
-      if (extrapolated) c.note = "tau_C above lambda = 1.05 extrapolated (1.38 plateau)";
-      t.note =
-          "checked at every speed with lambda <= 0.8 (outside barred ranges tau <= tau_C < "
-          "tau_T)";
-      // Plotted: the section of the largest continuous ratio, with its own limit curves.
-      const SectionSeries* g = &sections.front();
-      double top = -1;
-      for (const SectionSeries& x : sections) {
-        for (std::size_t v = 0; v < nv; ++v) {
-          const double q = tau(x, v) / m68_continuous_limit(shaft(x), lambda(v));
-          if (q > top) {
-            top = q;
-            g = &x;
-          }
-        }
-      }
-      out.limit_curves.emplace(id, m68_limit_curves(shaft(*g), speeds, input.rated_speed));
-      SectionStressSeries& plotted = out.section_stress[id];
-      plotted.section = g->where.label;
-      for (std::size_t v = 0; v < nv; ++v) plotted.stress.push_back(tau(*g, v));
-      series.push_back(std::move(c));
-      series.push_back(std::move(t));
-    }
-    if (l.allowable_stress) {
-      RatioSeries a{"allowable_stress", id, {}, false, {}, {}};
-      governing(a, [&](const SectionSeries& x, std::size_t v) {
-        return tau(x, v) / *l.allowable_stress;
-      });
-      if (l.rule != models::ShaftRule::kIacsM68) {
-        // Plotted: the largest stress over the sections at each speed.
-        SectionStressSeries& plotted = out.section_stress[id];
-        for (std::size_t v = 0; v < nv; ++v)
-          plotted.stress.push_back(a.ratio[v] * *l.allowable_stress);
-        plotted.section = sections.size() == 1 ? sections.front().where.label
-                                               : "the most stressed section at each speed";
-      }
-      series.push_back(std::move(a));
-    }
-    if (l.allowable_torque) {
-      RatioSeries a{"allowable_torque", id, {}, false, {}, {}};
-      for (std::size_t v = 0; v < nv; ++v)
-        a.ratio.push_back(s.vibratory_torque[v] / *l.allowable_torque);
-      series.push_back(std::move(a));
-    }
-  }
-
-  for (const auto& [id, l] : limits.couplings) {
-    const std::string path = "/limits/couplings/" + id;
-    const ShaftSeries& s = shaft_series(input, id, path);
-    check_optional(s.mean_torque, nv, path, "mean torque");
-    // What a coupling transmits, elastic plus damping (docs/notation.md, "Transmitted torque").
-    const bool damped = !s.transmitted_torque.empty();
-    if (damped) require_size(s.transmitted_torque, nv, path, "transmitted torque");
-    const std::vector<double>& torque = damped ? s.transmitted_torque : s.vibratory_torque;
-    if (l.tkw) {
-      require_size(s.frequency, nv, path + "/tkw_nm", "dominant frequency");
-      RatioSeries r{"coupling_vibratory_torque", id, {}, true, {}, {}};
-      CouplingTorqueSeries& compared = out.coupling_torque[id];
-      compared.quantity = damped ? "transmitted torque" : "elastic torque";
-      compared.torque = torque;
-      for (std::size_t v = 0; v < nv; ++v) {
-        compared.permissible.push_back(
-            coupling_permissible_vibratory_torque(*l.tkw, s.frequency[v]));
-        r.ratio.push_back(torque[v] / compared.permissible.back());
-      }
-      r.note =
-          fmt::format("the {} against T_KW(f), f the frequency of its largest order at each speed",
-                      compared.quantity);
-      series.push_back(std::move(r));
-    }
-    if (l.pkw) {
-      require_size(s.dissipated_power, nv, path + "/pkw_w", "dissipated power");
-      RatioSeries r{"coupling_power", id, {}, true, {}, {}};
-      for (std::size_t v = 0; v < nv; ++v) r.ratio.push_back(s.dissipated_power[v] / *l.pkw);
-      series.push_back(std::move(r));
-    }
-    if (l.tkmax) {
-      RatioSeries r{"coupling_max_torque", id, {}, false, {}, {}};
-      for (std::size_t v = 0; v < nv; ++v) {
-        r.ratio.push_back((std::abs(value_or_zero(s.mean_torque, v)) + torque[v]) / *l.tkmax);
-      }
-      if (damped) r.note = "mean torque plus the transmitted torque (elastic plus damping)";
-      series.push_back(std::move(r));
-    }
-  }
-
-  for (const auto& [id, l] : limits.gears) {
-    if (!l.hammering) continue;
-    const std::string path = "/limits/gears/" + id;
-    const auto it = input.gears.find(id);
-    if (it == input.gears.end()) {
-      throw InputError("", path, fmt::format("results for gear \"{}\"", id), "none");
-    }
-    const GearSeries& g = it->second;
-    require_size(g.vibratory_torque, nv, path, "vibratory mesh torque");
-    require_size(g.mean_torque, nv, path, "mean mesh torque");
-    const auto nan = [](double x) { return std::isnan(x); };
-    if (std::any_of(g.vibratory_torque.begin(), g.vibratory_torque.end(), nan) ||
-        std::any_of(g.mean_torque.begin(), g.mean_torque.end(), nan)) {
-      throw InputError("", path, "a mesh torque to check hammering against",
-                       g.note.empty() ? std::string("none") : g.note,
-                       "the mesh torque is found at a wheel with one mesh and one shaft");
-    }
-    RatioSeries r{"gear_hammering", id, {}, true, g.note, {}};
-    for (std::size_t v = 0; v < nv; ++v) {
-      // docs/references.md §2.3 [MEM]: no tooth separation while T_vib,mesh < T_mean,mesh.
-      const double vib = g.vibratory_torque[v];
-      const double mean = std::abs(g.mean_torque[v]);
-      r.ratio.push_back(vib == 0 ? 0.0 : mean == 0 ? kInf : vib / mean);
-    }
-    series.push_back(std::move(r));
-  }
-
-  for (const auto& [id, l] : limits.discs) {
-    const std::string path = "/limits/discs/" + id;
-    const DiscSeries& d = disc_series(input, id, path);
-    if (l.max_cyclic_irregularity) {
-      require_size(d.cyclic_irregularity, nv, path + "/max_cyclic_irregularity",
-                   "cyclic irregularity");
-      RatioSeries r{"cyclic_irregularity", id, {}, true, {}, {}};
-      for (std::size_t v = 0; v < nv; ++v) {
-        r.ratio.push_back(d.cyclic_irregularity[v] / *l.max_cyclic_irregularity);
-      }
-      series.push_back(std::move(r));
-    }
-    if (l.max_electrical_angle && l.pole_pairs) {
-      require_size(d.amplitude, nv, path + "/max_electrical_deg", "angle amplitude");
-      RatioSeries r{"electrical_angle", id, {}, true, {}, {}};
-      for (std::size_t v = 0; v < nv; ++v) {
-        // docs/references.md §2.5 [MEM]: electrical angle = mechanical angle × pole pairs p.
-        r.ratio.push_back(d.amplitude[v] * *l.pole_pairs / *l.max_electrical_angle);
-      }
-      series.push_back(std::move(r));
-    }
-  }
-
-  for (const auto& [id, l] : dampers) {
-    const std::string path = "/limits/dampers/" + id;
-    const std::vector<double>* power = nullptr;
-    if (const auto s = input.shafts.find(id); s != input.shafts.end()) {
-      power = &s->second.dissipated_power;
-    } else if (const auto d = input.discs.find(id); d != input.discs.end()) {
-      power = &d->second.dissipated_power;
-    } else {
-      throw InputError("", path, fmt::format("results for shaft or disc \"{}\"", id), "none");
-    }
-    require_size(*power, nv, path, "dissipated power");
-    RatioSeries r{"damper_power", id, {}, true, {}, {}};
-    for (std::size_t v = 0; v < nv; ++v) r.ratio.push_back((*power)[v] / l.max_power);
-    series.push_back(std::move(r));
-  }
+  M68Shafts m68;
+  shaft_limit_series(limits, input, out, series, m68);
+  coupling_limit_series(limits, input, out, series);
+  gear_hammering_series(limits, input, series);
+  generator_series(limits, input, series);
+  damper_series(dampers, input, series);
 
   // Barred ranges per element, from its continuous limits; then all of them merged.
   std::map<std::string, std::vector<SpeedRange>> element_ranges;
@@ -700,8 +423,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
     e.insert(e.end(), ranges.begin(), ranges.end());
   }
   const auto lambda_max = [&](const std::string& id) {
-    return m68_elements.count(id) > 0 ? options.max_barred_lambda_m68
-                                      : options.max_barred_lambda_other;
+    return m68.ids.count(id) > 0 ? options.max_barred_lambda_m68 : options.max_barred_lambda_other;
   };
   // Continuous operation is excluded from the permitted barred ranges only (those below
   // λ_max): a range that may not be barred stays part of the continuous range, so the
@@ -719,107 +441,18 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   out.barred_ranges = merge_ranges(std::move(all));
   permitted = merge_ranges(std::move(permitted));
 
-  for (const RatioSeries& r : series) {
-    Check c;
-    c.kind = r.kind;
-    c.element = r.element;
-    c.note = r.note;
-    bool any = false;
-    bool any_peak = false;
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (std::isnan(r.ratio[v])) continue;
-      if (!any_peak || r.ratio[v] > c.peak_ratio) {
-        c.peak_ratio = r.ratio[v];
-        c.peak_at_speed = speeds[v];
-        any_peak = true;
-      }
-      if (r.continuous && inside(permitted, speeds[v])) continue;
-      if (!any || r.ratio[v] > c.worst_ratio) {
-        c.worst_ratio = r.ratio[v];
-        c.at_speed = speeds[v];
-        if (!r.section.empty()) c.section = r.section[v];
-        any = true;
-      }
-    }
-    if (!any) {
-      const char* why = r.continuous ? "every speed lies in a barred range"
-                                     : "no speed of the scan where the limit is defined";
-      c.note = c.note.empty() ? why : c.note + "; " + why;
-    }
-    c.pass = c.worst_ratio <= 1.0;
-    out.checks.push_back(std::move(c));
-  }
+  for (const RatioSeries& r : series) out.checks.push_back(series_check(r, speeds, permitted));
 
   // No barred range above λ_max (docs/references.md §1.7 [MEM]: none above 0.8 on M68 shafts).
   for (const auto& [id, ranges] : element_ranges) {
     if (ranges.empty()) continue;
-    const bool m68 = m68_elements.count(id) > 0;
-    Check c;
-    c.kind = "barred_range";
-    c.element = id;
-    for (const SpeedRange& r : ranges) {
-      const double ratio = r.to / input.rated_speed / lambda_max(id);
-      if (ratio > c.worst_ratio) {
-        c.worst_ratio = ratio;
-        c.at_speed = r.to;
-      }
-    }
-    c.peak_ratio = c.worst_ratio;
-    c.peak_at_speed = c.at_speed;
-    c.pass = c.worst_ratio <= 1.0;
-    std::string list;
-    for (const SpeedRange& r : ranges) {
-      list += fmt::format("{}[{:.1f}, {:.1f}] rpm", list.empty() ? "" : ", ", speed_rpm(r.from),
-                          speed_rpm(r.to));
-    }
-    c.note = fmt::format("barred {}; none may reach above lambda = {}{}", list, lambda_max(id),
-                         m68 ? " (IACS UR M68)" : " (torsim default, as M68)");
-    out.checks.push_back(std::move(c));
+    out.checks.push_back(
+        barred_range_check(id, ranges, input.rated_speed, lambda_max(id), m68.ids.count(id) > 0));
   }
 
-  out.assumptions.push_back(fmt::format(
-      "barred speed ranges widened by +/-{:.1f} % of their edge speeds (docs/references.md §1.7, "
-      "[MEM] unverified: tolerance of 2-3 % of the critical speed)",
-      100.0 * options.barred_margin));
-  if (!m68_elements.empty()) {
-    out.assumptions.push_back(fmt::format(
-        "no barred range above lambda = {} on IACS UR M68 shafts (docs/references.md §1.7, [MEM] "
-        "unverified wording)",
-        options.max_barred_lambda_m68));
-    out.assumptions.push_back(
-        "IACS UR M68 tau_C, tau_T and C_D as docs/references.md §1.3 (SRC S2, S5); C_K as given; "
-        "for "
-        "propeller shafts sigma_B is not capped at 600 N/mm2 ([MEM], give it in "
-        "tensile_strength_mpa)");
-    if (extrapolated) {
-      out.assumptions.push_back(
-          "tau_C above lambda = 1.05 (outside the rule) kept at the 1.38 "
-          "plateau");
-    }
-  }
-  if (std::any_of(element_ranges.begin(), element_ranges.end(),
-                  [&](const auto& e) { return m68_elements.count(e.first) == 0; })) {
-    out.assumptions.push_back(fmt::format(
-        "no barred range above lambda = {} on couplings, gears, generators and dampers (torsim "
-        "default mirroring M68, no rule read)",
-        options.max_barred_lambda_other));
-  }
-  if (!limits.couplings.empty()) {
-    out.assumptions.push_back(
-        "coupling T_KW(f) = T_KW*sqrt(10 Hz/f) above 10 Hz, T_Kmax against |mean| + vibratory, "
-        "P_KW against the dissipated power (docs/references.md §2.4, [MEM] unverified)");
-  }
-  if (!limits.gears.empty()) {
-    out.assumptions.push_back(
-        "gear hammering: vibratory mesh torque < mean mesh torque over the continuous range "
-        "(docs/references.md §2.3, [MEM] unverified)");
-  }
-  if (!limits.discs.empty()) {
-    out.assumptions.push_back(
-        "generator: electrical angle = mechanical half-range x pole pairs; cyclic irregularity "
-        "(w_max - w_min)/w_mean; limits as given (docs/references.md §2.5, §3.1, [MEM] "
-        "unverified)");
-  }
+  const bool other_barred = std::any_of(element_ranges.begin(), element_ranges.end(),
+                                        [&](const auto& e) { return m68.ids.count(e.first) == 0; });
+  add_assumptions(limits, options, m68, other_barred, out);
   return out;
 }
 
