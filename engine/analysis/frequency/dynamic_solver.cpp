@@ -185,7 +185,6 @@ DynamicSolver::DynamicSolver(const Model& model) : model_(model) {
   }
 }
 
-
 void DynamicSolver::init_tree(const Model& model) {
   ldl_ = std::make_unique<models::TreeLdl<Complex>>(*tree_);
   kd_ = tree_->diagonal(model.stiffness);
@@ -208,7 +207,6 @@ void DynamicSolver::init_tree(const Model& model) {
   for (int v = 0; v < static_cast<int>(n); ++v)
     parent_[static_cast<std::size_t>(v)] = tree_->parent(v);
 }
-
 
 bool DynamicSolver::solve(double omega, Eigen::VectorXcd& rhs) {
   const Complex i(0.0, 1.0);
@@ -260,7 +258,6 @@ bool DynamicSolver::solve(double omega, Eigen::VectorXcd& rhs) {
   return rhs.allFinite();
 }
 
-
 Eigen::Index DynamicSolver::solve_orders(const Eigen::VectorXd& omegas, Eigen::MatrixXd& re,
                                          Eigen::MatrixXd& im) {
   const Eigen::Index lanes = omegas.size();
@@ -302,14 +299,12 @@ Eigen::Index DynamicSolver::solve_orders(const Eigen::VectorXd& omegas, Eigen::M
   return -1;
 }
 
-
 double DynamicSolver::modal_power(double omega, const Eigen::VectorXcd& theta) const {
   if (low_rank_.cols() > 0)
     return 0.5 * omega * omega * (low_rank_.transpose().cast<Complex>() * theta).squaredNorm();
   if (!modal_) return 0.0;
   return 0.5 * omega * omega * (theta.adjoint() * (*modal_) * theta)(0, 0).real();
 }
-
 
 SpeedSolve::SpeedSolve(const Model& model, Eigen::Index orders)
     : model_(model),

@@ -71,10 +71,10 @@ class DynamicSolver {
 };
 
 /// The station angles of one speed (SpeedAmplitudes::stacked) from its loads (`loads` into
-/// SpeedAmplitudes::torque, at a.speed; a.omegas set): generalized forces by virtual work f_s·T_s, Θ̂ per order
-/// (DynamicSolver), angles θ_s = f_s·q_dof; r.dissipated_power(v, ·) set to the modal damping's
-/// power (0 on the batched path, which has none) and r.input_power(v, ·).
-/// One per scan thread (its solver and scratch).
+/// SpeedAmplitudes::torque, at a.speed; a.omegas set): generalized forces by virtual work f_s·T_s,
+/// Θ̂ per order (DynamicSolver), angles θ_s = f_s·q_dof; r.dissipated_power(v, ·) set to the modal
+/// damping's power (0 on the batched path, which has none) and r.input_power(v, ·). One per scan
+/// thread (its solver and scratch).
 class SpeedSolve {
  public:
   SpeedSolve(const models::Model& model, Eigen::Index orders);

@@ -1,5 +1,6 @@
 /// \file
-/// The half-ranges of one speed of the forced scan (engine/analysis/frequency/element_refinement.hpp).
+/// The half-ranges of one speed of the forced scan
+/// (engine/analysis/frequency/element_refinement.hpp).
 
 #include "engine/analysis/frequency/element_refinement.hpp"
 
@@ -137,8 +138,8 @@ void ElementRefinement::refine_group(const std::vector<Eigen::Index>& elements,
   auto refine = [&](Eigen::Index e) {
     element_half_range[e] = local_synthesis.half_range(element_samples.col(e), element_signal(e));
     top = std::max(top, element_half_range[e]);
-    top_stress = std::max(top_stress,
-                          element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
+    top_stress =
+        std::max(top_stress, element_half_range[e] * inverse_modulus[static_cast<std::size_t>(e)]);
   };
   refine(by_torque);
   if (by_stress != by_torque) refine(by_stress);

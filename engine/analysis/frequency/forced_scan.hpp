@@ -26,8 +26,8 @@ struct SpeedAmplitudes {
   /// The first column of each kind of signal in `signals`, and their number.
   Eigen::Index first_angle, first_speed, first_mesh, first_element, n_signals;
 
-  Eigen::Index v = 0;  ///< index of the speed being computed
-  double speed = 0;    ///< Ω [rad/s]
+  Eigen::Index v = 0;                               ///< index of the speed being computed
+  double speed = 0;                                 ///< Ω [rad/s]
   Eigen::MatrixXcd torque;                          ///< T̂ (stations × orders), LoadFunction
   Eigen::VectorXd omegas, half_omega, half_omega2;  ///< ω_k = q_k·Ω, ω_k/2, ω_k²/2
   Eigen::VectorXd order_dissipation;                ///< per order, of all elements [W]

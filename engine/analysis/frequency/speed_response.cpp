@@ -160,7 +160,9 @@ void element_and_disc_signals(const Model& model, bool keep_orders, SpeedAmplitu
 
 TransmittedTorques::TransmittedTorques(const Model& model, const std::vector<Eigen::Index>& damped,
                                        Eigen::Index orders)
-    : model_(model), damped_(damped), transmitted_(2 * orders, static_cast<Eigen::Index>(damped.size())) {}
+    : model_(model),
+      damped_(damped),
+      transmitted_(2 * orders, static_cast<Eigen::Index>(damped.size())) {}
 
 void TransmittedTorques::compute(const Synthesis& synthesis, const SpeedAmplitudes& a,
                                  bool keep_orders, ForcedResult& r) {
@@ -244,7 +246,8 @@ void assemble_speed(const Model& model, const ForcedOptions& options,
     DiscResponse& disc = r.discs[static_cast<std::size_t>(d)];
     disc.amplitude[v] = half_range[kAngle + d];
     // δ = (ω_max − ω_min)/ω_mean with ω = |s|Ω + θ̇ in the disc's own sense.
-    const double mean = std::abs(model.stations[static_cast<std::size_t>(d)].speed_factor) * a.speed;
+    const double mean =
+        std::abs(model.stations[static_cast<std::size_t>(d)].speed_factor) * a.speed;
     disc.cyclic_irregularity[v] = 2.0 * half_range[kSpeed + d] / mean;
   }
 }

@@ -24,7 +24,8 @@ std::vector<Eigen::Index> transmitted_torque_elements(const models::Model& model
 /// A result of options.speeds × options.orders, every series zero, sized as the options ask
 /// (keep_orders, keep_phasors); `damped` as transmitted_torque_elements().
 ForcedResult zero_forced_result(const models::Model& model, const ForcedOptions& options,
-                                const Synthesis& synthesis, const std::vector<Eigen::Index>& damped);
+                                const Synthesis& synthesis,
+                                const std::vector<Eigen::Index>& damped);
 
 /// Element torques k·(θ̂_a − θ̂_b) into a.signals, their Σ|T̂_q| (a.amplitude_sum) and their
 /// dissipation ½ω(cω + ηk)|Δθ̂|² (shafts, r.dissipated_power), then the disc angles and speeds
