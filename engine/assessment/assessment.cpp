@@ -255,6 +255,79 @@ bool Assessment::pass() const {
   return std::all_of(checks.begin(), checks.end(), [](const Check& c) { return c.pass; });
 }
 
+namespace {
+
+/// The series of gear gi (make_assessment_input): the mean mesh torque from `mean`; the
+/// vibratory one from the forced response when it has it, else (results of older callers) from
+/// the single shaft at a wheel that carries only this mesh.
+GearSeries gear_series(const models::Model& model, const ForcedResult& forced,
+                       std::span<const MeanTorques> mean, std::size_t gi) {
+  const std::size_t nv = forced.speeds.size();
+  const models::GearData& g = model.gears[gi];
+  GearSeries gs;
+  for (std::size_t v = 0; v < nv; ++v)
+    gs.mean_torque.push_back(mean.empty() ? 0.0 : mean[v].gear[gi]);
+  struct Candidate {
+    int shaft = -1;
+    bool exact = false;
+    double factor = 1;  // to the "from" wheel
+  };
+  const auto candidate = [&](int disc, double factor) {
+    Candidate c;
+    int meshes = 0;
+    for (const models::GearData& o : model.gears) meshes += int(o.from == disc) + int(o.to == disc);
+    int count = 0;
+    for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+      if (model.shafts[s].from == disc || model.shafts[s].to == disc) {
+        ++count;
+        c.shaft = static_cast<int>(s);
+      }
+    }
+    if (meshes != 1 || count != 1) return Candidate{};
+    const models::ShaftData& s = model.shafts[static_cast<std::size_t>(c.shaft)];
+    const std::string& id = model.discs[static_cast<std::size_t>(disc)].id;
+    const bool excited = std::any_of(model.excitations.begin(), model.excitations.end(),
+                                     [&](const models::ExcitationSpec& x) { return x.disc == id; });
+    c.exact = model.discs[static_cast<std::size_t>(disc)].inertia == 0 &&
+              !model.discs[static_cast<std::size_t>(disc)].is_throw && !excited &&
+              s.element_count == 1 && s.inertia == 0 && s.damping == 0 && s.loss_factor == 0;
+    c.factor = factor;
+    return c;
+  };
+  if (gi < forced.gears.size() &&
+      forced.gears[gi].vibratory_torque.size() == static_cast<Eigen::Index>(nv)) {
+    // The synthesised mesh torque of the forced response (engine/analysis/frequency/forced.hpp
+    // GearResponse): exact, from the wheels' dynamic equilibrium.
+    const GearResponse& gr = forced.gears[gi];
+    gs.vibratory_torque.assign(gr.vibratory_torque.data(), gr.vibratory_torque.data() + nv);
+    gs.exact = true;
+    return gs;
+  }
+  Candidate best = candidate(g.from, 1.0);
+  const Candidate other = candidate(g.to, g.speed_ratio);  // |M_from| = r·|M_to|
+  if (best.shaft < 0 || (!best.exact && other.exact)) best = other;
+  if (best.shaft < 0) {
+    gs.exact = false;
+    gs.note = "mesh torque not available: both wheels carry several shafts or meshes";
+    gs.vibratory_torque.assign(nv, kNaN);
+  } else {
+    const ShaftResponse& r = forced.shafts[static_cast<std::size_t>(best.shaft)];
+    for (std::size_t v = 0; v < nv; ++v) {
+      gs.vibratory_torque.push_back(best.factor * r.vibratory_torque(static_cast<Eigen::Index>(v)));
+    }
+    gs.exact = best.exact;
+    if (!best.exact) {
+      gs.note = fmt::format(
+          "approximate: vibratory mesh torque taken as that of shaft \"{}\" (wheel inertia, "
+          "shaft damping or distributed inertia neglected)",
+          model.shafts[static_cast<std::size_t>(best.shaft)].id);
+    }
+  }
+  return gs;
+}
+
+}  // namespace
+
 AssessmentInput make_assessment_input(const models::Model& model, const ForcedResult& forced,
                                       std::span<const MeanTorques> mean, double rated_speed) {
   const std::size_t nv = forced.speeds.size();
@@ -321,73 +394,8 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
 
   // Gear mesh torque: from the forced response when it has it, else (results of older callers)
   // the single shaft at a wheel that carries only this mesh.
-  for (std::size_t gi = 0; gi < model.gears.size(); ++gi) {
-    const models::GearData& g = model.gears[gi];
-    GearSeries gs;
-    for (std::size_t v = 0; v < nv; ++v)
-      gs.mean_torque.push_back(mean.empty() ? 0.0 : mean[v].gear[gi]);
-    struct Candidate {
-      int shaft = -1;
-      bool exact = false;
-      double factor = 1;  // to the "from" wheel
-    };
-    const auto candidate = [&](int disc, double factor) {
-      Candidate c;
-      int meshes = 0;
-      for (const models::GearData& o : model.gears)
-        meshes += int(o.from == disc) + int(o.to == disc);
-      int count = 0;
-      for (std::size_t s = 0; s < model.shafts.size(); ++s) {
-        if (model.shafts[s].from == disc || model.shafts[s].to == disc) {
-          ++count;
-          c.shaft = static_cast<int>(s);
-        }
-      }
-      if (meshes != 1 || count != 1) return Candidate{};
-      const models::ShaftData& s = model.shafts[static_cast<std::size_t>(c.shaft)];
-      const std::string& id = model.discs[static_cast<std::size_t>(disc)].id;
-      const bool excited =
-          std::any_of(model.excitations.begin(), model.excitations.end(),
-                      [&](const models::ExcitationSpec& x) { return x.disc == id; });
-      c.exact = model.discs[static_cast<std::size_t>(disc)].inertia == 0 &&
-                !model.discs[static_cast<std::size_t>(disc)].is_throw && !excited &&
-                s.element_count == 1 && s.inertia == 0 && s.damping == 0 && s.loss_factor == 0;
-      c.factor = factor;
-      return c;
-    };
-    if (gi < forced.gears.size() &&
-        forced.gears[gi].vibratory_torque.size() == static_cast<Eigen::Index>(nv)) {
-      // The synthesised mesh torque of the forced response (engine/analysis/frequency/forced.hpp
-      // GearResponse): exact, from the wheels' dynamic equilibrium.
-      const GearResponse& gr = forced.gears[gi];
-      gs.vibratory_torque.assign(gr.vibratory_torque.data(), gr.vibratory_torque.data() + nv);
-      gs.exact = true;
-      in.gears.emplace(g.id, std::move(gs));
-      continue;
-    }
-    Candidate best = candidate(g.from, 1.0);
-    const Candidate other = candidate(g.to, g.speed_ratio);  // |M_from| = r·|M_to|
-    if (best.shaft < 0 || (!best.exact && other.exact)) best = other;
-    if (best.shaft < 0) {
-      gs.exact = false;
-      gs.note = "mesh torque not available: both wheels carry several shafts or meshes";
-      gs.vibratory_torque.assign(nv, kNaN);
-    } else {
-      const ShaftResponse& r = forced.shafts[static_cast<std::size_t>(best.shaft)];
-      for (std::size_t v = 0; v < nv; ++v) {
-        gs.vibratory_torque.push_back(best.factor *
-                                      r.vibratory_torque(static_cast<Eigen::Index>(v)));
-      }
-      gs.exact = best.exact;
-      if (!best.exact) {
-        gs.note = fmt::format(
-            "approximate: vibratory mesh torque taken as that of shaft \"{}\" (wheel inertia, "
-            "shaft damping or distributed inertia neglected)",
-            model.shafts[static_cast<std::size_t>(best.shaft)].id);
-      }
-    }
-    in.gears.emplace(g.id, std::move(gs));
-  }
+  for (std::size_t gi = 0; gi < model.gears.size(); ++gi)
+    in.gears.emplace(model.gears[gi].id, gear_series(model, forced, mean, gi));
   return in;
 }
 
