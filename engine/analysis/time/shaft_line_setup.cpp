@@ -161,7 +161,7 @@ void ShaftLineSystem::Impl::set_up_matrices(const Eigen::SparseMatrix<double>& m
     c_dense = Eigen::MatrixXd(damping);
     k_dense = Eigen::MatrixXd(stiffness);
     if (m.has_modal_damping()) {
-      c_dense += compute_modal_damping_matrix(m, compute_modal_basis(m));  // as forced.cpp
+      c_dense += compute_modal_damping_matrix(m, compute_modal_basis(m));  // as dynamic_solver.cpp
     }
     mass_llt.compute(m_dense);
     if (mass_llt.info() != Eigen::Success) {
