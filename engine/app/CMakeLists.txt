@@ -1,5 +1,17 @@
-# The torsim command: options, dispatch, text output; main() catches what is thrown.
-torsim_engine_library(app cli.cpp)
+# The torsim command: options, dispatch (cli.cpp), one file per command with its options,
+# handler and text output (commands/); main() catches what is thrown.
+torsim_engine_library(app
+  cli.cpp
+  commands/campbell.cpp
+  commands/check.cpp
+  commands/excitation.cpp
+  commands/forced.cpp
+  commands/modes.cpp
+  commands/run.cpp
+  commands/runup.cpp
+  commands/simulate.cpp
+  commands/sweep.cpp
+  commands/time_domain_cli.cpp)
 target_link_libraries(torsim_app PUBLIC torsim::output PRIVATE CLI11::CLI11)
 
 add_executable(torsim main.cpp)

@@ -2,12 +2,9 @@
 /// \file
 /// The torsim command line (docs/cli.md).
 
-namespace torsim::engine {
+#include "engine/app/commands/command.hpp"  // the exit codes kExitOk ... kExitNumerical
 
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitLimitExceeded = 1;  ///< with --strict (the assessment)
-inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitNumerical = 3;
+namespace torsim::engine {
 
 /// Parses the command line and runs the command; returns the exit code. Input and
 /// numerical errors are thrown (InputError, NumericalError) for main() to report.

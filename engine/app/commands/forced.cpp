@@ -1,0 +1,92 @@
+/// \file
+/// `torsim forced`: frequency-domain steady state over the speed range (docs/cli.md).
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "engine/analysis/frequency/analyses.hpp"
+#include "engine/app/commands/command.hpp"
+#include "engine/output/results_json.hpp"
+#include "models/core/units.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+namespace {
+
+using namespace torsim;
+
+void print_forced(const models::Model& m, const engine::ForcedResult& r) {
+  fmt::print(
+      "model: {} — forced response, {} speeds {:.0f}–{:.0f} rpm, {} orders, synthesis over {:g} "
+      "rev{}\n\n",
+      m.name, r.speeds.size(), units::rad_per_s_to_rpm(r.speeds.front()),
+      units::rad_per_s_to_rpm(r.speeds.back()), r.orders.size(), r.revolutions_per_cycle,
+      r.periodic ? "" : " (orders not commensurate: extremes approximate)");
+  fmt::print("  {:<28} {:>16} {:>10} {:>12} {:>14}\n", "shaft", "max vib. N·m", "at rpm",
+             "stress MPa", "Σ|T_q| N·m");
+  for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+    const engine::ShaftResponse& s = r.shafts[i];
+    Eigen::Index at = 0;
+    s.vibratory_torque.maxCoeff(&at);
+    const std::string stress =
+        s.stress.size() > 0 ? fmt::format("{:.4g}", s.stress[at] * 1e-6) : "-";
+    fmt::print("  {:<28} {:>16.6g} {:>10.1f} {:>12} {:>14.6g}\n", m.shafts[i].id,
+               s.vibratory_torque[at],
+               units::rad_per_s_to_rpm(r.speeds[static_cast<std::size_t>(at)]), stress,
+               s.amplitude_sum[at]);
+  }
+  fmt::print("\n  {:<28} {:>16} {:>10} {:>18}\n", "disc", "max ampl. mrad", "at rpm",
+             "cyclic irregularity");
+  for (std::size_t i = 0; i < m.discs.size(); ++i) {
+    const engine::DiscResponse& d = r.discs[i];
+    Eigen::Index at = 0;
+    d.amplitude.maxCoeff(&at);
+    fmt::print("  {:<28} {:>16.5g} {:>10.1f} {:>18.5g}\n", m.discs[i].id, d.amplitude[at] * 1e3,
+               units::rad_per_s_to_rpm(r.speeds[static_cast<std::size_t>(at)]),
+               d.cyclic_irregularity[at]);
+  }
+}
+
+struct ForcedCommand final : ScenarioCommand {
+  std::string speeds_text;
+
+  const char* name() const override { return "forced"; }
+  const char* description() const override {
+    return "frequency-domain steady state over the speed range";
+  }
+  void add_options(CLI::App& sub) override {
+    sub.add_option("--speeds", speeds_text,
+                   "FROM:TO:STEP in rpm (default: the operating range, 400 speeds)");
+  }
+  int run(const CommandInput& in) const override {
+    const models::Model& model = in.model;
+    const engine::SpeedGrid grid = speeds_text.empty() ? engine::default_speed_grid(model, "forced")
+                                                       : engine::parse_speed_grid(speeds_text);
+    // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
+    // genset6's 400 speeds, 6 MB for shaftline80's).
+    const engine::ForcedResult result = engine::run_forced(model, grid.speeds(), std::nullopt,
+                                                           /*keep_phasors=*/false, /*threads=*/0,
+                                                           /*keep_orders=*/false);
+    if (in.json) {
+      engine::write_forced_json(std::cout, model, result);
+      std::cout << '\n';
+    } else {
+      print_forced(model, result);
+    }
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<ScenarioCommand> make_forced_command() {
+  return std::make_unique<ForcedCommand>();
+}
+
+}  // namespace torsim::engine

@@ -1,0 +1,86 @@
+/// \file
+/// `torsim modes`: natural frequencies, mode shapes and nodes (docs/cli.md).
+
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "engine/analysis/modes/modes.hpp"
+#include "engine/app/commands/command.hpp"
+#include "engine/output/results_json.hpp"
+#include "models/core/units.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+namespace {
+
+using namespace torsim;
+
+void print_modes(const models::Model& m, const engine::ModesResult& r) {
+  fmt::print("model: {} — natural frequencies ({})\n\n", m.name,
+             r.method == engine::ModesMethod::kEigen ? "eigen" : "holzer");
+  fmt::print("  {:>4} {:>14} {:>14} {:>12}  nodes\n", "mode", "f Hz", "ω rad/s", "cpm");
+  for (std::size_t i = 0; i < r.modes.size(); ++i) {
+    const engine::Mode& mode = r.modes[i];
+    std::string nodes = mode.rigid_body ? "rigid body" : "";
+    for (const engine::ModeNode& n : mode.nodes) {
+      if (!nodes.empty()) nodes += ", ";
+      nodes += m.shafts[static_cast<std::size_t>(n.shaft)].id;
+      nodes += n.position >= 0 ? fmt::format(" @ {:.4g} m", n.position)
+                               : fmt::format(" @ {:.3f}", n.flexibility_fraction);
+    }
+    fmt::print("  {:>4} {:>14.6f} {:>14.6f} {:>12.2f}  {}\n", i + 1,
+               units::rad_per_s_to_hz(mode.omega), mode.omega,
+               units::rad_per_s_to_hz(mode.omega) * 60.0, nodes);
+  }
+  fmt::print("\n  mode shapes (own coordinates, max |a| = 1):\n  {:<24}", "disc");
+  for (std::size_t i = 0; i < r.modes.size(); ++i) fmt::print(" {:>9}", i + 1);
+  fmt::print("\n");
+  for (std::size_t d = 0; d < m.discs.size(); ++d) {
+    fmt::print("  {:<24}", m.discs[d].id);
+    for (const engine::Mode& mode : r.modes)
+      fmt::print(" {:>9.5f}", mode.shape[static_cast<Eigen::Index>(d)]);
+    fmt::print("\n");
+  }
+}
+
+struct ModesCommand final : ScenarioCommand {
+  std::string method = "eigen";
+  int count = 0;
+
+  const char* name() const override { return "modes"; }
+  const char* description() const override { return "natural frequencies, mode shapes and nodes"; }
+  void add_options(CLI::App& sub) override {
+    sub.add_option("--method", method, "eigen (default) or holzer")
+        ->check(CLI::IsMember({"eigen", "holzer"}));
+    sub.add_option("--count", count,
+                   "number of modes, lowest first (default: all, or analyses.mode_count)")
+        ->check(CLI::NonNegativeNumber);
+  }
+  int run(const CommandInput& in) const override {
+    const models::Model& model = in.model;
+    engine::ModesOptions options;
+    options.method =
+        method == "holzer" ? engine::ModesMethod::kHolzer : engine::ModesMethod::kEigen;
+    options.count = count > 0 ? count : model.analyses.mode_count;
+    const engine::ModesResult result = engine::compute_modes(model, options);
+    if (in.json) {
+      std::cout << engine::modes_to_json(model, result).dump(2) << '\n';
+    } else {
+      print_modes(model, result);
+    }
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<ScenarioCommand> make_modes_command() {
+  return std::make_unique<ModesCommand>();
+}
+
+}  // namespace torsim::engine

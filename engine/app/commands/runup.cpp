@@ -1,0 +1,133 @@
+/// \file
+/// `torsim runup`: time domain (CVODE) speed ramp FROM → TO (docs/cli.md, docs/time-domain.md).
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "engine/analysis/time/time_domain.hpp"
+#include "engine/app/commands/command.hpp"
+#include "engine/app/commands/time_domain_cli.hpp"
+#include "engine/jobs/interrupt.hpp"
+#include "engine/output/results_json.hpp"
+#include "models/core/units.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+namespace {
+
+using namespace torsim;
+
+void print_runup(const models::Model& m, const engine::RunupResult& r) {
+  fmt::print("model: {} — run {} {:.0f} → {:.0f} rpm in {:.6g} s, {} working cycles\n\n", m.name,
+             r.speeds.back() > r.speeds.front() ? "up" : "down",
+             units::rad_per_s_to_rpm(r.speeds.front()), units::rad_per_s_to_rpm(r.speeds.back()),
+             r.duration, r.speeds.size());
+  fmt::print("  {:<28} {:>18} {:>10}\n", "shaft", "peak vib. N·m", "at rpm");
+  for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+    fmt::print("  {:<28} {:>18.6g} {:>10.1f}\n", m.shafts[i].id, r.shafts[i].peak,
+               units::rad_per_s_to_rpm(r.shafts[i].peak_speed));
+  }
+  print_solver(r.solver);
+}
+
+struct RunupCommand final : ScenarioCommand {
+  TimeDomainCli td;
+  double from_rpm = 0, to_rpm = 0, rate_rpm = 0;
+  std::string csv_path;
+  int samples_per_cycle = 720;
+  double window_revolutions = 0;
+
+  const char* name() const override { return "runup"; }
+  const char* description() const override { return "time domain (CVODE) speed ramp FROM → TO"; }
+  void add_options(CLI::App& sub) override {
+    td.add(&sub);
+    sub.add_option("--from", from_rpm, "start speed [rpm]")->required()->check(CLI::PositiveNumber);
+    sub.add_option("--to", to_rpm, "end speed [rpm] (below --from: run-down)")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    sub.add_option("--rate", rate_rpm, "speed change [rpm/s]")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    sub.add_option("--csv", csv_path, "write the time history (shaft torques, disc speeds) here");
+    sub.add_option("--samples-per-cycle", samples_per_cycle,
+                   "samples per window for the half-ranges (default 720)")
+        ->check(CLI::Range(16, 100000));
+    sub.add_option("--window-revolutions", window_revolutions,
+                   "window of the half-ranges [reference revolutions] (default: the engine's "
+                   "working cycle, one revolution without an engine)")
+        ->check(CLI::PositiveNumber);
+  }
+  std::vector<SpeedOption> speed_options() const override {
+    return {{"--from", from_rpm}, {"--to", to_rpm}};
+  }
+  int run(const CommandInput& in) const override {
+    const models::Model& model = in.model;
+    engine::RunupOptions options;
+    options.from = units::rpm_to_rad_per_s(from_rpm);
+    options.to = units::rpm_to_rad_per_s(to_rpm);
+    options.rate = units::rpm_to_rad_per_s(rate_rpm);
+    options.initial = td.initial(model);
+    options.time_domain = td.options(model);
+    options.samples_per_cycle = samples_per_cycle;
+    options.window_revolutions =
+        window_revolutions > 0 ? window_revolutions : model.analyses.runup_window_revolutions;
+    StreamedFile csv(csv_path);
+    options.csv_path = csv.temporary();
+    // SIGINT/SIGTERM stop the run-up after the working cycle in progress.
+    install_interrupt_handlers();
+    // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).
+    constexpr auto kProgressAfter = std::chrono::seconds(2);
+    constexpr auto kProgressEvery = std::chrono::milliseconds(250);
+    const auto started = std::chrono::steady_clock::now();
+    const bool terminal = isatty(fileno(stderr)) != 0;
+    auto last = started;
+    bool shown = false;
+    options.progress = [&](double fraction, double speed) {
+      if (const int signal = interrupt_signal(); signal != 0) {
+        if (shown) std::fprintf(stderr, "\n");
+        throw Interrupted(fmt::format(
+            "interrupted by signal {} during the run-up at {:.1f} rpm ({:.0f} % done): {}", signal,
+            units::rad_per_s_to_rpm(speed), 100.0 * fraction,
+            csv_path.empty() ? std::string("no result printed")
+                             : fmt::format("{} holds the time history of the finished working "
+                                           "cycles; no result printed",
+                                           csv.incomplete())));
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (!terminal || now - started < kProgressAfter || now - last < kProgressEvery) return;
+      last = now;
+      shown = true;
+      std::fprintf(stderr, "\rrunup: %6.1f rpm, %3.0f %%", units::rad_per_s_to_rpm(speed),
+                   100.0 * fraction);
+      std::fflush(stderr);
+    };
+    const engine::RunupResult result = engine::run_runup(model, options);
+    csv.commit();
+    if (shown) std::fprintf(stderr, "\n");
+    for (const std::string& w : result.warnings) fmt::print(stderr, "torsim: warning: {}\n", w);
+    if (in.json) {
+      std::cout << engine::runup_to_json(model, result).dump(2) << '\n';
+    } else {
+      print_runup(model, result);
+    }
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<ScenarioCommand> make_runup_command() {
+  return std::make_unique<RunupCommand>();
+}
+
+}  // namespace torsim::engine

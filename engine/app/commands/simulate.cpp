@@ -1,0 +1,119 @@
+/// \file
+/// `torsim simulate`: time domain (CVODE) at constant speed until steady state or for
+/// --duration (docs/cli.md, docs/time-domain.md).
+
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "engine/analysis/frequency/analyses.hpp"
+#include "engine/analysis/time/time_domain.hpp"
+#include "engine/app/commands/command.hpp"
+#include "engine/app/commands/time_domain_cli.hpp"
+#include "engine/output/results_json.hpp"
+#include "models/core/units.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+namespace {
+
+using namespace torsim;
+
+void print_simulate(const models::Model& m, const engine::SimulateResult& r) {
+  fmt::print("model: {} — time domain at {:.1f} rpm, {} working cycles ({:.6g} s), {}{}\n\n",
+             m.name, units::rad_per_s_to_rpm(r.speed), r.cycles, r.duration,
+             r.sample_interval > 0
+                 ? fmt::format("whole run (sampled every {:.4g} s)", r.sample_interval)
+                 : "last cycle",
+             r.converged ? "" : fmt::format(" (NOT converged: change {:.3g})", r.cycle_change));
+  const bool peaks = !r.shafts.empty() && r.shafts.front().peak_torque >= 0;
+  const bool transmitted =
+      std::any_of(r.shafts.begin(), r.shafts.end(),
+                  [](const engine::ShaftSteady& s) { return s.transmitted_torque >= 0; });
+  fmt::print("  {:<28} {:>16} {:>16} {:>12}{}{}\n", "shaft", "vib. torque N·m", "mean torque N·m",
+             "stress MPa", peaks ? fmt::format(" {:>16}", "peak |T| N·m") : "",
+             transmitted ? fmt::format(" {:>16}", "transmitted N·m") : "");
+  for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+    const engine::ShaftSteady& s = r.shafts[i];
+    fmt::print("  {:<28} {:>16.6g} {:>16.6g} {:>12}{}{}\n", m.shafts[i].id, s.vibratory_torque,
+               s.mean_torque, s.stress >= 0 ? fmt::format("{:.4g}", s.stress * 1e-6) : "-",
+               peaks ? fmt::format(" {:>16.6g}", s.peak_torque) : "",
+               !transmitted                ? ""
+               : s.transmitted_torque >= 0 ? fmt::format(" {:>16.6g}", s.transmitted_torque)
+                                           : fmt::format(" {:>16}", "-"));
+  }
+  fmt::print("\n  {:<28} {:>16} {:>18}\n", "disc", "ampl. mrad", "cyclic irregularity");
+  for (std::size_t i = 0; i < m.discs.size(); ++i) {
+    fmt::print("  {:<28} {:>16.5g} {:>18.5g}\n", m.discs[i].id, r.discs[i].amplitude * 1e3,
+               r.discs[i].cyclic_irregularity);
+  }
+  print_solver(r.solver);
+}
+
+struct SimulateCommand final : ScenarioCommand {
+  TimeDomainCli td;
+  double speed_rpm = 0;
+  double duration = 0;
+  double cycle_tolerance = 1e-4;
+  int max_cycles = 2000;
+  std::string csv_path;
+
+  const char* name() const override { return "simulate"; }
+  const char* description() const override {
+    return "time domain (CVODE) at constant speed until steady state or for --duration";
+  }
+  void add_options(CLI::App& sub) override {
+    td.add(&sub);
+    sub.add_option("--speed-rpm", speed_rpm, "reference-disc speed (default: rated speed)")
+        ->check(CLI::PositiveNumber);
+    sub.add_option("--duration", duration, "integrate exactly this long [s]")
+        ->check(CLI::PositiveNumber);
+    sub.add_option("--cycle-tolerance", cycle_tolerance,
+                   "steady when the half-ranges of consecutive working cycles agree to this "
+                   "(relative, default 1e-4)")
+        ->check(CLI::Range(1e-12, 1.0));
+    sub.add_option("--csv", csv_path,
+                   "write the time history (shaft torques, disc speeds) of every cycle here");
+    sub.add_option("--max-cycles", max_cycles, "give up after this many cycles (default 2000)")
+        ->check(CLI::Range(2, 100000000));
+  }
+  std::vector<SpeedOption> speed_options() const override { return {{"--speed-rpm", speed_rpm}}; }
+  int run(const CommandInput& in) const override {
+    const models::Model& model = in.model;
+    engine::SimulateOptions options;
+    // A line driven by events only may stand still: without --speed-rpm it does.
+    const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
+    options.speed = speed_rpm > 0 ? units::rpm_to_rad_per_s(speed_rpm)
+                    : event_only  ? 0.0
+                                  : engine::rated_speed(model, "simulate without --speed-rpm");
+    options.duration = duration;
+    options.cycle_tolerance = cycle_tolerance;
+    options.max_cycles = max_cycles;
+    options.initial = td.initial(model);
+    options.time_domain = td.options(model);
+    StreamedFile csv(csv_path);
+    options.csv_path = csv.temporary();
+    const engine::SimulateResult result = engine::run_simulate(model, options);
+    csv.commit();
+    if (in.json) {
+      std::cout << engine::simulate_to_json(model, result).dump(2) << '\n';
+    } else {
+      print_simulate(model, result);
+    }
+    return kExitOk;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<ScenarioCommand> make_simulate_command() {
+  return std::make_unique<SimulateCommand>();
+}
+
+}  // namespace torsim::engine

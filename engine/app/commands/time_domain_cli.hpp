@@ -1,0 +1,78 @@
+#pragma once
+/// \file
+/// What simulate and runup (engine/app/commands/simulate.cpp, runup.cpp) share: the
+/// time-domain options, the streamed --csv file and the solver statistics of the text output.
+
+#include <filesystem>
+#include <string>
+#include <system_error>
+#include <utility>
+
+#include "engine/analysis/time/time_domain.hpp"
+#include "models/core/errors.hpp"
+#include "models/model.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace torsim::engine {
+
+/// Time-domain options shared by simulate and runup.
+struct TimeDomainCli {
+  double rtol = 5e-6;
+  std::string solver = "auto";
+  std::string angle = "actual";
+  double hysteretic_hz = 0;
+  bool from_rest = false;
+  int max_order = 0;   // 0: the default of TimeDomainOptions::max_order
+  long max_steps = 0;  // 0: analyses.time_domain_max_steps, else TimeDomainOptions' default
+  std::string stald = "auto";
+  std::string fe_reduction;    // empty: analyses.fe_reduction
+  double fe_cutoff_ratio = 0;  // 0: analyses.fe_cutoff_ratio
+
+  void add(CLI::App* sub);
+  engine::TimeDomainOptions options(const models::Model& model) const;
+  /// --from-rest, else the scenario's "initial", else the frequency-domain steady state.
+  engine::InitialState initial(const models::Model& model) const {
+    return from_rest       ? engine::InitialState::kRest
+           : model.initial ? engine::InitialState::kScenario
+                           : engine::InitialState::kSteadyState;
+  }
+};
+
+/// A --csv file of simulate or runup: streamed to PATH.tmp, renamed to PATH when the command
+/// finishes (never a half-written file under its name). When the command stops
+/// early (a signal, a numerical failure), what was written is kept as PATH.incomplete.
+class StreamedFile {
+ public:
+  explicit StreamedFile(std::string path) : path_(std::move(path)) {
+    std::error_code ec;
+    if (!path_.empty()) std::filesystem::remove(incomplete(), ec);  // of an earlier run
+  }
+  StreamedFile(const StreamedFile&) = delete;
+  StreamedFile& operator=(const StreamedFile&) = delete;
+  ~StreamedFile() {
+    std::error_code ec;
+    if (!path_.empty() && !done_) std::filesystem::rename(temporary(), incomplete(), ec);
+  }
+  /// Where the command writes; "" without --csv.
+  std::string temporary() const { return path_.empty() ? "" : path_ + ".tmp"; }
+  std::string incomplete() const { return path_ + ".incomplete"; }
+  void commit() {
+    done_ = true;
+    if (path_.empty()) return;
+    std::error_code ec;
+    std::filesystem::rename(temporary(), path_, ec);
+    if (ec) throw InputError(path_, "", "a writable output file (--csv)", ec.message());
+  }
+
+ private:
+  std::string path_;
+  bool done_ = false;
+};
+
+/// The solver statistics after the text output of simulate and runup.
+void print_solver(const engine::SolverStatistics& s);
+
+}  // namespace torsim::engine
