@@ -2,6 +2,9 @@
 torsim_engine_library(output
   assessment_json.cpp
   json_writer.cpp
+  report/csv_tables.cpp
+  report/html.cpp
+  report/plots.cpp
   report/report.cpp
   report/report_files.cpp
   results_json.cpp

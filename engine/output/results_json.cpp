@@ -2,7 +2,7 @@
 
 #include <cmath>
 #include <span>
-#include <sstream>
+#include <vector>
 
 #include "engine/output/json_writer.hpp"
 #include "models/core/units.hpp"
@@ -147,9 +147,40 @@ void write_forced_json(std::ostream& out, const Model& model, const ForcedResult
 }
 
 Json forced_to_json(const Model& model, const ForcedResult& r) {
-  std::ostringstream text;
-  write_forced_json(text, model, r);
-  return Json::parse(text.str());
+  // The document write_forced_json streams, built directly (the same values; nlohmann's dump
+  // may print a number with one digit more than the stream).
+  const auto series = [](const Eigen::VectorXd& v, double scale = 1.0) {
+    std::vector<double> out;
+    out.reserve(static_cast<std::size_t>(v.size()));
+    for (Eigen::Index k = 0; k < v.size(); ++k) out.push_back(v[k] * scale);
+    return out;
+  };
+  Json j;
+  j["name"] = model.name;
+  j["speeds_rpm"] = rpm(r.speeds);
+  j["orders"] = r.orders;
+  j["revolutions_per_cycle"] = r.revolutions_per_cycle;
+  j["periodic"] = r.periodic;
+  Json shafts = Json::object();
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const ShaftResponse& s = r.shafts[i];
+    Json e;
+    e["vibratory_torque_nm"] = series(s.vibratory_torque);
+    if (s.transmitted_torque.size() > 0) e["transmitted_torque_nm"] = series(s.transmitted_torque);
+    e["amplitude_sum_nm"] = series(s.amplitude_sum);
+    if (s.stress.size() > 0) e["stress_mpa"] = series(s.stress, 1e-6);
+    e["dissipated_power_w"] = series(s.dissipated_power);
+    shafts[model.shafts[i].id] = e;
+  }
+  j["shafts"] = shafts;
+  Json discs = Json::object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    const DiscResponse& d = r.discs[i];
+    discs[model.discs[i].id] = {{"amplitude_rad", series(d.amplitude)},
+                                {"cyclic_irregularity", series(d.cyclic_irregularity)}};
+  }
+  j["discs"] = discs;
+  return j;
 }
 
 Json campbell_to_json(const Model& model, const CampbellResult& r) {

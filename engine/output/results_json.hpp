@@ -25,9 +25,9 @@ Json modes_to_json(const models::Model& model, const ModesResult& result);
 
 /// `torsim forced`: curves over speed (rpm), torques N·m, stresses MPa, powers W. The text of
 /// forced_to_json(...).dump(2) (shortest digits), written to `out` as it is produced, without
-/// building the document (tens of thousands of numbers; engine/output/json_writer.hpp);
-/// forced_to_json parses it.
+/// building the document (tens of thousands of numbers; engine/output/json_writer.hpp).
 void write_forced_json(std::ostream& out, const models::Model& model, const ForcedResult& result);
+/// The same document as a value (results.json of `torsim run`).
 Json forced_to_json(const models::Model& model, const ForcedResult& result);
 
 /// `torsim campbell`: critical speeds and the diagram's lines.

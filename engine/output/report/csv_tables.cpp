@@ -1,0 +1,313 @@
+#include "engine/output/report/csv_tables.hpp"
+
+#include <cmath>
+#include <complex>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "models/core/units.hpp"
+
+namespace torsim::engine {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Points of the rated-speed cycle trace.
+constexpr int kCyclePoints = 721;
+
+double rpm(double rad_per_s) {
+  return units::rad_per_s_to_rpm(rad_per_s);
+}
+
+std::vector<double> to_vector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+ModesTable modes_table(const models::Model& model, const std::vector<const Mode*>& elastic) {
+  // Mode shapes: discs in model order, elastic modes.
+  ModesTable t;
+  std::vector<double> index;
+  for (std::size_t d = 0; d < model.discs.size(); ++d) index.push_back(static_cast<double>(d + 1));
+  t.disc_index = t.csv.add("disc_index", index);
+  for (const Mode* m : elastic) {
+    std::vector<double> a;
+    for (std::size_t d = 0; d < model.discs.size(); ++d)
+      a.push_back(m->shape[static_cast<Eigen::Index>(d)]);
+    t.shape.push_back(
+        t.csv.add(fmt::format("mode_{:.4f}_hz", units::rad_per_s_to_hz(m->omega)), a));
+  }
+  // Disc ids as a last, textual column (for the plot's tick labels).
+  std::vector<std::string> ids;
+  for (const models::DiscData& d : model.discs) ids.push_back(d.id);
+  t.disc_label = t.csv.add_text("disc", std::move(ids));
+  return t;
+}
+
+CampbellTable campbell_table(const CampbellResult& campbell) {
+  CampbellTable t;
+  std::vector<double> mode, f, order, speed, rel, major;
+  for (const CriticalSpeed& s : campbell.critical_speeds) {
+    mode.push_back(s.mode);
+    f.push_back(units::rad_per_s_to_hz(s.omega));
+    order.push_back(s.order);
+    speed.push_back(rpm(s.speed));
+    rel.push_back(s.relative_excitation);
+    major.push_back(s.major ? 1 : 0);
+  }
+  t.csv.add("mode", mode);
+  t.frequency = t.csv.add("frequency_hz", f);
+  t.csv.add("order", order);
+  t.speed = t.csv.add("speed_rpm", speed);
+  t.csv.add("relative_excitation", rel);
+  t.major = t.csv.add("major", major);
+  return t;
+}
+
+CurveTable forced_shafts_table(const models::Model& model, const RunJobResults& r,
+                               const std::vector<double>& speeds_rpm) {
+  CurveTable t("forced_shafts.csv");
+  t.x = t.csv.add("speed_rpm", speeds_rpm);
+  for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+    const ShaftResponse& response = r.forced.shafts[s];
+    t.curve.push_back(t.csv.add(model.shafts[s].id + "_vibratory_torque_nm",
+                                to_vector(response.vibratory_torque)));
+    if (response.transmitted_torque.size() > 0) {
+      t.csv.add(model.shafts[s].id + "_transmitted_torque_nm",
+                to_vector(response.transmitted_torque));
+    }
+    if (response.stress.size() > 0) {
+      std::vector<double> mpa;
+      for (double x : to_vector(response.stress)) mpa.push_back(x / 1e6);
+      t.csv.add(model.shafts[s].id + "_stress_mpa", mpa);
+    }
+    if (!r.mean.empty()) {
+      std::vector<double> mean;
+      for (const MeanTorques& m : r.mean) mean.push_back(m.shaft[s]);
+      t.csv.add(model.shafts[s].id + "_mean_torque_nm", mean);
+    }
+  }
+  return t;
+}
+
+CurveTable forced_discs_table(const models::Model& model, const RunJobResults& r,
+                              const std::vector<double>& speeds_rpm) {
+  CurveTable t("forced_discs.csv");
+  t.x = t.csv.add("speed_rpm", speeds_rpm);
+  for (std::size_t d = 0; d < model.discs.size(); ++d) {
+    t.csv.add(model.discs[d].id + "_amplitude_rad", to_vector(r.forced.discs[d].amplitude));
+    t.curve.push_back(t.csv.add(model.discs[d].id + "_cyclic_irregularity",
+                                to_vector(r.forced.discs[d].cyclic_irregularity)));
+  }
+  return t;
+}
+
+/// What a limit plot draws: the quantity compared (y-axis label), its values and its limits
+/// over speed.
+struct LimitCurves {
+  std::string quantity;
+  std::vector<double> actual;
+  std::vector<std::pair<std::string, std::vector<double>>> limits;
+};
+
+/// A limited shaft: the stress the assessment compared, or the vibratory torque.
+LimitCurves shaft_limit_curves(const RunJobResults& r, std::size_t s, const std::string& id,
+                               const models::ShaftLimit& l) {
+  const std::size_t nv = r.forced.speeds.size();
+  LimitCurves p;
+  // The stress the assessment compared (its section, models/section_stress.hpp).
+  const auto checked = r.assessment.section_stress.find(id);
+  if (checked != r.assessment.section_stress.end()) {
+    p.quantity = "vibratory stress [MPa], " + checked->second.section;
+    for (double x : checked->second.stress) p.actual.push_back(x / 1e6);
+    const auto curves = r.assessment.limit_curves.find(id);
+    if (curves != r.assessment.limit_curves.end()) {
+      std::vector<double> c, t;
+      for (double x : curves->second.tau_c) c.push_back(x / 1e6);
+      for (double x : curves->second.tau_t) t.push_back(x / 1e6);
+      p.limits.emplace_back("tau_C (M68 continuous)", c);
+      p.limits.emplace_back("tau_T (M68 transient)", t);
+    }
+    if (l.allowable_stress)
+      p.limits.emplace_back("allowable", std::vector<double>(nv, *l.allowable_stress / 1e6));
+  } else {
+    p.quantity = "vibratory torque [N·m]";
+    p.actual = to_vector(r.forced.shafts[s].vibratory_torque);
+    if (l.allowable_torque)
+      p.limits.emplace_back("allowable", std::vector<double>(nv, *l.allowable_torque));
+  }
+  return p;
+}
+
+/// A limited coupling.
+LimitCurves coupling_limit_curves(const RunJobResults& r, std::size_t s, const std::string& id,
+                                  const models::CouplingLimit& l) {
+  const std::size_t nv = r.forced.speeds.size();
+  LimitCurves p;
+  // What the T_KW check compared (the transmitted torque of a damped coupling) and its T_KW(f).
+  const auto compared = r.assessment.coupling_torque.find(id);
+  if (compared != r.assessment.coupling_torque.end()) {
+    p.quantity = "vibratory " + compared->second.quantity + " [N·m]";
+    p.actual = compared->second.torque;
+    p.limits.emplace_back("T_KW (at 10 Hz)", std::vector<double>(nv, *l.tkw));
+    p.limits.emplace_back("T_KW(f) permissible", compared->second.permissible);
+  } else {
+    const ShaftResponse& response = r.forced.shafts[s];
+    const bool damped = response.transmitted_torque.size() > 0;
+    p.quantity = damped ? "vibratory transmitted torque [N·m]" : "vibratory torque [N·m]";
+    p.actual = to_vector(damped ? response.transmitted_torque : response.vibratory_torque);
+  }
+  return p;
+}
+
+LimitTable limit_table(const std::string& id, LimitCurves p,
+                       const std::vector<double>& speeds_rpm) {
+  LimitTable t(id);
+  t.quantity = std::move(p.quantity);
+  t.speed = t.csv.add("speed_rpm", speeds_rpm);
+  t.actual = t.csv.add("actual", p.actual);
+  for (const auto& limit : p.limits)
+    t.limits.emplace_back(limit.first, t.csv.add(limit.first, limit.second));
+  return t;
+}
+
+/// The index of shaft `id`, or the shaft count when there is none.
+std::size_t shaft_index(const models::Model& model, const std::string& id) {
+  std::size_t s = 0;
+  while (s < model.shafts.size() && model.shafts[s].id != id) ++s;
+  return s;
+}
+
+/// limit_ID.csv of every limited shaft, then of every limited coupling (each by id).
+std::vector<LimitTable> limit_tables(const models::Model& model, const RunJobResults& r,
+                                     const std::vector<double>& speeds_rpm) {
+  std::vector<LimitTable> tables;
+  for (const auto& [id, l] : model.limits.shafts) {
+    const std::size_t s = shaft_index(model, id);
+    if (s == model.shafts.size()) continue;
+    tables.push_back(limit_table(id, shaft_limit_curves(r, s, id, l), speeds_rpm));
+  }
+  for (const auto& [id, l] : model.limits.couplings) {
+    const std::size_t s = shaft_index(model, id);
+    if (s == model.shafts.size()) continue;
+    tables.push_back(limit_table(id, coupling_limit_curves(r, s, id, l), speeds_rpm));
+  }
+  return tables;
+}
+
+CurveTable runup_table(const models::Model& model, const RunupResult& runup) {
+  CurveTable t("runup.csv");
+  std::vector<double> s;
+  for (double x : runup.speeds) s.push_back(rpm(x));
+  t.x = t.csv.add("speed_rpm", s);
+  for (std::size_t i = 0; i < model.shafts.size(); ++i)
+    t.curve.push_back(
+        t.csv.add(model.shafts[i].id + "_vibratory_torque_nm", runup.shafts[i].vibratory_torque));
+  for (std::size_t d = 0; d < model.discs.size(); ++d)
+    t.csv.add(model.discs[d].id + "_cyclic_irregularity", runup.cyclic_irregularity[d]);
+  return t;
+}
+
+/// The working cycle at rated speed, synthesised from the forced harmonics (exact steady state).
+CurveTable rated_cycle_table(const models::Model& model, const ForcedResult& rated) {
+  CurveTable t("rated_cycle.csv");
+  const double window = 360.0 * rated.revolutions_per_cycle;
+  std::vector<double> angle;
+  for (int i = 0; i < kCyclePoints; ++i) angle.push_back(window * i / (kCyclePoints - 1));
+  t.x = t.csv.add("reference_angle_deg", angle);
+  for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+    const Eigen::MatrixXcd& ph = rated.shafts[s].order_phasor;
+    std::vector<double> torque;
+    for (double a : angle) {
+      double v = 0.0;  // vibratory part only (the mean torque is in forced_shafts.csv)
+      for (Eigen::Index k = 0; k < ph.cols(); ++k) {
+        v += (ph(0, k) *
+              std::polar(1.0, rated.orders[static_cast<std::size_t>(k)] * a * units::kPi / 180.0))
+                 .real();
+      }
+      torque.push_back(v);
+    }
+    t.curve.push_back(t.csv.add(model.shafts[s].id + "_vibratory_torque_nm", torque));
+  }
+  return t;
+}
+
+CsvTable barred_table(const Assessment& assessment) {
+  CsvTable c("barred_speed_ranges.csv");
+  std::vector<double> from, to;
+  for (const SpeedRange& b : assessment.barred_ranges) {
+    from.push_back(rpm(b.from));
+    to.push_back(rpm(b.to));
+  }
+  c.add("from_rpm", from);
+  c.add("to_rpm", to);
+  return c;
+}
+
+}  // namespace
+
+std::string report_number(double v) {
+  return std::isfinite(v) ? fmt::format("{:.10g}", v) : "";
+}
+
+std::string report_path(const std::string& dir, const std::string& name) {
+  return (fs::path(dir) / name).string();
+}
+
+std::size_t CsvTable::add(std::string name, const std::vector<double>& values) {
+  std::vector<std::string> cells;
+  cells.reserve(values.size());
+  for (double v : values) cells.push_back(report_number(v));
+  return add_text(std::move(name), std::move(cells));
+}
+
+std::size_t CsvTable::add_text(std::string name, std::vector<std::string> cells) {
+  names_.push_back(std::move(name));
+  cells_.push_back(std::move(cells));
+  return names_.size();
+}
+
+std::string CsvTable::text() const {
+  std::string s;
+  for (std::size_t c = 0; c < names_.size(); ++c) s += (c ? "," : "") + names_[c];
+  s += "\n";
+  const std::size_t rows = cells_.empty() ? 0 : cells_.front().size();
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < cells_.size(); ++c) {
+      s += c ? "," : "";
+      s += r < cells_[c].size() ? cells_[c][r] : "";
+    }
+    s += "\n";
+  }
+  return s;
+}
+
+std::vector<const CsvTable*> ReportTables::files() const {
+  std::vector<const CsvTable*> out = {&modes.csv, &campbell.csv, &forced_shafts.csv,
+                                      &forced_discs.csv};
+  for (const LimitTable& l : limits) out.push_back(&l.csv);
+  if (runup) out.push_back(&runup->csv);
+  out.push_back(&rated_cycle.csv);
+  out.push_back(&barred);
+  return out;
+}
+
+ReportTables make_report_tables(const models::Model& model, const RunJobResults& r) {
+  ReportTables t;
+  std::vector<double> speeds_rpm;
+  for (double s : r.forced.speeds) speeds_rpm.push_back(rpm(s));
+  for (const Mode& m : r.modes.modes)
+    if (!m.rigid_body) t.elastic.push_back(&m);
+  t.modes = modes_table(model, t.elastic);
+  t.campbell = campbell_table(r.campbell);
+  t.forced_shafts = forced_shafts_table(model, r, speeds_rpm);
+  t.forced_discs = forced_discs_table(model, r, speeds_rpm);
+  t.limits = limit_tables(model, r, speeds_rpm);
+  if (r.runup) t.runup = runup_table(model, *r.runup);
+  t.rated_cycle = rated_cycle_table(model, r.rated);
+  t.barred = barred_table(r.assessment);
+  return t;
+}
+
+}  // namespace torsim::engine

@@ -1,0 +1,97 @@
+#pragma once
+/// \file
+/// The CSV files of the `torsim run` report (docs/run.md), built once by make_report_tables and
+/// shared by the plots (engine/output/report/plots.hpp) and report.html: each table records the
+/// gnuplot column number (1-based) of every column a plot draws when the column is added, so a
+/// plot names the column it draws (`forced_shafts.torque[s]`), never its position.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/analysis/modes/modes.hpp"
+#include "engine/jobs/run_job.hpp"
+#include "models/model.hpp"
+
+namespace torsim::engine {
+
+/// A number as the report writes it, in CSV cells and gnuplot scripts: 10 significant digits,
+/// "" when not finite.
+std::string report_number(double v);
+
+/// `dir`/`name`, as the report's files are named in plots.gp and read back for report.html.
+std::string report_path(const std::string& dir, const std::string& name);
+
+/// A CSV file: named columns of equal length (empty cells for non-finite values).
+class CsvTable {
+ public:
+  explicit CsvTable(std::string file) : file_(std::move(file)) {}
+  /// Adds a column of numbers; returns its gnuplot column number (1-based).
+  std::size_t add(std::string name, const std::vector<double>& values);
+  /// Adds a column of text (tick labels); returns its gnuplot column number.
+  std::size_t add_text(std::string name, std::vector<std::string> cells);
+  /// The file name (in the run's output directory).
+  const std::string& file() const { return file_; }
+  /// The header line and one line per row.
+  std::string text() const;
+
+ private:
+  std::string file_;
+  std::vector<std::string> names_;
+  std::vector<std::vector<std::string>> cells_;
+};
+
+/// modes.csv: the elastic modes' shapes at the discs (model order), the disc ids last.
+struct ModesTable {
+  CsvTable csv{"modes.csv"};
+  std::size_t disc_index = 0;
+  std::vector<std::size_t> shape;  ///< per elastic mode, lowest first
+  std::size_t disc_label = 0;      ///< the disc ids (text)
+};
+
+/// campbell_critical_speeds.csv: one row per critical speed.
+struct CampbellTable {
+  CsvTable csv{"campbell_critical_speeds.csv"};
+  std::size_t frequency = 0, speed = 0, major = 0;
+};
+
+/// A table of curves: the abscissa (speed, or the angle of rated_cycle.csv) and one column per
+/// shaft or disc that the plots draw.
+struct CurveTable {
+  explicit CurveTable(std::string file) : csv(std::move(file)) {}
+  CsvTable csv;
+  std::size_t x = 0;
+  std::vector<std::size_t> curve;  ///< per shaft (torques) or disc (cyclic irregularity)
+};
+
+/// limit_ID.csv: a limited shaft or coupling, the quantity compared and its limits over speed.
+struct LimitTable {
+  explicit LimitTable(const std::string& shaft) : id(shaft), csv("limit_" + shaft + ".csv") {}
+  std::string id;
+  std::string quantity;  ///< y-axis label
+  CsvTable csv;
+  std::size_t speed = 0, actual = 0;
+  std::vector<std::pair<std::string, std::size_t>> limits;  ///< name, column
+};
+
+/// Every CSV file of the report, in the order they are written.
+struct ReportTables {
+  std::vector<const Mode*> elastic;  ///< the elastic modes of modes.csv
+  ModesTable modes;
+  CampbellTable campbell;
+  CurveTable forced_shafts{"forced_shafts.csv"};  ///< curve: vibratory torque per shaft
+  CurveTable forced_discs{"forced_discs.csv"};    ///< curve: cyclic irregularity per disc
+  std::vector<LimitTable> limits;
+  std::optional<CurveTable> runup;            ///< curve: vibratory torque per shaft (with a run-up)
+  CurveTable rated_cycle{"rated_cycle.csv"};  ///< x: the angle; curve: torque per shaft
+  CsvTable barred{"barred_speed_ranges.csv"};
+
+  std::vector<const CsvTable*> files() const;
+};
+
+/// The report's tables of a finished job.
+ReportTables make_report_tables(const models::Model& model, const RunJobResults& r);
+
+}  // namespace torsim::engine

@@ -1,0 +1,303 @@
+#include "engine/output/report/html.hpp"
+
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "engine/output/report/report_files.hpp"
+#include "models/core/units.hpp"
+#include "models/core/version.hpp"
+
+namespace torsim::engine {
+
+namespace {
+
+double rpm(double rad_per_s) {
+  return units::rad_per_s_to_rpm(rad_per_s);
+}
+
+/// The figure drawn into `name`, with its caption (nothing when the plots were not drawn).
+void figure(std::string& h, const ReportFigures& f, const std::string& name) {
+  for (const Figure& fig : f.figures) {
+    if (fig.file != name || !f.drawn) continue;
+    h += "<figure>" + read_svg(report_path(f.dir, fig.file)) + "<figcaption>" +
+         html_escape(fig.caption) + "</figcaption></figure>\n";
+  }
+}
+
+/// Title, source, warnings and the verdict.
+void head(std::string& h, const models::Model& model, const RunJobResults& r) {
+  h += html_head(model.name + " — torsional vibration report");
+  h += "<h1>" + html_escape(model.name) + "</h1>\n<p>Torsional vibration calculation by torsim " +
+       std::string(kVersion) + " from <code>" + html_escape(model.source_file) + "</code>.</p>\n";
+  if (!model.description.empty()) h += "<p>" + html_escape(model.description) + "</p>\n";
+  // Warnings first (unit slips, windows too long for the run-up): never fatal, never hidden.
+  if (!r.warnings.empty()) {
+    h += "<div class=\"warnings\"><p><b>Warnings</b> (the input was used as given):</p><ul>\n";
+    for (const std::string& warning : r.warnings) h += "<li>" + html_escape(warning) + "</li>\n";
+    h += "</ul></div>\n";
+  }
+  // The verdict of every computed case (engine/assessment/verdict.hpp), or none for an incomplete
+  // job.
+  h += fmt::format("<p class=\"verdict {}\">Assessment: {}</p>\n",
+                   r.verdict.pass() ? "pass" : "fail", html_escape(r.verdict.headline()));
+  if (!r.verdict.failures.empty()) {
+    h += "<ul class=\"failures\">\n";
+    for (const VerdictFailure& f : r.verdict.failures) {
+      h += fmt::format("<li class=fail>{}: {} {}, ratio {} at {}</li>\n", html_escape(f.case_name),
+                       html_escape(f.kind), html_escape(f.element),
+                       std::isfinite(f.worst_ratio) ? fmt::format("{:.3f}", f.worst_ratio) : "∞",
+                       std::isfinite(f.at_speed) ? fmt::format("{:.1f} rpm", rpm(f.at_speed))
+                                                 : std::string("–"));
+    }
+    h += "</ul>\n";
+  }
+}
+
+void model_section(std::string& h, const models::Model& model) {
+  const models::OperatingSpec& op = *model.operating;
+  h += "<h2>1. Model</h2>\n<table><tr><th class=l>disc</th><th>inertia kg·m²</th><th>damping "
+       "N·m·s/rad</th><th>speed ×ref</th></tr>\n";
+  for (std::size_t d = 0; d < model.discs.size(); ++d) {
+    h += fmt::format("<tr><td class=l>{}</td><td>{:.6g}</td><td>{:.6g}</td><td>{:.6g}</td></tr>\n",
+                     html_escape(model.discs[d].id), model.discs[d].inertia, model.discs[d].damping,
+                     model.stations[d].speed_factor);
+  }
+  h += "</table>\n<table><tr><th class=l>shaft</th><th class=l>from</th><th class=l>to</th><th>"
+       "stiffness N·m/rad</th><th>damping N·m·s/rad</th><th>loss factor η</th></tr>\n";
+  for (const models::ShaftData& s : model.shafts) {
+    h += fmt::format(
+        "<tr><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td><td>{:.6g}</td><td>{:.6g}"
+        "</td><td>{:.4g}</td></tr>\n",
+        html_escape(s.id), html_escape(model.discs[static_cast<std::size_t>(s.from)].id),
+        s.to == models::kGround ? "ground"
+                                : html_escape(model.discs[static_cast<std::size_t>(s.to)].id),
+        s.stiffness, s.damping, s.loss_factor);
+  }
+  h += "</table>\n";
+  if (!model.gears.empty()) {
+    h += "<table><tr><th class=l>gear</th><th class=l>from</th><th class=l>to</th><th>speed "
+         "ratio</th><th class=l>sense</th></tr>\n";
+    for (const models::GearData& g : model.gears) {
+      h += fmt::format(
+          "<tr><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td><td>{:.6g}"
+          "</td><td class=l>{}</td></tr>\n",
+          html_escape(g.id), html_escape(model.discs[static_cast<std::size_t>(g.from)].id),
+          html_escape(model.discs[static_cast<std::size_t>(g.to)].id), g.speed_ratio,
+          g.reverses ? "reversed" : "kept");
+    }
+    h += "</table>\n";
+  }
+  h += fmt::format(
+      "<p>Operating range {:.0f}–{:.0f} rpm of <code>{}</code>, rated {:.0f} rpm; "
+      "load disc <code>{}</code>.</p>\n",
+      rpm(op.speed_min), rpm(op.speed_max), html_escape(op.reference_disc), rpm(op.rated_speed),
+      html_escape(model.discs[static_cast<std::size_t>(model.load_disc)].id));
+}
+
+void modes_section(std::string& h, const models::Model& model, const RunJobResults& r,
+                   const ReportFigures& figures) {
+  h += "<h2>2. Natural frequencies</h2>\n<table><tr><th>mode</th><th>f Hz</th><th>cpm</th><th "
+       "class=l>nodes (shaft @ fraction of its flexibility)</th></tr>\n";
+  for (std::size_t i = 0; i < r.modes.modes.size(); ++i) {
+    const Mode& m = r.modes.modes[i];
+    std::string nodes;
+    for (const ModeNode& n : m.nodes) {
+      nodes += fmt::format("{}{} @ {:.3f}", nodes.empty() ? "" : ", ",
+                           html_escape(model.shafts[static_cast<std::size_t>(n.shaft)].id),
+                           n.flexibility_fraction);
+    }
+    if (m.rigid_body) nodes = "rigid-body mode";
+    h += fmt::format("<tr><td>{}</td><td>{:.4f}</td><td>{:.1f}</td><td class=l>{}</td></tr>\n",
+                     i + 1, units::rad_per_s_to_hz(m.omega), units::rad_per_s_to_hz(m.omega) * 60,
+                     nodes);
+  }
+  h += "</table>\n";
+  figure(h, figures, "modes.svg");
+}
+
+void critical_speeds_section(std::string& h, const RunJobResults& r, const ReportFigures& figures) {
+  h += "<h2>3. Critical speeds</h2>\n<table><tr><th>mode</th><th>f Hz</th><th>order</th><th>speed "
+       "rpm</th><th>relative excitation</th><th class=l>major</th><th class=l>source</th></tr>\n";
+  for (const CriticalSpeed& s : r.campbell.critical_speeds) {
+    h += fmt::format(
+        "<tr><td>{}</td><td>{:.3f}</td><td>{:g}</td><td>{:.1f}</td><td>{:.4g}</td><td "
+        "class=l>{}</td><td class=l>{}</td></tr>\n",
+        s.mode, units::rad_per_s_to_hz(s.omega), s.order, rpm(s.speed), s.relative_excitation,
+        s.major ? "major" : "", html_escape(s.source));
+  }
+  h += "</table>\n";
+  figure(h, figures, "campbell.svg");
+}
+
+void assessment_section(std::string& h, const RunJobResults& r, const ReportTables& tables,
+                        const ReportFigures& figures) {
+  h += "<h2>4. Assessment</h2>\n<table><tr><th class=l>check</th><th class=l>element</th><th "
+       "class=l>result</th><th>worst ratio</th><th>at rpm</th><th>margin</th><th>peak "
+       "ratio</th><th class=l>note</th></tr>\n";
+  for (const Check& c : r.assessment.checks) {
+    h += fmt::format(
+        "<tr><td class=l>{}</td><td class=l>{}</td><td class=l><span class={}>{}</span></td><td>"
+        "{}</td><td>{}</td><td>{}</td><td>{}</td><td class=l>{}</td></tr>\n",
+        html_escape(c.kind), html_escape(c.element), c.pass ? "pass" : "fail",
+        c.pass ? "pass" : "FAIL",
+        std::isfinite(c.worst_ratio) ? fmt::format("{:.3f}", c.worst_ratio) : "∞",
+        std::isfinite(c.at_speed) ? fmt::format("{:.1f}", rpm(c.at_speed)) : "–",
+        std::isfinite(c.worst_ratio) ? fmt::format("{:+.1f} %", 100 * (1 - c.worst_ratio)) : "–",
+        std::isfinite(c.peak_ratio) ? fmt::format("{:.3f}", c.peak_ratio) : "∞",
+        html_escape(c.note));
+  }
+  h += "</table>\n<p>Ratio = actual / allowable (&gt; 1 fails); margin = 1 − ratio. Peak ratio: "
+       "the largest ratio at any speed, barred ranges included.</p>\n";
+  if (r.assessment.barred_ranges.empty()) {
+    h += "<p>No barred speed range.</p>\n";
+  } else {
+    h += "<p>Barred speed ranges (continuous limit exceeded, widened by the margin): ";
+    for (std::size_t i = 0; i < r.assessment.barred_ranges.size(); ++i) {
+      h +=
+          fmt::format("{}{:.0f}–{:.0f} rpm", i ? ", " : "", rpm(r.assessment.barred_ranges[i].from),
+                      rpm(r.assessment.barred_ranges[i].to));
+    }
+    h += ".</p>\n";
+  }
+  if (!r.misfire.empty()) {
+    h += "<h3>Misfire (each cylinder in turn)</h3>\n<table><tr><th class=l>check</th><th "
+         "class=l>element</th><th>worst ratio</th><th>cylinder</th><th>at rpm</th></tr>\n";
+    for (const MisfireCase& m : r.misfire_worst) {
+      h += fmt::format(
+          "<tr><td class=l>{}</td><td class=l>{}</td><td class={}>{}</td><td>{}</td><td>{}</td>"
+          "</tr>\n",
+          html_escape(m.kind), html_escape(m.element), m.pass ? "pass" : "fail",
+          std::isfinite(m.worst_ratio) ? fmt::format("{:.3f}", m.worst_ratio) : "unbounded",
+          m.cylinder, std::isfinite(m.at_speed) ? fmt::format("{:.1f}", rpm(m.at_speed)) : "–");
+    }
+    h += "</table>\n";
+  }
+  figure(h, figures, "forced_torque.svg");
+  for (const LimitTable& l : tables.limits) figure(h, figures, "limit_" + l.id + ".svg");
+}
+
+/// The time-domain steady state at rated speed against the frequency domain.
+void simulate_section(std::string& h, const models::Model& model, const RunJobResults& r) {
+  h += fmt::format(
+      "<p>Time-domain steady state at {:.0f} rpm after {} working cycles ({}): vibratory "
+      "torque against the frequency domain.</p>\n<table><tr><th class=l>shaft</th><th>time "
+      "domain N·m</th><th>frequency domain N·m</th><th>difference</th><th>mean torque "
+      "N·m</th></tr>\n",
+      rpm(r.simulate->speed), r.simulate->cycles,
+      r.simulate->converged ? "converged" : "NOT converged");
+  for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+    const double td = r.simulate->shafts[s].vibratory_torque;
+    const double fd = r.rated.shafts[s].vibratory_torque[0];
+    h += fmt::format(
+        "<tr><td class=l>{}</td><td>{:.6g}</td><td>{:.6g}</td><td>{}</td><td>"
+        "{:.6g}</td></tr>\n",
+        html_escape(model.shafts[s].id), td, fd,
+        fd > 0 ? fmt::format("{:+.3f} %", 100 * (td - fd) / fd) : "–",
+        r.simulate->shafts[s].mean_torque);
+  }
+  h += "</table>\n";
+  const SolverStatistics& st = r.simulate->solver;
+  if (!st.loss_factor_model.empty()) {
+    // The loss factors' time-domain model and its measured deviation at rated
+    // speed (the largest of the table above; docs/time-domain.md has it per scenario).
+    double worst = 0;
+    std::size_t at = 0;
+    for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+      const double fd = r.rated.shafts[s].vibratory_torque[0];
+      const double d = fd > 0 ? std::abs(r.simulate->shafts[s].vibratory_torque - fd) / fd : 0;
+      if (d > worst) {
+        worst = d;
+        at = s;
+      }
+    }
+    h += fmt::format(
+        "<p>Loss factors in the time domain: {}. Largest difference of a shaft's vibratory "
+        "torque from the frequency domain at {:.0f} rpm: {:.3f} % ({}), excitation at the "
+        "actual crank angles included (docs/time-domain.md).</p>\n",
+        html_escape(st.loss_factor_model), rpm(r.simulate->speed), 100 * worst,
+        html_escape(model.shafts[at].id));
+  }
+  h += fmt::format(
+      "<p>CVODE (BDF, Newton, {} linear solver, rtol {:g}): {} steps, {} RHS "
+      "evaluations.</p>\n",
+      html_escape(st.linear_solver), st.relative_tolerance, st.counts.steps,
+      st.counts.rhs_evaluations);
+  // The time domain integrates a reduced model when FE shafts are reduced: say so, with what
+  // was kept (docs/time-domain.md "Reduced FE shafts"; analyses.fe_reduction turns it off).
+  for (const ReducedShaft& rs : st.reduced_shafts) {
+    h += fmt::format(
+        "<p>FE shaft {} reduced in the time domain (Craig–Bampton, scenario key "
+        "analyses.fe_reduction): {} inner nodes → {} fixed-interface modes up to {:.5g} Hz "
+        "(cutoff {:.5g} Hz, first omitted {:.5g} Hz); the omitted modes enter by their static "
+        "part and the inner nodes are recovered with their residual flexibility.</p>\n",
+        html_escape(rs.id), rs.inner_nodes, rs.modes, units::rad_per_s_to_hz(rs.highest_kept),
+        units::rad_per_s_to_hz(st.fe_cutoff), units::rad_per_s_to_hz(rs.first_omitted));
+  }
+}
+
+/// The run-up's peaks against the steady-state maxima.
+void runup_section(std::string& h, const models::Model& model, const RunJobResults& r,
+                   const ReportFigures& figures) {
+  const models::OperatingSpec& op = *model.operating;
+  h += fmt::format(
+      "<p>Run-up {:.0f} → {:.0f} rpm in {:.1f} s. Peak vibratory torque per shaft "
+      "(time domain) against the steady-state maximum:</p>\n<table><tr><th "
+      "class=l>shaft</th><th>run-up peak N·m</th><th>at rpm</th><th>steady-state "
+      "max N·m</th></tr>\n",
+      rpm(op.speed_min), rpm(op.speed_max), r.runup->duration);
+  for (std::size_t s = 0; s < model.shafts.size(); ++s) {
+    h += fmt::format("<tr><td class=l>{}</td><td>{:.6g}</td><td>{:.1f}</td><td>{:.6g}</td></tr>\n",
+                     html_escape(model.shafts[s].id), r.runup->shafts[s].peak,
+                     rpm(r.runup->shafts[s].peak_speed),
+                     r.forced.shafts[s].vibratory_torque.maxCoeff());
+  }
+  h += "</table>\n";
+  figure(h, figures, "runup.svg");
+}
+
+void assumptions_section(std::string& h, const models::Model& model, const RunJobResults& r,
+                         const std::vector<std::string>& notes) {
+  const models::OperatingSpec& op = *model.operating;
+  const std::size_t nv = r.forced.speeds.size();
+  h += "<h2>6. Assumptions, methods and rules used</h2>\n<ul>\n";
+  h += fmt::format(
+      "<li>Forced response: {} speeds {:.0f}–{:.0f} rpm, {} orders up to {:g} per "
+      "reference revolution, phase-correct synthesis over {:g} revolution(s) "
+      "(extremes exact to 1.1e-10·Σ|T̂|, docs/frequency-domain.md).</li>\n",
+      nv, rpm(op.speed_min), rpm(op.speed_max), r.forced.orders.size(),
+      r.forced.orders.empty() ? 0.0 : r.forced.orders.back(), r.forced.revolutions_per_cycle);
+  h += "<li>Mean torques: the engine's mean torque absorbed at the load disc (static load "
+       "case).</li>\n";
+  for (const std::string& a : r.assessment.assumptions) h += "<li>" + html_escape(a) + "</li>\n";
+  for (const std::string& n : r.notes) h += "<li>" + html_escape(n) + "</li>\n";
+  for (const std::string& n : notes) h += "<li>" + html_escape(n) + "</li>\n";
+  h +=
+      "<li>Rules: IACS UR M68 τ_C(λ), τ_T(λ) with C_D and C_K (docs/references.md §1.3); coupling, "
+      "generator and damper limits as given in the scenario's <code>limits</code> "
+      "(docs/assessment.md lists formulas, sources and the values marked unverified).</li>\n";
+  h += "</ul>\n<p>Data of every curve: the CSV files next to this report.</p>\n</body></html>\n";
+}
+
+}  // namespace
+
+std::string report_html(const models::Model& model, const RunJobResults& r,
+                        const ReportTables& tables, const ReportFigures& figures,
+                        const std::vector<std::string>& notes) {
+  std::string h;
+  head(h, model, r);
+  model_section(h, model);
+  modes_section(h, model, r, figures);
+  critical_speeds_section(h, r, figures);
+  assessment_section(h, r, tables, figures);
+  h += "<h2>5. Steady state at rated speed and run-up</h2>\n";
+  figure(h, figures, "rated_cycle.svg");
+  if (r.simulate) simulate_section(h, model, r);
+  if (r.runup) runup_section(h, model, r, figures);
+  figure(h, figures, "cyclic_irregularity.svg");
+  assumptions_section(h, model, r, notes);
+  return h;
+}
+
+}  // namespace torsim::engine
