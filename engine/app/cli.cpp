@@ -130,19 +130,18 @@ int run_cli(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("torsim ") + kVersion);
 
-  // Every command with all its options (one parse of argv; `torsim --help` lists the
-  // commands in this order).
+  // Every command with all its options, in the order of `torsim --help`.
   CommonOptions common;
   std::unique_ptr<ScenarioCommand> commands[] = {make_check_command(),      make_modes_command(),
                                                  make_excitation_command(), make_forced_command(),
                                                  make_campbell_command(),   make_simulate_command(),
                                                  make_runup_command(),      make_run_command()};
-  std::vector<std::pair<const CLI::App*, const ScenarioCommand*>> invoked;
+  std::vector<std::pair<const CLI::App*, const ScenarioCommand*>> subcommands;
   for (std::unique_ptr<ScenarioCommand>& c : commands) {
     CLI::App* sub = app.add_subcommand(c->name(), c->description());
     common.add(sub);
     c->add_options(*sub);
-    invoked.emplace_back(sub, c.get());
+    subcommands.emplace_back(sub, c.get());
   }
   SweepCommand sweep;
   CLI::App* sweep_sub = app.add_subcommand(SweepCommand::kName, SweepCommand::kDescription);
@@ -160,7 +159,7 @@ int run_cli(int argc, char** argv) {
   }
 
   if (sweep_sub->parsed()) return sweep.run(argv);
-  for (const auto& [sub, command] : invoked) {
+  for (const auto& [sub, command] : subcommands) {
     if (sub->parsed()) return run_scenario_command(*command, common);
   }
   return kExitOk;  // not reached: require_subcommand(1)
