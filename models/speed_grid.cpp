@@ -1,7 +1,6 @@
 #include "models/speed_grid.hpp"
 
 #include <cmath>
-#include <cstdlib>
 
 #include <fmt/format.h>
 
@@ -11,8 +10,6 @@
 namespace torsim::models {
 
 namespace {
-/// Largest speed grid accepted from the command line.
-constexpr double kMaxSpeeds = 1e6;
 /// Default number of speeds of a scan over the operating range.
 constexpr int kDefaultSpeeds = 400;
 }  // namespace
@@ -22,30 +19,6 @@ std::vector<double> SpeedGrid::speeds() const {
   const auto n = static_cast<long>(std::floor((to - from) / step * (1.0 + 1e-12))) + 1;
   for (long i = 0; i < n; ++i) out.push_back(from + static_cast<double>(i) * step);
   return out;
-}
-
-SpeedGrid parse_speed_grid(const std::string& text) {
-  const std::string expected =
-      "FROM:TO:STEP in rpm with 0 < FROM <= TO, STEP > 0 and at most 1e6 speeds";
-  double v[3];
-  std::size_t pos = 0;
-  for (int i = 0; i < 3; ++i) {
-    const std::size_t end = text.find(':', pos);
-    const std::string part =
-        text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
-    char* stop = nullptr;
-    v[i] = std::strtod(part.c_str(), &stop);
-    if (part.empty() || *stop != '\0' || !std::isfinite(v[i]) ||
-        (i < 2) != (end != std::string::npos)) {
-      throw InputError("command line", "--speeds", expected, fmt::format("\"{}\"", text));
-    }
-    pos = end + 1;
-  }
-  if (!(v[0] > 0 && v[1] >= v[0] && v[2] > 0 && (v[1] - v[0]) / v[2] < kMaxSpeeds)) {
-    throw InputError("command line", "--speeds", expected, fmt::format("\"{}\"", text));
-  }
-  return {units::rpm_to_rad_per_s(v[0]), units::rpm_to_rad_per_s(v[1]),
-          units::rpm_to_rad_per_s(v[2])};
 }
 
 namespace {

@@ -1,7 +1,8 @@
 #pragma once
 
 /// The speeds an analysis scans: from the operating range of the scenario (with
-/// analyses.speed_step) or from a FROM:TO:STEP text [rpm]. SI inside: rad/s.
+/// analyses.speed_step) or stated (`torsim forced --speeds FROM:TO:STEP`, parsed in
+/// engine/app/commands/forced.cpp). SI inside: rad/s.
 
 #include <string>
 #include <vector>
@@ -17,10 +18,6 @@ struct SpeedGrid {
   double step = 0;
   std::vector<double> speeds() const;
 };
-
-/// Parses "FROM:TO:STEP" in rpm (the --speeds option).
-/// \throws InputError (path "--speeds") for anything else.
-SpeedGrid parse_speed_grid(const std::string& text);
 
 /// The operating range of the scenario with analyses.speed_step (default 400 speeds).
 /// \throws InputError when the scenario has no "operating" key.

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
+#include <optional>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -65,6 +68,32 @@ void check_interrupt(const models::Model& model, const RunJobResults& r, const R
       fmt::format("interrupted by signal {} before {}: {}/results.json holds what was finished "
                   "(\"complete\": false); the report was not written",
                   signal, next, o.out_dir));
+}
+
+/// Where run took a time-domain option from, per field (as validate() names it): the scenario
+/// key or run flag the message names, and how the problem's texts name the field.
+using RunOptionSources = std::map<std::string, std::pair<OptionSource, std::string>>;
+
+/// Throws the InputError of `problem` (a field of `options`) at its source; the OptionError
+/// itself for a field that run does not set. Nothing without a problem.
+void check_run_option(const std::optional<OptionProblem>& problem, const char* options,
+                      const RunOptionSources& sources) {
+  if (!problem) return;
+  const auto source = sources.find(problem->field);
+  if (source == sources.end()) throw OptionError(options, *problem);
+  throw option_input_error(*problem, source->second.first, [&](const std::string& field) {
+    const auto named = sources.find(field);
+    return named != sources.end() ? named->second.second : std::string(options) + "." + field;
+  });
+}
+
+/// The sources of the time-domain options that run takes from the scenario (both analyses).
+RunOptionSources time_domain_sources(const models::Model& model) {
+  const std::string& file = model.source_file;
+  return {{"time_domain.max_steps",
+           {{file, "/analyses/time_domain_max_steps"}, "analyses.time_domain_max_steps"}},
+          {"time_domain.fe_cutoff_ratio",
+           {{file, "/analyses/fe_cutoff_ratio"}, "analyses.fe_cutoff_ratio"}}};
 }
 
 /// The stages of the job, filling r as they finish (run_job keeps r when one fails);
@@ -173,6 +202,13 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunSin
     SimulateOptions so;
     so.speed = op.rated_speed;
     so.time_domain = td;
+    // Problems named by the scenario keys (or run's flags) the options came from. run states no
+    // duration: a scenario with events has no steady state to find.
+    RunOptionSources simulate_sources = time_domain_sources(model);
+    simulate_sources["speed"] = {{model.source_file, "/operating/rated_speed_rpm"},
+                                 "operating.rated_speed_rpm"};
+    simulate_sources["duration"] = {{model.source_file, "/events"}, "events"};
+    check_run_option(so.validate(model), "SimulateOptions", simulate_sources);
     check_interrupt(model, r, options, sink, "the steady state at rated speed");
     r.simulate = run_simulate(model, so);
     check_interrupt(model, r, options, sink, "the run-up");
@@ -185,6 +221,26 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunSin
     ro.rate = runup_rate;
     ro.window_revolutions = model.analyses.runup_window_revolutions;
     ro.time_domain = td;
+    RunOptionSources runup_sources = time_domain_sources(model);
+    runup_sources["from"] = {{model.source_file, "/operating/speed_min_rpm"},
+                             "operating.speed_min_rpm"};
+    runup_sources["to"] = {{model.source_file, "/operating/speed_max_rpm"},
+                           "operating.speed_max_rpm"};
+    runup_sources["rate"] =
+        options.runup_rate > 0 ? std::pair<OptionSource, std::string>{{"command line",
+                                                                       "--runup-rate"},
+                                                                      "--runup-rate"}
+        : model.analyses.runup_rate > 0
+            ? std::pair<OptionSource, std::string>{{model.source_file,
+                                                    "/analyses/runup_rate_rpm_per_s"},
+                                                   "analyses.runup_rate_rpm_per_s"}
+            // The default: the operating range in 20 s.
+            : std::pair<OptionSource, std::string>{{model.source_file, "/operating"},
+                                                   "analyses.runup_rate_rpm_per_s"};
+    runup_sources["window_revolutions"] = {
+        {model.source_file, "/analyses/runup_window_revolutions"},
+        "analyses.runup_window_revolutions"};
+    check_run_option(ro.validate(model), "RunupOptions", runup_sources);
     r.runup = run_runup(model, ro);
     for (const std::string& w : r.runup->warnings) r.warnings.push_back(w);
   } else {

@@ -16,7 +16,6 @@ namespace torsim::engine {
 
 // The speed grid lives with the model (models/speed_grid.hpp); named here for the commands.
 using models::default_speed_grid;
-using models::parse_speed_grid;
 using models::rated_speed;
 using models::SpeedGrid;
 

@@ -87,11 +87,11 @@ class Holzer {
           shaft >= 0 ? models::json::child_path("/shafts", static_cast<std::size_t>(shaft))
                      : "/shafts";
       throw InputError(model.source_file, where,
-                       "a shaft line without closed loops for --method holzer (a chain or a tree)",
+                       "a shaft line without closed loops for the Holzer method (a chain or a tree)",
                        shaft >= 0 ? fmt::format("shaft \"{}\" closing a loop",
                                                 model.shafts[static_cast<std::size_t>(shaft)].id)
                                   : "a closed loop",
-                       "use --method eigen for looped models");
+                       "use the eigen method (ModesMethod::kEigen) for looped models");
     }
     return *t;
   }

@@ -40,20 +40,10 @@ struct RunupPlan {
   int cycles = 0;          // whole windows in the ramp (≥ 1)
 };
 
-/// The ramp from → to at the rate and its windows.
-/// \throws InputError for bad speeds or rate, or a ramp shorter than one window.
+/// The ramp from → to at the rate and its windows, for options whose speeds and rate are valid
+/// (RunupOptions::validate); `cycles` may be 0 (a ramp shorter than one window).
+/// \throws InputError without engine and excitations (run_setup).
 RunupPlan plan_runup(const Model& model, const RunupOptions& options) {
-  const std::string cli = "command line";
-  if (!(options.from > 0))
-    throw InputError(cli, "--from", "a speed > 0 rpm",
-                     fmt::format("{:g}", units::rad_per_s_to_rpm(options.from)));
-  if (!(options.to > 0) || options.to == options.from) {
-    throw InputError(cli, "--to", "a speed > 0 rpm other than --from",
-                     fmt::format("{:g}", units::rad_per_s_to_rpm(options.to)));
-  }
-  if (!(options.rate > 0))
-    throw InputError(cli, "--rate", "a rate > 0 rpm/s",
-                     fmt::format("{:g}", units::rad_per_s_to_rpm(options.rate)));
   const double top_speed = std::max(options.from, options.to);
   const RunSetup setup = run_setup(model, top_speed, "runup");
   const double alpha = options.to > options.from ? options.rate : -options.rate;
@@ -74,17 +64,6 @@ RunupPlan plan_runup(const Model& model, const RunupOptions& options) {
   const double cycle_angle = 2.0 * units::kPi * window;
   const double total_angle = profile.angle(end_time);
   const auto cycles = static_cast<int>(std::floor(total_angle / cycle_angle * (1.0 + 1e-12)));
-  // The results are per window: a ramp shorter than one has none (found by fuzz_cli).
-  if (cycles < 1) {
-    throw InputError(
-        cli, "--rate",
-        "a ramp of at least one window of the results (lower --rate, widen "
-        "--from/--to or state a shorter --window-revolutions)",
-        fmt::format("{:g} → {:g} rpm at {:g} rpm/s: {:.3g} s, {:.3g} of {}",
-                    units::rad_per_s_to_rpm(options.from), units::rad_per_s_to_rpm(options.to),
-                    units::rad_per_s_to_rpm(options.rate), end_time, total_angle / cycle_angle,
-                    window_text));
-  }
   return RunupPlan{setup, top_speed, profile, end_time, window, window_text, cycle_angle, cycles};
 }
 
@@ -93,7 +72,7 @@ RunupPlan plan_runup(const Model& model, const RunupOptions& options) {
 void open_csv(std::ofstream& csv, const std::string& path, const Model& model,
               const std::vector<int>& transmitted_shafts) {
   csv.open(path);
-  if (!csv) throw InputError("command line", "--csv", "a writable file", path);
+  if (!csv) throw OptionError("RunupOptions", {"csv_path", "a writable file", path, {}});
   csv << "time_s,speed_rpm";
   for (const models::ShaftData& s : model.shafts) csv << ",torque_" << s.id << "_nm";
   for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
@@ -147,7 +126,46 @@ void add_window(const Model& model, const std::vector<double>& buffer, std::size
 
 }  // namespace
 
+std::optional<OptionProblem> RunupOptions::validate(const Model& model) const {
+  if (auto p = time_domain.validate(model)) return nested_option_problem("time_domain", *p);
+  if (!(from > 0) || !std::isfinite(from))
+    return OptionProblem{"from", "a speed > 0 rpm", fmt::format("{:g}", units::rad_per_s_to_rpm(from)),
+                         {}};
+  if (!(to > 0) || !std::isfinite(to) || to == from) {
+    return OptionProblem{"to", "a speed > 0 rpm other than `from`",
+                         fmt::format("{:g}", units::rad_per_s_to_rpm(to)), {}};
+  }
+  if (!(rate > 0) || !std::isfinite(rate))
+    return OptionProblem{"rate", "a rate > 0 rpm/s", fmt::format("{:g}", units::rad_per_s_to_rpm(rate)),
+                         {}};
+  if (samples_per_cycle < 16) {
+    return OptionProblem{"samples_per_cycle", "at least 16 samples per window",
+                         fmt::format("{}", samples_per_cycle), {}};
+  }
+  if (!(window_revolutions >= 0) || !std::isfinite(window_revolutions)) {
+    return OptionProblem{"window_revolutions", "a window >= 0 revolutions (0: the working cycle)",
+                         fmt::format("{:g}", window_revolutions), {}};
+  }
+  // Without engine and excitations run_setup names the missing drive (run_runup).
+  if (!model.engine && model.excitations.empty()) return std::nullopt;
+  const RunupPlan plan = plan_runup(model, *this);
+  // The results are per window: a ramp shorter than one has none (found by fuzz_cli).
+  if (plan.cycles < 1) {
+    return OptionProblem{
+        "rate",
+        "a ramp of at least one window of the results (lower `rate`, widen `from`/`to` or state "
+        "a shorter `window_revolutions`)",
+        fmt::format("{:g} → {:g} rpm at {:g} rpm/s: {:.3g} s, {:.3g} of {}",
+                    units::rad_per_s_to_rpm(from), units::rad_per_s_to_rpm(to),
+                    units::rad_per_s_to_rpm(rate), plan.end_time,
+                    plan.profile.angle(plan.end_time) / plan.cycle_angle, plan.window_text),
+        {}};
+  }
+  return std::nullopt;
+}
+
 RunupResult run_runup(const Model& model, const RunupOptions& options) {
+  if (auto p = options.validate(model)) throw OptionError("RunupOptions", *p);
   const RunupPlan plan = plan_runup(model, options);
   const SpeedProfile& profile = plan.profile;
   const double end_time = plan.end_time, cycle_angle = plan.cycle_angle;

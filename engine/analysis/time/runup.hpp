@@ -5,6 +5,7 @@
 /// (the working cycle), into half-ranges, stresses, cyclic irregularity and peaks per window.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,12 @@ struct RunupOptions {
   std::string csv_path;  ///< time history (every kCsvDecimation-th sample); empty: none.
   /// Called after every cycle with the fraction done and the cycle's mean speed [rad/s].
   std::function<void(double fraction, double speed)> progress;
+
+  /// The first field that cannot serve `model` (speeds > 0 and different, rate > 0, at least
+  /// 16 samples per window, window ≥ 0, a ramp of at least one window, time_domain as
+  /// "time_domain.…"), or nullopt. Pure: whether csv_path can be written is found when
+  /// run_runup opens it.
+  std::optional<OptionProblem> validate(const models::Model& model) const;
 };
 
 struct RunupResult {
@@ -54,7 +61,8 @@ struct RunupResult {
 };
 
 /// Time-domain speed ramp from → to at constant rate.
-/// \throws InputError for bad speeds or rate; NumericalError when CVODE fails.
+/// \throws OptionError (RunupOptions.…) for options that fail validate() or a csv_path that
+///   cannot be written; InputError without any excitation; NumericalError when CVODE fails.
 RunupResult run_runup(const models::Model& model, const RunupOptions& options);
 
 }  // namespace torsim::engine

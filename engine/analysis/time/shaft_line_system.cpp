@@ -435,6 +435,23 @@ const LossFactorModel& ShaftLineSystem::loss_factor_model() const {
   return impl_->loss;
 }
 
+std::optional<OptionProblem> TimeDomainOptions::validate(const models::Model& /*model*/) const {
+  if (!(relative_tolerance > 0) || !std::isfinite(relative_tolerance))
+    return OptionProblem{"relative_tolerance", "a relative tolerance > 0",
+                         fmt::format("{:g}", relative_tolerance), {}};
+  if (max_order && (*max_order < 1 || *max_order > 5))
+    return OptionProblem{"max_order", "a BDF order of 1 to 5", fmt::format("{}", *max_order), {}};
+  if (max_steps < 1)
+    return OptionProblem{"max_steps", "a step limit > 0", fmt::format("{}", max_steps), {}};
+  if (!(fe_cutoff_ratio >= 1) || !std::isfinite(fe_cutoff_ratio))
+    return OptionProblem{"fe_cutoff_ratio", "a cutoff ratio >= 1",
+                         fmt::format("{:g}", fe_cutoff_ratio), {}};
+  if (!(hysteretic_frequency >= 0) || !std::isfinite(hysteretic_frequency))
+    return OptionProblem{"hysteretic_frequency", "a frequency >= 0 rad/s (0: modal representation)",
+                         fmt::format("{:g}", hysteretic_frequency), {}};
+  return std::nullopt;
+}
+
 integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested) const {
   using K = integrators::LinearSolverKind;
   switch (requested) {
@@ -442,28 +459,29 @@ integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested)
       return impl_->tree ? K::kStructured : K::kDense;
     case TimeSolver::kStructured:
       if (!impl_->tree) {
-        throw InputError(
-            impl_->model.source_file, "--linear-solver",
-            "a model whose couplings form a tree, without modal damping (structured)",
-            impl_->model.has_modal_damping() ? "modal_damping_ratio > 0" : "a loop of shafts",
-            "use --linear-solver dense");
+        throw OptionError(
+            "TimeDomainOptions",
+            {"solver", "a model whose couplings form a tree, without modal damping (structured)",
+             impl_->model.has_modal_damping() ? "modal_damping_ratio > 0" : "a loop of shafts",
+             "use `solver` dense"});
       }
       return K::kStructured;
     case TimeSolver::kDense:
       return K::kDense;
     case TimeSolver::kBand:
       if (impl_->rank() > 0) {
-        throw InputError(impl_->model.source_file, "--linear-solver",
-                         "a banded Newton matrix for the band solver",
-                         "loss factors (their modal representation couples every coordinate)",
-                         "use --linear-solver structured or dense, or --hysteretic-frequency-hz "
-                         "for the equivalent viscous model");
+        throw OptionError(
+            "TimeDomainOptions",
+            {"solver", "a banded Newton matrix for the band solver",
+             "loss factors (their modal representation couples every coordinate)",
+             "use `solver` structured or dense, or `hysteretic_frequency` for the equivalent "
+             "viscous model"});
       }
       if (!impl_->lumped || !impl_->tree) {
-        throw InputError(impl_->model.source_file, "--linear-solver",
-                         "lumped (diagonal) masses and a tree for the band solver",
-                         "consistent-mass FE shafts or a dense damping matrix",
-                         "use --linear-solver structured or dense");
+        throw OptionError("TimeDomainOptions",
+                          {"solver", "lumped (diagonal) masses and a tree for the band solver",
+                           "consistent-mass FE shafts or a dense damping matrix",
+                           "use `solver` structured or dense"});
       }
       return K::kBand;
   }

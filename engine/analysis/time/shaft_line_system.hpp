@@ -41,6 +41,7 @@
 
 #include "engine/analysis/modes/damping_representation.hpp"
 #include "integrators/cvode_integrator.hpp"
+#include "models/core/errors.hpp"
 #include "models/model.hpp"
 
 namespace torsim::engine {
@@ -122,6 +123,11 @@ struct TimeDomainOptions {
   long max_steps = kDefaultMaxSteps;
   /// Where max_steps is set, for the failure hint.
   std::string max_steps_source = "analyses.time_domain_max_steps (--max-steps)";
+
+  /// The first field out of range (relative tolerance > 0, highest order 1–5, steps > 0, cutoff
+  /// ratio ≥ 1, ω_eq ≥ 0), or nullopt. Pure; the linear solver's fit to the model is checked
+  /// when the system is built (ShaftLineSystem::solver_kind).
+  std::optional<OptionProblem> validate(const models::Model& model) const;
 };
 
 /// Prescribed mean rotation of the reference disc: Ω(t) = Ω₀ + α·t, φ(t) = Ω₀·t + ½·α·t².
@@ -169,7 +175,8 @@ class ShaftLineSystem : public integrators::OdeSystem {
   void newton_solve(double* b) override;
 
   /// The linear solver to use for the requested option (kAuto resolved).
-  /// \throws InputError when band is requested for a model it cannot serve.
+  /// \throws OptionError (TimeDomainOptions.solver) when structured or band is requested for a
+  ///   model it cannot serve.
   integrators::LinearSolverKind solver_kind(TimeSolver requested) const;
   const models::Model& model() const;
   /// ω_eq of (2) used [rad/s] (0 unless the equivalent viscous model is asked for).

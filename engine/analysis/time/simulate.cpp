@@ -113,7 +113,7 @@ struct Sampling {
   /// The CSV time history (time, shaft torques, disc speeds, transmitted torques).
   void open_csv(const std::string& path) {
     csv.open(path);
-    if (!csv) throw InputError("command line", "--csv", "a writable file", path);
+    if (!csv) throw OptionError("SimulateOptions", {"csv_path", "a writable file", path, {}});
     csv << "time_s";
     for (const models::ShaftData& sd : model.shafts) csv << ",torque_" << sd.id << "_nm";
     for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
@@ -321,30 +321,61 @@ void fill_result(const Sampling& s, const Eigen::VectorXd& half_range, const Eig
 
 }  // namespace
 
+namespace {
+/// A line driven by events only (no engine, no excitations) has no working cycle and may stand
+/// still.
+bool driven_by_events_only(const Model& model) {
+  return !model.engine && model.excitations.empty() && !model.events.empty();
+}
+}  // namespace
+
+std::optional<OptionProblem> SimulateOptions::validate(const Model& model) const {
+  if (auto p = time_domain.validate(model)) return nested_option_problem("time_domain", *p);
+  const bool event_only = driven_by_events_only(model);
+  if (event_only ? !(speed >= 0) : !(speed > 0) || !std::isfinite(speed)) {
+    return OptionProblem{"speed", event_only ? "a speed >= 0 rpm" : "a speed > 0 rpm",
+                         fmt::format("{:g}", units::rad_per_s_to_rpm(speed)), {}};
+  }
+  if (!(duration >= 0) || !std::isfinite(duration))
+    return OptionProblem{"duration", "a duration >= 0 s", fmt::format("{:g} s", duration), {}};
+  if (event_only && duration <= 0)
+    return OptionProblem{"duration", "a duration (the scenario is driven by \"events\" only)",
+                         "none", {}};
+  // Without engine and excitations run_setup names the missing drive (run_simulate).
+  if (!event_only && (model.engine || !model.excitations.empty()) && duration > 0) {
+    const RunSetup setup = run_setup(model, speed, "simulate");
+    const double cycle_time = 2.0 * units::kPi * setup.revolutions / speed;
+    if (duration < cycle_time) {
+      return OptionProblem{"duration",
+                           fmt::format("at least one working cycle ({:.6g} s at {:.6g} rpm)",
+                                       cycle_time, units::rad_per_s_to_rpm(speed)),
+                           fmt::format("{:g} s", duration),
+                           {}};
+    }
+  }
+  if (!model.events.empty() && duration <= 0) {
+    return OptionProblem{"duration",
+                         "a duration (the scenario has \"events\": the response is not periodic)",
+                         "none", {}};
+  }
+  if (!(cycle_tolerance > 0))
+    return OptionProblem{"cycle_tolerance", "a relative tolerance > 0",
+                         fmt::format("{:g}", cycle_tolerance), {}};
+  if (max_cycles < 2)
+    return OptionProblem{"max_cycles", "at least 2 cycles", fmt::format("{}", max_cycles), {}};
+  return std::nullopt;
+}
+
 SimulateResult run_simulate(const Model& model, const SimulateOptions& options) {
+  if (auto p = options.validate(model)) throw OptionError("SimulateOptions", *p);
   const double speed = options.speed;
   // A line driven by events only (no engine, no excitations) has no working cycle and may stand
   // still: the duration is sampled at kEventSamplesPerPeriod per period of the highest natural
   // frequency (a bound), and the system's highest frequency is that bound.
-  const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
-  if (event_only && options.duration <= 0) {
-    throw InputError("command line", "--duration",
-                     "a duration (the scenario is driven by \"events\" only)", "none");
-  }
+  const bool event_only = driven_by_events_only(model);
   const RunSetup setup = event_only ? RunSetup{} : run_setup(model, speed, "simulate");
   const double cycle_time = event_only ? 0.0 : 2.0 * units::kPi * setup.revolutions / speed;
-  if (options.duration > 0 && options.duration < cycle_time) {
-    throw InputError("command line", "--duration",
-                     fmt::format("at least one working cycle ({:.6g} s at {:.6g} rpm)", cycle_time,
-                                 units::rad_per_s_to_rpm(speed)),
-                     fmt::format("{:g} s", options.duration));
-  }
   const bool history = !model.events.empty() || !options.csv_path.empty();
-  if (!model.events.empty() && options.duration <= 0) {
-    throw InputError("command line", "--duration",
-                     "a duration (the scenario has \"events\": the response is not periodic)",
-                     "none");
-  }
   const double max_frequency =
       event_only ? highest_frequency_bound(model) : setup.max_order * speed;
   const SpeedProfile profile{speed, 0.0};

@@ -5,6 +5,7 @@
 /// or over a stated duration (events, starts from rest), sampled into half-ranges, peaks and a
 /// CSV time history.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,12 @@ struct SimulateOptions {
   InitialState initial = InitialState::kSteadyState;
   TimeDomainOptions time_domain;
   std::string csv_path;  ///< time history of shaft torques and disc speeds; empty: none.
+
+  /// The first field that cannot serve `model` (speed > 0 unless the line is driven by events
+  /// only; a duration of at least one working cycle, required with events; tolerance > 0;
+  /// at least 2 cycles; time_domain, as "time_domain.…"), or nullopt. Pure: whether csv_path
+  /// can be written is found when run_simulate opens it.
+  std::optional<OptionProblem> validate(const models::Model& model) const;
 };
 
 struct ShaftSteady {
@@ -59,8 +66,9 @@ struct SimulateResult {
 };
 
 /// Time-domain steady state at constant speed.
-/// \throws InputError without any excitation or for a duration shorter than one cycle;
-///   NumericalError when CVODE fails (time and reason).
+/// \throws OptionError (SimulateOptions.…) for options that fail validate() or a csv_path that
+///   cannot be written; InputError without any excitation; NumericalError when CVODE fails
+///   (time and reason).
 SimulateResult run_simulate(const models::Model& model, const SimulateOptions& options);
 
 }  // namespace torsim::engine

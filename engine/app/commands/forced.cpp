@@ -1,6 +1,8 @@
 /// \file
 /// `torsim forced`: frequency-domain steady state over the speed range (docs/cli.md).
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -12,6 +14,7 @@
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/app/commands/command.hpp"
 #include "engine/output/results_json.hpp"
+#include "models/core/errors.hpp"
 #include "models/core/units.hpp"
 #include "models/model.hpp"
 
@@ -20,6 +23,35 @@ namespace torsim::engine {
 namespace {
 
 using namespace torsim;
+
+/// Largest speed grid accepted from the command line.
+constexpr double kMaxSpeeds = 1e6;
+
+/// Parses "FROM:TO:STEP" in rpm (the --speeds option).
+/// \throws InputError (path "--speeds") for anything else.
+SpeedGrid parse_speed_grid(const std::string& text) {
+  const std::string expected =
+      "FROM:TO:STEP in rpm with 0 < FROM <= TO, STEP > 0 and at most 1e6 speeds";
+  double v[3];
+  std::size_t pos = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t end = text.find(':', pos);
+    const std::string part =
+        text.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    char* stop = nullptr;
+    v[i] = std::strtod(part.c_str(), &stop);
+    if (part.empty() || *stop != '\0' || !std::isfinite(v[i]) ||
+        (i < 2) != (end != std::string::npos)) {
+      throw InputError("command line", "--speeds", expected, fmt::format("\"{}\"", text));
+    }
+    pos = end + 1;
+  }
+  if (!(v[0] > 0 && v[1] >= v[0] && v[2] > 0 && (v[1] - v[0]) / v[2] < kMaxSpeeds)) {
+    throw InputError("command line", "--speeds", expected, fmt::format("\"{}\"", text));
+  }
+  return {units::rpm_to_rad_per_s(v[0]), units::rpm_to_rad_per_s(v[1]),
+          units::rpm_to_rad_per_s(v[2])};
+}
 
 void print_forced(const models::Model& m, const engine::ForcedResult& r) {
   fmt::print(
@@ -67,7 +99,7 @@ struct ForcedCommand final : ScenarioCommand {
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
     const engine::SpeedGrid grid = speeds_text.empty() ? engine::default_speed_grid(model, "forced")
-                                                       : engine::parse_speed_grid(speeds_text);
+                                                       : parse_speed_grid(speeds_text);
     // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
     // genset6's 400 speeds, 6 MB for shaftline80's).
     const engine::ForcedResult result =

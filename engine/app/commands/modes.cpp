@@ -11,8 +11,11 @@
 #include "engine/analysis/modes/modes.hpp"
 #include "engine/app/commands/command.hpp"
 #include "engine/output/results_json.hpp"
+#include "models/core/errors.hpp"
+#include "models/core/json_path.hpp"
 #include "models/core/units.hpp"
 #include "models/model.hpp"
+#include "models/model_tree.hpp"
 
 namespace torsim::engine {
 
@@ -48,6 +51,22 @@ void print_modes(const models::Model& m, const engine::ModesResult& r) {
   }
 }
 
+/// --method holzer needs a tree (engine/analysis/modes/holzer.cpp): a looped model named with
+/// the flags, before the analysis says it in its own terms.
+/// \throws InputError at the shaft that closes a loop.
+void check_holzer_applies(const models::Model& model) {
+  int shaft = -1;
+  if (models::tree_structure(model, models::TreePattern::kUndamped, &shaft)) return;
+  const std::string where =
+      shaft >= 0 ? models::json::child_path("/shafts", static_cast<std::size_t>(shaft)) : "/shafts";
+  throw InputError(model.source_file, where,
+                   "a shaft line without closed loops for --method holzer (a chain or a tree)",
+                   shaft >= 0 ? fmt::format("shaft \"{}\" closing a loop",
+                                            model.shafts[static_cast<std::size_t>(shaft)].id)
+                              : "a closed loop",
+                   "use --method eigen for looped models");
+}
+
 struct ModesCommand final : ScenarioCommand {
   std::string method = "eigen";
   int count = 0;
@@ -67,6 +86,7 @@ struct ModesCommand final : ScenarioCommand {
     options.method =
         method == "holzer" ? engine::ModesMethod::kHolzer : engine::ModesMethod::kEigen;
     options.count = count > 0 ? count : model.analyses.mode_count;
+    if (options.method == engine::ModesMethod::kHolzer) check_holzer_applies(model);
     const engine::ModesResult result = engine::compute_modes(model, options);
     if (in.json) {
       std::cout << engine::modes_to_json(model, result).dump(2) << '\n';

@@ -83,6 +83,21 @@ struct RunupCommand final : ScenarioCommand {
         window_revolutions > 0 ? window_revolutions : model.analyses.runup_window_revolutions;
     StreamedFile csv(csv_path);
     options.csv_path = csv.temporary();
+    // The options' problems named by their flags (docs/cli.md).
+    OptionFlags flags;
+    td.add_flags(flags, model);
+    flags.flag("from", "--from");
+    flags.flag("to", "--to");
+    flags.flag("rate", "--rate");
+    flags.flag("samples_per_cycle", "--samples-per-cycle");
+    if (window_revolutions > 0 || model.analyses.runup_window_revolutions <= 0) {
+      flags.flag("window_revolutions", "--window-revolutions");
+    } else {
+      flags.from("window_revolutions", {model.source_file, "/analyses/runup_window_revolutions"},
+                 "--window-revolutions");
+    }
+    flags.flag("csv_path", "--csv");
+    flags.check(options.validate(model), "RunupOptions");
     // SIGINT/SIGTERM stop the run-up after the working cycle in progress.
     install_interrupt_handlers();
     // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).
@@ -111,7 +126,7 @@ struct RunupCommand final : ScenarioCommand {
                    100.0 * fraction);
       std::fflush(stderr);
     };
-    const engine::RunupResult result = engine::run_runup(model, options);
+    const engine::RunupResult result = flags.run([&] { return engine::run_runup(model, options); });
     csv.commit();
     if (shown) std::fprintf(stderr, "\n");
     for (const std::string& w : result.warnings) fmt::print(stderr, "torsim: warning: {}\n", w);

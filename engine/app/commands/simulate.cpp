@@ -99,7 +99,21 @@ struct SimulateCommand final : ScenarioCommand {
     options.time_domain = td.options(model);
     StreamedFile csv(csv_path);
     options.csv_path = csv.temporary();
-    const engine::SimulateResult result = engine::run_simulate(model, options);
+    // The options' problems named by their flags (docs/cli.md).
+    OptionFlags flags;
+    td.add_flags(flags, model);
+    if (speed_rpm > 0) {
+      flags.flag("speed", "--speed-rpm");
+    } else {
+      flags.from("speed", {model.source_file, "/operating/rated_speed_rpm"}, "--speed-rpm");
+    }
+    flags.flag("duration", "--duration");
+    flags.flag("cycle_tolerance", "--cycle-tolerance");
+    flags.flag("max_cycles", "--max-cycles");
+    flags.flag("csv_path", "--csv");
+    flags.check(options.validate(model), "SimulateOptions");
+    const engine::SimulateResult result =
+        flags.run([&] { return engine::run_simulate(model, options); });
     csv.commit();
     if (in.json) {
       std::cout << engine::simulate_to_json(model, result).dump(2) << '\n';

@@ -74,6 +74,35 @@ engine::TimeDomainOptions TimeDomainCli::options(const models::Model& model) con
   return o;
 }
 
+std::optional<InputError> OptionFlags::error(const OptionProblem& problem,
+                                             const std::string& options) const {
+  const auto source = sources_.find(problem.field);
+  if (source == sources_.end()) return std::nullopt;
+  return option_input_error(problem, source->second, [&](const std::string& field) {
+    const auto flag = flags_.find(field);
+    return flag != flags_.end() ? flag->second : options + "." + field;
+  });
+}
+
+void TimeDomainCli::add_flags(OptionFlags& flags, const models::Model& model) const {
+  const auto scenario = [&](const char* field, bool from_flag, const char* key, const char* flag) {
+    if (from_flag) {
+      flags.flag(field, flag);
+    } else {
+      flags.from(field, {model.source_file, key}, flag);
+    }
+  };
+  flags.flag("time_domain.relative_tolerance", "--rtol");
+  flags.flag("time_domain.max_order", "--max-order");
+  scenario("time_domain.max_steps", max_steps > 0 || model.analyses.time_domain_max_steps <= 0,
+           "/analyses/time_domain_max_steps", "--max-steps");
+  scenario("time_domain.fe_cutoff_ratio", fe_cutoff_ratio > 0, "/analyses/fe_cutoff_ratio",
+           "--fe-cutoff-ratio");
+  flags.flag("time_domain.hysteretic_frequency", "--hysteretic-frequency-hz");
+  // The solver's fit is checked against the model: the message names the scenario's file.
+  flags.from("time_domain.solver", {model.source_file, "--linear-solver"}, "--linear-solver");
+}
+
 void print_solver(const engine::SolverStatistics& s) {
   const integrators::IntegratorStatistics& c = s.counts;
   fmt::print(

@@ -4,6 +4,8 @@
 /// time-domain options, the streamed --csv file and the solver statistics of the text output.
 
 #include <filesystem>
+#include <map>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -17,6 +19,52 @@ class App;
 }
 
 namespace torsim::engine {
+
+/// Where the fields of an analysis's options came from on the command line, so that a problem
+/// with a field (OptionProblem: validate(), or an OptionError found during the run) is reported
+/// as the InputError of its flag, or of the scenario key its value was taken from; the fields
+/// named in the problem's texts are named by their flags.
+class OptionFlags {
+ public:
+  /// `field` (as validate() names it, e.g. "time_domain.solver") set by `flag`.
+  void flag(const std::string& field, const std::string& flag) {
+    from(field, {"command line", flag}, flag);
+  }
+  /// `field` taken from `source`, named by `flag` in the texts.
+  void from(const std::string& field, OptionSource source, const std::string& flag) {
+    sources_[field] = std::move(source);
+    flags_[field] = flag;
+  }
+  /// Throws the InputError of `problem` (a field of `options`, e.g. "SimulateOptions"); the
+  /// OptionError itself for a field without a source. Nothing without a problem.
+  void check(const std::optional<OptionProblem>& problem, const std::string& options) const {
+    if (!problem) return;
+    if (std::optional<InputError> e = error(*problem, options)) throw *e;
+    throw OptionError(options, *problem);
+  }
+  /// Runs `analysis`; an OptionError it throws (a field of its options, or of their
+  /// TimeDomainOptions as "time_domain.…") comes out as check() reports it.
+  template <class F>
+  auto run(F&& analysis) const -> decltype(analysis()) {
+    try {
+      return analysis();
+    } catch (const OptionError& e) {
+      const std::optional<InputError> mapped =
+          e.options() == "TimeDomainOptions"
+              ? error(nested_option_problem("time_domain", e.problem()), e.options())
+              : error(e.problem(), e.options());
+      if (mapped) throw *mapped;
+      throw;
+    }
+  }
+
+ private:
+  /// The InputError of `problem` at its field's source; nullopt for a field without one.
+  std::optional<InputError> error(const OptionProblem& problem, const std::string& options) const;
+
+  std::map<std::string, OptionSource> sources_;
+  std::map<std::string, std::string> flags_;
+};
 
 /// Time-domain options shared by simulate and runup.
 struct TimeDomainCli {
@@ -33,6 +81,8 @@ struct TimeDomainCli {
 
   void add(CLI::App* sub);
   engine::TimeDomainOptions options(const models::Model& model) const;
+  /// The flags (or scenario keys) of options(model)'s fields, as "time_domain.…".
+  void add_flags(OptionFlags& flags, const models::Model& model) const;
   /// --from-rest, else the scenario's "initial", else the frequency-domain steady state.
   engine::InitialState initial(const models::Model& model) const {
     return from_rest       ? engine::InitialState::kRest
