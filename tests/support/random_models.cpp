@@ -25,7 +25,7 @@ double Random::log_uniform(double lo, double hi) {
 }
 
 int Random::integer(int lo, int hi) {
-  const auto span = static_cast<std::uint64_t>(hi - lo + 1);
+  const auto span = static_cast<std::uint64_t>(hi) - static_cast<std::uint64_t>(lo) + 1;
   return lo + static_cast<int>(engine_() % span);
 }
 

@@ -69,7 +69,7 @@ TEST(ModesClosedForm, TwoDiscs) {
 
 TEST(ModesClosedForm, UniformFreeFreeChain) {
   // n equal discs J, springs k: ω_r = 2 sqrt(k/J) sin(rπ/(2n)), r = 0..n−1.
-  constexpr int n = 12;
+  const int n = 12;
   const Model m = testing::model_from_json(testing::uniform_chain(n, 0.5, 2e6, false));
   for (ModesMethod method : {ModesMethod::kEigen, ModesMethod::kHolzer}) {
     const ModesResult r = modes(m, method);
@@ -87,7 +87,7 @@ TEST(ModesClosedForm, UniformFreeFreeChain) {
 
 TEST(ModesClosedForm, UniformFixedFreeChain) {
   // Spring to ground at the first disc: ω_r = 2 sqrt(k/J) sin((2r−1)π/(2(2n+1))), r = 1..n.
-  constexpr int n = 9;
+  const int n = 9;
   const Model m = testing::model_from_json(testing::uniform_chain(n, 2.0, 1e6, true));
   for (ModesMethod method : {ModesMethod::kEigen, ModesMethod::kHolzer}) {
     const ModesResult r = modes(m, method);
