@@ -75,29 +75,30 @@ struct EnvelopePlot {
   std::vector<std::pair<std::string, std::vector<double>>> limits;
 };
 
-}  // namespace
-
-std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepLayout& layout,
-                                             const std::vector<CaseResult>& cases,
-                                             const std::string& dir, bool plots,
-                                             std::vector<std::string>& notes) {
+/// The output directory and the files written to it, in order.
+struct SweepDir {
+  std::string dir;
   std::vector<std::string> files;
-  const auto write = [&](const std::string& name, const std::string& text) {
+
+  void write(const std::string& name, const std::string& text) {
     write_file_atomically((fs::path(dir) / name).string(), text);
     files.push_back(name);
-  };
-  const std::size_t nv = layout.speeds.size();
-  const models::Model base =
-      models::build_model(models::parse_scenario(plan.base.dump(), plan.scenario_file));
+  }
+};
 
-  // ---- checks across cases (columns in order of first appearance) ----
+/// The checks across the cases, columns in order of first appearance.
+struct CheckTable {
   std::vector<CheckSummary> checks;
   std::map<std::pair<std::string, std::string>, std::size_t> column;
+};
+
+CheckTable summarize_checks(const std::vector<CaseResult>& cases) {
+  CheckTable t;
   for (const CaseResult& r : cases) {
     for (const CaseCheck& c : r.checks) {
-      auto [it, inserted] = column.emplace(std::make_pair(c.kind, c.element), checks.size());
-      if (inserted) checks.push_back({c.kind, c.element});
-      CheckSummary& s = checks[it->second];
+      auto [it, inserted] = t.column.emplace(std::make_pair(c.kind, c.element), t.checks.size());
+      if (inserted) t.checks.push_back({c.kind, c.element});
+      CheckSummary& s = t.checks[it->second];
       ++s.present;
       s.failing += c.pass ? 0 : 1;
       if (c.worst_ratio > s.worst_ratio) {  // ties: the lowest case index
@@ -107,170 +108,197 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
       }
     }
   }
-  std::size_t failing_cases = 0;
-  for (const CaseResult& r : cases) failing_cases += r.pass() ? 0 : 1;
+  return t;
+}
 
-  // ---- cases.csv and cases.json ----
-  {
-    std::string csv = "case";
-    for (const SweepVariation& v : plan.variations) csv += "," + csv_field(v.name);
-    csv += ",misfire_cylinder";
-    for (const CheckSummary& c : checks) csv += "," + csv_field(c.kind + ":" + c.element);
-    csv += ",worst_ratio,pass\n";
-    Json arr = Json::array();
-    for (const CaseResult& r : cases) {
-      const SweepCase c = sweep_case(plan, r.index);
-      csv += fmt::format("{}", r.index);
-      Json j;
-      j["case"] = r.index;
-      Json params = Json::object();
-      for (std::size_t v = 0; v < plan.variations.size(); ++v) {
-        csv += "," + num(c.values[v]);
-        params[plan.variations[v].name] = c.values[v];
-      }
-      j["parameters"] = params;
-      j["misfire_cylinder"] = c.misfire_cylinder;
-      csv += fmt::format(",{}", c.misfire_cylinder);
-      std::vector<const CaseCheck*> row(checks.size(), nullptr);
-      for (const CaseCheck& k : r.checks) row[column.at({k.kind, k.element})] = &k;
-      Json jc = Json::array();
-      for (const CaseCheck* k : row) {
-        csv += "," + (k ? num(k->worst_ratio) : std::string());
-        if (!k) continue;
-        Json e;
-        e["kind"] = k->kind;
-        e["element"] = k->element;
-        e["pass"] = k->pass;
-        e["worst_ratio"] = jnum(k->worst_ratio);
-        e["at_rpm"] = jnum(rpm(k->at_speed));
-        jc.push_back(e);
-      }
-      j["checks"] = jc;
-      j["worst_ratio"] = jnum(r.worst_ratio());
-      j["pass"] = r.pass();
-      csv += "," + num(r.worst_ratio()) + (r.pass() ? ",1\n" : ",0\n");
-      arr.push_back(j);
-    }
-    write("cases.csv", csv);
+/// cases.csv and cases.json: every case with its parameters and check ratios.
+void write_cases(const SweepPlan& plan, const std::vector<CaseResult>& cases,
+                 const CheckTable& table, SweepDir& out) {
+  const std::vector<CheckSummary>& checks = table.checks;
+  std::string csv = "case";
+  for (const SweepVariation& v : plan.variations) csv += "," + csv_field(v.name);
+  csv += ",misfire_cylinder";
+  for (const CheckSummary& c : checks) csv += "," + csv_field(c.kind + ":" + c.element);
+  csv += ",worst_ratio,pass\n";
+  Json arr = Json::array();
+  for (const CaseResult& r : cases) {
+    const SweepCase c = sweep_case(plan, r.index);
+    csv += fmt::format("{}", r.index);
     Json j;
-    j["torsim_sweep"] = 1;
-    j["variations"] = Json::array();
-    for (const SweepVariation& v : plan.variations) {
-      j["variations"].push_back({{"name", v.name}, {"pointer", v.pointer.text}});
+    j["case"] = r.index;
+    Json params = Json::object();
+    for (std::size_t v = 0; v < plan.variations.size(); ++v) {
+      csv += fmt::format(",{}", num(c.values[v]));
+      params[plan.variations[v].name] = c.values[v];
     }
-    j["cases"] = arr;
-    write("cases.json", j.dump(1) + "\n");
+    j["parameters"] = params;
+    j["misfire_cylinder"] = c.misfire_cylinder;
+    csv += fmt::format(",{}", c.misfire_cylinder);
+    std::vector<const CaseCheck*> row(checks.size(), nullptr);
+    for (const CaseCheck& k : r.checks) row[table.column.at({k.kind, k.element})] = &k;
+    Json jc = Json::array();
+    for (const CaseCheck* k : row) {
+      csv += fmt::format(",{}", k ? num(k->worst_ratio) : std::string());
+      if (!k) continue;
+      Json e;
+      e["kind"] = k->kind;
+      e["element"] = k->element;
+      e["pass"] = k->pass;
+      e["worst_ratio"] = jnum(k->worst_ratio);
+      e["at_rpm"] = jnum(rpm(k->at_speed));
+      jc.push_back(e);
+    }
+    j["checks"] = jc;
+    j["worst_ratio"] = jnum(r.worst_ratio());
+    j["pass"] = r.pass();
+    csv += "," + num(r.worst_ratio()) + (r.pass() ? ",1\n" : ",0\n");
+    arr.push_back(j);
   }
+  out.write("cases.csv", csv);
+  Json j;
+  j["torsim_sweep"] = 1;
+  j["variations"] = Json::array();
+  for (const SweepVariation& v : plan.variations) {
+    j["variations"].push_back({{"name", v.name}, {"pointer", v.pointer.text}});
+  }
+  j["cases"] = arr;
+  out.write("cases.json", j.dump(1) + "\n");
+}
 
-  // ---- worst case per check ----
+/// worst_cases.csv: the worst case per check. Returns the same rows for sweep.json.
+Json write_worst_cases(const SweepPlan& plan, const std::vector<CheckSummary>& checks,
+                       SweepDir& out) {
   Json worst = Json::array();
-  {
-    std::string csv = "kind,element,worst_ratio,at_rpm,case";
-    for (const SweepVariation& v : plan.variations) csv += "," + csv_field(v.name);
-    csv += ",misfire_cylinder,failing_cases,cases_with_check\n";
-    for (const CheckSummary& s : checks) {
-      const SweepCase c = sweep_case(plan, s.worst_case);
-      csv += fmt::format("{},{},{},{},{}", csv_field(s.kind), csv_field(s.element),
-                         num(s.worst_ratio), num(rpm(s.at_speed)), s.worst_case);
-      Json j;
-      j["kind"] = s.kind;
-      j["element"] = s.element;
-      j["pass"] = s.failing == 0;
-      j["worst_ratio"] = jnum(s.worst_ratio);
-      j["at_rpm"] = jnum(rpm(s.at_speed));
-      j["case"] = s.worst_case;
-      Json params = Json::object();
-      for (std::size_t v = 0; v < plan.variations.size(); ++v) {
-        csv += "," + num(c.values[v]);
-        params[plan.variations[v].name] = c.values[v];
-      }
-      j["parameters"] = params;
-      j["misfire_cylinder"] = c.misfire_cylinder;
-      j["failing_cases"] = s.failing;
-      j["cases_with_check"] = s.present;
-      csv += fmt::format(",{},{},{}\n", c.misfire_cylinder, s.failing, s.present);
-      worst.push_back(j);
+  std::string csv = "kind,element,worst_ratio,at_rpm,case";
+  for (const SweepVariation& v : plan.variations) csv += "," + csv_field(v.name);
+  csv += ",misfire_cylinder,failing_cases,cases_with_check\n";
+  for (const CheckSummary& s : checks) {
+    const SweepCase c = sweep_case(plan, s.worst_case);
+    csv += fmt::format("{},{},{},{},{}", csv_field(s.kind), csv_field(s.element),
+                       num(s.worst_ratio), num(rpm(s.at_speed)), s.worst_case);
+    Json j;
+    j["kind"] = s.kind;
+    j["element"] = s.element;
+    j["pass"] = s.failing == 0;
+    j["worst_ratio"] = jnum(s.worst_ratio);
+    j["at_rpm"] = jnum(rpm(s.at_speed));
+    j["case"] = s.worst_case;
+    Json params = Json::object();
+    for (std::size_t v = 0; v < plan.variations.size(); ++v) {
+      csv += fmt::format(",{}", num(c.values[v]));
+      params[plan.variations[v].name] = c.values[v];
     }
-    write("worst_cases.csv", csv);
+    j["parameters"] = params;
+    j["misfire_cylinder"] = c.misfire_cylinder;
+    j["failing_cases"] = s.failing;
+    j["cases_with_check"] = s.present;
+    csv += fmt::format(",{},{},{}\n", c.misfire_cylinder, s.failing, s.present);
+    worst.push_back(j);
   }
+  out.write("worst_cases.csv", csv);
+  return worst;
+}
 
-  // ---- envelopes: min and max over the cases at every speed ----
-  const auto envelope = [&](bool stress, std::size_t curve, bool upper) {
-    std::vector<double> e(nv, std::numeric_limits<double>::quiet_NaN());
-    for (const CaseResult& r : cases) {
-      const std::vector<double>& v = stress ? r.stress[curve] : r.torque[curve];
-      for (std::size_t i = 0; i < nv && i < v.size(); ++i) {
-        if (std::isnan(v[i])) continue;
-        if (std::isnan(e[i]) || (upper ? v[i] > e[i] : v[i] < e[i])) e[i] = v[i];
-      }
-    }
-    return e;
-  };
+/// The tolerance envelopes: min and max over the cases at every speed, of the vibratory torque
+/// of every shaft and of the nominal stress of every stress shaft.
+struct Envelopes {
   std::vector<std::vector<double>> tmin, tmax, smin, smax;
+};
+
+std::vector<double> envelope(const std::vector<CaseResult>& cases, std::size_t nv, bool stress,
+                             std::size_t curve, bool upper) {
+  std::vector<double> e(nv, std::numeric_limits<double>::quiet_NaN());
+  for (const CaseResult& r : cases) {
+    const std::vector<double>& v = stress ? r.stress[curve] : r.torque[curve];
+    for (std::size_t i = 0; i < nv && i < v.size(); ++i) {
+      if (std::isnan(v[i])) continue;
+      if (std::isnan(e[i]) || (upper ? v[i] > e[i] : v[i] < e[i])) e[i] = v[i];
+    }
+  }
+  return e;
+}
+
+Envelopes envelopes(const SweepLayout& layout, const std::vector<CaseResult>& cases) {
+  const std::size_t nv = layout.speeds.size();
+  Envelopes env;
   for (std::size_t s = 0; s < layout.shafts.size(); ++s) {
-    tmin.push_back(envelope(false, s, false));
-    tmax.push_back(envelope(false, s, true));
+    env.tmin.push_back(envelope(cases, nv, false, s, false));
+    env.tmax.push_back(envelope(cases, nv, false, s, true));
   }
   for (std::size_t k = 0; k < layout.stress_shafts.size(); ++k) {
-    smin.push_back(envelope(true, k, false));
-    smax.push_back(envelope(true, k, true));
+    env.smin.push_back(envelope(cases, nv, true, k, false));
+    env.smax.push_back(envelope(cases, nv, true, k, true));
   }
-  std::vector<double> speeds_rpm;
-  for (double s : layout.speeds) speeds_rpm.push_back(rpm(s));
-  {
-    std::string csv = "speed_rpm";
-    for (const std::string& id : layout.shafts)
-      csv += fmt::format(",{0}_torque_min_nm,{0}_torque_max_nm", id);
-    for (std::size_t s : layout.stress_shafts)
-      csv += fmt::format(",{0}_stress_min_mpa,{0}_stress_max_mpa", layout.shafts[s]);
-    csv += "\n";
-    for (std::size_t i = 0; i < nv; ++i) {
-      csv += num(speeds_rpm[i]);
-      for (std::size_t s = 0; s < layout.shafts.size(); ++s)
-        csv += "," + num(tmin[s][i]) + "," + num(tmax[s][i]);
-      for (std::size_t k = 0; k < layout.stress_shafts.size(); ++k)
-        csv += "," + num(smin[k][i] / 1e6) + "," + num(smax[k][i] / 1e6);
-      csv += "\n";
-    }
-    write("envelopes.csv", csv);
-  }
+  return env;
+}
 
-  // ---- limited elements: envelope with the limit curves of the base scenario ----
+/// envelopes.csv: every envelope, torque in N·m, stress in MPa.
+void write_envelopes(const SweepLayout& layout, const std::vector<double>& speeds_rpm,
+                     const Envelopes& env, SweepDir& out) {
+  std::string csv = "speed_rpm";
+  for (const std::string& id : layout.shafts)
+    csv += fmt::format(",{0}_torque_min_nm,{0}_torque_max_nm", id);
+  for (std::size_t s : layout.stress_shafts)
+    csv += fmt::format(",{0}_stress_min_mpa,{0}_stress_max_mpa", layout.shafts[s]);
+  csv += "\n";
+  for (std::size_t i = 0; i < layout.speeds.size(); ++i) {
+    csv += num(speeds_rpm[i]);
+    for (std::size_t s = 0; s < layout.shafts.size(); ++s)
+      csv += fmt::format(",{},{}", num(env.tmin[s][i]), num(env.tmax[s][i]));
+    for (std::size_t k = 0; k < layout.stress_shafts.size(); ++k)
+      csv += fmt::format(",{},{}", num(env.smin[k][i] / 1e6), num(env.smax[k][i] / 1e6));
+    csv += "\n";
+  }
+  out.write("envelopes.csv", csv);
+}
+
+/// A limited shaft's plot: the stress envelope where the limit is a stress (IACS M68 or an
+/// allowable stress) and the shaft has a stress section, else the torque envelope.
+EnvelopePlot shaft_plot(const std::string& id, const models::ShaftLimit& l, std::size_t si,
+                        const SweepLayout& layout) {
+  const std::size_t nv = layout.speeds.size();
+  EnvelopePlot p;
+  p.id = id;
+  const auto k = std::find(layout.stress_shafts.begin(), layout.stress_shafts.end(), si);
+  const bool stress = (l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress) &&
+                      k != layout.stress_shafts.end();
+  if (stress) {
+    p.kind = "stress";
+    p.curve = static_cast<std::size_t>(k - layout.stress_shafts.begin());
+    const StressSection& where = layout.stress_section[p.curve];
+    p.quantity = fmt::format("vibratory stress [MPa], {}", where.label);
+    if (l.rule == models::ShaftRule::kIacsM68) {
+      // The limit curves of the section shown (its own C_D).
+      const LimitCurves lc = m68_limit_curves({l.tensile_strength, l.ck, where.outer_diameter},
+                                              layout.speeds, layout.rated_speed);
+      std::vector<double> c, t;
+      for (double x : lc.tau_c) c.push_back(x / 1e6);
+      for (double x : lc.tau_t) t.push_back(x / 1e6);
+      p.limits.emplace_back("tau_C (M68 continuous)", c);
+      p.limits.emplace_back("tau_T (M68 transient)", t);
+    }
+    if (l.allowable_stress)
+      p.limits.emplace_back("allowable", std::vector<double>(nv, *l.allowable_stress / 1e6));
+  } else {
+    p.kind = "torque";
+    p.quantity = "vibratory torque [N·m]";
+    p.curve = si;
+    if (l.allowable_torque)
+      p.limits.emplace_back("allowable", std::vector<double>(nv, *l.allowable_torque));
+  }
+  return p;
+}
+
+/// The limited elements: envelope with the limit curves of the base scenario (shafts, then
+/// couplings).
+std::vector<EnvelopePlot> limited_elements(const models::Model& base, const SweepLayout& layout) {
+  const std::size_t nv = layout.speeds.size();
   std::vector<EnvelopePlot> limited;
   for (const auto& [id, l] : base.limits.shafts) {
     const auto s = std::find(layout.shafts.begin(), layout.shafts.end(), id);
     if (s == layout.shafts.end()) continue;
     const std::size_t si = static_cast<std::size_t>(s - layout.shafts.begin());
-    EnvelopePlot p;
-    p.id = id;
-    const auto k = std::find(layout.stress_shafts.begin(), layout.stress_shafts.end(), si);
-    const bool stress = (l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress) &&
-                        k != layout.stress_shafts.end();
-    if (stress) {
-      p.kind = "stress";
-      p.curve = static_cast<std::size_t>(k - layout.stress_shafts.begin());
-      const StressSection& where = layout.stress_section[p.curve];
-      p.quantity = fmt::format("vibratory stress [MPa], {}", where.label);
-      if (l.rule == models::ShaftRule::kIacsM68) {
-        // The limit curves of the section shown (its own C_D).
-        const LimitCurves lc = m68_limit_curves({l.tensile_strength, l.ck, where.outer_diameter},
-                                                layout.speeds, layout.rated_speed);
-        std::vector<double> c, t;
-        for (double x : lc.tau_c) c.push_back(x / 1e6);
-        for (double x : lc.tau_t) t.push_back(x / 1e6);
-        p.limits.emplace_back("tau_C (M68 continuous)", c);
-        p.limits.emplace_back("tau_T (M68 transient)", t);
-      }
-      if (l.allowable_stress)
-        p.limits.emplace_back("allowable", std::vector<double>(nv, *l.allowable_stress / 1e6));
-    } else {
-      p.kind = "torque";
-      p.quantity = "vibratory torque [N·m]";
-      p.curve = si;
-      if (l.allowable_torque)
-        p.limits.emplace_back("allowable", std::vector<double>(nv, *l.allowable_torque));
-    }
-    limited.push_back(std::move(p));
+    limited.push_back(shaft_plot(id, l, si, layout));
   }
   for (const auto& [id, l] : base.limits.couplings) {
     const auto s = std::find(layout.shafts.begin(), layout.shafts.end(), id);
@@ -284,28 +312,45 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
     if (l.tkmax) p.limits.emplace_back("T_Kmax", std::vector<double>(nv, *l.tkmax));
     limited.push_back(std::move(p));
   }
+  return limited;
+}
+
+/// limit_<id>.csv: a limited element's envelope with its limits.
+void write_limits(const std::vector<EnvelopePlot>& limited, const Envelopes& env,
+                  const std::vector<double>& speeds_rpm, SweepDir& out) {
   for (const EnvelopePlot& p : limited) {
     const bool stress = p.kind == "stress";
     const double scale = stress ? 1e-6 : 1.0;
-    const std::vector<double>& lo = stress ? smin[p.curve] : tmin[p.curve];
-    const std::vector<double>& hi = stress ? smax[p.curve] : tmax[p.curve];
+    const std::vector<double>& lo = stress ? env.smin[p.curve] : env.tmin[p.curve];
+    const std::vector<double>& hi = stress ? env.smax[p.curve] : env.tmax[p.curve];
     std::string csv = "speed_rpm,envelope_min,envelope_max";
-    for (const auto& [name, values] : p.limits) csv += "," + csv_field(name);
+    for (const auto& [name, values] : p.limits) csv += fmt::format(",{}", csv_field(name));
     csv += "\n";
-    for (std::size_t i = 0; i < nv; ++i) {
+    for (std::size_t i = 0; i < speeds_rpm.size(); ++i) {
       csv += fmt::format("{},{},{}", num(speeds_rpm[i]), num(lo[i] * scale), num(hi[i] * scale));
       for (const auto& [name, values] : p.limits) csv += fmt::format(",{}", num(values[i]));
       csv += "\n";
     }
-    write("limit_" + p.id + ".csv", csv);
+    out.write("limit_" + p.id + ".csv", csv);
   }
+}
 
-  // ---- plots ----
+/// The envelope figures: (file, caption) in plot order, whether gnuplot drew them, why not.
+struct Figures {
   std::vector<std::pair<std::string, std::string>> figures;
+  bool drawn = false;
+  std::string why = "plots not drawn (disabled)";
+};
+
+/// plots.gp (one envelope_<id>.svg per limited element) and, if `plots`, the SVGs by gnuplot;
+/// a note when they are not drawn.
+Figures write_plots(const std::vector<EnvelopePlot>& limited, const std::string& ref,
+                    std::size_t n_cases, bool plots, SweepDir& out,
+                    std::vector<std::string>& notes) {
+  Figures f;
   std::string gp =
       "set datafile separator ','\nset datafile missing ''\nset grid\nset key outside right\n"
       "set offsets 0, 0, graph 0.08, 0\n";
-  const std::string ref = base.operating->reference_disc;
   for (const EnvelopePlot& p : limited) {
     const std::string name = "envelope_" + p.id + ".svg";
     const std::string data = gp_string("limit_" + p.id + ".csv");
@@ -317,28 +362,31 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
         "'envelope of {} cases', {} skip 1 using 1:3 with lines lw 2 lc rgb '#1f5fa8' title "
         "'max', {} skip 1 using 1:2 with lines lw 1 lc rgb '#1f5fa8' title 'min'",
         gp_string(p.id + ": " + p.quantity + ", tolerance envelope over the sweep"), ref,
-        gp_string(p.quantity), data, cases.size(), data, data);
+        gp_string(p.quantity), data, n_cases, data, data);
     for (std::size_t i = 0; i < p.limits.size(); ++i) {
       gp += fmt::format(", {} skip 1 using 1:{} with lines lw 2 dt {} lc {} title {}", data, i + 4,
                         i + 2, i + 3, gp_string(p.limits[i].first));
     }
     gp += "\n";
-    figures.emplace_back(name, p.id + ": " + p.quantity +
-                                   ", min and max over all cases at every speed, with the limits "
-                                   "of the base scenario (dashed).");
+    f.figures.emplace_back(name, p.id + ": " + p.quantity +
+                                     ", min and max over all cases at every speed, with the "
+                                     "limits of the base scenario (dashed).");
   }
-  write("plots.gp", gp);
-  bool drawn = false;
-  std::string why = "plots not drawn (disabled)";
+  out.write("plots.gp", gp);
   if (plots && !limited.empty()) {
-    drawn = run_gnuplot(dir, "plots.gp", "gnuplot.log", "envelopes.csv holds every curve", why);
-    if (drawn) {
-      for (const auto& f : figures) files.push_back(f.first);
+    f.drawn =
+        run_gnuplot(out.dir, "plots.gp", "gnuplot.log", "envelopes.csv holds every curve", f.why);
+    if (f.drawn) {
+      for (const auto& fig : f.figures) out.files.push_back(fig.first);
     }
   }
-  if (!drawn && !limited.empty()) notes.push_back(why);
+  if (!f.drawn && !limited.empty()) notes.push_back(f.why);
+  return f;
+}
 
-  // ---- report.html ----
+/// report.html: the title, what was swept and the verdict.
+std::string html_summary(const SweepPlan& plan, std::size_t n_cases,
+                         const std::vector<double>& speeds_rpm, std::size_t failing_cases) {
   const bool all_pass = failing_cases == 0;
   std::string h;
   h += html_head(plan.name + " — parameter sweep");
@@ -347,13 +395,18 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
       "<p>Parameter sweep by torsim {} of <code>{}</code> over <code>{}</code>: {} cases, "
       "each the forced scan over {:.0f}–{:.0f} rpm ({} speeds) and the assessment against the "
       "scenario's limits.</p>\n",
-      kVersion, html_escape(plan.file), html_escape(plan.scenario_file), cases.size(),
-      speeds_rpm.front(), speeds_rpm.back(), nv);
+      kVersion, html_escape(plan.file), html_escape(plan.scenario_file), n_cases,
+      speeds_rpm.front(), speeds_rpm.back(), speeds_rpm.size());
   if (!plan.description.empty()) h += "<p>" + html_escape(plan.description) + "</p>\n";
   h += fmt::format("<p class=\"verdict {}\">{}</p>\n", all_pass ? "pass" : "fail",
-                   all_pass
-                       ? fmt::format("Every check passes in all {} cases", cases.size())
-                       : fmt::format("{} of {} cases fail a check", failing_cases, cases.size()));
+                   all_pass ? fmt::format("Every check passes in all {} cases", n_cases)
+                            : fmt::format("{} of {} cases fail a check", failing_cases, n_cases));
+  return h;
+}
+
+/// report.html: the variations (with the range the cases took) and how the cases were formed.
+std::string html_variations(const SweepPlan& plan, const std::vector<CaseResult>& cases) {
+  std::string h;
   h += "<h2>Variations</h2>\n<table><tr><th class=\"l\">name</th><th class=\"l\">pointer</th>"
        "<th class=\"l\">kind</th><th>min</th><th>max</th></tr>\n";
   for (std::size_t v = 0; v < plan.variations.size(); ++v) {
@@ -386,6 +439,12 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
                                            : "normal firing and each cylinder misfiring in turn",
       plan.grid_cases, plan.samples, plan.misfire_cylinders.size(),
       plan.random_values.empty() ? "" : fmt::format(", seed {}", plan.seed));
+  return h;
+}
+
+/// report.html: the worst case per check.
+std::string html_worst_cases(const SweepPlan& plan, const std::vector<CheckSummary>& checks) {
+  std::string h;
   h += "<h2>Worst case per check</h2>\n<table><tr><th class=\"l\">check</th><th "
        "class=\"l\">element</th><th>worst ratio</th><th>at rpm</th><th>case</th><th "
        "class=\"l\">parameters</th><th>failing cases</th></tr>\n";
@@ -400,26 +459,48 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
   }
   h += "</table>\n<p>Ratio = actual / allowable over the operating range (outside permitted "
        "barred ranges for continuous limits), as in the <code>run</code> report.</p>\n";
+  return h;
+}
+
+/// report.html: the envelope figures (inlined SVGs), or why they are missing.
+std::string html_envelopes(const Figures& f, const std::string& dir) {
+  std::string h;
   h += "<h2>Tolerance envelopes</h2>\n";
-  if (drawn) {
-    for (const auto& [file, caption] : figures) {
+  if (f.drawn) {
+    for (const auto& [file, caption] : f.figures) {
       h += "<figure>" + read_svg((fs::path(dir) / file).string()) + "<figcaption>" +
            html_escape(caption) + "</figcaption></figure>\n";
     }
   } else {
-    h += "<p>Plots not drawn: " + html_escape(why) +
+    h += "<p>Plots not drawn: " + html_escape(f.why) +
          "; envelopes.csv and limit_*.csv hold the "
          "curves.</p>\n";
   }
+  return h;
+}
+
+/// report.html: the summary, variations, worst cases, envelopes and the list of files.
+void write_report_html(const SweepPlan& plan, const std::vector<CaseResult>& cases,
+                       const std::vector<CheckSummary>& checks,
+                       const std::vector<double>& speeds_rpm, std::size_t failing_cases,
+                       const Figures& figures, SweepDir& out) {
+  std::string h = html_summary(plan, cases.size(), speeds_rpm, failing_cases);
+  h += html_variations(plan, cases);
+  h += html_worst_cases(plan, checks);
+  h += html_envelopes(figures, out.dir);
   h += "<h2>Files</h2>\n<p>cases.csv and cases.json (every case with its parameters and check "
        "ratios), worst_cases.csv, envelopes.csv (min and max of the vibratory torque of every "
        "shaft and of the nominal stress where there is one), limit_&lt;id&gt;.csv (envelope with "
        "the limits), sweep.json (summary), sweep.checkpoint (finished cases, for resuming).</p>\n";
   h += "</body></html>\n";
-  write("report.html", h);
+  out.write("report.html", h);
+}
 
-  // ---- sweep.json last ----
-  files.push_back("sweep.json");
+/// sweep.json (written last; its file list includes itself): the summary of the sweep.
+void write_sweep_json(const SweepPlan& plan, std::size_t n_cases, std::size_t failing_cases,
+                      const std::vector<double>& speeds_rpm, const Json& worst,
+                      const std::vector<std::string>& notes, SweepDir& out) {
+  out.files.push_back("sweep.json");
   Json j;
   j["torsim_sweep"] = 1;
   j["name"] = plan.name;
@@ -427,16 +508,44 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
   j["scenario"] = plan.scenario_file;
   j["hash"] = plan.hash;
   j["complete"] = true;
-  j["cases"] = cases.size();
+  j["cases"] = n_cases;
   j["failing_cases"] = failing_cases;
-  j["pass"] = all_pass;
-  j["speed_grid"] = {
-      {"from_rpm", speeds_rpm.front()}, {"to_rpm", speeds_rpm.back()}, {"speeds", nv}};
+  j["pass"] = failing_cases == 0;
+  j["speed_grid"] = {{"from_rpm", speeds_rpm.front()},
+                     {"to_rpm", speeds_rpm.back()},
+                     {"speeds", speeds_rpm.size()}};
   j["worst_cases"] = worst;
   j["notes"] = notes;
-  j["files"] = files;
-  write_file_atomically((fs::path(dir) / "sweep.json").string(), j.dump(1) + "\n");
-  return files;
+  j["files"] = out.files;
+  write_file_atomically((fs::path(out.dir) / "sweep.json").string(), j.dump(1) + "\n");
+}
+
+}  // namespace
+
+std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepLayout& layout,
+                                             const std::vector<CaseResult>& cases,
+                                             const std::string& dir, bool plots,
+                                             std::vector<std::string>& notes) {
+  SweepDir out{dir, {}};
+  const models::Model base =
+      models::build_model(models::parse_scenario(plan.base.dump(), plan.scenario_file));
+  const CheckTable table = summarize_checks(cases);
+  std::size_t failing_cases = 0;
+  for (const CaseResult& r : cases) failing_cases += r.pass() ? 0 : 1;
+  std::vector<double> speeds_rpm;
+  for (double s : layout.speeds) speeds_rpm.push_back(rpm(s));
+
+  write_cases(plan, cases, table, out);
+  const Json worst = write_worst_cases(plan, table.checks, out);
+  const Envelopes env = envelopes(layout, cases);
+  write_envelopes(layout, speeds_rpm, env, out);
+  const std::vector<EnvelopePlot> limited = limited_elements(base, layout);
+  write_limits(limited, env, speeds_rpm, out);
+  const Figures figures =
+      write_plots(limited, base.operating->reference_disc, cases.size(), plots, out, notes);
+  write_report_html(plan, cases, table.checks, speeds_rpm, failing_cases, figures, out);
+  write_sweep_json(plan, cases.size(), failing_cases, speeds_rpm, worst, notes, out);
+  return out.files;
 }
 
 }  // namespace torsim::engine
