@@ -146,19 +146,17 @@ std::vector<int> elements_per_section(const std::vector<ShaftSection>& sections,
   return out;
 }
 
-}  // namespace
+/// Disc index by id (ids are unique and every reference resolved by the loader).
+using DiscIndex = std::map<std::string, int>;
 
-Model build_model(const Scenario& sc) {
-  Model m;
-  m.name = sc.name;
-  m.source_file = sc.source_file;
-  m.description = sc.description;
-  const std::string& file = sc.source_file;
-
-  std::map<std::string, int> disc_of;
+DiscIndex index_discs(const Scenario& sc) {
+  DiscIndex disc_of;
   for (std::size_t i = 0; i < sc.discs.size(); ++i) disc_of[sc.discs[i].id] = static_cast<int>(i);
-  auto disc = [&](const std::string& id) { return disc_of.at(id); };
+  return disc_of;
+}
 
+/// Discs, with the throw inertias derived from the engine data.
+void add_discs(Model& m, const Scenario& sc, const DiscIndex& disc_of) {
   // Discs; throw inertia from engine data: J = J_crank + m_rot·r² + ½·m_rec·r²
   // (Tiwari, "Modelling of reciprocating machine systems": I = I_rot + ½·m_rec·r²).
   for (const DiscSpec& d : sc.discs)
@@ -166,22 +164,25 @@ Model build_model(const Scenario& sc) {
   if (sc.engine) {
     const double r = 0.5 * sc.engine->stroke;
     for (const std::string& id : sc.engine->throws) {
-      DiscData& d = m.discs[static_cast<std::size_t>(disc(id))];
+      DiscData& d = m.discs[static_cast<std::size_t>(disc_of.at(id))];
       d.is_throw = true;
       if (sc.engine->crank_inertia) {
         d.inertia = *sc.engine->crank_inertia + sc.engine->rotating_mass * r * r +
                     0.5 * sc.engine->reciprocating_mass * r * r;
       }
-      m.throw_discs.push_back(disc(id));
+      m.throw_discs.push_back(disc_of.at(id));
     }
   }
+}
 
+/// Shafts (stiffness as given, from sections in series or from crank-throw geometry) and gears.
+void add_shafts_and_gears(Model& m, const Scenario& sc, const DiscIndex& disc_of) {
   // Shafts: stiffness as given, from sections in series, or from crank-throw geometry.
   for (const ShaftSpec& s : sc.shafts) {
     ShaftData d;
     d.id = s.id;
-    d.from = disc(s.from);
-    d.to = s.to == kGroundId ? kGround : disc(s.to);
+    d.from = disc_of.at(s.from);
+    d.to = s.to == kGroundId ? kGround : disc_of.at(s.to);
     d.damping = s.damping;
     d.loss_factor = s.loss_factor + s.relative_damping / (2.0 * units::kPi);  // η = ψ/2π
     d.sections = s.sections;
@@ -202,8 +203,47 @@ Model build_model(const Scenario& sc) {
     m.shafts.push_back(d);
   }
   for (const GearSpec& g : sc.gears)
-    m.gears.push_back(GearData{g.id, disc(g.from), disc(g.to), g.speed_ratio, g.reverses});
+    m.gears.push_back(
+        GearData{g.id, disc_of.at(g.from), disc_of.at(g.to), g.speed_ratio, g.reverses});
+}
 
+/// The FE elements of shaft `si` (distributed inertia) and the stations at its inner nodes.
+void add_fe_elements(Model& m, const ShaftSpec& spec, std::size_t si) {
+  ShaftData& shaft = m.shafts[si];
+  // Consistent-mass FE elements (Tiwari eqs. 105-108); the shaft's relative damping is
+  // spread in proportion to element stiffness, c_e = c·k_e/k, so that c_e/k_e = c/k.
+  const std::vector<int> per_section = elements_per_section(spec.sections, spec.elements);
+  const double total_compliance = 1.0 / shaft.stiffness;
+  double flex = 0.0;
+  int previous = shaft.from;
+  int node = 0;
+  for (std::size_t k = 0; k < spec.sections.size(); ++k) {
+    const ShaftSection& sec = spec.sections[k];
+    const double ip = polar_moment(sec.outer_diameter, sec.inner_diameter);
+    const double le = sec.length / per_section[k];
+    const double ke = spec.shear_modulus * ip / le;
+    const double me = spec.density * ip * le / 6.0;
+    for (int e = 0; e < per_section[k]; ++e) {
+      ++node;
+      const bool last = node == spec.elements;
+      int next = shaft.to;
+      if (!last) {
+        m.stations.push_back(Station{-1, static_cast<int>(si), node});
+        next = static_cast<int>(m.stations.size()) - 1;
+      }
+      const double flex_next = last ? 1.0 : flex + (1.0 / ke) / total_compliance;
+      m.elements.push_back(Element{static_cast<int>(si), previous, next, ke, me,
+                                   shaft.damping * ke / shaft.stiffness, shaft.loss_factor,
+                                   static_cast<int>(k), flex, flex_next});
+      flex = flex_next;
+      previous = next;
+    }
+  }
+  shaft.element_count = spec.elements;
+}
+
+/// Stations (the discs, then the inner nodes of FE shafts) and the elements along each shaft.
+void add_stations_and_elements(Model& m, const Scenario& sc) {
   // Stations: the discs, then the inner nodes of FE shafts; elements along each shaft.
   for (std::size_t i = 0; i < m.discs.size(); ++i)
     m.stations.push_back(Station{static_cast<int>(i)});
@@ -216,119 +256,106 @@ Model build_model(const Scenario& sc) {
                                    shaft.damping, shaft.loss_factor, -1, 0.0, 1.0});
       continue;
     }
-    // Consistent-mass FE elements (Tiwari eqs. 105-108); the shaft's relative damping is
-    // spread in proportion to element stiffness, c_e = c·k_e/k, so that c_e/k_e = c/k.
-    const std::vector<int> per_section = elements_per_section(spec.sections, spec.elements);
-    const double total_compliance = 1.0 / shaft.stiffness;
-    double flex = 0.0;
-    int previous = shaft.from;
-    int node = 0;
-    for (std::size_t k = 0; k < spec.sections.size(); ++k) {
-      const ShaftSection& sec = spec.sections[k];
-      const double ip = polar_moment(sec.outer_diameter, sec.inner_diameter);
-      const double le = sec.length / per_section[k];
-      const double ke = spec.shear_modulus * ip / le;
-      const double me = spec.density * ip * le / 6.0;
-      for (int e = 0; e < per_section[k]; ++e) {
-        ++node;
-        const bool last = node == spec.elements;
-        int next = shaft.to;
-        if (!last) {
-          m.stations.push_back(Station{-1, static_cast<int>(si), node});
-          next = static_cast<int>(m.stations.size()) - 1;
-        }
-        const double flex_next = last ? 1.0 : flex + (1.0 / ke) / total_compliance;
-        m.elements.push_back(Element{static_cast<int>(si), previous, next, ke, me,
-                                     shaft.damping * ke / shaft.stiffness, shaft.loss_factor,
-                                     static_cast<int>(k), flex, flex_next});
-        flex = flex_next;
-        previous = next;
-      }
-    }
-    shaft.element_count = spec.elements;
+    add_fe_elements(m, spec, si);
   }
+}
 
-  // Reference disc and the signed speed of every disc relative to it.
+/// Reference disc: as given, else the first throw (else disc 0, the Model default).
+void choose_reference_disc(Model& m, const Scenario& sc, const DiscIndex& disc_of) {
   if (sc.operating && !sc.operating->reference_disc.empty()) {
-    m.reference_disc = disc(sc.operating->reference_disc);
+    m.reference_disc = disc_of.at(sc.operating->reference_disc);
   } else if (!m.throw_discs.empty()) {
     m.reference_disc = m.throw_discs.front();
   }
+}
+
+/// One edge of the disc graph for the speed factors.
+struct SpeedLink {
+  int other;
+  double factor;  // s_other = factor · s_this
+  bool is_gear;
+  std::size_t index;
+};
+
+/// Adjacency over discs: shafts (same speed) and gears (ω_to = −ratio·ω_from).
+std::vector<std::vector<SpeedLink>> speed_links(const Model& m) {
+  std::vector<std::vector<SpeedLink>> links(m.discs.size());
+  for (std::size_t i = 0; i < m.shafts.size(); ++i) {
+    const ShaftData& s = m.shafts[i];
+    if (s.to == kGround) continue;
+    links[static_cast<std::size_t>(s.from)].push_back({s.to, 1.0, false, i});
+    links[static_cast<std::size_t>(s.to)].push_back({s.from, 1.0, false, i});
+  }
+  for (std::size_t i = 0; i < m.gears.size(); ++i) {
+    const GearData& g = m.gears[i];
+    // s_to = ∓speed_ratio·s_from: an external mesh reverses the sense, an idler or planetary
+    // stage (reverses: false) keeps it.
+    const double sense = g.reverses ? -1.0 : 1.0;
+    links[static_cast<std::size_t>(g.from)].push_back({g.to, sense * g.speed_ratio, true, i});
+    links[static_cast<std::size_t>(g.to)].push_back({g.from, sense / g.speed_ratio, true, i});
+  }
+  return links;
+}
+
+/// The signed speed of every disc (and FE node) relative to the reference disc; rejects
+/// inconsistent loops and discs not connected to the reference disc.
+void assign_speed_factors(Model& m, const std::string& file) {
   const std::size_t nd = m.discs.size();
-  {
-    // Adjacency over discs: shafts (same speed) and gears (ω_to = −ratio·ω_from).
-    struct Link {
-      int other;
-      double factor;  // s_other = factor · s_this
-      bool is_gear;
-      std::size_t index;
-    };
-    std::vector<std::vector<Link>> links(nd);
-    for (std::size_t i = 0; i < m.shafts.size(); ++i) {
-      const ShaftData& s = m.shafts[i];
-      if (s.to == kGround) continue;
-      links[static_cast<std::size_t>(s.from)].push_back({s.to, 1.0, false, i});
-      links[static_cast<std::size_t>(s.to)].push_back({s.from, 1.0, false, i});
-    }
-    for (std::size_t i = 0; i < m.gears.size(); ++i) {
-      const GearData& g = m.gears[i];
-      // s_to = ∓speed_ratio·s_from: an external mesh reverses the sense, an idler or planetary
-      // stage (reverses: false) keeps it.
-      const double sense = g.reverses ? -1.0 : 1.0;
-      links[static_cast<std::size_t>(g.from)].push_back({g.to, sense * g.speed_ratio, true, i});
-      links[static_cast<std::size_t>(g.to)].push_back({g.from, sense / g.speed_ratio, true, i});
-    }
-    std::vector<double> s(nd, 0.0);
-    std::vector<bool> seen(nd, false);
-    std::deque<int> queue{m.reference_disc};
-    s[static_cast<std::size_t>(m.reference_disc)] = 1.0;
-    seen[static_cast<std::size_t>(m.reference_disc)] = true;
-    while (!queue.empty()) {
-      const int v = queue.front();
-      queue.pop_front();
-      for (const Link& l : links[static_cast<std::size_t>(v)]) {
-        const double expect = l.factor * s[static_cast<std::size_t>(v)];
-        const auto o = static_cast<std::size_t>(l.other);
-        if (!seen[o]) {
-          seen[o] = true;
-          s[o] = expect;
-          queue.push_back(l.other);
-        } else if (std::abs(s[o] - expect) > 1e-12 * std::abs(expect)) {
-          const std::string a = m.discs[static_cast<std::size_t>(v)].id;
-          const std::string b = m.discs[o].id;
-          if (l.is_gear) {
-            throw InputError(file, json::child_path(gear_path(l.index), "speed_ratio"),
-                             "a gear consistent with the rest of the gear train",
-                             fmt::format("a gear that would turn \"{}\" at {:.6g}× the reference "
-                                         "speed where the rest of the line turns it at {:.6g}×",
-                                         b, expect, s[o]),
-                             "the shafts and gears between these discs form an inconsistent loop");
-          }
-          throw InputError(
-              file, shaft_path(l.index), "a shaft between discs that turn at the same speed",
-              fmt::format("\"{}\" at {:.6g}× and \"{}\" at {:.6g}× the reference speed", a,
-                          s[static_cast<std::size_t>(v)], b, s[o]),
-              "discs at different speeds are joined by a gear, not a shaft");
+  const std::vector<std::vector<SpeedLink>> links = speed_links(m);
+  std::vector<double> s(nd, 0.0);
+  std::vector<bool> seen(nd, false);
+  std::deque<int> queue{m.reference_disc};
+  s[static_cast<std::size_t>(m.reference_disc)] = 1.0;
+  seen[static_cast<std::size_t>(m.reference_disc)] = true;
+  while (!queue.empty()) {
+    const int v = queue.front();
+    queue.pop_front();
+    for (const SpeedLink& l : links[static_cast<std::size_t>(v)]) {
+      const double expect = l.factor * s[static_cast<std::size_t>(v)];
+      const auto o = static_cast<std::size_t>(l.other);
+      if (!seen[o]) {
+        seen[o] = true;
+        s[o] = expect;
+        queue.push_back(l.other);
+      } else if (std::abs(s[o] - expect) > 1e-12 * std::abs(expect)) {
+        const std::string a = m.discs[static_cast<std::size_t>(v)].id;
+        const std::string b = m.discs[o].id;
+        if (l.is_gear) {
+          throw InputError(file, json::child_path(gear_path(l.index), "speed_ratio"),
+                           "a gear consistent with the rest of the gear train",
+                           fmt::format("a gear that would turn \"{}\" at {:.6g}× the reference "
+                                       "speed where the rest of the line turns it at {:.6g}×",
+                                       b, expect, s[o]),
+                           "the shafts and gears between these discs form an inconsistent loop");
         }
+        throw InputError(file, shaft_path(l.index),
+                         "a shaft between discs that turn at the same speed",
+                         fmt::format("\"{}\" at {:.6g}× and \"{}\" at {:.6g}× the reference speed",
+                                     a, s[static_cast<std::size_t>(v)], b, s[o]),
+                         "discs at different speeds are joined by a gear, not a shaft");
       }
-    }
-    for (std::size_t i = 0; i < nd; ++i) {
-      if (!seen[i]) {
-        throw InputError(
-            file, disc_path(i), "a disc connected to the rest of the line by shafts or gears",
-            fmt::format("\"{}\", not connected to the reference disc \"{}\"", m.discs[i].id,
-                        m.discs[static_cast<std::size_t>(m.reference_disc)].id),
-            "every disc must belong to one shaft line; ground does not connect");
-      }
-      m.stations[i].speed_factor = s[i];
-    }
-    for (Station& st : m.stations) {
-      if (st.disc < 0)
-        st.speed_factor =
-            s[static_cast<std::size_t>(m.shafts[static_cast<std::size_t>(st.shaft)].from)];
     }
   }
+  for (std::size_t i = 0; i < nd; ++i) {
+    if (!seen[i]) {
+      throw InputError(
+          file, disc_path(i), "a disc connected to the rest of the line by shafts or gears",
+          fmt::format("\"{}\", not connected to the reference disc \"{}\"", m.discs[i].id,
+                      m.discs[static_cast<std::size_t>(m.reference_disc)].id),
+          "every disc must belong to one shaft line; ground does not connect");
+    }
+    m.stations[i].speed_factor = s[i];
+  }
+  for (Station& st : m.stations) {
+    if (st.disc < 0)
+      st.speed_factor =
+          s[static_cast<std::size_t>(m.shafts[static_cast<std::size_t>(st.shaft)].from)];
+  }
+}
 
+/// Constraint elimination: gear groups share one reduced coordinate; rejects loops of meshes
+/// and shafts inside a gear group; sets each station's dof and dof_factor.
+void assign_reduced_coordinates(Model& m, const std::string& file) {
   // Gear groups: discs locked together by meshes share one reduced coordinate.
   DisjointSets groups(m.stations.size());
   for (std::size_t i = 0; i < m.gears.size(); ++i) {
@@ -353,18 +380,19 @@ Model build_model(const Scenario& sc) {
           "the shaft and the gear train form an over-constrained loop");
     }
   }
-  {
-    std::vector<int> dof_of_root(m.stations.size(), -1);
-    for (std::size_t i = 0; i < m.stations.size(); ++i) {
-      const int root = groups.find(static_cast<int>(i));
-      int& d = dof_of_root[static_cast<std::size_t>(root)];
-      if (d < 0) d = m.dof_count++;
-      Station& st = m.stations[i];
-      st.dof = d;
-      st.dof_factor = st.speed_factor / m.stations[static_cast<std::size_t>(root)].speed_factor;
-    }
+  std::vector<int> dof_of_root(m.stations.size(), -1);
+  for (std::size_t i = 0; i < m.stations.size(); ++i) {
+    const int root = groups.find(static_cast<int>(i));
+    int& d = dof_of_root[static_cast<std::size_t>(root)];
+    if (d < 0) d = m.dof_count++;
+    Station& st = m.stations[i];
+    st.dof = d;
+    st.dof_factor = st.speed_factor / m.stations[static_cast<std::size_t>(root)].speed_factor;
   }
+}
 
+/// M, K, C and H in reduced coordinates.
+void assemble_matrices(Model& m) {
   // Assembly in reduced coordinates: with θ_s = f_s·q_d, an element contributes
   // f_a·f_b·(element matrix entry) to (d_a, d_b) (notes' geared element, eq. 137).
   using Triplet = Eigen::Triplet<double>;
@@ -399,7 +427,11 @@ Model build_model(const Scenario& sc) {
   m.stiffness.setFromTriplets(tk.begin(), tk.end());
   m.damping.setFromTriplets(tc.begin(), tc.end());
   m.hysteretic.setFromTriplets(th.begin(), th.end());
+}
 
+/// Splits the coordinates into dynamic and massless ones and checks that the massless ones can
+/// be condensed.
+void classify_massless_dofs(Model& m, const std::string& file) {
   // Zero-inertia coordinates are condensed statically; that needs each group of them to
   // hang elastically on something with inertia or on ground.
   std::vector<bool> massless(m.dof_count, false);
@@ -411,140 +443,168 @@ Model build_model(const Scenario& sc) {
     throw InputError(file, "/discs", "at least one disc (or FE shaft) with inertia > 0",
                      "every inertia 0");
   }
-  {
-    DisjointSets elastic(static_cast<std::size_t>(m.dof_count));
-    for (const Element& e : m.elements) {
-      if (e.k > 0 && e.b != kGround) {
-        const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
-        const int db = m.stations[static_cast<std::size_t>(e.b)].dof;
-        if (massless[static_cast<std::size_t>(da)] && massless[static_cast<std::size_t>(db)]) {
-          elastic.unite(da, db);
-        }
-      }
-    }
-    std::vector<bool> held(static_cast<std::size_t>(m.dof_count), false);
-    for (const Element& e : m.elements) {
-      if (e.k <= 0) continue;
+  DisjointSets elastic(static_cast<std::size_t>(m.dof_count));
+  for (const Element& e : m.elements) {
+    if (e.k > 0 && e.b != kGround) {
       const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
-      const int db = e.b == kGround ? -1 : m.stations[static_cast<std::size_t>(e.b)].dof;
-      if (massless[static_cast<std::size_t>(da)] &&
-          (db < 0 || !massless[static_cast<std::size_t>(db)])) {
-        held[static_cast<std::size_t>(elastic.find(da))] = true;
-      }
-      if (db >= 0 && massless[static_cast<std::size_t>(db)] &&
-          !massless[static_cast<std::size_t>(da)]) {
-        held[static_cast<std::size_t>(elastic.find(db))] = true;
-      }
-    }
-    for (std::size_t i = 0; i < m.discs.size(); ++i) {
-      const int d = m.stations[i].dof;
-      if (massless[static_cast<std::size_t>(d)] &&
-          !held[static_cast<std::size_t>(elastic.find(d))]) {
-        throw InputError(
-            file, json::child_path(disc_path(i), "inertia"),
-            "an inertia > 0, or an elastic connection (stiffness > 0) to a disc with "
-            "inertia or to ground",
-            fmt::format("\"{}\" with zero inertia and nothing elastic holding it", m.discs[i].id),
-            "a zero-inertia disc at a free end, or on a damper only, has no defined "
-            "motion");
+      const int db = m.stations[static_cast<std::size_t>(e.b)].dof;
+      if (massless[static_cast<std::size_t>(da)] && massless[static_cast<std::size_t>(db)]) {
+        elastic.unite(da, db);
       }
     }
   }
+  std::vector<bool> held(static_cast<std::size_t>(m.dof_count), false);
+  for (const Element& e : m.elements) {
+    if (e.k <= 0) continue;
+    const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
+    const int db = e.b == kGround ? -1 : m.stations[static_cast<std::size_t>(e.b)].dof;
+    if (massless[static_cast<std::size_t>(da)] &&
+        (db < 0 || !massless[static_cast<std::size_t>(db)])) {
+      held[static_cast<std::size_t>(elastic.find(da))] = true;
+    }
+    if (db >= 0 && massless[static_cast<std::size_t>(db)] &&
+        !massless[static_cast<std::size_t>(da)]) {
+      held[static_cast<std::size_t>(elastic.find(db))] = true;
+    }
+  }
+  for (std::size_t i = 0; i < m.discs.size(); ++i) {
+    const int d = m.stations[i].dof;
+    if (massless[static_cast<std::size_t>(d)] && !held[static_cast<std::size_t>(elastic.find(d))]) {
+      throw InputError(
+          file, json::child_path(disc_path(i), "inertia"),
+          "an inertia > 0, or an elastic connection (stiffness > 0) to a disc with "
+          "inertia or to ground",
+          fmt::format("\"{}\" with zero inertia and nothing elastic holding it", m.discs[i].id),
+          "a zero-inertia disc at a free end, or on a damper only, has no defined "
+          "motion");
+    }
+  }
+}
 
+/// Counts the rigid-body modes.
+void count_rigid_body_modes(Model& m) {
   // Rigid-body modes: components joined by elastic elements and gears with no elastic
   // element to ground.
-  {
-    DisjointSets elastic(static_cast<std::size_t>(m.dof_count));
-    std::vector<bool> grounded(static_cast<std::size_t>(m.dof_count), false);
-    for (const Element& e : m.elements) {
-      if (e.k <= 0) continue;
-      const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
-      if (e.b == kGround) {
-        grounded[static_cast<std::size_t>(da)] = true;
-      } else {
-        elastic.unite(da, m.stations[static_cast<std::size_t>(e.b)].dof);
-      }
-    }
-    std::vector<bool> root_grounded(static_cast<std::size_t>(m.dof_count), false);
-    for (int d = 0; d < m.dof_count; ++d) {
-      if (grounded[static_cast<std::size_t>(d)])
-        root_grounded[static_cast<std::size_t>(elastic.find(d))] = true;
-    }
-    for (int d = 0; d < m.dof_count; ++d) {
-      if (elastic.find(d) == d && !root_grounded[static_cast<std::size_t>(d)]) ++m.rigid_body_modes;
+  DisjointSets elastic(static_cast<std::size_t>(m.dof_count));
+  std::vector<bool> grounded(static_cast<std::size_t>(m.dof_count), false);
+  for (const Element& e : m.elements) {
+    if (e.k <= 0) continue;
+    const int da = m.stations[static_cast<std::size_t>(e.a)].dof;
+    if (e.b == kGround) {
+      grounded[static_cast<std::size_t>(da)] = true;
+    } else {
+      elastic.unite(da, m.stations[static_cast<std::size_t>(e.b)].dof);
     }
   }
+  std::vector<bool> root_grounded(static_cast<std::size_t>(m.dof_count), false);
+  for (int d = 0; d < m.dof_count; ++d) {
+    if (grounded[static_cast<std::size_t>(d)])
+      root_grounded[static_cast<std::size_t>(elastic.find(d))] = true;
+  }
+  for (int d = 0; d < m.dof_count; ++d) {
+    if (elastic.find(d) == d && !root_grounded[static_cast<std::size_t>(d)]) ++m.rigid_body_modes;
+  }
+}
 
+/// The load disc.
+void choose_load_disc(Model& m, const Scenario& sc, const DiscIndex& disc_of) {
   // Load disc: as given, or the disc farthest (in shafts and gears) from the engine
   // (from the reference disc without one); ties go to the larger inertia, then the first.
   if (sc.operating && !sc.operating->load_disc.empty()) {
-    m.load_disc = disc(sc.operating->load_disc);
-  } else {
-    std::vector<int> dist(nd, -1);
-    std::deque<int> queue;
-    const std::vector<int> sources =
-        m.throw_discs.empty() ? std::vector<int>{m.reference_disc} : m.throw_discs;
-    for (int s : sources) {
-      dist[static_cast<std::size_t>(s)] = 0;
-      queue.push_back(s);
-    }
-    std::vector<std::vector<int>> adj(nd);
-    for (const ShaftData& s : m.shafts) {
-      if (s.to == kGround) continue;
-      adj[static_cast<std::size_t>(s.from)].push_back(s.to);
-      adj[static_cast<std::size_t>(s.to)].push_back(s.from);
-    }
-    for (const GearData& g : m.gears) {
-      adj[static_cast<std::size_t>(g.from)].push_back(g.to);
-      adj[static_cast<std::size_t>(g.to)].push_back(g.from);
-    }
-    while (!queue.empty()) {
-      const int v = queue.front();
-      queue.pop_front();
-      for (int w : adj[static_cast<std::size_t>(v)]) {
-        if (dist[static_cast<std::size_t>(w)] < 0) {
-          dist[static_cast<std::size_t>(w)] = dist[static_cast<std::size_t>(v)] + 1;
-          queue.push_back(w);
-        }
-      }
-    }
-    int best = 0;
-    for (std::size_t i = 1; i < nd; ++i) {
-      const auto b = static_cast<std::size_t>(best);
-      if (dist[i] > dist[b] || (dist[i] == dist[b] && m.discs[i].inertia > m.discs[b].inertia)) {
-        best = static_cast<int>(i);
-      }
-    }
-    m.load_disc = best;
+    m.load_disc = disc_of.at(sc.operating->load_disc);
+    return;
   }
+  const std::size_t nd = m.discs.size();
+  std::vector<int> dist(nd, -1);
+  std::deque<int> queue;
+  const std::vector<int> sources =
+      m.throw_discs.empty() ? std::vector<int>{m.reference_disc} : m.throw_discs;
+  for (int s : sources) {
+    dist[static_cast<std::size_t>(s)] = 0;
+    queue.push_back(s);
+  }
+  std::vector<std::vector<int>> adj(nd);
+  for (const ShaftData& s : m.shafts) {
+    if (s.to == kGround) continue;
+    adj[static_cast<std::size_t>(s.from)].push_back(s.to);
+    adj[static_cast<std::size_t>(s.to)].push_back(s.from);
+  }
+  for (const GearData& g : m.gears) {
+    adj[static_cast<std::size_t>(g.from)].push_back(g.to);
+    adj[static_cast<std::size_t>(g.to)].push_back(g.from);
+  }
+  while (!queue.empty()) {
+    const int v = queue.front();
+    queue.pop_front();
+    for (int w : adj[static_cast<std::size_t>(v)]) {
+      if (dist[static_cast<std::size_t>(w)] < 0) {
+        dist[static_cast<std::size_t>(w)] = dist[static_cast<std::size_t>(v)] + 1;
+        queue.push_back(w);
+      }
+    }
+  }
+  int best = 0;
+  for (std::size_t i = 1; i < nd; ++i) {
+    const auto b = static_cast<std::size_t>(best);
+    if (dist[i] > dist[b] || (dist[i] == dist[b] && m.discs[i].inertia > m.discs[b].inertia)) {
+      best = static_cast<int>(i);
+    }
+  }
+  m.load_disc = best;
+}
+
+/// Checks the initial state (m.initial) against the reduced coordinates.
+void check_initial_state(const Model& m, const Scenario& sc) {
+  if (!m.initial) return;
+  // Discs that turn together through gears share one coordinate: their initial values must be
+  // the same coordinate value (θ_disc / f_disc).
+  for (const auto& [key, given] :
+       {std::pair{"angles_rad", &m.initial->angle}, std::pair{"speeds_rad_s", &m.initial->speed}}) {
+    std::map<int, std::pair<std::string, double>> seen;  // dof → (disc, coordinate value)
+    for (const auto& [id, value] : *given) {
+      const Station& st = m.stations[static_cast<std::size_t>(m.disc_index(id))];
+      const double q = value / st.dof_factor;
+      const auto [it, fresh] = seen.emplace(st.dof, std::pair{id, q});
+      if (!fresh && std::abs(q - it->second.second) > 1e-12 * std::abs(q)) {
+        const std::string& other = it->second.first;
+        throw InputError(
+            sc.source_file, json::child_path(json::child_path("/initial", key), id),
+            fmt::format("{:.9g} (\"{}\" turns with \"{}\" through gears: its "
+                        "value {:.9g} times their speed ratio)",
+                        it->second.second * st.dof_factor, id, other, given->at(other)),
+            fmt::format("{:.9g}", value));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Model build_model(const Scenario& sc) {
+  Model m;
+  m.name = sc.name;
+  m.source_file = sc.source_file;
+  m.description = sc.description;
+  const std::string& file = sc.source_file;
+  const DiscIndex disc_of = index_discs(sc);
+
+  add_discs(m, sc, disc_of);
+  add_shafts_and_gears(m, sc, disc_of);
+  add_stations_and_elements(m, sc);
+  choose_reference_disc(m, sc, disc_of);
+  assign_speed_factors(m, file);
+  assign_reduced_coordinates(m, file);
+  assemble_matrices(m);
+  classify_massless_dofs(m, file);
+  count_rigid_body_modes(m);
+  choose_load_disc(m, sc, disc_of);
 
   m.modal_damping_ratios = sc.modal_damping_ratio;
   m.engine = sc.engine;
   m.excitations = sc.excitations;
   m.events = sc.events;
   m.initial = sc.initial;
-  if (m.initial) {
-    // Discs that turn together through gears share one coordinate: their initial values must be
-    // the same coordinate value (θ_disc / f_disc).
-    for (const auto& [key, given] : {std::pair{"angles_rad", &m.initial->angle},
-                                     std::pair{"speeds_rad_s", &m.initial->speed}}) {
-      std::map<int, std::pair<std::string, double>> seen;  // dof → (disc, coordinate value)
-      for (const auto& [id, value] : *given) {
-        const Station& st = m.stations[static_cast<std::size_t>(m.disc_index(id))];
-        const double q = value / st.dof_factor;
-        const auto [it, fresh] = seen.emplace(st.dof, std::pair{id, q});
-        if (!fresh && std::abs(q - it->second.second) > 1e-12 * std::abs(q)) {
-          const std::string& other = it->second.first;
-          throw InputError(
-              sc.source_file, json::child_path(json::child_path("/initial", key), id),
-              fmt::format("{:.9g} (\"{}\" turns with \"{}\" through gears: its "
-                          "value {:.9g} times their speed ratio)",
-                          it->second.second * st.dof_factor, id, other, given->at(other)),
-              fmt::format("{:.9g}", value));
-        }
-      }
-    }
-  }
+  check_initial_state(m, sc);
   m.operating = sc.operating;
   m.limits = sc.limits;
   m.analyses = sc.analyses;
