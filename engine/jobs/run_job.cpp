@@ -227,9 +227,8 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunSin
     runup_sources["to"] = {{model.source_file, "/operating/speed_max_rpm"},
                            "operating.speed_max_rpm"};
     runup_sources["rate"] =
-        options.runup_rate > 0 ? std::pair<OptionSource, std::string>{{"command line",
-                                                                       "--runup-rate"},
-                                                                      "--runup-rate"}
+        options.runup_rate > 0
+            ? std::pair<OptionSource, std::string>{{"command line", "--runup-rate"}, "--runup-rate"}
         : model.analyses.runup_rate > 0
             ? std::pair<OptionSource, std::string>{{model.source_file,
                                                     "/analyses/runup_rate_rpm_per_s"},

@@ -987,11 +987,9 @@ TEST(Crosscheck, SimulateDurationCoversTheDuration) {
     o.speed = rng.uniform(300, 1200) * M_PI / 30.0;
     // Between one and three working cycles, not a whole number of them.
     o.duration = rng.uniform(1.05, 3) * revolutions_per_cycle(model) * 2 * M_PI / o.speed;
-    o.csv_path = (std::filesystem::temp_directory_path() /
-                  fmt::format("torsim_crosscheck_{}_{}.csv", ::getpid(), i))
-                     .string();
+    std::stringstream csv;
+    o.csv = &csv;
     const SimulateResult r = run_simulate(model, o);
-    std::ifstream csv(o.csv_path);
     std::string line;
     std::getline(csv, line);  // header
     std::vector<double> t;
@@ -1005,7 +1003,6 @@ TEST(Crosscheck, SimulateDurationCoversTheDuration) {
       for (std::size_t s = 0; s < model.shafts.size() && std::getline(row, cell, ','); ++s)
         torque.back().push_back(std::stod(cell));
     }
-    std::filesystem::remove(o.csv_path);
     ASSERT_GE(t.size(), 3u);
     const double h = (t.back() - t.front()) / static_cast<double>(t.size() - 1);
     EXPECT_NEAR(r.duration, o.duration, kCsvTime * o.duration);

@@ -176,7 +176,8 @@ TEST(ModesClosedForm, HolzerRejectsLoopedShaftLines) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.json_path().rfind("/shafts/", 0), 0u) << e.what();
-    EXPECT_NE(std::string(e.what()).find("--method eigen"), std::string::npos) << e.what();
+    // The analysis names its own option; `torsim modes` names the flag (test_cli).
+    EXPECT_NE(std::string(e.what()).find("ModesMethod::kEigen"), std::string::npos) << e.what();
   }
   // Ring of equal springs and discs: ω² = 3k/J twice (circulant matrix eigenvalues).
   const ModesResult e = modes(m, ModesMethod::kEigen);

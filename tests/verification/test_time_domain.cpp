@@ -144,9 +144,9 @@ Model genset6_with_pulse() {
 }
 
 /// Rows of a simulate CSV: time and the columns.
-std::vector<std::vector<double>> read_csv_rows(const std::string& path) {
+std::vector<std::vector<double>> read_csv_rows(const std::stringstream& csv) {
   std::vector<std::vector<double>> rows;
-  std::istringstream in(testing::read_file(path));
+  std::istringstream in(csv.str());
   std::string line;
   std::getline(in, line);  // header
   while (std::getline(in, line)) {
@@ -166,11 +166,12 @@ TEST(TimeDomainFixedDuration, WholeDurationIsIntegratedAndSampled) {
   const Model model = genset6_with_pulse();
   SimulateOptions o = steady(1500);
   o.duration = 2.0;
-  o.csv_path = ::testing::TempDir() + "pulse.csv";
+  std::stringstream csv;
+  o.csv = &csv;
   const SimulateResult r = run_simulate(model, o);
   EXPECT_DOUBLE_EQ(r.duration, 2.0);
   EXPECT_EQ(r.cycles, 25);
-  const std::vector<std::vector<double>> rows = read_csv_rows(o.csv_path);
+  const std::vector<std::vector<double>> rows = read_csv_rows(csv);
   ASSERT_EQ(rows.size(), 6401u);
   const double h = 0.08 / 256;
   EXPECT_NEAR(rows.front()[0], 0.0, 1e-12);
@@ -231,10 +232,11 @@ TEST(TimeDomainFixedDuration, LeadingPartialCycleIsSampledAndCounted) {
   const Model model = testing::model_from_json(kBranched);
   SimulateOptions o = steady(900);
   o.duration = 0.5;
-  o.csv_path = ::testing::TempDir() + "partial.csv";
+  std::stringstream csv;
+  o.csv = &csv;
   const SimulateResult r = run_simulate(model, o);
   EXPECT_EQ(r.cycles, 8);
-  const std::vector<std::vector<double>> rows = read_csv_rows(o.csv_path);
+  const std::vector<std::vector<double>> rows = read_csv_rows(csv);
   const double h = (1.0 / 15) / 256;
   EXPECT_LT(rows.front()[0], h);
   EXPECT_GE(rows.front()[0], 0.0);

@@ -34,10 +34,10 @@ std::string sdof(const std::string& extra) {
          extra + "}";
 }
 
-SimulateOptions transient(double duration, const std::string& csv = "") {
+SimulateOptions transient(double duration, std::ostream* csv = nullptr) {
   SimulateOptions o;
   o.duration = duration;
-  o.csv_path = csv;
+  o.csv = csv;
   o.time_domain.relative_tolerance = 1e-8;
   return o;
 }
@@ -66,14 +66,14 @@ TEST(EventTransient, StepResponseOfAnOscillatorWithoutSpeed) {
 TEST(EventTransient, FreeDecayFromAnInitialAngle) {
   // θ(0) = 0.02 rad, θ̇(0) = 0: θ(t) = θ0·e^{−ζω t}(cos ω_d t + ζ/√(1−ζ²)·sin ω_d t), the spring
   // torque k·θ in the CSV at every sample. An event of zero torque makes it a transient run.
-  const std::string csv = ::testing::TempDir() + "decay.csv";
+  std::stringstream csv;
   const models::Model m = testing::model_from_json(sdof(R"(,
     "events": [{"disc": "d", "start_s": 0, "time_s": [0, 1], "torque_nm": [0, 0]}],
     "initial": {"angles_rad": {"d": 0.02}})"));
-  SimulateOptions o = transient(0.3, csv);
+  SimulateOptions o = transient(0.3, &csv);
   o.initial = InitialState::kScenario;
   run_simulate(m, o);
-  std::istringstream in(testing::read_file(csv));
+  std::istringstream in(csv.str());
   std::string line;
   std::getline(in, line);
   const double wn = 100, zeta = 0.05, wd = wn * std::sqrt(1 - zeta * zeta);

@@ -86,12 +86,13 @@ class Holzer {
       const std::string where =
           shaft >= 0 ? models::json::child_path("/shafts", static_cast<std::size_t>(shaft))
                      : "/shafts";
-      throw InputError(model.source_file, where,
-                       "a shaft line without closed loops for the Holzer method (a chain or a tree)",
-                       shaft >= 0 ? fmt::format("shaft \"{}\" closing a loop",
-                                                model.shafts[static_cast<std::size_t>(shaft)].id)
-                                  : "a closed loop",
-                       "use the eigen method (ModesMethod::kEigen) for looped models");
+      throw InputError(
+          model.source_file, where,
+          "a shaft line without closed loops for the Holzer method (a chain or a tree)",
+          shaft >= 0 ? fmt::format("shaft \"{}\" closing a loop",
+                                   model.shafts[static_cast<std::size_t>(shaft)].id)
+                     : "a closed loop",
+          "use the eigen method (ModesMethod::kEigen) for looped models");
     }
     return *t;
   }

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <ostream>
 
 #include <fmt/format.h>
 
@@ -69,10 +69,8 @@ RunupPlan plan_runup(const Model& model, const RunupOptions& options) {
 
 /// The CSV time history of a run-up: time, reference speed, shaft torques, disc speeds,
 /// transmitted torques.
-void open_csv(std::ofstream& csv, const std::string& path, const Model& model,
-              const std::vector<int>& transmitted_shafts) {
-  csv.open(path);
-  if (!csv) throw OptionError("RunupOptions", {"csv_path", "a writable file", path, {}});
+void write_csv_header(std::ostream& csv, const Model& model,
+                      const std::vector<int>& transmitted_shafts) {
   csv << "time_s,speed_rpm";
   for (const models::ShaftData& s : model.shafts) csv << ",torque_" << s.id << "_nm";
   for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
@@ -129,22 +127,28 @@ void add_window(const Model& model, const std::vector<double>& buffer, std::size
 std::optional<OptionProblem> RunupOptions::validate(const Model& model) const {
   if (auto p = time_domain.validate(model)) return nested_option_problem("time_domain", *p);
   if (!(from > 0) || !std::isfinite(from))
-    return OptionProblem{"from", "a speed > 0 rpm", fmt::format("{:g}", units::rad_per_s_to_rpm(from)),
-                         {}};
+    return OptionProblem{
+        "from", "a speed > 0 rpm", fmt::format("{:g}", units::rad_per_s_to_rpm(from)), {}};
   if (!(to > 0) || !std::isfinite(to) || to == from) {
-    return OptionProblem{"to", "a speed > 0 rpm other than `from`",
-                         fmt::format("{:g}", units::rad_per_s_to_rpm(to)), {}};
+    return OptionProblem{"to",
+                         "a speed > 0 rpm other than `from`",
+                         fmt::format("{:g}", units::rad_per_s_to_rpm(to)),
+                         {}};
   }
   if (!(rate > 0) || !std::isfinite(rate))
-    return OptionProblem{"rate", "a rate > 0 rpm/s", fmt::format("{:g}", units::rad_per_s_to_rpm(rate)),
-                         {}};
+    return OptionProblem{
+        "rate", "a rate > 0 rpm/s", fmt::format("{:g}", units::rad_per_s_to_rpm(rate)), {}};
   if (samples_per_cycle < 16) {
-    return OptionProblem{"samples_per_cycle", "at least 16 samples per window",
-                         fmt::format("{}", samples_per_cycle), {}};
+    return OptionProblem{"samples_per_cycle",
+                         "at least 16 samples per window",
+                         fmt::format("{}", samples_per_cycle),
+                         {}};
   }
   if (!(window_revolutions >= 0) || !std::isfinite(window_revolutions)) {
-    return OptionProblem{"window_revolutions", "a window >= 0 revolutions (0: the working cycle)",
-                         fmt::format("{:g}", window_revolutions), {}};
+    return OptionProblem{"window_revolutions",
+                         "a window >= 0 revolutions (0: the working cycle)",
+                         fmt::format("{:g}", window_revolutions),
+                         {}};
   }
   // Without engine and excitations run_setup names the missing drive (run_runup).
   if (!model.engine && model.excitations.empty()) return std::nullopt;
@@ -209,8 +213,8 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   std::vector<double> y(y0.size()), signal(system.signal_count());
   const bool rate = system.outputs_need_rate();
   std::vector<double> ydot(rate ? y0.size() : 0);
-  std::ofstream csv;
-  if (!options.csv_path.empty()) open_csv(csv, options.csv_path, model, transmitted_shafts);
+  std::ostream* const csv = options.csv;
+  if (csv != nullptr) write_csv_header(*csv, model, transmitted_shafts);
   for (int c = 0; c < cycles; ++c) {
     const double t0 = profile.time_at_angle(c * cycle_angle);
     const double t1 = std::min(end_time, profile.time_at_angle((c + 1) * cycle_angle));
@@ -230,18 +234,18 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
       std::copy(torque, torque + ne, row);
       std::copy(velocity, velocity + nd, row + ne);
       std::copy(transmitted, transmitted + nt, row + ne + nd);
-      if (csv.is_open() && k % kCsvDecimation == 0 && k < ns) {
-        csv << fmt::format("{:.9g},{:.6g}", tk, units::rad_per_s_to_rpm(profile.speed(tk)));
+      if (csv != nullptr && k % kCsvDecimation == 0 && k < ns) {
+        *csv << fmt::format("{:.9g},{:.6g}", tk, units::rad_per_s_to_rpm(profile.speed(tk)));
         for (const models::ShaftData& s : model.shafts) {
-          csv << fmt::format(",{:.6g}", torque[static_cast<std::size_t>(s.first_element)]);
+          *csv << fmt::format(",{:.6g}", torque[static_cast<std::size_t>(s.first_element)]);
         }
         for (std::size_t d = 0; d < nd; ++d) {
           const double own = std::abs(model.stations[d].speed_factor) * profile.speed(tk) +
                              sign_of(model.stations[d].speed_factor) * velocity[d];
-          csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
+          *csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
         }
-        for (std::size_t j = 0; j < nt; ++j) csv << fmt::format(",{:.6g}", transmitted[j]);
-        csv << '\n';
+        for (std::size_t j = 0; j < nt; ++j) *csv << fmt::format(",{:.6g}", transmitted[j]);
+        *csv << '\n';
       }
     }
     const double mean_speed = cycle_angle / (t1 - t0);

@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -27,14 +28,15 @@ struct RunupOptions {
   /// reference disc), one revolution of the reference disc without an engine
   /// (docs/time-domain.md "runup").
   double window_revolutions = 0;
-  std::string csv_path;  ///< time history (every kCsvDecimation-th sample); empty: none.
+  /// Sink of the time history (CSV, every kCsvDecimation-th sample); nullptr: none. The caller
+  /// owns the stream and checks it when done.
+  std::ostream* csv = nullptr;
   /// Called after every cycle with the fraction done and the cycle's mean speed [rad/s].
   std::function<void(double fraction, double speed)> progress;
 
   /// The first field that cannot serve `model` (speeds > 0 and different, rate > 0, at least
   /// 16 samples per window, window ≥ 0, a ramp of at least one window, time_domain as
-  /// "time_domain.…"), or nullopt. Pure: whether csv_path can be written is found when
-  /// run_runup opens it.
+  /// "time_domain.…"), or nullopt. Pure.
   std::optional<OptionProblem> validate(const models::Model& model) const;
 };
 
@@ -61,8 +63,8 @@ struct RunupResult {
 };
 
 /// Time-domain speed ramp from → to at constant rate.
-/// \throws OptionError (RunupOptions.…) for options that fail validate() or a csv_path that
-///   cannot be written; InputError without any excitation; NumericalError when CVODE fails.
+/// \throws OptionError (RunupOptions.…) for options that fail validate(); InputError without any
+/// excitation; NumericalError when CVODE fails.
 RunupResult run_runup(const models::Model& model, const RunupOptions& options);
 
 }  // namespace torsim::engine

@@ -437,18 +437,22 @@ const LossFactorModel& ShaftLineSystem::loss_factor_model() const {
 
 std::optional<OptionProblem> TimeDomainOptions::validate(const models::Model& /*model*/) const {
   if (!(relative_tolerance > 0) || !std::isfinite(relative_tolerance))
-    return OptionProblem{"relative_tolerance", "a relative tolerance > 0",
-                         fmt::format("{:g}", relative_tolerance), {}};
+    return OptionProblem{"relative_tolerance",
+                         "a relative tolerance > 0",
+                         fmt::format("{:g}", relative_tolerance),
+                         {}};
   if (max_order && (*max_order < 1 || *max_order > 5))
     return OptionProblem{"max_order", "a BDF order of 1 to 5", fmt::format("{}", *max_order), {}};
   if (max_steps < 1)
     return OptionProblem{"max_steps", "a step limit > 0", fmt::format("{}", max_steps), {}};
   if (!(fe_cutoff_ratio >= 1) || !std::isfinite(fe_cutoff_ratio))
-    return OptionProblem{"fe_cutoff_ratio", "a cutoff ratio >= 1",
-                         fmt::format("{:g}", fe_cutoff_ratio), {}};
+    return OptionProblem{
+        "fe_cutoff_ratio", "a cutoff ratio >= 1", fmt::format("{:g}", fe_cutoff_ratio), {}};
   if (!(hysteretic_frequency >= 0) || !std::isfinite(hysteretic_frequency))
-    return OptionProblem{"hysteretic_frequency", "a frequency >= 0 rad/s (0: modal representation)",
-                         fmt::format("{:g}", hysteretic_frequency), {}};
+    return OptionProblem{"hysteretic_frequency",
+                         "a frequency >= 0 rad/s (0: modal representation)",
+                         fmt::format("{:g}", hysteretic_frequency),
+                         {}};
   return std::nullopt;
 }
 

@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
-#include <fstream>
 #include <limits>
+#include <ostream>
 
 #include <fmt/format.h>
 #include <Eigen/Core>
@@ -81,7 +81,7 @@ struct Sampling {
   Eigen::MatrixXd samples;
   std::vector<double> y;
   std::vector<double> peak, peak_transmitted;
-  std::ofstream csv;
+  std::ostream* csv = nullptr;  // the time history (SimulateOptions::csv)
   std::vector<double> block;
   int filled = 0;
   RunningExtremes extremes;  // the padding repeats the last signal
@@ -110,31 +110,31 @@ struct Sampling {
         rate(s.outputs_need_rate()),
         ydot(rate ? states : 0) {}
 
-  /// The CSV time history (time, shaft torques, disc speeds, transmitted torques).
-  void open_csv(const std::string& path) {
-    csv.open(path);
-    if (!csv) throw OptionError("SimulateOptions", {"csv_path", "a writable file", path, {}});
-    csv << "time_s";
-    for (const models::ShaftData& sd : model.shafts) csv << ",torque_" << sd.id << "_nm";
-    for (const models::DiscData& d : model.discs) csv << ",speed_" << d.id << "_rpm";
+  /// The CSV time history (time, shaft torques, disc speeds, transmitted torques) into `sink`.
+  void start_csv(std::ostream* sink) {
+    csv = sink;
+    if (csv == nullptr) return;
+    *csv << "time_s";
+    for (const models::ShaftData& sd : model.shafts) *csv << ",torque_" << sd.id << "_nm";
+    for (const models::DiscData& d : model.discs) *csv << ",speed_" << d.id << "_rpm";
     for (const int sh : system.transmitted_shafts()) {
-      csv << ",transmitted_torque_" << model.shafts[static_cast<std::size_t>(sh)].id << "_nm";
+      *csv << ",transmitted_torque_" << model.shafts[static_cast<std::size_t>(sh)].id << "_nm";
     }
-    csv << '\n';
+    *csv << '\n';
   }
 
   void write_csv_row(double tk, const double* signal) {
-    csv << fmt::format("{:.9g}", tk);
+    *csv << fmt::format("{:.9g}", tk);
     for (const models::ShaftData& sd : model.shafts) {
-      csv << fmt::format(",{:.6g}", signal[static_cast<std::size_t>(sd.first_element)]);
+      *csv << fmt::format(",{:.6g}", signal[static_cast<std::size_t>(sd.first_element)]);
     }
     for (std::size_t d = 0; d < nd; ++d) {
       const double own = std::abs(model.stations[d].speed_factor) * speed +
                          sign_of(model.stations[d].speed_factor) * signal[ne + nd + d];
-      csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
+      *csv << fmt::format(",{:.9g}", units::rad_per_s_to_rpm(own));
     }
-    for (std::size_t j = 0; j < nt; ++j) csv << fmt::format(",{:.6g}", signal[ne + 2 * nd + j]);
-    csv << '\n';
+    for (std::size_t j = 0; j < nt; ++j) *csv << fmt::format(",{:.6g}", signal[ne + 2 * nd + j]);
+    *csv << '\n';
   }
 
   void sample(double tk, double stop, int row) {
@@ -155,7 +155,7 @@ struct Sampling {
     if (row >= 0) {
       for (std::size_t i = 0; i < nsig; ++i) samples(row, static_cast<Eigen::Index>(i)) = signal[i];
     }
-    if (csv.is_open()) write_csv_row(tk, signal);
+    if (csv != nullptr) write_csv_row(tk, signal);
     if (fixed && ++filled == kExtremesBlock) {
       extremes.add_block(block.data(), filled, stride);
       filled = 0;
@@ -333,14 +333,16 @@ std::optional<OptionProblem> SimulateOptions::validate(const Model& model) const
   if (auto p = time_domain.validate(model)) return nested_option_problem("time_domain", *p);
   const bool event_only = driven_by_events_only(model);
   if (event_only ? !(speed >= 0) : !(speed > 0) || !std::isfinite(speed)) {
-    return OptionProblem{"speed", event_only ? "a speed >= 0 rpm" : "a speed > 0 rpm",
-                         fmt::format("{:g}", units::rad_per_s_to_rpm(speed)), {}};
+    return OptionProblem{"speed",
+                         event_only ? "a speed >= 0 rpm" : "a speed > 0 rpm",
+                         fmt::format("{:g}", units::rad_per_s_to_rpm(speed)),
+                         {}};
   }
   if (!(duration >= 0) || !std::isfinite(duration))
     return OptionProblem{"duration", "a duration >= 0 s", fmt::format("{:g} s", duration), {}};
   if (event_only && duration <= 0)
-    return OptionProblem{"duration", "a duration (the scenario is driven by \"events\" only)",
-                         "none", {}};
+    return OptionProblem{
+        "duration", "a duration (the scenario is driven by \"events\" only)", "none", {}};
   // Without engine and excitations run_setup names the missing drive (run_simulate).
   if (!event_only && (model.engine || !model.excitations.empty()) && duration > 0) {
     const RunSetup setup = run_setup(model, speed, "simulate");
@@ -356,11 +358,12 @@ std::optional<OptionProblem> SimulateOptions::validate(const Model& model) const
   if (!model.events.empty() && duration <= 0) {
     return OptionProblem{"duration",
                          "a duration (the scenario has \"events\": the response is not periodic)",
-                         "none", {}};
+                         "none",
+                         {}};
   }
   if (!(cycle_tolerance > 0))
-    return OptionProblem{"cycle_tolerance", "a relative tolerance > 0",
-                         fmt::format("{:g}", cycle_tolerance), {}};
+    return OptionProblem{
+        "cycle_tolerance", "a relative tolerance > 0", fmt::format("{:g}", cycle_tolerance), {}};
   if (max_cycles < 2)
     return OptionProblem{"max_cycles", "at least 2 cycles", fmt::format("{}", max_cycles), {}};
   return std::nullopt;
@@ -375,7 +378,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   const bool event_only = driven_by_events_only(model);
   const RunSetup setup = event_only ? RunSetup{} : run_setup(model, speed, "simulate");
   const double cycle_time = event_only ? 0.0 : 2.0 * units::kPi * setup.revolutions / speed;
-  const bool history = !model.events.empty() || !options.csv_path.empty();
+  const bool history = !model.events.empty() || options.csv != nullptr;
   const double max_frequency =
       event_only ? highest_frequency_bound(model) : setup.max_order * speed;
   const SpeedProfile profile{speed, 0.0};
@@ -389,7 +392,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
 
   const bool fixed = options.duration > 0;
   Sampling sampling(model, system, integrator, speed, fixed, history, y0.size());
-  if (!options.csv_path.empty()) sampling.open_csv(options.csv_path);
+  sampling.start_csv(options.csv);
   SimulateResult result;
   result.speed = speed;
   result.revolutions_per_cycle = setup.revolutions;

@@ -6,6 +6,7 @@
 /// CSV time history.
 
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -22,12 +23,13 @@ struct SimulateOptions {
   int max_cycles = 2000;  ///< without duration: stop (not converged) after this many cycles.
   InitialState initial = InitialState::kSteadyState;
   TimeDomainOptions time_domain;
-  std::string csv_path;  ///< time history of shaft torques and disc speeds; empty: none.
+  /// Sink of the time history (CSV: time, shaft torques, disc speeds, transmitted torques);
+  /// nullptr: none. The caller owns the stream (a file, a string) and checks it when done.
+  std::ostream* csv = nullptr;
 
   /// The first field that cannot serve `model` (speed > 0 unless the line is driven by events
   /// only; a duration of at least one working cycle, required with events; tolerance > 0;
-  /// at least 2 cycles; time_domain, as "time_domain.…"), or nullopt. Pure: whether csv_path
-  /// can be written is found when run_simulate opens it.
+  /// at least 2 cycles; time_domain, as "time_domain.…"), or nullopt. Pure.
   std::optional<OptionProblem> validate(const models::Model& model) const;
 };
 
@@ -66,8 +68,8 @@ struct SimulateResult {
 };
 
 /// Time-domain steady state at constant speed.
-/// \throws OptionError (SimulateOptions.…) for options that fail validate() or a csv_path that
-///   cannot be written; InputError without any excitation; NumericalError when CVODE fails
+/// \throws OptionError (SimulateOptions.…) for options that fail validate(); InputError without any
+/// excitation; NumericalError when CVODE fails
 ///   (time and reason).
 SimulateResult run_simulate(const models::Model& model, const SimulateOptions& options);
 

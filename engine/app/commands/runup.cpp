@@ -82,7 +82,6 @@ struct RunupCommand final : ScenarioCommand {
     options.window_revolutions =
         window_revolutions > 0 ? window_revolutions : model.analyses.runup_window_revolutions;
     StreamedFile csv(csv_path);
-    options.csv_path = csv.temporary();
     // The options' problems named by their flags (docs/cli.md).
     OptionFlags flags;
     td.add_flags(flags, model);
@@ -96,8 +95,8 @@ struct RunupCommand final : ScenarioCommand {
       flags.from("window_revolutions", {model.source_file, "/analyses/runup_window_revolutions"},
                  "--window-revolutions");
     }
-    flags.flag("csv_path", "--csv");
     flags.check(options.validate(model), "RunupOptions");
+    options.csv = csv.open();
     // SIGINT/SIGTERM stop the run-up after the working cycle in progress.
     install_interrupt_handlers();
     // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).

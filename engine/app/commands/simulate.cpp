@@ -98,7 +98,6 @@ struct SimulateCommand final : ScenarioCommand {
     options.initial = td.initial(model);
     options.time_domain = td.options(model);
     StreamedFile csv(csv_path);
-    options.csv_path = csv.temporary();
     // The options' problems named by their flags (docs/cli.md).
     OptionFlags flags;
     td.add_flags(flags, model);
@@ -110,8 +109,8 @@ struct SimulateCommand final : ScenarioCommand {
     flags.flag("duration", "--duration");
     flags.flag("cycle_tolerance", "--cycle-tolerance");
     flags.flag("max_cycles", "--max-cycles");
-    flags.flag("csv_path", "--csv");
     flags.check(options.validate(model), "SimulateOptions");
+    options.csv = csv.open();
     const engine::SimulateResult result =
         flags.run([&] { return engine::run_simulate(model, options); });
     csv.commit();

@@ -4,6 +4,7 @@
 /// time-domain options, the streamed --csv file and the solver statistics of the text output.
 
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <optional>
 #include <string>
@@ -104,21 +105,38 @@ class StreamedFile {
   StreamedFile& operator=(const StreamedFile&) = delete;
   ~StreamedFile() {
     std::error_code ec;
-    if (!path_.empty() && !done_) std::filesystem::rename(temporary(), incomplete(), ec);
+    if (!path_.empty() && !done_) {
+      out_.close();
+      std::filesystem::rename(temporary(), incomplete(), ec);
+    }
   }
-  /// Where the command writes; "" without --csv.
-  std::string temporary() const { return path_.empty() ? "" : path_ + ".tmp"; }
+  /// The sink the analysis writes into (the temporary file, opened now); nullptr without --csv.
+  /// \throws InputError (--csv) when the file cannot be opened.
+  std::ostream* open() {
+    if (path_.empty()) return nullptr;
+    out_.open(temporary());
+    if (!out_) throw InputError("command line", "--csv", "a writable file", path_);
+    return &out_;
+  }
+  /// Where an interrupted run leaves what it wrote.
   std::string incomplete() const { return path_ + ".incomplete"; }
+  /// Closes the temporary file and puts it in place.
+  /// \throws InputError when writing or renaming failed.
   void commit() {
     done_ = true;
     if (path_.empty()) return;
+    out_.close();
+    if (!out_) throw InputError(path_, "", "a writable output file (--csv)", "a failed write");
     std::error_code ec;
     std::filesystem::rename(temporary(), path_, ec);
     if (ec) throw InputError(path_, "", "a writable output file (--csv)", ec.message());
   }
 
  private:
+  std::string temporary() const { return path_ + ".tmp"; }
+
   std::string path_;
+  std::ofstream out_;
   bool done_ = false;
 };
 
