@@ -391,17 +391,25 @@ double Integrator::step(double t_stop) {
   return t_;
 }
 
-void Integrator::advance_to(double t_out) {
+int Integrator::normal_mode(double t_out, double t_stop, Into into, double& reached) {
   void* mem = handles_->cvode.get();
   // The step limit is for the whole integration: this call may take what is left of it.
   const long left = options_.max_steps - steps_taken();
   if (left <= 0) fail(CV_TOO_MUCH_WORK, failure_reason(CV_TOO_MUCH_WORK));
   check(CVodeSetMaxNumSteps(mem, left), "CVodeSetMaxNumSteps");
-  check(CVodeSetStopTime(mem, t_out), "CVodeSetStopTime");
+  check(CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime");
   realtype t = t_;
-  const int flag = CVode(mem, t_out, handles_->y.get(), &t, CV_NORMAL);
+  const int flag = CVode(mem, t_out, into == Into::kState ? handles_->y.get() : handles_->dky.get(),
+                         &t, CV_NORMAL);
   rethrow_stored();
-  t_ = t;
+  reached = t;
+  return flag;
+}
+
+void Integrator::advance_to(double t_out) {
+  double reached = t_;
+  const int flag = normal_mode(t_out, t_out, Into::kState, reached);
+  t_ = reached;
   stale_ = false;
   if (flag < 0) fail(flag, failure_reason(flag));
 }
@@ -437,18 +445,12 @@ void Integrator::sample(double t, double t_stop, std::span<double> y) {
     state_at(t, y);
     return;
   }
-  void* mem = handles_->cvode.get();
-  const long left = options_.max_steps - steps_taken();
-  if (left <= 0) fail(CV_TOO_MUCH_WORK, failure_reason(CV_TOO_MUCH_WORK));
-  check(CVodeSetMaxNumSteps(mem, left), "CVodeSetMaxNumSteps");
-  check(CVodeSetStopTime(mem, t_stop), "CVodeSetStopTime");
   // Normal mode: internal steps until t_n ≥ t (each as in one-step mode: the stop time limits
   // the step the same way), then y(t) = CVodeGetDky(t, 0) into dky.
-  realtype reached = t_;
-  const int flag = CVode(mem, t, handles_->dky.get(), &reached, CV_NORMAL);
-  rethrow_stored();
+  double reached = t_;
+  const int flag = normal_mode(t, t_stop, Into::kScratch, reached);
   realtype now = t_;
-  if (CVodeGetCurrentTime(mem, &now) == CV_SUCCESS) t_ = now;
+  if (CVodeGetCurrentTime(handles_->cvode.get(), &now) == CV_SUCCESS) t_ = now;
   stale_ = true;
   if (flag < 0) fail(flag, failure_reason(flag));
   const double* d = N_VGetArrayPointer(handles_->dky.get());

@@ -161,6 +161,12 @@ class Integrator {
   /// Internal steps taken since construction (summed over restarts).
   long steps_taken() const;
   void rethrow_stored();
+  /// Where normal_mode() puts the solution at t_out.
+  enum class Into { kState, kScratch };
+  /// CVode() in normal mode towards t_out, stopping at t_stop, within what is left of the step
+  /// limit: the solution at t_out into the state or into the scratch vector dky.
+  /// \returns CVode()'s flag, and the time it reached in `reached`.
+  int normal_mode(double t_out, double t_stop, Into into, double& reached);
   friend struct CallbackAccess;  // the C callbacks (cvode_integrator.cpp)
 
   OdeSystem& system_;

@@ -11,8 +11,20 @@ torsim_engine_library(app
   commands/runup.cpp
   commands/simulate.cpp
   commands/sweep.cpp
-  commands/time_domain_cli.cpp)
+  commands/time_domain_cli.cpp
+  ${PROJECT_BINARY_DIR}/generated/engine/app/build_info.cpp)
 target_link_libraries(torsim_app PUBLIC torsim::output PRIVATE CLI11::CLI11)
+
+# The commit for `torsim --version`, looked up at every build (cmake/build_info.cmake): the
+# generated file changes only when the commit does.
+add_custom_target(torsim_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${PROJECT_BINARY_DIR}/generated/engine/app/build_info.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/engine/app/build_info.cpp
+  COMMENT "torsim: the commit of the sources (--version)"
+  VERBATIM)
+add_dependencies(torsim_app torsim_build_info)
 
 add_executable(torsim main.cpp)
 target_link_libraries(torsim PRIVATE torsim::app torsim::sweep_local torsim_warnings)

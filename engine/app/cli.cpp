@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "engine/app/build_info.hpp"
 #include "engine/app/commands/command.hpp"
 #include "models/core/units.hpp"
 #include "models/core/version.hpp"
@@ -123,12 +124,19 @@ int run_scenario_command(const ScenarioCommand& command, const CommonOptions& co
   return command.run(CommandInput{model, warnings, common.json});
 }
 
+/// `torsim 0.1.0 (commit 1a2b3c4d5e6f)`; without the commit when not built from git.
+std::string version_text() {
+  std::string text = std::string("torsim ") + kVersion;
+  if (*kBuildCommit != '\0') text += std::string(" (commit ") + kBuildCommit + ")";
+  return text;
+}
+
 }  // namespace
 
 int run_cli(int argc, char** argv) {
   CLI::App app{"torsim: torsional vibration of reciprocating-engine installations"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("torsim ") + kVersion);
+  app.set_version_flag("--version", version_text());
 
   // Every command with all its options, in the order of `torsim --help`.
   CommonOptions common;

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "models/core/version.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim {
@@ -25,6 +26,35 @@ CommandResult run(const std::string& args) {
 
 std::string bench(const char* name) {
   return testing::source_dir() + "/bench/models/" + name;
+}
+
+/// What a shell command printed on stdout (trailing newline removed); "" when it failed.
+std::string shell_output(const std::string& command) {
+  std::string out;
+  if (FILE* p = ::popen(command.c_str(), "r")) {
+    char buffer[256];
+    while (std::fgets(buffer, sizeof buffer, p) != nullptr) out += buffer;
+    if (::pclose(p) != 0) out.clear();
+  }
+  while (!out.empty() && out.back() == '\n') out.pop_back();
+  return out;
+}
+
+TEST(Cli, VersionNamesTheCommitBuilt) {
+  // docs/cli.md: "torsim 0.1.0 (commit 1a2b3c4d5e6f)". The commit, independently: git's HEAD
+  // of the source tree this test was built from (describe may prefix a tag; the abbreviated
+  // hash is in it either way).
+  const CommandResult r = run("--version");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind(std::string("torsim ") + kVersion, 0), 0u) << r.out;
+  const std::string head =
+      shell_output("git -C '" + testing::source_dir() + "' rev-parse HEAD 2>/dev/null");
+  if (head.size() < 12) {
+    EXPECT_EQ(r.out.find("commit"), std::string::npos) << "not a git checkout: " << r.out;
+    return;
+  }
+  EXPECT_NE(r.out.find(" (commit "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(head.substr(0, 12)), std::string::npos) << r.out << " vs HEAD " << head;
 }
 
 TEST(Cli, CheckJsonHasContractKeys) {

@@ -94,7 +94,7 @@ Eigen::SparseMatrix<double> ShaftLineSystem::Impl::regularised_mass(double max_f
   // spring at d (a coupling |K_dj|, or what K_dd has to ground). Its inertia torque then errs
   // the torque of that spring by ε_d·ω²/k_soft ≤ (ω/Ω_reg)² = 1e-6; with K_dd in its place the
   // error was (K_dd/k_soft)·(ω/Ω_reg)², 0.34 % for a hub between 4e7 and 2.7e4 N·m/rad
-  // (found by tests/test_crosscheck.cpp; docs/time-domain.md).
+  // (found by tests/crosscheck/test_crosscheck.cpp; docs/time-domain.md).
   const double omega_reg = kRegularisationRatio * max_frequency;
   // ... and at most kRegularisationInertia × the smallest inertia of the line: the hub's
   // inertia torque ε_d·θ̈_d is a share ε_d/J of the torque that accelerates a neighbour of
