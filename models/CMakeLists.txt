@@ -26,6 +26,7 @@ add_library(torsim_models STATIC
   assembly.cpp
   model_tree.cpp
   plausibility.cpp
+  referred.cpp
   section_stress.cpp
   shaft_geometry.cpp
   speed_grid.cpp)

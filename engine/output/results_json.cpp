@@ -6,10 +6,42 @@
 
 #include "engine/output/json_writer.hpp"
 #include "models/core/units.hpp"
+#include "models/referred.hpp"
 
 namespace torsim::engine {
 
 using models::Model;
+
+namespace {
+
+/// check's "referred" block (docs/cli.md): the mass-elastic table at the reference disc's speed.
+Json referred_to_json(const Model& model) {
+  const models::ReferredSystem r = models::referred_system(model);
+  Json j;
+  j["reference_disc"] = model.discs[static_cast<std::size_t>(r.reference_disc)].id;
+  Json discs = Json::object();
+  for (std::size_t i = 0; i < model.discs.size(); ++i) {
+    discs[model.discs[i].id] = {{"speed_ratio", r.discs[i].speed_ratio},
+                                {"inertia_referred", r.discs[i].inertia_referred}};
+  }
+  j["discs"] = discs;
+  Json shafts = Json::object();
+  for (std::size_t i = 0; i < model.shafts.size(); ++i) {
+    const models::ReferredShaft& s = r.shafts[i];
+    Json e = {{"speed_ratio", s.speed_ratio}, {"stiffness_referred", s.stiffness_referred}};
+    if (model.shafts[i].inertia > 0) e["inertia_referred"] = s.inertia_referred;
+    if (s.equivalent_length) {
+      e["equivalent_length_mm"] = *s.equivalent_length / units::kMmToM;
+      e["reference_diameter_mm"] = *s.reference_diameter / units::kMmToM;
+    }
+    shafts[model.shafts[i].id] = e;
+  }
+  j["shafts"] = shafts;
+  j["total_inertia"] = r.total_inertia;
+  return j;
+}
+
+}  // namespace
 
 Json check_to_json(const Model& model) {
   Json j;
@@ -52,6 +84,7 @@ Json check_to_json(const Model& model) {
   j["total_inertia"] = model.total_inertia();
   j["reference_disc"] = model.discs[static_cast<std::size_t>(model.reference_disc)].id;
   j["load_disc"] = model.discs[static_cast<std::size_t>(model.load_disc)].id;
+  j["referred"] = referred_to_json(model);
   return j;
 }
 

@@ -68,6 +68,59 @@ TEST(Cli, CheckJsonHasContractKeys) {
   EXPECT_NEAR(j["total_inertia"].get<double>(), 73.6, 1e-12);
 }
 
+TEST(Cli, CheckJsonHasTheReferredBlock) {
+  // genset6.json has no gear: every s = 1, the referred values are the values as used.
+  const CommandResult g = run("check " + bench("genset6.json") + " --json");
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const auto gj = nlohmann::json::parse(g.out)["referred"];
+  EXPECT_EQ(gj["reference_disc"].get<std::string>(), "cyl1");
+  EXPECT_EQ(gj["discs"]["flywheel"]["speed_ratio"].get<double>(), 1.0);
+  EXPECT_EQ(gj["discs"]["flywheel"]["inertia_referred"].get<double>(), 25.0);
+  EXPECT_EQ(gj["shafts"]["flexible_coupling"]["stiffness_referred"].get<double>(), 8e5);
+  // Its shafts are given stiffnesses: no sections, no equivalent length.
+  EXPECT_FALSE(gj["shafts"]["flexible_coupling"].contains("equivalent_length_mm"));
+  EXPECT_NEAR(gj["total_inertia"].get<double>(), 73.6, 1e-12);  // = total_inertia above
+
+  // marine_propulsion.json: reference cyl1 (operating.reference_disc), reduction gear pinion →
+  // wheel 0.2, reversing: s = −0.2 behind it.
+  const CommandResult m =
+      run("check " + testing::source_dir() + "/scenarios/marine_propulsion.json --json");
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  const auto mj = nlohmann::json::parse(m.out)["referred"];
+  EXPECT_EQ(mj["reference_disc"].get<std::string>(), "cyl1");
+  // propeller: J = 5600 kg·m², J·s² = 5600·0.04 = 224 kg·m².
+  EXPECT_NEAR(mj["discs"]["propeller"]["speed_ratio"].get<double>(), -0.2, 1e-15);
+  EXPECT_NEAR(mj["discs"]["propeller"]["inertia_referred"].get<double>(), 224.0, 1e-10);
+  EXPECT_EQ(mj["discs"]["pinion"]["inertia_referred"].get<double>(), 12.0);  // ahead of the gear
+  // intermediate_shaft: 6000 mm at 340 mm, 8000 mm at 380 mm, G = 80e9 Pa (default):
+  //   I_p1 = π·0.34⁴/32 = 1.311945e-3 m⁴, I_p2 = π·0.38⁴/32 = 2.047078e-3 m⁴,
+  //   k = 1/(6/(G·I_p1) + 8/(G·I_p2)) = 9.432434e6 N·m/rad, k·s² = 0.04·k = 377297.38 N·m/rad;
+  //   d_ref = 340 mm, l_e = 6000 + 8000·(340/380)⁴ = 6000 + 8000·0.6408867 = 11127.094 mm.
+  const auto& shaft = mj["shafts"]["intermediate_shaft"];
+  EXPECT_NEAR(shaft["speed_ratio"].get<double>(), -0.2, 1e-15);
+  EXPECT_NEAR(shaft["stiffness_referred"].get<double>(), 377297.38, 0.01);
+  EXPECT_NEAR(shaft["reference_diameter_mm"].get<double>(), 340.0, 1e-9);
+  EXPECT_NEAR(shaft["equivalent_length_mm"].get<double>(), 11127.094, 1e-3);
+  // Crank throws with given stiffness: none.
+  EXPECT_FALSE(mj["shafts"]["throw12"].contains("equivalent_length_mm"));
+  // Σ J·s² = 28 + 6 + 6·19 + 420 + 35 + 12 + 0.04·(520 + 30 + 5600) = 615 + 246 = 861 kg·m².
+  EXPECT_NEAR(mj["total_inertia"].get<double>(), 861.0, 1e-9);
+
+  // The text output prints the same table, each disc followed by the shafts from it.
+  const CommandResult text =
+      run("check " + testing::source_dir() + "/scenarios/marine_propulsion.json");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("mass-elastic system referred to the speed of 'cyl1'"), std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("  propeller                    disc        -0.2            224"),
+            std::string::npos)
+      << text.out;
+  EXPECT_NE(text.out.find("intermediate_shaft           shaft       -0.2              -       "
+                          "0.377297       340    11127.1"),
+            std::string::npos)
+      << text.out;
+}
+
 TEST(Cli, FeReductionFollowsTheScenarioKeyUnlessTheOptionIsGiven) {
   // shaftline80 with analyses.fe_reduction false and fe_cutoff_ratio 3: `simulate` integrates
   // the full model (no solver.fe_reduction in its JSON); --fe-reduction on reduces again, at

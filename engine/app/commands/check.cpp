@@ -3,18 +3,57 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include <fmt/format.h>
 
 #include "engine/app/commands/command.hpp"
 #include "engine/output/results_json.hpp"
+#include "models/core/units.hpp"
 #include "models/model.hpp"
+#include "models/referred.hpp"
 
 namespace torsim::engine {
 
 namespace {
 
 using namespace torsim;
+
+/// A number of the referred table, or "-" when the element has none.
+std::string cell(std::optional<double> v) {
+  return v ? fmt::format("{:.6g}", *v) : std::string("-");
+}
+
+/// A length [m] of the referred table in mm, or "-".
+std::string mm_cell(std::optional<double> v) {
+  return cell(v ? std::optional(*v / units::kMmToM) : std::nullopt);
+}
+
+/// The mass-elastic table referred to the reference disc's speed (models/referred.hpp): each disc
+/// followed by the shafts from it.
+void print_referred(const models::Model& m) {
+  const models::ReferredSystem r = models::referred_system(m);
+  fmt::print("\n  mass-elastic system referred to the speed of '{}' (J·s², k·s²; l_e at d_ref)\n",
+             m.discs[static_cast<std::size_t>(r.reference_disc)].id);
+  fmt::print("  {:<28} {:<5} {:>10} {:>14} {:>14} {:>9} {:>10}\n", "element", "kind", "s",
+             "J·s² kg·m²", "k·s² MN·m/rad", "d_ref mm", "l_e mm");
+  for (const models::MassElasticRow& row : r.rows) {
+    const auto i = static_cast<std::size_t>(row.index);
+    if (row.is_disc) {
+      fmt::print("  {:<28} {:<5} {:>10.6g} {:>14.6g} {:>14} {:>9} {:>10}\n", m.discs[i].id, "disc",
+                 r.discs[i].speed_ratio, r.discs[i].inertia_referred, "-", "-", "-");
+    } else {
+      const models::ReferredShaft& s = r.shafts[i];
+      fmt::print("  {:<28} {:<5} {:>10.6g} {:>14} {:>14.6g} {:>9} {:>10}\n", m.shafts[i].id,
+                 "shaft", s.speed_ratio,
+                 cell(m.shafts[i].inertia > 0 ? std::optional(s.inertia_referred) : std::nullopt),
+                 s.stiffness_referred / 1e6, mm_cell(s.reference_diameter),
+                 mm_cell(s.equivalent_length));
+    }
+  }
+  fmt::print("  {:<28} {:<5} {:>10} {:>14.6g}\n", "total", "", "", r.total_inertia);
+}
 
 void print_check(const models::Model& m) {
   fmt::print("model: {}\n", m.name);
@@ -34,6 +73,7 @@ void print_check(const models::Model& m) {
   for (const models::ShaftData& s : m.shafts) {
     fmt::print("  {:<28} {:>16.6g} {:>10}\n", s.id, s.stiffness, s.element_count);
   }
+  print_referred(m);
 }
 
 struct CheckCommand final : ScenarioCommand {

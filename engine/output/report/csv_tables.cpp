@@ -3,10 +3,12 @@
 #include <cmath>
 #include <complex>
 #include <filesystem>
+#include <limits>
 
 #include <fmt/format.h>
 
 #include "models/core/units.hpp"
+#include "models/referred.hpp"
 
 namespace torsim::engine {
 
@@ -245,6 +247,46 @@ CsvTable barred_table(const Assessment& assessment) {
   return c;
 }
 
+/// mass_elastic_referred.csv: one row per disc and shaft in the order of the submission's
+/// mass-elastic table (each disc followed by the shafts from it); empty cells where an element
+/// has no such value.
+CsvTable referred_table(const models::Model& model) {
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  const models::ReferredSystem r = models::referred_system(model);
+  CsvTable c("mass_elastic_referred.csv");
+  std::vector<std::string> element, kind;
+  std::vector<double> s, inertia, stiffness, diameter, length;
+  for (const models::MassElasticRow& row : r.rows) {
+    const auto i = static_cast<std::size_t>(row.index);
+    if (row.is_disc) {
+      element.push_back(model.discs[i].id);
+      kind.emplace_back("disc");
+      s.push_back(r.discs[i].speed_ratio);
+      inertia.push_back(r.discs[i].inertia_referred);
+      stiffness.push_back(kNone);
+      diameter.push_back(kNone);
+      length.push_back(kNone);
+    } else {
+      const models::ReferredShaft& e = r.shafts[i];
+      element.push_back(model.shafts[i].id);
+      kind.emplace_back("shaft");
+      s.push_back(e.speed_ratio);
+      inertia.push_back(model.shafts[i].inertia > 0 ? e.inertia_referred : kNone);
+      stiffness.push_back(e.stiffness_referred);
+      diameter.push_back(e.reference_diameter ? *e.reference_diameter / units::kMmToM : kNone);
+      length.push_back(e.equivalent_length ? *e.equivalent_length / units::kMmToM : kNone);
+    }
+  }
+  c.add_text("element", std::move(element));
+  c.add_text("kind", std::move(kind));
+  c.add("speed_ratio", s);
+  c.add("inertia_referred_kgm2", inertia);
+  c.add("stiffness_referred_nm_per_rad", stiffness);
+  c.add("reference_diameter_mm", diameter);
+  c.add("equivalent_length_mm", length);
+  return c;
+}
+
 }  // namespace
 
 std::string report_number(double v) {
@@ -290,6 +332,7 @@ std::vector<const CsvTable*> ReportTables::files() const {
   if (runup) out.push_back(&runup->csv);
   out.push_back(&rated_cycle.csv);
   out.push_back(&barred);
+  out.push_back(&referred);
   return out;
 }
 
@@ -307,6 +350,7 @@ ReportTables make_report_tables(const models::Model& model, const RunJobResults&
   if (r.runup) t.runup = runup_table(model, *r.runup);
   t.rated_cycle = rated_cycle_table(model, r.rated);
   t.barred = barred_table(r.assessment);
+  t.referred = referred_table(model);
   return t;
 }
 

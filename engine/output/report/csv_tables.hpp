@@ -87,6 +87,8 @@ struct ReportTables {
   std::optional<CurveTable> runup;            ///< curve: vibratory torque per shaft (with a run-up)
   CurveTable rated_cycle{"rated_cycle.csv"};  ///< x: the angle; curve: torque per shaft
   CsvTable barred{"barred_speed_ranges.csv"};
+  /// The mass-elastic table referred to the reference disc's speed (models/referred.hpp).
+  CsvTable referred{"mass_elastic_referred.csv"};
 
   std::vector<const CsvTable*> files() const;
 };

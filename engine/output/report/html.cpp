@@ -8,6 +8,7 @@
 #include "engine/output/report/report_files.hpp"
 #include "models/core/units.hpp"
 #include "models/core/version.hpp"
+#include "models/referred.hpp"
 
 namespace torsim::engine {
 
@@ -55,6 +56,47 @@ void head(std::string& h, const models::Model& model, const RunJobResults& r) {
   }
 }
 
+/// A number of the referred table, or "–" when the element has none.
+std::string referred_cell(bool has, double v) {
+  return has ? fmt::format("{:.6g}", v) : std::string("–");
+}
+
+/// The mass-elastic table referred to the reference disc's speed (models/referred.hpp), each disc
+/// followed by the shafts from it, as a class submission lists it.
+void referred_table(std::string& h, const models::Model& model) {
+  const models::ReferredSystem r = models::referred_system(model);
+  h += fmt::format(
+      "<p>Mass-elastic system referred to the speed of <code>{}</code>: s = ω/ω<sub>ref</sub>, "
+      "inertias J·s², stiffnesses k·s²; equivalent length l<sub>e</sub> = Σ l<sub>i</sub>·"
+      "I<sub>p</sub>(d<sub>ref</sub>)/I<sub>p,i</sub> at the first section's outer diameter "
+      "d<sub>ref</sub> (not referred). Total referred inertia {:.6g} kg·m².</p>\n"
+      "<table><tr><th class=l>element</th><th class=l>kind</th><th>s</th><th>J·s² kg·m²</th>"
+      "<th>k·s² MN·m/rad</th><th>d<sub>ref</sub> mm</th><th>l<sub>e</sub> mm</th></tr>\n",
+      html_escape(model.discs[static_cast<std::size_t>(r.reference_disc)].id), r.total_inertia);
+  for (const models::MassElasticRow& row : r.rows) {
+    const auto i = static_cast<std::size_t>(row.index);
+    if (row.is_disc) {
+      h += fmt::format(
+          "<tr><td class=l>{}</td><td class=l>disc</td><td>{:.6g}</td><td>{:.6g}</td><td>–</td>"
+          "<td>–</td><td>–</td></tr>\n",
+          html_escape(model.discs[i].id), r.discs[i].speed_ratio, r.discs[i].inertia_referred);
+    } else {
+      const models::ReferredShaft& e = r.shafts[i];
+      h += fmt::format(
+          "<tr><td class=l>{}</td><td class=l>shaft</td><td>{:.6g}</td><td>{}</td><td>{:.6g}</td>"
+          "<td>{}</td><td>{}</td></tr>\n",
+          html_escape(model.shafts[i].id), e.speed_ratio,
+          referred_cell(model.shafts[i].inertia > 0, e.inertia_referred),
+          e.stiffness_referred / 1e6,
+          referred_cell(e.reference_diameter.has_value(),
+                        e.reference_diameter.value_or(0) / units::kMmToM),
+          referred_cell(e.equivalent_length.has_value(),
+                        e.equivalent_length.value_or(0) / units::kMmToM));
+    }
+  }
+  h += "</table>\n";
+}
+
 void model_section(std::string& h, const models::Model& model) {
   const models::OperatingSpec& op = *model.operating;
   h += "<h2>1. Model</h2>\n<table><tr><th class=l>disc</th><th>inertia kg·m²</th><th>damping "
@@ -89,6 +131,7 @@ void model_section(std::string& h, const models::Model& model) {
     }
     h += "</table>\n";
   }
+  referred_table(h, model);
   h += fmt::format(
       "<p>Operating range {:.0f}–{:.0f} rpm of <code>{}</code>, rated {:.0f} rpm; "
       "load disc <code>{}</code>.</p>\n",
