@@ -41,7 +41,8 @@ ReferredSystem referred_system(const Model& model) {
   for (std::size_t d = 0; d < model.discs.size(); ++d) {
     r.rows.push_back({true, static_cast<int>(d)});
     for (std::size_t i = 0; i < model.shafts.size(); ++i) {
-      if (model.shafts[i].from == static_cast<int>(d)) r.rows.push_back({false, static_cast<int>(i)});
+      if (model.shafts[i].from == static_cast<int>(d))
+        r.rows.push_back({false, static_cast<int>(i)});
     }
   }
   return r;

@@ -27,7 +27,7 @@ struct ReferredDisc {
 struct ReferredShaft {
   double speed_ratio = 1;         ///< s of its end stations (a shaft never spans a gear) [-].
   double stiffness_referred = 0;  ///< k·s² [N·m/rad].
-  double inertia_referred = 0;    ///< distributed inertia ρ·I_p·L·s² (FE shafts), else 0 [kg·m²].
+  double inertia_referred = 0;  ///< distributed inertia ρ·I_p·L·s² (FE shafts), else 0 [kg·m²].
   /// With sections only: d_ref, the first section's outer diameter [m].
   std::optional<double> reference_diameter;
   /// With sections only: l_e = Σ l_i·I_p(d_ref)/I_p,i, the length of a solid shaft of diameter

@@ -71,8 +71,8 @@ TEST(Referred, EquivalentLengthOfASteppedHollowShaft) {
   // A solid shaft of d_ref and length l_e has the shaft's stiffness: G·I_p(d_ref)/l_e equals the
   // series springs 1/k = Σ l_i/(G·I_p,i) (Tiwari eq. 20, computed here with ip() above) and the
   // stiffness the model derived.
-  const double series = 1.0 / (0.4 / (kG * ip(0.1, 0)) + 0.3 / (kG * ip(0.08, 0.04)) +
-                               0.2 / (kG * ip(0.12, 0.06)));
+  const double series =
+      1.0 / (0.4 / (kG * ip(0.1, 0)) + 0.3 / (kG * ip(0.08, 0.04)) + 0.2 / (kG * ip(0.12, 0.06)));
   const double from_le = kG * ip(0.1, 0) / *r.shafts[0].equivalent_length;
   expect_rel(from_le, series, kRounding, "G·I_p(d_ref)/l_e vs series springs");
   expect_rel(m.shafts[0].stiffness, series, kRounding, "model's stiffness vs series springs");
@@ -117,11 +117,10 @@ TEST(Referred, CrankThrowAndGivenStiffnessHaveNoEquivalentLength) {
 /// A geared line: a(2) –k1– b(1) ⟨mesh 2.5, reverses⟩ c(0.5) –k2– d(3) ⟨mesh 4, keeps the sense⟩
 /// e(0.2) –k3– f(5); reference a. `fe` makes k3 an FE shaft (sections, distributed inertia).
 std::string geared_chain(bool fe) {
-  const std::string k3 =
-      fe ? R"("sections": [{"length_mm": 500, "outer_diameter_mm": 60},
+  const std::string k3 = fe ? R"("sections": [{"length_mm": 500, "outer_diameter_mm": 60},
                            {"length_mm": 300, "outer_diameter_mm": 50, "inner_diameter_mm": 20}],
               "distributed_inertia": true, "elements": 5)"
-         : R"("stiffness": 2e5)";
+                            : R"("stiffness": 2e5)";
   return fmt::format(R"({{"torsim": 1, "name": "geared",
     "discs": [{{"id": "a", "inertia": 2}}, {{"id": "b", "inertia": 1}}, {{"id": "c", "inertia": 0.5}},
               {{"id": "d", "inertia": 3}}, {{"id": "e", "inertia": 0.2}}, {{"id": "f", "inertia": 5}}],
@@ -179,18 +178,17 @@ TEST(Referred, EquivalentGearlessChainHasTheGearedModelsFrequencies) {
   const Model geared = testing::model_from_json(geared_chain(false));
   const ReferredSystem r = models::referred_system(geared);
   const auto& d = r.discs;
-  const std::string chain = fmt::format(R"({{"torsim": 1, "name": "equivalent",
+  const std::string chain =
+      fmt::format(R"({{"torsim": 1, "name": "equivalent",
     "discs": [{{"id": "A", "inertia": {}}}, {{"id": "BC", "inertia": {}}},
               {{"id": "DE", "inertia": {}}}, {{"id": "F", "inertia": {}}}],
     "shafts": [{{"id": "k1", "from": "A", "to": "BC", "stiffness": {}}},
                {{"id": "k2", "from": "BC", "to": "DE", "stiffness": {}}},
                {{"id": "k3", "from": "DE", "to": "F", "stiffness": {}}}]}})",
-                                        d[0].inertia_referred,
-                                        d[1].inertia_referred + d[2].inertia_referred,
-                                        d[3].inertia_referred + d[4].inertia_referred,
-                                        d[5].inertia_referred, r.shafts[0].stiffness_referred,
-                                        r.shafts[1].stiffness_referred,
-                                        r.shafts[2].stiffness_referred);
+                  d[0].inertia_referred, d[1].inertia_referred + d[2].inertia_referred,
+                  d[3].inertia_referred + d[4].inertia_referred, d[5].inertia_referred,
+                  r.shafts[0].stiffness_referred, r.shafts[1].stiffness_referred,
+                  r.shafts[2].stiffness_referred);
   const Model equivalent = testing::model_from_json(chain);
   expect_rel(equivalent.total_inertia(), geared.total_inertia(), kRounding, "total inertia");
   const ModesResult a = compute_modes(geared, ModesOptions{});
@@ -239,7 +237,8 @@ TEST(Referred, TiwariExample3) {
   EXPECT_NEAR(*r.shafts[1].reference_diameter, 0.05, kRounding);
   EXPECT_NEAR(*r.shafts[0].equivalent_length, 1.0, kRounding);
   // Equivalent two-disc system (notes Fig. 19): I_B, I_Ae on K_e = (1/K_B + 1/K_Ae)⁻¹.
-  const double ke = 1.0 / (1.0 / r.shafts[0].stiffness_referred + 1.0 / r.shafts[1].stiffness_referred);
+  const double ke =
+      1.0 / (1.0 / r.shafts[0].stiffness_referred + 1.0 / r.shafts[1].stiffness_referred);
   const Model equivalent = testing::model_from_json(
       testing::two_disc(r.discs[0].inertia_referred, r.discs[a].inertia_referred, ke));
   expect_rel(compute_modes(equivalent, ModesOptions{}).modes[1].omega, 153.620171, 1e-6,
