@@ -1,5 +1,6 @@
 #include "models/referred.hpp"
 
+#include <cmath>
 #include <cstddef>
 
 #include "models/core/errors.hpp"
@@ -25,8 +26,10 @@ ReferredSystem referred_system(const Model& model) {
   }
   for (const ShaftData& shaft : model.shafts) {
     const double s = model.stations[static_cast<std::size_t>(shaft.from)].speed_factor;
+    // Both ends turn at the same speed (build_model checks it to 1e-12 relative).
     TORSIM_ASSERT(shaft.to == kGround ||
-                  model.stations[static_cast<std::size_t>(shaft.to)].speed_factor == s);
+                  std::abs(model.stations[static_cast<std::size_t>(shaft.to)].speed_factor - s) <=
+                      1e-12 * std::abs(s));
     ReferredShaft e;
     e.speed_ratio = s;
     e.stiffness_referred = shaft.stiffness * s * s;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -133,6 +134,27 @@ TEST_F(RunJob, CsvMatchesTheJson) {
   const double json_first = j["forced"]["shafts"][shaft]["vibratory_torque_nm"][0].get<double>();
   const double csv_first = std::stod(first.substr(first.find(',') + 1));
   EXPECT_NEAR(csv_first, json_first, 1e-9 * std::abs(json_first));
+}
+
+TEST_F(RunJob, ReferredMassElasticTableInCsvAndReport) {
+  // mass_elastic_referred.csv (docs/run.md): one row per disc and shaft, each disc followed by
+  // the shafts from it; genset_6l.json has no gear (s = 1).
+  std::istringstream csv(slurp(dir_ / "mass_elastic_referred.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "element,kind,speed_ratio,inertia_referred_kgm2,stiffness_referred_nm_per_rad,"
+            "reference_diameter_mm,equivalent_length_mm");
+  std::vector<std::string> rows;
+  while (std::getline(csv, line)) rows.push_back(line);
+  ASSERT_EQ(rows.size(), model_->discs.size() + model_->shafts.size());
+  EXPECT_EQ(rows[0], "damper_ring,disc,1,0.9,,,");  // J = 0.9 kg·m² as given
+  // crank_nose: one section 300 mm × 120 mm, G = 80e9 Pa: k = 80e9·π·0.12⁴/(32·0.3)
+  // = 5428672.105 N·m/rad; d_ref = 120 mm, l_e = 300 mm (one solid section at its own diameter).
+  EXPECT_EQ(rows[3], "crank_nose,shaft,1,,5428672.105,120,300");
+  EXPECT_NE(slurp(dir_ / "report.html")
+                .find("Mass-elastic system referred to the speed of <code>cyl1</code>"),
+            std::string::npos);
 }
 
 TEST_F(RunJob, ReportIsSelfContained) {
