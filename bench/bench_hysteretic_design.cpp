@@ -45,13 +45,14 @@ struct Case {
   std::string name;
   models::Model model;
   std::vector<double> speeds;
+  double max_order;  ///< the scenario's analyses.max_order
 };
 
 /// Per shaft half-range at one speed for the dynamic-stiffness function z_extra.
 std::vector<double> shaft_half_ranges(const models::Model& m, excitation::LineExcitation& line,
-                                      double speed,
+                                      double speed, double max_order,
                                       const std::function<MatrixXcd(double)>& z_extra) {
-  const std::vector<excitation::OrderLoad> loads = line.harmonic_loads(speed, m.analyses.max_order);
+  const std::vector<excitation::OrderLoad> loads = line.harmonic_loads(speed, max_order);
   const MatrixXd k = MatrixXd(m.stiffness), mm = MatrixXd(m.mass), c = MatrixXd(m.damping);
   std::vector<double> orders;
   for (const auto& l : loads) orders.push_back(l.order);
@@ -266,7 +267,7 @@ void study(Case& c) {
   excitation::LineExcitation line(m);
   double top = 0, low = 1e300;
   for (double s : {c.speeds.front(), c.speeds.back()}) {
-    for (const auto& l : line.harmonic_loads(s, m.analyses.max_order)) {
+    for (const auto& l : line.harmonic_loads(s, c.max_order)) {
       top = std::max(top, l.order * s);
       low = std::min(low, l.order * s);
     }
@@ -276,7 +277,7 @@ void study(Case& c) {
              low / (2 * M_PI), top / (2 * M_PI));
   const std::vector<Candidate> cands = candidates(m, top, low);
   std::vector<std::vector<double>> exact;
-  for (double s : c.speeds) exact.push_back(shaft_half_ranges(m, line, s, cands[0].z));
+  for (double s : c.speeds) exact.push_back(shaft_half_ranges(m, line, s, c.max_order, cands[0].z));
   // Each shaft's largest exact half-range over the speeds (what its limit ratio peaks at).
   std::vector<double> shaft_peak(m.shafts.size(), 0.0);
   for (const auto& e : exact)
@@ -288,7 +289,7 @@ void study(Case& c) {
     double worst_of_peak = 0;
     std::string worst_shaft;
     for (std::size_t i = 0; i < c.speeds.size(); ++i) {
-      const std::vector<double> hr = shaft_half_ranges(m, line, c.speeds[i], cands[k].z);
+      const std::vector<double> hr = shaft_half_ranges(m, line, c.speeds[i], c.max_order, cands[k].z);
       double biggest = 0;
       for (double v : exact[i]) biggest = std::max(biggest, v);
       for (std::size_t s = 0; s < hr.size(); ++s) {
@@ -350,8 +351,9 @@ int main(int argc, char** argv) {
   }
   std::vector<Case> cases;
   for (const std::string& f : files) {
-    Case c{f.substr(f.find_last_of('/') + 1), models::build_model(models::load_scenario(f)), {}};
-    const models::OperatingSpec& op = *c.model.operating;
+    const models::Scenario sc = models::load_scenario(f);
+    Case c{f.substr(f.find_last_of('/') + 1), models::build_model(sc), {}, sc.analyses.max_order};
+    const models::OperatingSpec& op = *sc.operating;
     for (int i = 0; i <= 130; ++i)
       c.speeds.push_back(op.speed_min + (op.speed_max - op.speed_min) * i / 130.0);
     cases.push_back(std::move(c));
@@ -362,9 +364,9 @@ int main(int argc, char** argv) {
       const std::string text = random_chain(rng, 5 + k, 0.2);
       const std::string path = fmt::format("/tmp/hyst_random_{}.json", k);
       std::ofstream(path) << text;
-      Case c{fmt::format("random chain {} (η ≤ 0.2)", k),
-             models::build_model(models::load_scenario(path)),
-             {}};
+      const models::Scenario sc = models::load_scenario(path);
+      Case c{fmt::format("random chain {} (η ≤ 0.2)", k), models::build_model(sc), {},
+             sc.analyses.max_order};
       for (int i = 0; i <= 270; ++i) c.speeds.push_back((300 + 10.0 * i) * M_PI / 30);
       cases.push_back(std::move(c));
     }

@@ -28,7 +28,8 @@ add_library(torsim_models STATIC
   plausibility.cpp
   section_stress.cpp
   shaft_geometry.cpp
-  speed_grid.cpp)
+  speed_grid.cpp
+  study.cpp)
 add_library(torsim::models ALIAS torsim_models)
 target_link_libraries(torsim_models PUBLIC torsim::core torsim::numerics Eigen3::Eigen
                                     PRIVATE torsim_warnings)

@@ -605,9 +605,6 @@ Model build_model(const Scenario& sc) {
   m.events = sc.events;
   m.initial = sc.initial;
   check_initial_state(m, sc);
-  m.operating = sc.operating;
-  m.limits = sc.limits;
-  m.analyses = sc.analyses;
   return m;
 }
 

@@ -124,9 +124,7 @@ struct Model {
   std::vector<ExcitationSpec> excitations;
   std::vector<EventSpec> events;       ///< transient torques (time domain).
   std::optional<InitialSpec> initial;  ///< time-domain initial state (InitialSpec).
-  std::optional<OperatingSpec> operating;
-  LimitsSpec limits;
-  AnalysesSpec analyses;
+  // The scenario's "operating", "limits" and "analyses" are the study (models/study.hpp).
 
   /// Moment of inertia of the whole line referred to the reference disc's speed,
   /// Σ J_s·s_s² over discs plus the FE shafts' consistent mass [kg·m²].

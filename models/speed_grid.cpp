@@ -22,24 +22,24 @@ std::vector<double> SpeedGrid::speeds() const {
 }
 
 namespace {
-void require_operating(const Model& model, const char* command) {
-  if (!model.operating) {
-    throw InputError(model.source_file, "/operating",
+void require_operating(const Study& study, const char* command) {
+  if (!study.operating) {
+    throw InputError(study.source_file, "/operating",
                      fmt::format("the operating speeds (needed by {})", command), "nothing");
   }
 }
 }  // namespace
 
-double rated_speed(const Model& model, const char* command) {
-  require_operating(model, command);
-  return model.operating->rated_speed;
+double rated_speed(const Study& study, const char* command) {
+  require_operating(study, command);
+  return study.operating->rated_speed;
 }
 
-SpeedGrid default_speed_grid(const Model& model, const char* command) {
-  require_operating(model, command);
-  const OperatingSpec& op = *model.operating;
-  const double step = model.analyses.speed_step > 0
-                          ? model.analyses.speed_step
+SpeedGrid default_speed_grid(const Study& study, const char* command) {
+  require_operating(study, command);
+  const OperatingSpec& op = *study.operating;
+  const double step = study.analyses.speed_step > 0
+                          ? study.analyses.speed_step
                           : (op.speed_max - op.speed_min) / (kDefaultSpeeds - 1);
   return {op.speed_min, op.speed_max, step};
 }

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "models/model.hpp"
+#include "models/study.hpp"
 
 namespace torsim::models {
 
@@ -21,10 +21,10 @@ struct SpeedGrid {
 
 /// The operating range of the scenario with analyses.speed_step (default 400 speeds).
 /// \throws InputError when the scenario has no "operating" key.
-SpeedGrid default_speed_grid(const Model& model, const char* command);
+SpeedGrid default_speed_grid(const Study& study, const char* command);
 
 /// The rated speed of the scenario [rad/s].
 /// \throws InputError when the scenario has no "operating" key.
-double rated_speed(const Model& model, const char* command);
+double rated_speed(const Study& study, const char* command);
 
 }  // namespace torsim::models

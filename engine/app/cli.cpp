@@ -112,6 +112,7 @@ struct CommonOptions {
 int run_scenario_command(const ScenarioCommand& command, const CommonOptions& common) {
   const models::Scenario scenario = models::load_scenario(common.scenario_path);
   const models::Model model = models::build_model(scenario);
+  const models::Study study = models::study_of(scenario);
   // Valid input that looks like a unit slip: warnings on stderr, never fatal (docs/cli.md).
   std::vector<std::string> warnings = models::plausibility_warnings(scenario);
   for (const SpeedOption& s : command.speed_options()) {
@@ -120,7 +121,7 @@ int run_scenario_command(const ScenarioCommand& command, const CommonOptions& co
       warnings.push_back(*w);
   }
   for (const std::string& w : warnings) fmt::print(stderr, "torsim: warning: {}\n", w);
-  return command.run(CommandInput{model, warnings, common.json});
+  return command.run(CommandInput{model, study, warnings, common.json});
 }
 
 }  // namespace

@@ -3,6 +3,7 @@ torsim_engine_library(jobs
   interrupt.cpp
   load_case.cpp
   run_job.cpp
+  study_options.cpp
   sweep_run.cpp)
 target_link_libraries(torsim_jobs PUBLIC torsim::assessment torsim::analysis_time torsim::input)
 

@@ -11,6 +11,7 @@
 #include "engine/analysis/frequency/forced.hpp"
 #include "engine/assessment/assessment.hpp"
 #include "models/model.hpp"
+#include "models/study.hpp"
 
 namespace torsim::engine {
 
@@ -22,11 +23,12 @@ struct LoadCaseResult {
 
 /// Forced scan over `speeds` [rad/s] (engine/analysis/frequency/analyses.hpp run_forced,
 /// `threads` as ForcedScanOptions::threads), mean torques (compute_mean_torques) and assessment:
-/// against the scenario's limits, or for a case with `misfiring` cylinders (1-based, non-empty)
+/// against the study's limits, or for a case with `misfiring` cylinders (1-based, non-empty)
 /// against the misfire limits (verdict.hpp misfire_limits, docs/assessment.md "Misfire cases");
-/// damper limits and barred-range options from the scenario. nullopt: the scenario's own
-/// engine.misfire and limits. \throws InputError, NumericalError as the steps it runs.
-LoadCaseResult compute_load_case(const models::Model& model, const std::vector<double>& speeds,
+/// damper limits, rated speed and barred-range options from the study. nullopt: the scenario's
+/// own engine.misfire and limits. \throws InputError, NumericalError as the steps it runs.
+LoadCaseResult compute_load_case(const models::Model& model, const models::Study& study,
+                                 const std::vector<double>& speeds,
                                  const std::optional<std::vector<int>>& misfiring, int threads);
 
 }  // namespace torsim::engine

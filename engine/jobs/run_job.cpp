@@ -11,6 +11,7 @@
 
 #include "engine/jobs/interrupt.hpp"
 #include "engine/jobs/load_case.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/core/errors.hpp"
 #include "models/core/units.hpp"
@@ -56,14 +57,15 @@ std::vector<MisfireCase> worst_misfire_cases(const RunJobResults& r) {
 }
 
 /// Between stages: on SIGINT/SIGTERM keep what is finished (results.json marked incomplete).
-void check_interrupt(const models::Model& model, const RunJobResults& r, const RunJobOptions& o,
-                     RunSink& sink, const char* next) {
+void check_interrupt(const models::Model& model, const models::Study& study,
+                     const RunJobResults& r, const RunJobOptions& o, RunSink& sink,
+                     const char* next) {
   const int signal = interrupt_signal();
   if (signal == 0) return;
   RunJobResults partial = r;
   partial.verdict =
       job_verdict(r, false, fmt::format("interrupted by signal {} before {}", signal, next));
-  sink.write_results(model, partial, false);
+  sink.write_results(model, study, partial, false);
   throw Interrupted(
       fmt::format("interrupted by signal {} before {}: {}/results.json holds what was finished "
                   "(\"complete\": false); the report was not written",
@@ -88,8 +90,8 @@ void check_run_option(const std::optional<OptionProblem>& problem, const char* o
 }
 
 /// The sources of the time-domain options that run takes from the scenario (both analyses).
-RunOptionSources time_domain_sources(const models::Model& model) {
-  const std::string& file = model.source_file;
+RunOptionSources time_domain_sources(const models::Study& study) {
+  const std::string& file = study.source_file;
   return {{"time_domain.max_steps",
            {{file, "/analyses/time_domain_max_steps"}, "analyses.time_domain_max_steps"}},
           {"time_domain.fe_cutoff_ratio",
@@ -98,8 +100,9 @@ RunOptionSources time_domain_sources(const models::Model& model) {
 
 /// The stages of the job, filling r as they finish (run_job keeps r when one fails);
 /// `before_time_domain` is set when every stage before the time domain has finished.
-void run_stages(const models::Model& model, const RunJobOptions& options, RunSink& sink,
-                RunJobResults& r, bool& before_time_domain);
+void run_stages(const models::Model& model, const models::Study& study,
+                const RunJobOptions& options, RunSink& sink, RunJobResults& r,
+                bool& before_time_domain);
 
 }  // namespace
 
@@ -112,9 +115,10 @@ Verdict job_verdict(const RunJobResults& r, bool complete, const std::string& in
   return compute_verdict(cases, complete, incomplete_reason);
 }
 
-RunJobResults run_job(const models::Model& model, const RunJobOptions& options, RunSink& sink) {
-  if (!model.operating) {
-    throw InputError(model.source_file, "/operating",
+RunJobResults run_job(const models::Model& model, const models::Study& study,
+                      const RunJobOptions& options, RunSink& sink) {
+  if (!study.operating) {
+    throw InputError(study.source_file, "/operating",
                      "an \"operating\" object (speed range and rated speed) for torsim run",
                      "none");
   }
@@ -123,7 +127,7 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options, 
   r.warnings = options.warnings;
   bool before_time_domain = false;
   try {
-    run_stages(model, options, sink, r, before_time_domain);
+    run_stages(model, study, options, sink, r, before_time_domain);
   } catch (const NumericalError& e) {
     // Keep what was finished: the partial results, marked incomplete, then report the
     // failure as usual (exit 3 in main).
@@ -136,13 +140,13 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options, 
     if (before_time_domain) {
       // The frequency-domain stages are complete: their CSVs and the report (which shows what
       // is there, with this note), written as after a full run.
-      const WrittenFiles report = sink.write_report(model, r);
+      const WrittenFiles report = sink.write_report(model, study, r);
       r.files = report.files;
       r.plots_drawn = report.plots_drawn;
       for (const std::string& n : report.notes) r.notes.push_back(n);
       r.files.push_back("results.json");
     }
-    sink.write_results(model, r, false);
+    sink.write_results(model, study, r, false);
     throw;
   }
   return r;
@@ -150,30 +154,34 @@ RunJobResults run_job(const models::Model& model, const RunJobOptions& options, 
 
 namespace {
 
-void run_stages(const models::Model& model, const RunJobOptions& options, RunSink& sink,
-                RunJobResults& r, bool& before_time_domain) {
-  const models::OperatingSpec& op = *model.operating;
+void run_stages(const models::Model& model, const models::Study& study,
+                const RunJobOptions& options, RunSink& sink, RunJobResults& r,
+                bool& before_time_domain) {
+  const models::OperatingSpec& op = *study.operating;
 
   ModesOptions mo;
-  mo.count = model.analyses.mode_count;
+  mo.count = study.analyses.mode_count;
   r.modes = compute_modes(model, mo);
-  check_interrupt(model, r, options, sink, "the Campbell diagram");
-  r.campbell = run_campbell(model);
-  check_interrupt(model, r, options, sink, "the forced scan");
+  check_interrupt(model, study, r, options, sink, "the Campbell diagram");
+  r.campbell = run_campbell(model, campbell_options(study, "campbell"));
+  check_interrupt(model, study, r, options, sink, "the forced scan");
 
-  r.grid = default_speed_grid(model, "run");
+  r.grid = default_speed_grid(study, "run");
   const std::vector<double> speeds = r.grid.speeds();
-  LoadCaseResult normal = compute_load_case(model, speeds, std::nullopt, options.threads);
+  LoadCaseResult normal = compute_load_case(model, study, speeds, std::nullopt, options.threads);
   r.forced = std::move(normal.forced);
   r.mean = std::move(normal.mean);
   r.assessment = std::move(normal.assessment);
-  r.rated = run_forced(model, {op.rated_speed}, {.keep_phasors = true, .threads = options.threads});
-  const bool misfire_cases = options.misfire_cases || model.analyses.misfire_cases;
-  const bool time_domain = options.time_domain && model.analyses.time_domain;
+  ForcedScanOptions rated = forced_scan_options(study);
+  rated.keep_phasors = true;
+  rated.threads = options.threads;
+  r.rated = run_forced(model, {op.rated_speed}, rated);
+  const bool misfire_cases = options.misfire_cases || study.analyses.misfire_cases;
+  const bool time_domain = options.time_domain && study.analyses.time_domain;
   const double runup_rate = options.runup_rate > 0          ? options.runup_rate
-                            : model.analyses.runup_rate > 0 ? model.analyses.runup_rate
+                            : study.analyses.runup_rate > 0 ? study.analyses.runup_rate
                                                             : (op.speed_max - op.speed_min) / 20.0;
-  check_interrupt(model, r, options, sink, "the misfire cases");
+  check_interrupt(model, study, r, options, sink, "the misfire cases");
 
   if (misfire_cases) {
     if (!model.engine) {
@@ -182,8 +190,8 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunSin
       // Each cylinder misfiring, against the misfire limits (docs/assessment.md).
       for (std::size_t j = 1; j <= model.engine->throws.size(); ++j) {
         const std::vector<int> misfiring = {static_cast<int>(j)};
-        LoadCaseResult c = compute_load_case(model, speeds, misfiring, options.threads);
-        check_interrupt(model, r, options, sink, "the next misfire case");
+        LoadCaseResult c = compute_load_case(model, study, speeds, misfiring, options.threads);
+        check_interrupt(model, study, r, options, sink, "the next misfire case");
         r.misfire.emplace_back(static_cast<int>(j), std::move(c.assessment));
       }
       r.misfire_worst = worst_misfire_cases(r);
@@ -192,11 +200,11 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunSin
 
   before_time_domain = true;
   if (time_domain) {
-    TimeDomainOptions td;
-    td.fe_reduction = model.analyses.fe_reduction;
-    td.fe_cutoff_ratio = model.analyses.fe_cutoff_ratio;
-    if (model.analyses.time_domain_max_steps > 0) {
-      td.max_steps = model.analyses.time_domain_max_steps;
+    TimeDomainOptions td = time_domain_options(study);
+    td.fe_reduction = study.analyses.fe_reduction;
+    td.fe_cutoff_ratio = study.analyses.fe_cutoff_ratio;
+    if (study.analyses.time_domain_max_steps > 0) {
+      td.max_steps = study.analyses.time_domain_max_steps;
       td.max_steps_source = "analyses.time_domain_max_steps";
     }
     SimulateOptions so;
@@ -204,40 +212,40 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunSin
     so.time_domain = td;
     // Problems named by the scenario keys (or run's flags) the options came from. run states no
     // duration: a scenario with events has no steady state to find.
-    RunOptionSources simulate_sources = time_domain_sources(model);
-    simulate_sources["speed"] = {{model.source_file, "/operating/rated_speed_rpm"},
+    RunOptionSources simulate_sources = time_domain_sources(study);
+    simulate_sources["speed"] = {{study.source_file, "/operating/rated_speed_rpm"},
                                  "operating.rated_speed_rpm"};
-    simulate_sources["duration"] = {{model.source_file, "/events"}, "events"};
+    simulate_sources["duration"] = {{study.source_file, "/events"}, "events"};
     check_run_option(so.validate(model), "SimulateOptions", simulate_sources);
-    check_interrupt(model, r, options, sink, "the steady state at rated speed");
+    check_interrupt(model, study, r, options, sink, "the steady state at rated speed");
     r.simulate = run_simulate(model, so);
-    check_interrupt(model, r, options, sink, "the run-up");
+    check_interrupt(model, study, r, options, sink, "the run-up");
     RunupOptions ro;
     ro.progress = [&](double, double) {
-      check_interrupt(model, r, options, sink, "the run-up's end");
+      check_interrupt(model, study, r, options, sink, "the run-up's end");
     };
     ro.from = op.speed_min;
     ro.to = op.speed_max;
     ro.rate = runup_rate;
-    ro.window_revolutions = model.analyses.runup_window_revolutions;
+    ro.window_revolutions = study.analyses.runup_window_revolutions;
     ro.time_domain = td;
-    RunOptionSources runup_sources = time_domain_sources(model);
-    runup_sources["from"] = {{model.source_file, "/operating/speed_min_rpm"},
+    RunOptionSources runup_sources = time_domain_sources(study);
+    runup_sources["from"] = {{study.source_file, "/operating/speed_min_rpm"},
                              "operating.speed_min_rpm"};
-    runup_sources["to"] = {{model.source_file, "/operating/speed_max_rpm"},
+    runup_sources["to"] = {{study.source_file, "/operating/speed_max_rpm"},
                            "operating.speed_max_rpm"};
     runup_sources["rate"] =
         options.runup_rate > 0
             ? std::pair<OptionSource, std::string>{{"command line", "--runup-rate"}, "--runup-rate"}
-        : model.analyses.runup_rate > 0
-            ? std::pair<OptionSource, std::string>{{model.source_file,
+        : study.analyses.runup_rate > 0
+            ? std::pair<OptionSource, std::string>{{study.source_file,
                                                     "/analyses/runup_rate_rpm_per_s"},
                                                    "analyses.runup_rate_rpm_per_s"}
             // The default: the operating range in 20 s.
-            : std::pair<OptionSource, std::string>{{model.source_file, "/operating"},
+            : std::pair<OptionSource, std::string>{{study.source_file, "/operating"},
                                                    "analyses.runup_rate_rpm_per_s"};
     runup_sources["window_revolutions"] = {
-        {model.source_file, "/analyses/runup_window_revolutions"},
+        {study.source_file, "/analyses/runup_window_revolutions"},
         "analyses.runup_window_revolutions"};
     check_run_option(ro.validate(model), "RunupOptions", runup_sources);
     r.runup = run_runup(model, ro);
@@ -246,16 +254,16 @@ void run_stages(const models::Model& model, const RunJobOptions& options, RunSin
     r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
   }
 
-  check_interrupt(model, r, options, sink, "the report");
+  check_interrupt(model, study, r, options, sink, "the report");
   r.verdict = job_verdict(r, true);
   // Files: CSVs and the report first, results.json last.
-  const WrittenFiles report = sink.write_report(model, r);
+  const WrittenFiles report = sink.write_report(model, study, r);
   r.files = report.files;
   r.plots_drawn = report.plots_drawn;
   for (const std::string& n : report.notes) r.notes.push_back(n);
 
   r.files.push_back("results.json");
-  sink.write_results(model, r, true);
+  sink.write_results(model, study, r, true);
 }
 
 }  // namespace

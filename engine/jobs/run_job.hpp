@@ -21,6 +21,7 @@
 #include "engine/assessment/verdict.hpp"
 #include "models/core/atomic_file.hpp"
 #include "models/model.hpp"
+#include "models/study.hpp"
 
 namespace torsim::engine {
 
@@ -88,15 +89,18 @@ class RunSink {
   /// Before the first stage. \throws InputError when the results cannot be written there.
   virtual void prepare() = 0;
   /// The CSVs and the report of the finished frequency-domain and time-domain stages.
-  virtual WrittenFiles write_report(const models::Model& model, const RunJobResults& r) = 0;
+  virtual WrittenFiles write_report(const models::Model& model, const models::Study& study,
+                                    const RunJobResults& r) = 0;
   /// The machine-readable results of what `r` holds; `complete` false marks them partial.
-  virtual void write_results(const models::Model& model, const RunJobResults& r, bool complete) = 0;
+  virtual void write_results(const models::Model& model, const models::Study& study,
+                             const RunJobResults& r, bool complete) = 0;
 };
 
-/// Runs the job; `sink` writes its results. \throws InputError (bad scenario for the job,
+/// Runs the job on the model as the study asks; `sink` writes its results. \throws InputError (bad scenario for the job,
 /// output not writable), NumericalError (a solver failed; what finished is written first),
 /// Interrupted (SIGINT/SIGTERM between stages; what finished is written first).
-RunJobResults run_job(const models::Model& model, const RunJobOptions& options, RunSink& sink);
+RunJobResults run_job(const models::Model& model, const models::Study& study,
+                      const RunJobOptions& options, RunSink& sink);
 
 /// The verdict over the cases in `r` (normal firing, then each misfire case in turn).
 /// \param complete every stage finished; \param incomplete_reason said otherwise.

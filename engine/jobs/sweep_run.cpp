@@ -149,14 +149,16 @@ bool deserialize_case(const std::string& bytes, CaseResult& r) {
   return in.ok && in.at == bytes.size();
 }
 
-SweepLayout sweep_layout(const models::Model& base) {
+SweepLayout sweep_layout(const SweepCaseModel& base_case) {
+  const models::Model& base = base_case.model;
+  const models::LimitsSpec& limits = base_case.study.limits;
   SweepLayout l;
-  l.speeds = default_speed_grid(base, "sweep").speeds();
-  l.rated_speed = rated_speed(base, "sweep");
+  l.speeds = default_speed_grid(base_case.study, "sweep").speeds();
+  l.rated_speed = rated_speed(base_case.study, "sweep");
   for (const models::ShaftData& s : base.shafts) l.shafts.push_back(s.id);
   const auto limited = [&](std::size_t s) {
-    const auto it = base.limits.shafts.find(base.shafts[s].id);
-    return it != base.limits.shafts.end() &&
+    const auto it = limits.shafts.find(base.shafts[s].id);
+    return it != limits.shafts.end() &&
                    (it->second.diameter > 0 || base.shafts[s].has_geometry())
                ? &it->second
                : nullptr;
@@ -191,13 +193,13 @@ StressSection sweep_section(const models::Model& model, int shaft,
 
 CaseResult compute_case(const SweepPlan& plan, const SweepLayout& layout, std::size_t index) {
   const SweepCase c = sweep_case(plan, index);
-  const models::Model model = sweep_case_model(plan, c);
+  const SweepCaseModel loaded = sweep_case_model(plan, c);
   std::optional<std::vector<int>> misfiring;
   if (c.misfire_cylinder > 0) misfiring = std::vector<int>{c.misfire_cylinder};
   const std::vector<double>& speeds = layout.speeds;
   // One thread per case: the cases are the parallel tasks. Assessed as `torsim run` assesses
   // its cases (engine/jobs/load_case.hpp), a misfire case against the misfire limits.
-  const LoadCaseResult lc = compute_load_case(model, speeds, misfiring, 1);
+  const LoadCaseResult lc = compute_load_case(loaded.model, loaded.study, speeds, misfiring, 1);
   const ForcedResult& forced = lc.forced;
   const Assessment& a = lc.assessment;
 

@@ -64,7 +64,9 @@ struct SweepLayout {
 /// an allowable stress: smallest W_p). It is the governing section whenever all sections carry
 /// the same torque (every lumped shaft); the checks of each case cover every section anyway.
 StressSection sweep_section(const models::Model& model, int shaft, const models::ShaftLimit& limit);
-SweepLayout sweep_layout(const models::Model& base);
+/// The layout of the sweep's outputs from its base case (the model and its study: speed grid,
+/// rated speed, shaft limits).
+SweepLayout sweep_layout(const SweepCaseModel& base);
 
 /// Runs one case: load, forced scan on one thread (engine/analysis/frequency/analyses.hpp
 /// run_forced, threads = 1), mean torques, assessment (as engine/jobs/run_job.cpp does). \throws

@@ -71,18 +71,21 @@ void RunFiles::prepare() {
   fs::remove(fs::path(out_dir_) / "results.json", ec);
 }
 
-WrittenFiles RunFiles::write_report(const models::Model& model, const RunJobResults& r) {
-  return engine::write_report(model, r, out_dir_, plots_);
+WrittenFiles RunFiles::write_report(const models::Model& model, const models::Study& study,
+                                    const RunJobResults& r) {
+  return engine::write_report(model, study, r, out_dir_, plots_);
 }
 
-void RunFiles::write_results(const models::Model& model, const RunJobResults& r, bool complete) {
+void RunFiles::write_results(const models::Model& model, const models::Study& /*study*/,
+                             const RunJobResults& r, bool complete) {
   write_file_atomically((fs::path(out_dir_) / "results.json").string(),
                         run_results_json(model, r, complete).dump(1) + "\n");
 }
 
-RunJobResults run_job_to_files(const models::Model& model, const RunJobOptions& options) {
+RunJobResults run_job_to_files(const models::Model& model, const models::Study& study,
+                               const RunJobOptions& options) {
   RunFiles files(options.out_dir, options.plots);
-  return run_job(model, options, files);
+  return run_job(model, study, options, files);
 }
 
 }  // namespace torsim::engine

@@ -23,8 +23,10 @@ class RunFiles final : public RunSink {
   RunFiles(std::string out_dir, bool plots) : out_dir_(std::move(out_dir)), plots_(plots) {}
   /// Creates the directory and removes the results.json of an earlier run.
   void prepare() override;
-  WrittenFiles write_report(const models::Model& model, const RunJobResults& r) override;
-  void write_results(const models::Model& model, const RunJobResults& r, bool complete) override;
+  WrittenFiles write_report(const models::Model& model, const models::Study& study,
+                            const RunJobResults& r) override;
+  void write_results(const models::Model& model, const models::Study& study,
+                     const RunJobResults& r, bool complete) override;
 
  private:
   std::string out_dir_;
@@ -32,6 +34,7 @@ class RunFiles final : public RunSink {
 };
 
 /// run_job writing into options.out_dir (with options.plots).
-RunJobResults run_job_to_files(const models::Model& model, const RunJobOptions& options);
+RunJobResults run_job_to_files(const models::Model& model, const models::Study& study,
+                               const RunJobOptions& options);
 
 }  // namespace torsim::engine

@@ -25,6 +25,7 @@
 #include "models/core/units.hpp"
 #include "models/core/version.hpp"
 #include "models/input/scenario_loader.hpp"
+#include "models/study.hpp"
 
 namespace torsim::engine {
 
@@ -291,16 +292,17 @@ EnvelopePlot shaft_plot(const std::string& id, const models::ShaftLimit& l, std:
 
 /// The limited elements: envelope with the limit curves of the base scenario (shafts, then
 /// couplings).
-std::vector<EnvelopePlot> limited_elements(const models::Model& base, const SweepLayout& layout) {
+std::vector<EnvelopePlot> limited_elements(const models::LimitsSpec& limits,
+                                           const SweepLayout& layout) {
   const std::size_t nv = layout.speeds.size();
   std::vector<EnvelopePlot> limited;
-  for (const auto& [id, l] : base.limits.shafts) {
+  for (const auto& [id, l] : limits.shafts) {
     const auto s = std::find(layout.shafts.begin(), layout.shafts.end(), id);
     if (s == layout.shafts.end()) continue;
     const std::size_t si = static_cast<std::size_t>(s - layout.shafts.begin());
     limited.push_back(shaft_plot(id, l, si, layout));
   }
-  for (const auto& [id, l] : base.limits.couplings) {
+  for (const auto& [id, l] : limits.couplings) {
     const auto s = std::find(layout.shafts.begin(), layout.shafts.end(), id);
     if (s == layout.shafts.end()) continue;
     EnvelopePlot p;
@@ -527,8 +529,9 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
                                              const std::string& dir, bool plots,
                                              std::vector<std::string>& notes) {
   SweepDir out{dir, {}};
-  const models::Model base =
-      models::build_model(models::parse_scenario(plan.base.dump(), plan.scenario_file));
+  // The base scenario's study (its model was built by load_sweep): limits and reference disc.
+  const models::Study base =
+      models::study_of(models::parse_scenario(plan.base.dump(), plan.scenario_file));
   const CheckTable table = summarize_checks(cases);
   std::size_t failing_cases = 0;
   for (const CaseResult& r : cases) failing_cases += r.pass() ? 0 : 1;
@@ -539,7 +542,7 @@ std::vector<std::string> write_sweep_outputs(const SweepPlan& plan, const SweepL
   const Json worst = write_worst_cases(plan, table.checks, out);
   const Envelopes env = envelopes(layout, cases);
   write_envelopes(layout, speeds_rpm, env, out);
-  const std::vector<EnvelopePlot> limited = limited_elements(base, layout);
+  const std::vector<EnvelopePlot> limited = limited_elements(base.limits, layout);
   write_limits(limited, env, speeds_rpm, out);
   const Figures figures =
       write_plots(limited, base.operating->reference_disc, cases.size(), plots, out, notes);

@@ -235,10 +235,10 @@ SweepPlan load_sweep(const std::string& path) {
 
   // The base scenario must itself be valid: the loader's message if not.
   const std::string scenario_text = read_text(plan.scenario_file, "scenario file");
-  const models::Model base_model =
-      models::build_model(models::parse_scenario(scenario_text, plan.scenario_file));
+  const models::Scenario base_scenario = models::parse_scenario(scenario_text, plan.scenario_file);
+  const models::Model base_model = models::build_model(base_scenario);
   plan.base = models::json::parse_strict(scenario_text, plan.scenario_file);
-  default_speed_grid(base_model, "sweep");  // needs "operating"
+  default_speed_grid(models::study_of(base_scenario), "sweep");  // needs "operating"
 
   if (const auto vars = o.optional("variations")) {
     for (const Value& v : vars->array()) {
@@ -361,10 +361,11 @@ std::string sweep_case_text(const SweepPlan& plan, const SweepCase& c) {
   return j.dump();
 }
 
-models::Model sweep_case_model(const SweepPlan& plan, const SweepCase& c) {
+SweepCaseModel sweep_case_model(const SweepPlan& plan, const SweepCase& c) {
   const std::string file = fmt::format("{} (case {} of {}: {})", plan.scenario_file, c.index,
                                        plan.file, describe_case(plan, c));
-  return models::build_model(models::parse_scenario(sweep_case_text(plan, c), file));
+  const models::Scenario scenario = models::parse_scenario(sweep_case_text(plan, c), file);
+  return {models::build_model(scenario), models::study_of(scenario)};
 }
 
 std::string describe_case(const SweepPlan& plan, const SweepCase& c) {
@@ -384,8 +385,8 @@ void validate_sweep_cases(const SweepPlan& plan) {
     // A misfire case changes nothing the loader sees: one misfire case per point is enough.
     if (c.misfire_cylinder != plan.misfire_cylinders.front()) continue;
     // The loader's message names the case (sweep_case_model's file name).
-    const models::Model m = sweep_case_model(plan, c);
-    const std::vector<double> s = default_speed_grid(m, "sweep").speeds();
+    const SweepCaseModel m = sweep_case_model(plan, c);
+    const std::vector<double> s = default_speed_grid(m.study, "sweep").speeds();
     if (i == 0) {
       speeds = s;
     } else if (s != speeds) {

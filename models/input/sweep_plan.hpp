@@ -26,6 +26,7 @@
 
 #include "models/input/json_pointer.hpp"
 #include "models/model.hpp"
+#include "models/study.hpp"
 
 namespace torsim::engine {
 
@@ -86,9 +87,16 @@ SweepCase sweep_case(const SweepPlan& plan, std::size_t index);
 /// The case's scenario JSON text (the base with the case's values).
 std::string sweep_case_text(const SweepPlan& plan, const SweepCase& c);
 
-/// Loads and builds the case's model through the scenario loader; the file named in its
-/// messages is "<scenario> (case N of <sweep>: <values>)". \throws InputError as the loader.
-models::Model sweep_case_model(const SweepPlan& plan, const SweepCase& c);
+/// A case's model and study, from one scenario.
+struct SweepCaseModel {
+  models::Model model;
+  models::Study study;
+};
+
+/// Loads and builds the case's model (and its study) through the scenario loader; the file
+/// named in its messages is "<scenario> (case N of <sweep>: <values>)". \throws InputError as
+/// the loader.
+SweepCaseModel sweep_case_model(const SweepPlan& plan, const SweepCase& c);
 
 /// "coupling_k = 6e5, misfire 3" (for messages and the report).
 std::string describe_case(const SweepPlan& plan, const SweepCase& c);

@@ -34,6 +34,7 @@
 #include "engine/analysis/modes/modes.hpp"
 #include "engine/analysis/time/time_domain.hpp"
 #include "engine/assessment/assessment.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "models/model.hpp"
 #include "models/section_stress.hpp"
 #include "tests/support/random_models.hpp"
@@ -810,8 +811,9 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
     // stress or an allowable torque per shaft; on some shafts coupling T_KW, P_KW and T_Kmax.
     // Values scaled by a first forced scan so that the ratios lie around 0.3–3.
     const Model plain = build(rm);
+    const models::Study plain_study = testing::study_from_json(rm.text());
     std::vector<double> speeds;
-    const double lo = plain.operating->speed_min, hi = plain.operating->speed_max;
+    const double lo = plain_study.operating->speed_min, hi = plain_study.operating->speed_max;
     constexpr int kSpeeds = 41;
     for (int k = 0; k < kSpeeds; ++k) speeds.push_back(lo + (hi - lo) * k / (kSpeeds - 1));
     const ForcedResult first = run_forced(plain, speeds, {.threads = 1});
@@ -844,12 +846,16 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
     if (!couplings.empty()) rm.scenario["limits"]["couplings"] = couplings;
     SCOPED_TRACE(rm.describe());
     const Model model = build(rm);
-    const ForcedResult f = run_forced(model, speeds, {.keep_phasors = true, .threads = 1});
+    const models::Study study = testing::study_from_json(rm.text());
+    ForcedScanOptions scan = forced_scan_options(study);
+    scan.keep_phasors = true;
+    scan.threads = 1;
+    const ForcedResult f = run_forced(model, speeds, scan);
     const std::vector<MeanTorques> mean = compute_mean_torques(model, speeds);
     const Synthesis synthesis(f.orders, f.revolutions_per_cycle);
-    const double rated = model.operating->rated_speed;
+    const double rated = study.operating->rated_speed;
     const AssessmentInput in = make_assessment_input(model, f, mean, rated);
-    const Assessment a = assess(model.limits, {}, in);
+    const Assessment a = assess(study.limits, {}, in);
 
     // By hand, per check: the ratio at every speed.
     auto shaft_index = [&](const std::string& id) {
@@ -865,7 +871,7 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
       const ShaftResponse& r = f.shafts[s];
       const models::ShaftData& shaft = model.shafts[s];
       const models::Element& el = model.elements[static_cast<std::size_t>(shaft.first_element)];
-      const bool damped = reports_transmitted_torque(model, s);
+      const bool damped = reports_transmitted_torque(model, s, scan.limited_couplings);
       Eigen::VectorXcd t = r.order_phasor.row(static_cast<Eigen::Index>(v)).transpose();
       for (Eigen::Index q = 0; q < t.size(); ++q) {
         const double w = f.orders[static_cast<std::size_t>(q)] * speeds[v];
@@ -898,7 +904,7 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
           return worst;
         };
         const models::ShaftLimit* sl =
-            model.limits.shafts.count(c.element) ? &model.limits.shafts.at(c.element) : nullptr;
+            study.limits.shafts.count(c.element) ? &study.limits.shafts.at(c.element) : nullptr;
         if (c.kind == "m68_continuous") {
           const double sb = sl->tensile_strength / 1e6;
           out[v] = section_ratio([&](double d) { return m68_tau_c_mpa(sb, sl->ck, d, lambda); });
@@ -917,13 +923,13 @@ TEST(Crosscheck, AssessmentRatiosRecomputedFromForcedResultsAndSections) {
           // transmitted torque.
           const auto [transmitted, top] = transmitted_torque(s, v);
           const double freq = f.orders[top] * speeds[v] / (2 * M_PI);
-          const double tkw = *model.limits.couplings.at(c.element).tkw;
+          const double tkw = *study.limits.couplings.at(c.element).tkw;
           out[v] = transmitted / (freq > 10 ? tkw * std::sqrt(10 / freq) : tkw);
         } else if (c.kind == "coupling_power") {
-          out[v] = r.order_power.row(vi).sum() / *model.limits.couplings.at(c.element).pkw;
+          out[v] = r.order_power.row(vi).sum() / *study.limits.couplings.at(c.element).pkw;
         } else if (c.kind == "coupling_max_torque") {
           out[v] = transmitted_torque(s, v).first /  // no engine: mean 0
-                   *model.limits.couplings.at(c.element).tkmax;
+                   *study.limits.couplings.at(c.element).tkmax;
         }
       }
       return out;

@@ -43,12 +43,13 @@ TEST(ReportRender, ChromiumShowsANonBlankReport) {
   if (!have("gnuplot")) GTEST_SKIP() << "SKIPPED: gnuplot is not installed (gnuplot-nox)";
   const fs::path dir = fs::temp_directory_path() / ("torsim_render_" + std::to_string(getpid()));
   fs::remove_all(dir);
-  const models::Model model = models::build_model(
-      models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json"));
+  const models::Scenario sc =
+      models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json");
+  const models::Model model = models::build_model(sc);
   RunJobOptions o;
   o.out_dir = dir.string();
   o.time_domain = false;  // the rendering, not the analyses, is under test here
-  const RunJobResults r = run_job_to_files(model, o);
+  const RunJobResults r = run_job_to_files(model, models::study_of(sc), o);
   ASSERT_TRUE(r.plots_drawn);
   write_file_atomically((dir / "empty.html").string(), "<!DOCTYPE html><html><body></body></html>");
   const std::uintmax_t empty = screenshot(dir / "empty.html", dir / "empty.png");

@@ -25,6 +25,7 @@
 #include "engine/output/run_files.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/input/scenario_loader.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim::engine {
@@ -48,12 +49,13 @@ class RunJob : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = fs::temp_directory_path() / ("torsim_run_job_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
-    model_ = new models::Model(models::build_model(
-        models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json")));
+    const models::Scenario sc =
+        models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json");
+    model_ = new models::Model(models::build_model(sc));
     RunJobOptions o;
     o.out_dir = dir_.string();
     o.misfire_cases = true;
-    results_ = new RunJobResults(run_job_to_files(*model_, o));
+    results_ = new RunJobResults(run_job_to_files(*model_, models::study_of(sc), o));
   }
   static void TearDownTestSuite() {
     delete results_;
@@ -155,8 +157,10 @@ TEST(RunJobDeterminism, ResultsJsonIsByteIdenticalRunAfterRun) {
   // Nothing lost, nothing random: the same scenario gives byte-identical results.json, also with
   // the forced scan on different numbers of threads (each speed's work is independent and done in
   // the same order on whichever thread).
-  const models::Model model = models::build_model(
-      models::load_scenario(testing::source_dir() + "/scenarios/marine_propulsion.json"));
+  const models::Scenario sc =
+      models::load_scenario(testing::source_dir() + "/scenarios/marine_propulsion.json");
+  const models::Model model = models::build_model(sc);
+  const models::Study study = models::study_of(sc);
   // Three runs: all cores (the default), one thread, two threads (`torsim run --threads N`).
   std::string first;
   for (const int threads : {0, 1, 2}) {
@@ -167,7 +171,7 @@ TEST(RunJobDeterminism, ResultsJsonIsByteIdenticalRunAfterRun) {
     o.out_dir = dir.string();
     o.plots = false;
     o.threads = threads;
-    (void)run_job_to_files(model, o);
+    (void)run_job_to_files(model, study, o);
     const std::string text = slurp(dir / "results.json");
     if (threads == 0) {
       first = text;
@@ -180,14 +184,15 @@ TEST(RunJobDeterminism, ResultsJsonIsByteIdenticalRunAfterRun) {
   // loads must give every number identically.
   std::vector<double> many;
   for (int v = 0; v < 97; ++v) many.push_back(37.0 + 0.5 * v);
-  const ForcedResult reference = run_forced(model, many);
+  const ForcedResult reference = run_forced(model, many, forced_scan_options(study));
   const excitation::LineExcitation line(model);
   ForcedOptions single;
   single.speeds = many;
   single.orders = reference.orders;
   single.revolutions_per_cycle = reference.revolutions_per_cycle;
   single.threads = 1;
-  const double max_order = model.analyses.max_order;
+  single.limited_couplings = models::limited_couplings(study.limits);
+  const double max_order = study.analyses.max_order;
   const LoadFunction loads = [&](double speed, Eigen::MatrixXcd& torque) {
     const auto at = line.harmonic_loads(speed, max_order);
     for (std::size_t k = 0; k < at.size(); ++k)
@@ -220,7 +225,7 @@ TEST(RunJobFeReduction, ScenarioKeyDecidesAndTheReportSaysSo) {
     RunJobOptions o;
     o.out_dir = dir.string();
     o.plots = false;
-    (void)run_job_to_files(model, o);
+    (void)run_job_to_files(model, testing::study_from_json(j.dump()), o);
     const auto results = nlohmann::json::parse(slurp(dir / "results.json"));
     const nlohmann::json& solver = results.at("simulate").at("solver");
     EXPECT_EQ(solver.contains("fe_reduction"), reduce) << solver.dump();
@@ -241,13 +246,14 @@ TEST(RunJobInterrupt, SignalKeepsFinishedResultsMarkedIncomplete) {
   const fs::path dir =
       fs::temp_directory_path() / ("torsim_interrupt_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const models::Model model = models::build_model(
-      models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json"));
+  const models::Scenario sc =
+      models::load_scenario(testing::source_dir() + "/scenarios/genset_6l.json");
+  const models::Model model = models::build_model(sc);
   RunJobOptions o;
   o.out_dir = dir.string();
   set_interrupt_signal_for_testing(SIGINT);
   try {
-    (void)run_job_to_files(model, o);
+    (void)run_job_to_files(model, models::study_of(sc), o);
     ADD_FAILURE() << "the job did not stop";
   } catch (const Interrupted& e) {
     EXPECT_NE(std::string(e.what()).find("complete\": false"), std::string::npos) << e.what();

@@ -24,6 +24,7 @@
 #include "models/core/units.hpp"
 #include "models/input/scenario_loader.hpp"
 #include "models/model.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim {
@@ -225,8 +226,11 @@ TEST(RunupWindows, ASlowRunUpMatchesTheSteadyStateAtEachWindowsSpeed) {
     shaft.erase("loss_factor");
     shaft.erase("relative_damping");
   }
-  const models::Model model = models::build_model(models::parse_scenario(j.dump(), "genset"));
+  const models::Scenario sc = models::parse_scenario(j.dump(), "genset");
+  const models::Model model = models::build_model(sc);
+  const models::Study study = models::study_of(sc);
   engine::RunupOptions o;
+  o.time_domain = engine::time_domain_options(study);
   o.from = units::rpm_to_rad_per_s(1395);
   o.to = units::rpm_to_rad_per_s(1405);
   o.rate = units::rpm_to_rad_per_s(2);
@@ -234,7 +238,8 @@ TEST(RunupWindows, ASlowRunUpMatchesTheSteadyStateAtEachWindowsSpeed) {
   const engine::RunupResult r = engine::run_runup(model, o);
   ASSERT_EQ(r.speeds.size(), 58u);
   EXPECT_EQ(r.revolutions_per_cycle, 2.0);  // the four-stroke working cycle
-  const engine::ForcedResult f = engine::run_forced(model, r.speeds);
+  const engine::ForcedResult f =
+      engine::run_forced(model, r.speeds, engine::forced_scan_options(study));
   // The first windows carry the start transient (the ramp's acceleration torque starts at t = 0
   // on the constant-speed steady state); from the tenth on it has decayed.
   constexpr std::size_t kFirstSettledWindow = 10;

@@ -32,6 +32,7 @@
 #include "models/input/json_pointer.hpp"
 #include "models/input/scenario_loader.hpp"
 #include "models/input/sweep_plan.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim::engine {
@@ -319,13 +320,14 @@ TEST_F(SweepRun, CasesEqualRunsOfTheSameScenarios) {
   ASSERT_EQ(cases.size(), 14u);
   json sc = json::parse(slurp(*dir_ / "genset_6l.json"));
   sc["shafts"][8]["stiffness"] = 1.25 * 800000.0;
-  const models::Model m = models::build_model(models::parse_scenario(sc.dump(), "hand"));
+  const models::Scenario hand = models::parse_scenario(sc.dump(), "hand");
+  const models::Model m = models::build_model(hand);
   RunJobOptions o;
   o.out_dir = (*dir_ / "run").string();
   o.time_domain = false;
   o.plots = false;
   o.misfire_cases = true;
-  const RunJobResults r = run_job_to_files(m, o);
+  const RunJobResults r = run_job_to_files(m, models::study_of(hand), o);
   // Cases 7..13: factor 1.25, normal firing then cylinders 1..6.
   std::vector<const Assessment*> ref = {&r.assessment};
   for (const auto& [cyl, a] : r.misfire) ref.push_back(&a);
@@ -352,11 +354,16 @@ TEST_F(SweepRun, EnvelopesAreMinMaxOfIndependentScans) {
   std::vector<ForcedResult> scans;
   for (double f : {0.8, 1.25}) {
     sc["shafts"][8]["stiffness"] = f * 800000.0;
-    const models::Model m = models::build_model(models::parse_scenario(sc.dump(), "hand"));
-    const std::vector<double> speeds = default_speed_grid(m, "test").speeds();
-    scans.push_back(run_forced(m, speeds));
-    for (int j = 1; j <= 6; ++j)
-      scans.push_back(run_forced(m, speeds, {.misfiring = std::vector<int>{j}}));
+    const models::Scenario hand = models::parse_scenario(sc.dump(), "hand");
+    const models::Model m = models::build_model(hand);
+    const models::Study study = models::study_of(hand);
+    const std::vector<double> speeds = default_speed_grid(study, "test").speeds();
+    ForcedScanOptions scan = forced_scan_options(study);
+    scans.push_back(run_forced(m, speeds, scan));
+    for (int j = 1; j <= 6; ++j) {
+      scan.misfiring = std::vector<int>{j};
+      scans.push_back(run_forced(m, speeds, scan));
+    }
   }
   std::istringstream csv(slurp(*dir_ / "t1" / "envelopes.csv"));
   std::string line;

@@ -24,6 +24,10 @@ models::Model model_from_json(const std::string& text) {
   return models::build_model(scenario_from_json(text));
 }
 
+models::Study study_from_json(const std::string& text) {
+  return models::study_of(scenario_from_json(text));
+}
+
 std::string two_disc(double j1, double j2, double k) {
   return fmt::format(R"({{"torsim": 1, "name": "two discs",
     "discs": [{{"id": "a", "inertia": {}}}, {{"id": "b", "inertia": {}}}],

@@ -7,12 +7,15 @@
 
 #include "models/model.hpp"
 #include "models/scenario.hpp"
+#include "models/study.hpp"
 
 namespace torsim::testing {
 
 /// Parses scenario text (file name "test.json" in messages) and builds the model.
 models::Model model_from_json(const std::string& text);
 models::Scenario scenario_from_json(const std::string& text);
+/// Parses scenario text as model_from_json and returns its study (models/study.hpp).
+models::Study study_from_json(const std::string& text);
 
 /// Two discs J1, J2 on a spring k, free-free: ω = sqrt(k (J1 + J2)/(J1 J2)).
 std::string two_disc(double j1, double j2, double k);

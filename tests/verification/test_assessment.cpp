@@ -17,6 +17,7 @@
 
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/assessment/assessment.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "engine/output/assessment_json.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/core/errors.hpp"
@@ -679,10 +680,11 @@ TEST(AssessmentInputAdapter, GensetForcedScanGivesOneCheckPerLimit) {
   const models::Model m = models::build_model(sc);
   std::vector<double> speeds;
   for (int i = 0; i < 28; ++i) speeds.push_back(units::rpm_to_rad_per_s(300.0 + 50.0 * i));
-  const ForcedResult forced = run_forced(m, speeds);
+  const models::Study study = models::study_of(sc);
+  const ForcedResult forced = run_forced(m, speeds, forced_scan_options(study));
   const auto mean = compute_mean_torques(m, speeds);
-  const AssessmentInput in = make_assessment_input(m, forced, mean, m.operating->rated_speed);
-  const Assessment a = assess(m.limits, {}, in);
+  const AssessmentInput in = make_assessment_input(m, forced, mean, study.operating->rated_speed);
+  const Assessment a = assess(study.limits, {}, in);
   std::size_t barred = 0;
   for (const Check& c : a.checks) barred += c.kind == "barred_range" ? 1u : 0u;
   EXPECT_EQ(a.checks.size() - barred, 11u);

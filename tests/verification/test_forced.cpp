@@ -115,6 +115,7 @@ TEST(Forced, TransmittedTorqueOfDampedCouplingsAgainstDirectSolveAndDenseSamplin
   const std::vector<Complex> load{250.0, Complex(40.0, -70.0)};
   ForcedOptions o = options({speed}, orders);
   o.keep_orders = true;
+  o.limited_couplings = {"coupling"};  // its "limits"
   const ForcedResult r = compute_forced(m, o, fixed_loads({{0, 0, load[0]}, {0, 1, load[1]}}));
   std::vector<Complex> coupling(2), coupling_elastic(2), damper(2);
   for (int q = 0; q < 2; ++q) {

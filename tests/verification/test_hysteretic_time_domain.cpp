@@ -21,6 +21,7 @@
 #include "engine/analysis/modes/damping_representation.hpp"
 #include "engine/analysis/modes/modes.hpp"
 #include "engine/analysis/time/time_domain.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "models/input/scenario_loader.hpp"
 #include "tests/support/sample_models.hpp"
 
@@ -54,10 +55,16 @@ SimulateOptions prescribed(double speed_rpm) {
 }
 
 /// Largest |time/frequency − 1| of any shaft's half-range at one speed (shafts carrying less
-/// than 1e-9 of the largest, i.e. nothing, skipped), and the shaft.
-std::pair<double, std::string> worst_deviation(const Model& model, double speed_rpm) {
-  const SimulateResult td = run_simulate(model, prescribed(speed_rpm));
-  const ForcedResult fd = run_forced(model, {speed_rpm * M_PI / 30.0});
+/// than 1e-9 of the largest, i.e. nothing, skipped), and the shaft; both domains with the
+/// options of `study` (highest engine order, coupling limits).
+std::pair<double, std::string> worst_deviation(const Model& model, double speed_rpm,
+                                               const models::Study& study = {}) {
+  SimulateOptions o = prescribed(speed_rpm);
+  const TimeDomainOptions from_study = time_domain_options(study);
+  o.time_domain.max_engine_order = from_study.max_engine_order;
+  o.time_domain.limited_couplings = from_study.limited_couplings;
+  const SimulateResult td = run_simulate(model, o);
+  const ForcedResult fd = run_forced(model, {speed_rpm * M_PI / 30.0}, forced_scan_options(study));
   EXPECT_TRUE(td.converged);
   double biggest = 0;
   for (const auto& s : fd.shafts) biggest = std::max(biggest, s.vibratory_torque[0]);
@@ -205,9 +212,10 @@ TEST(LowRankSolver, MatchesDenseSolve) {
 TEST(HystereticSteadyState, Genset6lWithinTwoPercentOfForced) {
   // Operating range 1000–1650 rpm; 1240 rpm is the design study's worst speed (1.2 %,
   // bench/bench_hysteretic_design). Before: 14.9 % (crank_nose) at 1500 rpm.
-  const Model model = models::build_model(models::load_scenario(scenario("genset_6l.json")));
+  const models::Scenario sc = models::load_scenario(scenario("genset_6l.json"));
+  const Model model = models::build_model(sc);
   for (double rpm : {1000.0, 1240.0, 1500.0, 1650.0}) {
-    const auto [d, shaft] = worst_deviation(model, rpm);
+    const auto [d, shaft] = worst_deviation(model, rpm, models::study_of(sc));
     EXPECT_LT(d, kSteadyTolerance) << rpm << " rpm, " << shaft;
   }
 }
@@ -219,13 +227,14 @@ TEST(HystereticSteadyState, MarinePropulsionWithinTwoPercentOfForced) {
   // same to four digits): the residual of a causal first-order model (docs/time-domain.md),
   // stated and bounded by kResidual, not tested away.
   constexpr double kResidual = 0.04;
-  const Model model =
-      models::build_model(models::load_scenario(scenario("marine_propulsion.json")));
+  const models::Scenario sc = models::load_scenario(scenario("marine_propulsion.json"));
+  const Model model = models::build_model(sc);
+  const models::Study study = models::study_of(sc);
   for (double rpm : {565.0, 750.0, 780.0}) {
-    const auto [d, shaft] = worst_deviation(model, rpm);
+    const auto [d, shaft] = worst_deviation(model, rpm, study);
     EXPECT_LT(d, kSteadyTolerance) << rpm << " rpm, " << shaft;
   }
-  const auto [d, shaft] = worst_deviation(model, 350.0);
+  const auto [d, shaft] = worst_deviation(model, 350.0, study);
   EXPECT_LT(d, kResidual) << shaft;  // before: 10.8 %
 }
 
@@ -235,14 +244,16 @@ TEST(HystereticSteadyState, TraceEngineWithinTwoPercentOfForcedBeyondTheTruncati
   // factor already differs by that truncation (measured at 1200/1500/1800 rpm: nose 1.35 %,
   // 0.64 %, 0.19 %). The loss-factor representation may add kSteadyTolerance to it. Before:
   // 24.6 % (nose) at 1500 rpm.
-  Model model = models::build_model(models::load_scenario(scenario("genset_mwm6_trace.json")));
-  model.analyses.max_order = 100;
+  const models::Scenario sc = models::load_scenario(scenario("genset_mwm6_trace.json"));
+  const Model model = models::build_model(sc);
+  models::Study study = models::study_of(sc);
+  study.analyses.max_order = 100;
   Model plain = model;
   plain.hysteretic.setZero();
   for (models::Element& e : plain.elements) e.eta = 0;
   for (double rpm : {1200.0, 1500.0, 1800.0}) {
-    const double floor = worst_deviation(plain, rpm).first;
-    const auto [d, shaft] = worst_deviation(model, rpm);
+    const double floor = worst_deviation(plain, rpm, study).first;
+    const auto [d, shaft] = worst_deviation(model, rpm, study);
     EXPECT_LT(d, floor + kSteadyTolerance) << rpm << " rpm, " << shaft << ", floor " << floor;
   }
 }

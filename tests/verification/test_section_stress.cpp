@@ -73,13 +73,14 @@ TEST(SectionStress, LumpedShaftTakesItsWeakestSectionNotItsThinnest) {
 /// τ_C(d) (C_D(100 mm) = 0.72030, C_D(110 mm) = 0.71327, references §1.3), the larger one.
 TEST(SectionStress, AssessmentChecksEverySectionWithItsOwnSizeFactor) {
   const models::Model m = testing::model_from_json(stepped(kM68, false));
+  const models::LimitsSpec limits = testing::study_from_json(stepped(kM68, false)).limits;
   std::vector<double> speeds;
   for (double rpm = 400; rpm <= 1000; rpm += 50) speeds.push_back(rpm * kPi / 30);
   const ForcedResult f = run_forced(m, speeds);
   const std::vector<MeanTorques> mean = compute_mean_torques(m, speeds);
   const double rated = 900 * kPi / 30;
-  const Assessment a = assess(m.limits, {}, make_assessment_input(m, f, mean, rated));
-  const models::ShaftLimit& l = m.limits.shafts.at("line");
+  const Assessment a = assess(limits, {}, make_assessment_input(m, f, mean, rated));
+  const models::ShaftLimit& l = limits.shafts.at("line");
   double worst = 0;
   int worst_section = -1;
   for (std::size_t v = 0; v < speeds.size(); ++v) {
@@ -118,12 +119,13 @@ TEST(SectionStress, AssessmentChecksEverySectionWithItsOwnSizeFactor) {
 }
 
 TEST(SectionStress, AllowableStressIsCheckedAtTheWeakestSection) {
-  const models::Model m =
-      testing::model_from_json(stepped(R"({"allowable_stress_mpa": 40})", false));
+  const std::string text = stepped(R"({"allowable_stress_mpa": 40})", false);
+  const models::Model m = testing::model_from_json(text);
   const std::vector<double> speeds = {500 * kPi / 30, 800 * kPi / 30};
   const ForcedResult f = run_forced(m, speeds);
   const std::vector<MeanTorques> mean = compute_mean_torques(m, speeds);
-  const Assessment a = assess(m.limits, {}, make_assessment_input(m, f, mean, 900 * kPi / 30));
+  const Assessment a = assess(testing::study_from_json(text).limits, {},
+                              make_assessment_input(m, f, mean, 900 * kPi / 30));
   double worst = 0;
   for (Eigen::Index v = 0; v < 2; ++v) {
     worst = std::max(worst, f.shafts[0].vibratory_torque[v] / section_modulus(0.11, 0.08) / 40e6);
@@ -137,13 +139,15 @@ TEST(SectionStress, AllowableStressIsCheckedAtTheWeakestSection) {
 
 TEST(SectionStress, ExplicitLimitDiameterIsTheOnlyCheckedSection) {
   // diameter_mm in the limits: the user names the section to check (its label says so).
-  const models::Model m = testing::model_from_json(
-      stepped(R"({"rule": "iacs-m68", "tensile_strength_mpa": 600, "diameter_mm": 100})", false));
+  const std::string text =
+      stepped(R"({"rule": "iacs-m68", "tensile_strength_mpa": 600, "diameter_mm": 100})", false);
+  const models::Model m = testing::model_from_json(text);
   const std::vector<double> speeds = {600 * kPi / 30};
   const ForcedResult f = run_forced(m, speeds);
   const std::vector<MeanTorques> mean = compute_mean_torques(m, speeds);
   const double rated = 900 * kPi / 30;
-  const Assessment a = assess(m.limits, {}, make_assessment_input(m, f, mean, rated));
+  const Assessment a =
+      assess(testing::study_from_json(text).limits, {}, make_assessment_input(m, f, mean, rated));
   const double expected = nominal_shear_stress(f.shafts[0].vibratory_torque[0], 0.1, 0.0) /
                           m68_continuous_limit({600e6, 1.0, 0.1}, speeds[0] / rated);
   for (const Check& k : a.checks) {

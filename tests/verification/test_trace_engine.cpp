@@ -17,6 +17,7 @@
 #include "excitation/engine_excitation.hpp"
 #include "models/core/errors.hpp"
 #include "models/input/scenario_loader.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim::engine {
@@ -24,9 +25,12 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
+models::Scenario trace_scenario() {
+  return models::load_scenario(testing::source_dir() + "/scenarios/genset_mwm6_trace.json");
+}
+
 models::Model trace_model() {
-  return models::build_model(
-      models::load_scenario(testing::source_dir() + "/scenarios/genset_mwm6_trace.json"));
+  return models::build_model(trace_scenario());
 }
 
 double rpm(double n) {
@@ -138,7 +142,8 @@ TEST(TraceEngine, SixthOrderIsAMajorCriticalOfTheEngineMode) {
   // orders 3, 6, 9, 12 are major (all throws in phase). The engine mode (mode 4 of the eigen
   // solution, the first with its node in the crankshaft) crosses the 6th order at n = f·60/6.
   const models::Model model = trace_model();
-  const CampbellResult c = run_campbell(model);
+  const CampbellResult c =
+      run_campbell(model, campbell_options(models::study_of(trace_scenario()), "campbell"));
   const ModesResult m = compute_modes(model, ModesOptions{});
   ASSERT_GT(m.modes.size(), 3u);
   bool found = false;

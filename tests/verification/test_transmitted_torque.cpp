@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <complex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -81,8 +82,14 @@ double first_natural_frequency() {
   return std::sqrt(eig.eigenvalues()[0]);
 }
 
+/// The coupling limits of line_json() (its transmitted torques are reported).
+std::set<std::string> line_couplings() {
+  return models::limited_couplings(testing::study_from_json(line_json()).limits);
+}
+
 SimulateResult simulate(const Model& model, double w, double hysteretic_frequency) {
   SimulateOptions o;
+  o.time_domain.limited_couplings = line_couplings();
   o.speed = w;
   o.cycle_tolerance = 1e-6;
   o.time_domain.relative_tolerance = 1e-8;
@@ -95,7 +102,7 @@ TEST(TransmittedTorque, ReportedForDampedCouplingsWithLimitsAndViscousDampers) {
   // Both couplings have coupling limits, the damper has stiffness 0 (docs/notation.md).
   const Model model = testing::model_from_json(line_json());
   for (std::size_t s = 0; s < model.shafts.size(); ++s) {
-    EXPECT_TRUE(reports_transmitted_torque(model, s)) << model.shafts[s].id;
+    EXPECT_TRUE(reports_transmitted_torque(model, s, line_couplings())) << model.shafts[s].id;
   }
   // shaftline80: every shaft is damped, none has coupling limits or stiffness 0: none. With
   // limits on its flexible coupling that one; not the FE line shaft (70 elements, not lumped).
@@ -103,12 +110,15 @@ TEST(TransmittedTorque, ReportedForDampedCouplingsWithLimitsAndViscousDampers) {
       testing::read_file(testing::source_dir() + "/bench/models/shaftline80.json"));
   const Model plain = testing::model_from_json(j.dump());
   for (std::size_t s = 0; s < plain.shafts.size(); ++s)
-    EXPECT_FALSE(reports_transmitted_torque(plain, s)) << plain.shafts[s].id;
+    EXPECT_FALSE(reports_transmitted_torque(plain, s, {})) << plain.shafts[s].id;
   j["limits"]["couplings"]["flexible_coupling"] = {{"tkw_nm", 5000}};
   j["limits"]["couplings"]["line_shaft"] = {{"tkw_nm", 5000}};
   const Model limited = testing::model_from_json(j.dump());
+  const std::set<std::string> couplings =
+      models::limited_couplings(testing::study_from_json(j.dump()).limits);
   for (std::size_t s = 0; s < limited.shafts.size(); ++s) {
-    EXPECT_EQ(reports_transmitted_torque(limited, s), limited.shafts[s].id == "flexible_coupling")
+    EXPECT_EQ(reports_transmitted_torque(limited, s, couplings),
+              limited.shafts[s].id == "flexible_coupling")
         << limited.shafts[s].id;
   }
 }
@@ -123,7 +133,9 @@ TEST(TransmittedTorque, NonlinearShaftKeepsItsCharacteristicPlusItsDamping) {
     "excitations": [{"disc": "a", "order": 1, "amplitude": 10}],
     "operating": {"speed_min_rpm": 300, "speed_max_rpm": 3000, "rated_speed_rpm": 1500},
     "limits": {"couplings": {"play": {"tkmax_nm": 1e4}}}})");
-  ShaftLineSystem system(model, TimeDomainOptions{}, SpeedProfile{100.0, 0.0}, 100.0);
+  TimeDomainOptions options;
+  options.limited_couplings = {"play"};  // its "limits"
+  ShaftLineSystem system(model, options, SpeedProfile{100.0, 0.0}, 100.0);
   ASSERT_EQ(system.transmitted_shafts(), std::vector<int>{0});
   const std::vector<double> y{0.03, 2.0, 0.0, -1.0};  // (q_a, q̇_a, q_b, q̇_b)
   std::vector<double> signals(system.signal_count());

@@ -28,13 +28,14 @@ ForcedResult run_forced(const models::Model& model, const std::vector<double>& s
   }
   // The loads split by their speed dependence once (LoadTable), evaluated per speed.
   const excitation::LoadTable table =
-      scan.misfiring ? excitation.load_table(*scan.misfiring, model.analyses.max_order)
-                     : excitation.load_table(model.analyses.max_order);
+      scan.misfiring ? excitation.load_table(*scan.misfiring, scan.max_engine_order)
+                     : excitation.load_table(scan.max_engine_order);
   ForcedOptions options;
   options.speeds = speeds;
   options.keep_phasors = scan.keep_phasors;
   options.keep_orders = scan.keep_orders;
   options.threads = scan.threads;
+  options.limited_couplings = scan.limited_couplings;
   options.orders = table.orders();
   // One working cycle: 720° of the crank for four-stroke engines (half orders), one
   // revolution otherwise; longer when generic orders need it to repeat.
@@ -52,12 +53,7 @@ ForcedResult run_forced(const models::Model& model, const std::vector<double>& s
   return compute_forced(model, options, loads);
 }
 
-CampbellResult run_campbell(const models::Model& model) {
-  const SpeedGrid grid = default_speed_grid(model, "campbell");
-  CampbellOptions options;
-  options.speed_min = grid.from;
-  options.speed_max = grid.to;
-  options.max_engine_order = model.analyses.max_order;
+CampbellResult run_campbell(const models::Model& model, const CampbellOptions& options) {
   return compute_campbell(model, compute_modes(model, {}), options);
 }
 

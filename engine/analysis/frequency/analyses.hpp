@@ -1,9 +1,11 @@
 #pragma once
 /// \file
 /// The analyses as the commands run them: the model's excitation wired into the forced
-/// response, the speed grid and synthesis window chosen from the scenario.
+/// response, the synthesis window chosen from its orders. What comes from the study (the
+/// speeds, the highest engine order, the couplings with limits) comes in through the options.
 
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,10 @@ struct ForcedScanOptions {
   /// As ForcedOptions::keep_orders (the assessment and the report need the per-order
   /// amplitudes; `torsim forced` prints none of them and skips them).
   bool keep_orders = true;
+  /// Highest engine order per crank revolution (the study's analyses.max_order; its default).
+  double max_engine_order = models::AnalysesSpec{}.max_order;
+  /// As ForcedOptions::limited_couplings (models::limited_couplings of the study's limits).
+  std::set<std::string> limited_couplings = {};
 };
 
 /// Forced response to the model's whole excitation (engine with its misfires, generic
@@ -37,7 +43,7 @@ struct ForcedScanOptions {
 ForcedResult run_forced(const models::Model& model, const std::vector<double>& speeds,
                         const ForcedScanOptions& options = {});
 
-/// Campbell over the operating range, from the eigen modes.
-CampbellResult run_campbell(const models::Model& model);
+/// Campbell over options' speed range (the operating range), from the eigen modes.
+CampbellResult run_campbell(const models::Model& model, const CampbellOptions& options);
 
 }  // namespace torsim::engine

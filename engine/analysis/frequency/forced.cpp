@@ -137,11 +137,12 @@ class ScanWorker {
 
 }  // namespace
 
-bool reports_transmitted_torque(const Model& model, std::size_t shaft) {
+bool reports_transmitted_torque(const Model& model, std::size_t shaft,
+                                const std::set<std::string>& limited_couplings) {
   const models::ShaftData& sd = model.shafts[shaft];
   if (sd.element_count != 1) return false;
   const models::Element& el = model.elements[static_cast<std::size_t>(sd.first_element)];
-  return (el.c > 0 || el.eta > 0) && (el.k == 0 || model.limits.couplings.count(sd.id) > 0);
+  return (el.c > 0 || el.eta > 0) && (el.k == 0 || limited_couplings.count(sd.id) > 0);
 }
 
 ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
@@ -154,7 +155,7 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
                       synthesis,
                       element_stress_factors(model),
                       shaft_element_groups(model),
-                      transmitted_torque_elements(model),
+                      transmitted_torque_elements(model, options.limited_couplings),
                       MeshTorques(model)};
   ForcedResult r = zero_forced_result(model, options, synthesis, plan.damped);
   scan_speeds(static_cast<Eigen::Index>(options.speeds.size()), options.threads,

@@ -12,6 +12,7 @@
 
 #include <complex>
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct ForcedOptions {
   bool keep_orders = true;           ///< keep per-order amplitudes (for Campbell-like plots, CSV).
   bool keep_phasors = false;         ///< keep complex T̂_q per shaft (time traces; memory!).
   int threads = 0;                   ///< speeds in parallel; 0: all cores. Results are identical.
+  /// Ids of the shafts with coupling limits (models::limited_couplings of the study's limits):
+  /// their transmitted torque is reported (reports_transmitted_torque).
+  std::set<std::string> limited_couplings;
 };
 
 /// Results per shaft, over speeds. Torques [N·m], stresses [Pa], powers [W].
@@ -77,9 +81,11 @@ struct GearResponse {
 
 /// Whether shaft `shaft` has a transmitted torque in the results of both domains
 /// (docs/notation.md, "Transmitted torque"): a lumped shaft (one element, not an FE shaft) with
-/// viscous damping c > 0 or a loss factor η > 0 that has coupling limits (`limits.couplings`) or
+/// viscous damping c > 0 or a loss factor η > 0 that has coupling limits (its id in
+/// `limited_couplings`, models::limited_couplings of the study's `limits.couplings`) or
 /// stiffness 0 (a viscous damper or coupling, whose elastic torque is 0).
-bool reports_transmitted_torque(const models::Model& model, std::size_t shaft);
+bool reports_transmitted_torque(const models::Model& model, std::size_t shaft,
+                                const std::set<std::string>& limited_couplings);
 
 struct ForcedResult {
   std::vector<double> speeds;

@@ -5,6 +5,8 @@
 /// torques of damped lumped shafts, and the per-speed entries of ForcedResult. Internal to
 /// engine/analysis/frequency.
 
+#include <set>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,7 +21,9 @@ namespace torsim::engine {
 /// The lumped shafts whose transmitted torque differs from the elastic one and is what a limit
 /// or a reader means (ShaftResponse::transmitted_torque): damped couplings with coupling limits,
 /// and viscous dampers and couplings (stiffness 0, whose elastic torque is 0). Their element.
-std::vector<Eigen::Index> transmitted_torque_elements(const models::Model& model);
+/// `limited_couplings` as ForcedOptions::limited_couplings.
+std::vector<Eigen::Index> transmitted_torque_elements(
+    const models::Model& model, const std::set<std::string>& limited_couplings);
 
 /// A result of options.speeds × options.orders, every series zero, sized as the options ask
 /// (keep_orders, keep_phasors); `damped` as transmitted_torque_elements().

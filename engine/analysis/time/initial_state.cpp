@@ -41,7 +41,7 @@ void ShaftLineSystem::steady_state(std::vector<double>& y0, std::vector<double>&
 
   // Harmonic part: (K − ω²M + iωC) Θ̂ = F̂ per order; q(0) = Re ΣΘ̂, q̇(0) = Re Σ iωΘ̂.
   const std::vector<excitation::OrderLoad> loads =
-      s.line->harmonic_loads(omega, s.model.analyses.max_order);
+      s.line->harmonic_loads(omega, s.options.max_engine_order);
   Eigen::VectorXcd rhs(n), diag(n), off(n), second(n);
   std::optional<models::TreeLdl<Complex>> ldl;
   if (s.tree) ldl.emplace(*s.tree);

@@ -16,7 +16,8 @@ namespace torsim::engine {
 
 using models::Model;
 
-RunSetup run_setup(const Model& model, double speed, const char* command) {
+RunSetup run_setup(const Model& model, double speed, double max_engine_order,
+                   const char* command) {
   const excitation::LineExcitation line(model);
   if (!line.engine() && line.generic().empty()) {
     throw InputError(model.source_file, "/",
@@ -25,7 +26,7 @@ RunSetup run_setup(const Model& model, double speed, const char* command) {
   }
   RunSetup r;
   std::vector<double> orders;
-  for (const excitation::OrderLoad& l : line.harmonic_loads(speed, model.analyses.max_order)) {
+  for (const excitation::OrderLoad& l : line.harmonic_loads(speed, max_engine_order)) {
     orders.push_back(l.order);
   }
   const double minimum = line.engine() ? line.engine()->cylinder().revolutions_per_cycle() : 1.0;

@@ -39,10 +39,11 @@ struct RunSetup {
   double working_cycle = 1;
 };
 
-/// The excitation orders of `model` at `speed` [rad/s] (up to analyses.max_order), their common
-/// period and the working cycle. \throws InputError without engine and excitations (`command`
-/// names the analysis).
-RunSetup run_setup(const models::Model& model, double speed, const char* command);
+/// The excitation orders of `model` at `speed` [rad/s] (engine orders up to `max_engine_order`,
+/// TimeDomainOptions::max_engine_order), their common period and the working cycle.
+/// \throws InputError without engine and excitations (`command` names the analysis).
+RunSetup run_setup(const models::Model& model, double speed, double max_engine_order,
+                   const char* command);
 
 /// CVODE's options for a run of `system`: tolerances (rtol × `scale` per state), linear solver,
 /// highest order, stability limit detection, step limit.

@@ -45,7 +45,7 @@ struct RunupPlan {
 /// \throws InputError without engine and excitations (run_setup).
 RunupPlan plan_runup(const Model& model, const RunupOptions& options) {
   const double top_speed = std::max(options.from, options.to);
-  const RunSetup setup = run_setup(model, top_speed, "runup");
+  const RunSetup setup = run_setup(model, top_speed, options.time_domain.max_engine_order, "runup");
   const double alpha = options.to > options.from ? options.rate : -options.rate;
   const SpeedProfile profile{options.from, alpha};
   const double end_time = (options.to - options.from) / alpha;

@@ -343,7 +343,7 @@ void ShaftLineSystem::Impl::set_up_governor() {
     // order drift is then left as it is, docs/time-domain.md).
     double lowest = 0;
     for (const excitation::OrderLoad& l :
-         line->harmonic_loads(profile.initial_speed, m.analyses.max_order)) {
+         line->harmonic_loads(profile.initial_speed, options.max_engine_order)) {
       lowest = lowest == 0 ? l.order : std::min(lowest, l.order);
     }
     const double omega_g = kGovernorRatio * lowest * profile.initial_speed;
@@ -405,7 +405,7 @@ void ShaftLineSystem::Impl::set_up_transmitted() {
                            : 0.0;
   std::vector<Eigen::Index> modal_rows;
   for (std::size_t sh = 0; sh < model.shafts.size(); ++sh) {
-    if (!reports_transmitted_torque(model, sh)) continue;
+    if (!reports_transmitted_torque(model, sh, options.limited_couplings)) continue;
     const models::ShaftData& sd = model.shafts[sh];
     const models::Element& el = model.elements[static_cast<std::size_t>(sd.first_element)];
     const models::Station& a = model.stations[static_cast<std::size_t>(el.a)];

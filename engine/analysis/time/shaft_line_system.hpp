@@ -34,6 +34,7 @@
 
 #include <memory>
 #include <optional>
+#include <set>
 #include <span>
 #include <string>
 #include <utility>
@@ -123,6 +124,12 @@ struct TimeDomainOptions {
   long max_steps = kDefaultMaxSteps;
   /// Where max_steps is set, for the failure hint.
   std::string max_steps_source = "analyses.time_domain_max_steps (--max-steps)";
+  /// Highest engine order of the excitation per crank revolution (the study's
+  /// analyses.max_order, models::AnalysesSpec::max_order; its default here).
+  double max_engine_order = models::AnalysesSpec{}.max_order;
+  /// As ForcedOptions::limited_couplings: the shafts with coupling limits, whose transmitted
+  /// torque is reported (reports_transmitted_torque).
+  std::set<std::string> limited_couplings;
 
   /// The first field out of range (relative tolerance > 0, highest order 1–5, steps > 0, cutoff
   /// ratio ≥ 1, ω_eq ≥ 0), or nullopt. Pure; the linear solver's fit to the model is checked

@@ -345,7 +345,7 @@ std::optional<OptionProblem> SimulateOptions::validate(const Model& model) const
         "duration", "a duration (the scenario is driven by \"events\" only)", "none", {}};
   // Without engine and excitations run_setup names the missing drive (run_simulate).
   if (!event_only && (model.engine || !model.excitations.empty()) && duration > 0) {
-    const RunSetup setup = run_setup(model, speed, "simulate");
+    const RunSetup setup = run_setup(model, speed, time_domain.max_engine_order, "simulate");
     const double cycle_time = 2.0 * units::kPi * setup.revolutions / speed;
     if (duration < cycle_time) {
       return OptionProblem{"duration",
@@ -376,7 +376,10 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   // still: the duration is sampled at kEventSamplesPerPeriod per period of the highest natural
   // frequency (a bound), and the system's highest frequency is that bound.
   const bool event_only = driven_by_events_only(model);
-  const RunSetup setup = event_only ? RunSetup{} : run_setup(model, speed, "simulate");
+  const RunSetup setup = event_only ? RunSetup{}
+                                        : run_setup(model, speed,
+                                                    options.time_domain.max_engine_order,
+                                                    "simulate");
   const double cycle_time = event_only ? 0.0 : 2.0 * units::kPi * setup.revolutions / speed;
   const bool history = !model.events.empty() || options.csv != nullptr;
   const double max_frequency =

@@ -8,6 +8,7 @@
 
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/app/commands/command.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/units.hpp"
 #include "models/model.hpp"
@@ -35,7 +36,7 @@ struct CampbellCommand final : ScenarioCommand {
   const char* description() const override { return "critical speeds in the operating range"; }
   void add_options(CLI::App& /*sub*/) override {}
   int run(const CommandInput& in) const override {
-    const engine::CampbellResult result = engine::run_campbell(in.model);
+    const engine::CampbellResult result = engine::run_campbell(in.model, engine::campbell_options(in.study, "campbell"));
     if (in.json) {
       std::cout << engine::campbell_to_json(in.model, result).dump(2) << '\n';
     } else {

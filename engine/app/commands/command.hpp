@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "models/model.hpp"
+#include "models/study.hpp"
 
 namespace CLI {
 class App;
@@ -30,9 +31,10 @@ struct SpeedOption {
   double rpm;
 };
 
-/// What a command on a scenario runs on.
+/// What a command on a scenario runs on: the model and the study of the scenario.
 struct CommandInput {
   const models::Model& model;
+  const models::Study& study;
   /// The input's warnings (plausibility and speed options), on stderr already.
   const std::vector<std::string>& warnings;
   bool json;  ///< --json: machine-readable result on stdout, nothing else

@@ -59,9 +59,9 @@ struct ExcitationCommand final : ScenarioCommand {
     const excitation::EngineExcitation engine_excitation(model);
     const double speed = speed_rpm > 0
                              ? units::rpm_to_rad_per_s(speed_rpm)
-                             : engine::rated_speed(model, "excitation without --speed-rpm");
+                             : engine::rated_speed(in.study, "excitation without --speed-rpm");
     const excitation::CylinderHarmonics h =
-        engine_excitation.cylinder_harmonics(speed, misfire, model.analyses.max_order);
+        engine_excitation.cylinder_harmonics(speed, misfire, in.study.analyses.max_order);
     const double mean = engine_excitation.mean_torque(speed);
     if (in.json) {
       std::cout << engine::excitation_to_json(h, mean).dump(2) << '\n';

@@ -13,6 +13,7 @@
 
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/app/commands/command.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/errors.hpp"
 #include "models/core/units.hpp"
@@ -98,12 +99,14 @@ struct ForcedCommand final : ScenarioCommand {
   }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
-    const engine::SpeedGrid grid = speeds_text.empty() ? engine::default_speed_grid(model, "forced")
+    const engine::SpeedGrid grid = speeds_text.empty() ? engine::default_speed_grid(in.study, "forced")
                                                        : parse_speed_grid(speeds_text);
     // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
     // genset6's 400 speeds, 6 MB for shaftline80's).
-    const engine::ForcedResult result =
-        engine::run_forced(model, grid.speeds(), {.threads = 0, .keep_orders = false});
+    engine::ForcedScanOptions scan = engine::forced_scan_options(in.study);
+    scan.threads = 0;
+    scan.keep_orders = false;
+    const engine::ForcedResult result = engine::run_forced(model, grid.speeds(), scan);
     if (in.json) {
       engine::write_forced_json(std::cout, model, result);
       std::cout << '\n';

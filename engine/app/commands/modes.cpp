@@ -85,7 +85,7 @@ struct ModesCommand final : ScenarioCommand {
     engine::ModesOptions options;
     options.method =
         method == "holzer" ? engine::ModesMethod::kHolzer : engine::ModesMethod::kEigen;
-    options.count = count > 0 ? count : model.analyses.mode_count;
+    options.count = count > 0 ? count : in.study.analyses.mode_count;
     if (options.method == engine::ModesMethod::kHolzer) check_holzer_applies(model);
     const engine::ModesResult result = engine::compute_modes(model, options);
     if (in.json) {

@@ -74,7 +74,7 @@ struct RunCommand final : ScenarioCommand {
     o.runup_rate = units::rpm_to_rad_per_s(runup_rate_rpm);
     o.threads = threads;
     o.warnings = in.warnings;
-    const RunJobResults r = run_job_to_files(in.model, o);
+    const RunJobResults r = run_job_to_files(in.model, in.study, o);
     // The stages' warnings (the input's are on stderr already).
     for (std::size_t i = o.warnings.size(); i < r.warnings.size(); ++i)
       fmt::print(stderr, "torsim: warning: {}\n", r.warnings[i]);

@@ -72,27 +72,28 @@ struct RunupCommand final : ScenarioCommand {
   }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
+    const models::Study& study = in.study;
     engine::RunupOptions options;
     options.from = units::rpm_to_rad_per_s(from_rpm);
     options.to = units::rpm_to_rad_per_s(to_rpm);
     options.rate = units::rpm_to_rad_per_s(rate_rpm);
     options.initial = td.initial(model);
-    options.time_domain = td.options(model);
+    options.time_domain = td.options(study);
     options.samples_per_cycle = samples_per_cycle;
     options.window_revolutions =
-        window_revolutions > 0 ? window_revolutions : model.analyses.runup_window_revolutions;
+        window_revolutions > 0 ? window_revolutions : study.analyses.runup_window_revolutions;
     StreamedFile csv(csv_path);
     // The options' problems named by their flags (docs/cli.md).
     OptionFlags flags;
-    td.add_flags(flags, model);
+    td.add_flags(flags, study);
     flags.flag("from", "--from");
     flags.flag("to", "--to");
     flags.flag("rate", "--rate");
     flags.flag("samples_per_cycle", "--samples-per-cycle");
-    if (window_revolutions > 0 || model.analyses.runup_window_revolutions <= 0) {
+    if (window_revolutions > 0 || study.analyses.runup_window_revolutions <= 0) {
       flags.flag("window_revolutions", "--window-revolutions");
     } else {
-      flags.from("window_revolutions", {model.source_file, "/analyses/runup_window_revolutions"},
+      flags.from("window_revolutions", {study.source_file, "/analyses/runup_window_revolutions"},
                  "--window-revolutions");
     }
     flags.check(options.validate(model), "RunupOptions");

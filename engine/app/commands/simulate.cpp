@@ -86,25 +86,26 @@ struct SimulateCommand final : ScenarioCommand {
   std::vector<SpeedOption> speed_options() const override { return {{"--speed-rpm", speed_rpm}}; }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
+    const models::Study& study = in.study;
     engine::SimulateOptions options;
     // A line driven by events only may stand still: without --speed-rpm it does.
     const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
     options.speed = speed_rpm > 0 ? units::rpm_to_rad_per_s(speed_rpm)
                     : event_only  ? 0.0
-                                  : engine::rated_speed(model, "simulate without --speed-rpm");
+                                  : engine::rated_speed(study, "simulate without --speed-rpm");
     options.duration = duration;
     options.cycle_tolerance = cycle_tolerance;
     options.max_cycles = max_cycles;
     options.initial = td.initial(model);
-    options.time_domain = td.options(model);
+    options.time_domain = td.options(study);
     StreamedFile csv(csv_path);
     // The options' problems named by their flags (docs/cli.md).
     OptionFlags flags;
-    td.add_flags(flags, model);
+    td.add_flags(flags, study);
     if (speed_rpm > 0) {
       flags.flag("speed", "--speed-rpm");
     } else {
-      flags.from("speed", {model.source_file, "/operating/rated_speed_rpm"}, "--speed-rpm");
+      flags.from("speed", {study.source_file, "/operating/rated_speed_rpm"}, "--speed-rpm");
     }
     flags.flag("duration", "--duration");
     flags.flag("cycle_tolerance", "--cycle-tolerance");

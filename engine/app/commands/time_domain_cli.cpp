@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "engine/jobs/study_options.hpp"
 #include "models/core/units.hpp"
 
 namespace torsim::engine {
@@ -50,14 +51,14 @@ void TimeDomainCli::add(CLI::App* sub) {
                 "scenario's \"initial\")");
 }
 
-engine::TimeDomainOptions TimeDomainCli::options(const models::Model& model) const {
-  engine::TimeDomainOptions o;
+engine::TimeDomainOptions TimeDomainCli::options(const models::Study& study) const {
+  engine::TimeDomainOptions o = engine::time_domain_options(study);
   o.relative_tolerance = rtol;
   if (max_steps > 0) {
     o.max_steps = max_steps;
     o.max_steps_source = "--max-steps";
-  } else if (model.analyses.time_domain_max_steps > 0) {
-    o.max_steps = model.analyses.time_domain_max_steps;
+  } else if (study.analyses.time_domain_max_steps > 0) {
+    o.max_steps = study.analyses.time_domain_max_steps;
     o.max_steps_source = "analyses.time_domain_max_steps";
   }
   if (max_order > 0) o.max_order = max_order;
@@ -69,8 +70,8 @@ engine::TimeDomainOptions TimeDomainCli::options(const models::Model& model) con
   o.excitation_angle = angle == "prescribed" ? engine::ExcitationAngle::kPrescribed
                                              : engine::ExcitationAngle::kActual;
   o.hysteretic_frequency = 2.0 * units::kPi * hysteretic_hz;
-  o.fe_reduction = fe_reduction.empty() ? model.analyses.fe_reduction : fe_reduction == "on";
-  o.fe_cutoff_ratio = fe_cutoff_ratio > 0 ? fe_cutoff_ratio : model.analyses.fe_cutoff_ratio;
+  o.fe_reduction = fe_reduction.empty() ? study.analyses.fe_reduction : fe_reduction == "on";
+  o.fe_cutoff_ratio = fe_cutoff_ratio > 0 ? fe_cutoff_ratio : study.analyses.fe_cutoff_ratio;
   return o;
 }
 
@@ -84,23 +85,23 @@ std::optional<InputError> OptionFlags::error(const OptionProblem& problem,
   });
 }
 
-void TimeDomainCli::add_flags(OptionFlags& flags, const models::Model& model) const {
+void TimeDomainCli::add_flags(OptionFlags& flags, const models::Study& study) const {
   const auto scenario = [&](const char* field, bool from_flag, const char* key, const char* flag) {
     if (from_flag) {
       flags.flag(field, flag);
     } else {
-      flags.from(field, {model.source_file, key}, flag);
+      flags.from(field, {study.source_file, key}, flag);
     }
   };
   flags.flag("time_domain.relative_tolerance", "--rtol");
   flags.flag("time_domain.max_order", "--max-order");
-  scenario("time_domain.max_steps", max_steps > 0 || model.analyses.time_domain_max_steps <= 0,
+  scenario("time_domain.max_steps", max_steps > 0 || study.analyses.time_domain_max_steps <= 0,
            "/analyses/time_domain_max_steps", "--max-steps");
   scenario("time_domain.fe_cutoff_ratio", fe_cutoff_ratio > 0, "/analyses/fe_cutoff_ratio",
            "--fe-cutoff-ratio");
   flags.flag("time_domain.hysteretic_frequency", "--hysteretic-frequency-hz");
   // The solver's fit is checked against the model: the message names the scenario's file.
-  flags.from("time_domain.solver", {model.source_file, "--linear-solver"}, "--linear-solver");
+  flags.from("time_domain.solver", {study.source_file, "--linear-solver"}, "--linear-solver");
 }
 
 void print_solver(const engine::SolverStatistics& s) {

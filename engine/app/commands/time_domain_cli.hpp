@@ -14,6 +14,7 @@
 #include "engine/analysis/time/time_domain.hpp"
 #include "models/core/errors.hpp"
 #include "models/model.hpp"
+#include "models/study.hpp"
 
 namespace CLI {
 class App;
@@ -81,9 +82,11 @@ struct TimeDomainCli {
   double fe_cutoff_ratio = 0;  // 0: analyses.fe_cutoff_ratio
 
   void add(CLI::App* sub);
-  engine::TimeDomainOptions options(const models::Model& model) const;
-  /// The flags (or scenario keys) of options(model)'s fields, as "time_domain.…".
-  void add_flags(OptionFlags& flags, const models::Model& model) const;
+  /// The flags over the study's analyses (and what the analyses take from the study,
+  /// engine/jobs/study_options.hpp).
+  engine::TimeDomainOptions options(const models::Study& study) const;
+  /// The flags (or scenario keys) of options(study)'s fields, as "time_domain.…".
+  void add_flags(OptionFlags& flags, const models::Study& study) const;
   /// --from-rest, else the scenario's "initial", else the frequency-domain steady state.
   engine::InitialState initial(const models::Model& model) const {
     return from_rest       ? engine::InitialState::kRest

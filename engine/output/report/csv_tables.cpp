@@ -180,15 +180,16 @@ std::size_t shaft_index(const models::Model& model, const std::string& id) {
 }
 
 /// limit_ID.csv of every limited shaft, then of every limited coupling (each by id).
-std::vector<LimitTable> limit_tables(const models::Model& model, const RunJobResults& r,
+std::vector<LimitTable> limit_tables(const models::Model& model, const models::LimitsSpec& limits,
+                                     const RunJobResults& r,
                                      const std::vector<double>& speeds_rpm) {
   std::vector<LimitTable> tables;
-  for (const auto& [id, l] : model.limits.shafts) {
+  for (const auto& [id, l] : limits.shafts) {
     const std::size_t s = shaft_index(model, id);
     if (s == model.shafts.size()) continue;
     tables.push_back(limit_table(id, shaft_limit_curves(r, s, id, l), speeds_rpm));
   }
-  for (const auto& [id, l] : model.limits.couplings) {
+  for (const auto& [id, l] : limits.couplings) {
     const std::size_t s = shaft_index(model, id);
     if (s == model.shafts.size()) continue;
     tables.push_back(limit_table(id, coupling_limit_curves(r, s, id, l), speeds_rpm));
@@ -293,7 +294,8 @@ std::vector<const CsvTable*> ReportTables::files() const {
   return out;
 }
 
-ReportTables make_report_tables(const models::Model& model, const RunJobResults& r) {
+ReportTables make_report_tables(const models::Model& model, const models::LimitsSpec& limits,
+                                const RunJobResults& r) {
   ReportTables t;
   std::vector<double> speeds_rpm;
   for (double s : r.forced.speeds) speeds_rpm.push_back(rpm(s));
@@ -303,7 +305,7 @@ ReportTables make_report_tables(const models::Model& model, const RunJobResults&
   t.campbell = campbell_table(r.campbell);
   t.forced_shafts = forced_shafts_table(model, r, speeds_rpm);
   t.forced_discs = forced_discs_table(model, r, speeds_rpm);
-  t.limits = limit_tables(model, r, speeds_rpm);
+  t.limits = limit_tables(model, limits, r, speeds_rpm);
   if (r.runup) t.runup = runup_table(model, *r.runup);
   t.rated_cycle = rated_cycle_table(model, r.rated);
   t.barred = barred_table(r.assessment);

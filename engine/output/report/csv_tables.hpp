@@ -92,6 +92,8 @@ struct ReportTables {
 };
 
 /// The report's tables of a finished job.
-ReportTables make_report_tables(const models::Model& model, const RunJobResults& r);
+/// `limits`: the study's, one limit_ID.csv per limited shaft and coupling.
+ReportTables make_report_tables(const models::Model& model, const models::LimitsSpec& limits,
+                                const RunJobResults& r);
 
 }  // namespace torsim::engine

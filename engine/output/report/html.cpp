@@ -55,8 +55,7 @@ void head(std::string& h, const models::Model& model, const RunJobResults& r) {
   }
 }
 
-void model_section(std::string& h, const models::Model& model) {
-  const models::OperatingSpec& op = *model.operating;
+void model_section(std::string& h, const models::Model& model, const models::OperatingSpec& op) {
   h += "<h2>1. Model</h2>\n<table><tr><th class=l>disc</th><th>inertia kg·m²</th><th>damping "
        "N·m·s/rad</th><th>speed ×ref</th></tr>\n";
   for (std::size_t d = 0; d < model.discs.size(); ++d) {
@@ -238,9 +237,8 @@ void simulate_section(std::string& h, const models::Model& model, const RunJobRe
 }
 
 /// The run-up's peaks against the steady-state maxima.
-void runup_section(std::string& h, const models::Model& model, const RunJobResults& r,
-                   const ReportFigures& figures) {
-  const models::OperatingSpec& op = *model.operating;
+void runup_section(std::string& h, const models::Model& model, const models::OperatingSpec& op,
+                   const RunJobResults& r, const ReportFigures& figures) {
   h += fmt::format(
       "<p>Run-up {:.0f} → {:.0f} rpm in {:.1f} s. Peak vibratory torque per shaft "
       "(time domain) against the steady-state maximum:</p>\n<table><tr><th "
@@ -257,9 +255,8 @@ void runup_section(std::string& h, const models::Model& model, const RunJobResul
   figure(h, figures, "runup.svg");
 }
 
-void assumptions_section(std::string& h, const models::Model& model, const RunJobResults& r,
+void assumptions_section(std::string& h, const models::OperatingSpec& op, const RunJobResults& r,
                          const std::vector<std::string>& notes) {
-  const models::OperatingSpec& op = *model.operating;
   const std::size_t nv = r.forced.speeds.size();
   h += "<h2>6. Assumptions, methods and rules used</h2>\n<ul>\n";
   h += fmt::format(
@@ -282,21 +279,21 @@ void assumptions_section(std::string& h, const models::Model& model, const RunJo
 
 }  // namespace
 
-std::string report_html(const models::Model& model, const RunJobResults& r,
-                        const ReportTables& tables, const ReportFigures& figures,
-                        const std::vector<std::string>& notes) {
+std::string report_html(const models::Model& model, const models::OperatingSpec& operating,
+                        const RunJobResults& r, const ReportTables& tables,
+                        const ReportFigures& figures, const std::vector<std::string>& notes) {
   std::string h;
   head(h, model, r);
-  model_section(h, model);
+  model_section(h, model, operating);
   modes_section(h, model, r, figures);
   critical_speeds_section(h, r, figures);
   assessment_section(h, r, tables, figures);
   h += "<h2>5. Steady state at rated speed and run-up</h2>\n";
   figure(h, figures, "rated_cycle.svg");
   if (r.simulate) simulate_section(h, model, r);
-  if (r.runup) runup_section(h, model, r, figures);
+  if (r.runup) runup_section(h, model, operating, r, figures);
   figure(h, figures, "cyclic_irregularity.svg");
-  assumptions_section(h, model, r, notes);
+  assumptions_section(h, operating, r, notes);
   return h;
 }
 

@@ -20,9 +20,10 @@ struct ReportFigures {
   const std::string& dir;
 };
 
-/// The text of report.html; `notes` are the report's own (why plots are missing).
-std::string report_html(const models::Model& model, const RunJobResults& r,
-                        const ReportTables& tables, const ReportFigures& figures,
-                        const std::vector<std::string>& notes);
+/// The text of report.html (`operating`: the study's speed range); `notes` are the report's own
+/// (why plots are missing).
+std::string report_html(const models::Model& model, const models::OperatingSpec& operating,
+                        const RunJobResults& r, const ReportTables& tables,
+                        const ReportFigures& figures, const std::vector<std::string>& notes);
 
 }  // namespace torsim::engine

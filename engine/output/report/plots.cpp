@@ -21,9 +21,14 @@ double rpm(double rad_per_s) {
 /// Writes plots.gp, figure by figure.
 class Plots {
  public:
-  Plots(const models::Model& model, const RunJobResults& r, const ReportTables& tables,
-        const std::string& dir)
-      : model_(model), r_(r), t_(tables), dir_(dir), op_(*model.operating) {}
+  Plots(const models::Model& model, const models::Study& study, const RunJobResults& r,
+        const ReportTables& tables, const std::string& dir)
+      : model_(model),
+        limits_(study.limits),
+        r_(r),
+        t_(tables),
+        dir_(dir),
+        op_(*study.operating) {}
 
   PlotScript script() {
     // Headroom above the curves so that limit lines at the top stay visible.
@@ -154,7 +159,7 @@ class Plots {
                          l.speed, l.limits[i].second, i + 2, gp_string(l.limits[i].first));
     }
     gp_ += "\n";
-    const bool coupling = model_.limits.couplings.count(l.id) > 0;
+    const bool coupling = limits_.couplings.count(l.id) > 0;
     figures_.push_back({name, l.id + ": " + l.quantity +
                                   " with its limits (barred ranges shaded)." +
                                   (coupling ? " T_KW is drawn at 10 Hz; the check applies the "
@@ -205,7 +210,7 @@ class Plots {
     svg("cyclic_irregularity.svg", 900, 440);
     std::vector<std::size_t> discs;
     for (std::size_t d = 0; d < model_.discs.size(); ++d)
-      if (model_.limits.discs.count(model_.discs[d].id)) discs.push_back(d);
+      if (limits_.discs.count(model_.discs[d].id)) discs.push_back(d);
     if (discs.empty()) discs.push_back(static_cast<std::size_t>(model_.load_disc));
     gp_ += fmt::format(
         "set title 'Cyclic irregularity (ω_max − ω_min)/ω_mean'\nset xlabel 'speed of {} "
@@ -217,8 +222,8 @@ class Plots {
       gp_ += fmt::format("{}{} skip 1 using {}:{} with lines lw 2 title {}", first ? "" : ", ",
                          data(f.csv), f.x, f.curve[d], gp_string(id));
       first = false;
-      const auto lim = model_.limits.discs.find(id);
-      if (lim != model_.limits.discs.end() && lim->second.max_cyclic_irregularity) {
+      const auto lim = limits_.discs.find(id);
+      if (lim != limits_.discs.end() && lim->second.max_cyclic_irregularity) {
         gp_ += fmt::format(", {} with lines dt 2 lw 2 title {}",
                            report_number(*lim->second.max_cyclic_irregularity),
                            gp_string(id + " limit"));
@@ -230,6 +235,7 @@ class Plots {
   }
 
   const models::Model& model_;
+  const models::LimitsSpec& limits_;
   const RunJobResults& r_;
   const ReportTables& t_;
   const std::string& dir_;
@@ -240,9 +246,9 @@ class Plots {
 
 }  // namespace
 
-PlotScript plot_script(const models::Model& model, const RunJobResults& r,
-                       const ReportTables& tables, const std::string& dir) {
-  return Plots(model, r, tables, dir).script();
+PlotScript plot_script(const models::Model& model, const models::Study& study,
+                       const RunJobResults& r, const ReportTables& tables, const std::string& dir) {
+  return Plots(model, study, r, tables, dir).script();
 }
 
 }  // namespace torsim::engine

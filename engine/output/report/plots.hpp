@@ -10,6 +10,7 @@
 #include "engine/jobs/run_job.hpp"
 #include "engine/output/report/csv_tables.hpp"
 #include "models/model.hpp"
+#include "models/study.hpp"
 
 namespace torsim::engine {
 
@@ -24,8 +25,9 @@ struct PlotScript {
   std::vector<Figure> figures;  ///< in the order the script draws them
 };
 
-/// The script that draws every figure of the report of `r` into `dir` (absolute file names).
-PlotScript plot_script(const models::Model& model, const RunJobResults& r,
-                       const ReportTables& tables, const std::string& dir);
+/// The script that draws every figure of the report of `r` into `dir` (absolute file names);
+/// the study gives the speed range and the limits drawn.
+PlotScript plot_script(const models::Model& model, const models::Study& study,
+                       const RunJobResults& r, const ReportTables& tables, const std::string& dir);
 
 }  // namespace torsim::engine

@@ -16,8 +16,8 @@
 
 namespace torsim::engine {
 
-ReportFiles write_report(const models::Model& model, const RunJobResults& r, const std::string& dir,
-                         bool plots) {
+ReportFiles write_report(const models::Model& model, const models::Study& study,
+                         const RunJobResults& r, const std::string& dir, bool plots) {
   ReportFiles out;
   // Each file through a temporary name; `out.files` in the order written.
   const auto file = [&](const std::string& name, const std::string& text) {
@@ -26,11 +26,11 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
   };
 
   // ---- CSV files (every curve) ----
-  const ReportTables tables = make_report_tables(model, r);
+  const ReportTables tables = make_report_tables(model, study.limits, r);
   for (const CsvTable* t : tables.files()) file(t->file(), t->text());
 
   // ---- Plots ----
-  const PlotScript script = plot_script(model, r, tables, dir);
+  const PlotScript script = plot_script(model, study, r, tables, dir);
   file("plots.gp", script.gnuplot);
   std::string why;
   if (plots) {
@@ -45,7 +45,7 @@ ReportFiles write_report(const models::Model& model, const RunJobResults& r, con
   if (!out.plots_drawn) out.notes.push_back(why);
 
   // ---- report.html ----
-  file("report.html", report_html(model, r, tables,
+  file("report.html", report_html(model, *study.operating, r, tables,
                                   ReportFigures{script.figures, out.plots_drawn, dir}, out.notes));
   return out;
 }
