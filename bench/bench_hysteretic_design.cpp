@@ -289,7 +289,8 @@ void study(Case& c) {
     double worst_of_peak = 0;
     std::string worst_shaft;
     for (std::size_t i = 0; i < c.speeds.size(); ++i) {
-      const std::vector<double> hr = shaft_half_ranges(m, line, c.speeds[i], c.max_order, cands[k].z);
+      const std::vector<double> hr =
+          shaft_half_ranges(m, line, c.speeds[i], c.max_order, cands[k].z);
       double biggest = 0;
       for (double v : exact[i]) biggest = std::max(biggest, v);
       for (std::size_t s = 0; s < hr.size(); ++s) {
@@ -365,7 +366,9 @@ int main(int argc, char** argv) {
       const std::string path = fmt::format("/tmp/hyst_random_{}.json", k);
       std::ofstream(path) << text;
       const models::Scenario sc = models::load_scenario(path);
-      Case c{fmt::format("random chain {} (η ≤ 0.2)", k), models::build_model(sc), {},
+      Case c{fmt::format("random chain {} (η ≤ 0.2)", k),
+             models::build_model(sc),
+             {},
              sc.analyses.max_order};
       for (int i = 0; i <= 270; ++i) c.speeds.push_back((300 + 10.0 * i) * M_PI / 30);
       cases.push_back(std::move(c));

@@ -57,9 +57,8 @@ std::vector<MisfireCase> worst_misfire_cases(const RunJobResults& r) {
 }
 
 /// Between stages: on SIGINT/SIGTERM keep what is finished (results.json marked incomplete).
-void check_interrupt(const models::Model& model, const models::Study& study,
-                     const RunJobResults& r, const RunJobOptions& o, RunSink& sink,
-                     const char* next) {
+void check_interrupt(const models::Model& model, const models::Study& study, const RunJobResults& r,
+                     const RunJobOptions& o, RunSink& sink, const char* next) {
   const int signal = interrupt_signal();
   if (signal == 0) return;
   RunJobResults partial = r;

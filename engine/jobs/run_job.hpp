@@ -96,9 +96,9 @@ class RunSink {
                              const RunJobResults& r, bool complete) = 0;
 };
 
-/// Runs the job on the model as the study asks; `sink` writes its results. \throws InputError (bad scenario for the job,
-/// output not writable), NumericalError (a solver failed; what finished is written first),
-/// Interrupted (SIGINT/SIGTERM between stages; what finished is written first).
+/// Runs the job on the model as the study asks; `sink` writes its results. \throws InputError (bad
+/// scenario for the job, output not writable), NumericalError (a solver failed; what finished is
+/// written first), Interrupted (SIGINT/SIGTERM between stages; what finished is written first).
 RunJobResults run_job(const models::Model& model, const models::Study& study,
                       const RunJobOptions& options, RunSink& sink);
 

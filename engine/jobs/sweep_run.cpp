@@ -158,8 +158,7 @@ SweepLayout sweep_layout(const SweepCaseModel& base_case) {
   for (const models::ShaftData& s : base.shafts) l.shafts.push_back(s.id);
   const auto limited = [&](std::size_t s) {
     const auto it = limits.shafts.find(base.shafts[s].id);
-    return it != limits.shafts.end() &&
-                   (it->second.diameter > 0 || base.shafts[s].has_geometry())
+    return it != limits.shafts.end() && (it->second.diameter > 0 || base.shafts[s].has_geometry())
                ? &it->second
                : nullptr;
   };

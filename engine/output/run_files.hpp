@@ -25,8 +25,8 @@ class RunFiles final : public RunSink {
   void prepare() override;
   WrittenFiles write_report(const models::Model& model, const models::Study& study,
                             const RunJobResults& r) override;
-  void write_results(const models::Model& model, const models::Study& study,
-                     const RunJobResults& r, bool complete) override;
+  void write_results(const models::Model& model, const models::Study& study, const RunJobResults& r,
+                     bool complete) override;
 
  private:
   std::string out_dir_;

@@ -22,10 +22,10 @@
 
 #include "engine/jobs/interrupt.hpp"
 #include "engine/jobs/run_job.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "engine/output/run_files.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/input/scenario_loader.hpp"
-#include "engine/jobs/study_options.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim::engine {

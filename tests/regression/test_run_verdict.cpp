@@ -21,10 +21,10 @@
 
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/analysis/time/time_domain.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "models/core/units.hpp"
 #include "models/input/scenario_loader.hpp"
 #include "models/model.hpp"
-#include "engine/jobs/study_options.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim {

@@ -25,6 +25,7 @@
 #include "engine/assessment/assessment.hpp"
 #include "engine/jobs/interrupt.hpp"
 #include "engine/jobs/run_job.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "engine/jobs/sweep_run.hpp"
 #include "engine/output/run_files.hpp"
 #include "engine/output/sweep_report.hpp"
@@ -32,7 +33,6 @@
 #include "models/input/json_pointer.hpp"
 #include "models/input/scenario_loader.hpp"
 #include "models/input/sweep_plan.hpp"
-#include "engine/jobs/study_options.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim::engine {

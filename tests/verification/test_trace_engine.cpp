@@ -14,10 +14,10 @@
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/analysis/frequency/campbell.hpp"
 #include "engine/analysis/modes/modes.hpp"
+#include "engine/jobs/study_options.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/core/errors.hpp"
 #include "models/input/scenario_loader.hpp"
-#include "engine/jobs/study_options.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace torsim::engine {

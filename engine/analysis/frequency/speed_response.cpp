@@ -41,7 +41,8 @@ std::vector<Eigen::Index> transmitted_torque_elements(
     const Model& model, const std::set<std::string>& limited_couplings) {
   std::vector<Eigen::Index> damped;
   for (std::size_t s = 0; s < model.shafts.size(); ++s) {
-    if (reports_transmitted_torque(model, s, limited_couplings)) damped.push_back(model.shafts[s].first_element);
+    if (reports_transmitted_torque(model, s, limited_couplings))
+      damped.push_back(model.shafts[s].first_element);
   }
   return damped;
 }

@@ -16,8 +16,7 @@ namespace torsim::engine {
 
 using models::Model;
 
-RunSetup run_setup(const Model& model, double speed, double max_engine_order,
-                   const char* command) {
+RunSetup run_setup(const Model& model, double speed, double max_engine_order, const char* command) {
   const excitation::LineExcitation line(model);
   if (!line.engine() && line.generic().empty()) {
     throw InputError(model.source_file, "/",

@@ -376,10 +376,9 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
   // still: the duration is sampled at kEventSamplesPerPeriod per period of the highest natural
   // frequency (a bound), and the system's highest frequency is that bound.
   const bool event_only = driven_by_events_only(model);
-  const RunSetup setup = event_only ? RunSetup{}
-                                        : run_setup(model, speed,
-                                                    options.time_domain.max_engine_order,
-                                                    "simulate");
+  const RunSetup setup =
+      event_only ? RunSetup{}
+                 : run_setup(model, speed, options.time_domain.max_engine_order, "simulate");
   const double cycle_time = event_only ? 0.0 : 2.0 * units::kPi * setup.revolutions / speed;
   const bool history = !model.events.empty() || options.csv != nullptr;
   const double max_frequency =

@@ -36,7 +36,8 @@ struct CampbellCommand final : ScenarioCommand {
   const char* description() const override { return "critical speeds in the operating range"; }
   void add_options(CLI::App& /*sub*/) override {}
   int run(const CommandInput& in) const override {
-    const engine::CampbellResult result = engine::run_campbell(in.model, engine::campbell_options(in.study, "campbell"));
+    const engine::CampbellResult result =
+        engine::run_campbell(in.model, engine::campbell_options(in.study, "campbell"));
     if (in.json) {
       std::cout << engine::campbell_to_json(in.model, result).dump(2) << '\n';
     } else {

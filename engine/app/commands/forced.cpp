@@ -99,8 +99,9 @@ struct ForcedCommand final : ScenarioCommand {
   }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
-    const engine::SpeedGrid grid = speeds_text.empty() ? engine::default_speed_grid(in.study, "forced")
-                                                       : parse_speed_grid(speeds_text);
+    const engine::SpeedGrid grid = speeds_text.empty()
+                                       ? engine::default_speed_grid(in.study, "forced")
+                                       : parse_speed_grid(speeds_text);
     // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
     // genset6's 400 speeds, 6 MB for shaftline80's).
     engine::ForcedScanOptions scan = engine::forced_scan_options(in.study);

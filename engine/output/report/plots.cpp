@@ -23,12 +23,7 @@ class Plots {
  public:
   Plots(const models::Model& model, const models::Study& study, const RunJobResults& r,
         const ReportTables& tables, const std::string& dir)
-      : model_(model),
-        limits_(study.limits),
-        r_(r),
-        t_(tables),
-        dir_(dir),
-        op_(*study.operating) {}
+      : model_(model), limits_(study.limits), r_(r), t_(tables), dir_(dir), op_(*study.operating) {}
 
   PlotScript script() {
     // Headroom above the curves so that limit lines at the top stay visible.
