@@ -113,6 +113,7 @@ struct CommonOptions {
 int run_scenario_command(const ScenarioCommand& command, const CommonOptions& common) {
   const models::Scenario scenario = models::load_scenario(common.scenario_path);
   const models::Model model = models::build_model(scenario);
+  const models::Study study = models::study_of(scenario);
   // Valid input that looks like a unit slip: warnings on stderr, never fatal (docs/cli.md).
   std::vector<std::string> warnings = models::plausibility_warnings(scenario);
   for (const SpeedOption& s : command.speed_options()) {
@@ -121,7 +122,7 @@ int run_scenario_command(const ScenarioCommand& command, const CommonOptions& co
       warnings.push_back(*w);
   }
   for (const std::string& w : warnings) fmt::print(stderr, "torsim: warning: {}\n", w);
-  return command.run(CommandInput{model, warnings, common.json});
+  return command.run(CommandInput{model, study, warnings, common.json});
 }
 
 /// `torsim 0.1.0 (commit 1a2b3c4d5e6f)`; without the commit when not built from git.
