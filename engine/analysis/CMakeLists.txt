@@ -13,7 +13,8 @@ torsim_engine_library(analysis_frequency
   frequency/forced.cpp
   frequency/mesh_torques.cpp
   frequency/speed_response.cpp
-  frequency/synthesis.cpp)
+  frequency/synthesis.cpp
+  frequency/transfer_matrix.cpp)
 target_link_libraries(torsim_analysis_frequency PUBLIC torsim::analysis_modes torsim::excitation)
 
 torsim_engine_library(analysis_time

@@ -35,6 +35,7 @@ ForcedResult run_forced(const models::Model& model, const std::vector<double>& s
   options.keep_phasors = scan.keep_phasors;
   options.keep_orders = scan.keep_orders;
   options.threads = scan.threads;
+  options.method = scan.method;
   options.orders = table.orders();
   // One working cycle: 720° of the crank for four-stroke engines (half orders), one
   // revolution otherwise; longer when generic orders need it to repeat.

@@ -30,6 +30,8 @@ struct ForcedScanOptions {
   /// As ForcedOptions::keep_orders (the assessment and the report need the per-order
   /// amplitudes; `torsim forced` prints none of them and skips them).
   bool keep_orders = true;
+  /// As ForcedOptions::method (the matrix method or the transfer matrices).
+  ForcedMethod method = ForcedMethod::kMatrix;
 };
 
 /// Forced response to the model's whole excitation (engine with its misfires, generic

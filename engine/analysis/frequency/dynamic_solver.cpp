@@ -306,13 +306,17 @@ double DynamicSolver::modal_power(double omega, const Eigen::VectorXcd& theta) c
   return 0.5 * omega * omega * (theta.adjoint() * (*modal_) * theta)(0, 0).real();
 }
 
-SpeedSolve::SpeedSolve(const Model& model, Eigen::Index orders)
+SpeedSolve::SpeedSolve(const Model& model, Eigen::Index orders, const TransferMatrixTree* transfer)
     : model_(model),
-      solver_(model),
       rhs_(model.dof_count),
       lanes_re_(orders, model.dof_count),
       lanes_im_(orders, model.dof_count),
       first_of_dof_(model.stations.size(), 0) {
+  if (transfer) {
+    tmm_.emplace(*transfer);
+  } else {
+    solver_.emplace(model);
+  }
   std::vector<char> reached(static_cast<std::size_t>(model.dof_count), 0);
   for (std::size_t s = 0; s < model.stations.size(); ++s) {
     const auto dof = static_cast<std::size_t>(model.stations[s].dof);
@@ -344,7 +348,12 @@ void SpeedSolve::solve(std::span<const double> orders, const LoadFunction& loads
         units::rad_per_s_to_rpm(speed), orders[static_cast<std::size_t>(k)],
         units::rad_per_s_to_hz(omega)));
   };
-  if (solver_.batched()) {
+  if (tmm_) {
+    // The transfer matrices take the station torques and give the station angles themselves.
+    const Eigen::Index bad = tmm_->solve(omegas, torque, stacked);
+    if (bad >= 0) throw singular(bad);
+    r.dissipated_power.row(v).setZero();  // no modal damping with this method
+  } else if (solver_->batched()) {
     // All orders in one pass over the tree (lanes = orders); generalized forces by virtual
     // work f_s·T_s summed from 0 over the stations of each coordinate (in station order),
     // angles θ_s = f_s·q_dof.
@@ -366,7 +375,7 @@ void SpeedSolve::solve(std::span<const double> orders, const LoadFunction& loads
         lanes_im(k, st.dof) += st.dof_factor * torque(s, k).imag();
       }
     }
-    const Eigen::Index bad = solver_.solve_orders(omegas, lanes_re, lanes_im);
+    const Eigen::Index bad = solver_->solve_orders(omegas, lanes_re, lanes_im);
     if (bad >= 0) throw singular(bad);
     // x·0 is 0 for every finite x and NaN otherwise: one vectorized sum finds a non-finite
     // result, and only then is the order looked for.
@@ -390,14 +399,14 @@ void SpeedSolve::solve(std::span<const double> orders, const LoadFunction& loads
         rhs[st.dof] += st.dof_factor * torque(s, k);
       }
       Eigen::VectorXcd& dofs = rhs;
-      if (!solver_.solve(omegas[k], dofs)) throw singular(k);
+      if (!solver_->solve(omegas[k], dofs)) throw singular(k);
       for (Eigen::Index s = 0; s < ns; ++s) {
         const models::Station& st = model.stations[static_cast<std::size_t>(s)];
         const Complex theta = st.dof_factor * dofs[st.dof];
         stacked(k, s) = theta.real();
         stacked(no + k, s) = theta.imag();
       }
-      r.dissipated_power(v, k) = solver_.modal_power(omegas[k], dofs);
+      r.dissipated_power(v, k) = solver_->modal_power(omegas[k], dofs);
     }
   }
   // Mean power of T cos(ωt+α) on θ̇: ½·Re(T̂·conj(iωθ̂)) = ½ω·(Im T̂·Re θ̂ − Re T̂·Im θ̂),

@@ -21,6 +21,7 @@
 
 #include "engine/analysis/frequency/forced.hpp"
 #include "engine/analysis/frequency/forced_scan.hpp"
+#include "engine/analysis/frequency/transfer_matrix.hpp"
 #include "models/model.hpp"
 #include "models/model_tree.hpp"
 #include "models/numerics/tree_solver.hpp"
@@ -73,11 +74,14 @@ class DynamicSolver {
 /// The station angles of one speed (SpeedAmplitudes::stacked) from its loads (`loads` into
 /// SpeedAmplitudes::torque, at a.speed; a.omegas set): generalized forces by virtual work f_s·T_s,
 /// Θ̂ per order (DynamicSolver), angles θ_s = f_s·q_dof; r.dissipated_power(v, ·) set to the modal
-/// damping's power (0 on the batched path, which has none) and r.input_power(v, ·). One per scan
-/// thread (its solver and scratch).
+/// damping's power (0 on the batched path and the transfer matrices, which have none) and
+/// r.input_power(v, ·). One per scan thread (its solver and scratch).
 class SpeedSolve {
  public:
-  SpeedSolve(const models::Model& model, Eigen::Index orders);
+  /// \param transfer the shaft tree (outlives this) for ForcedMethod::kTmm: the angles come
+  ///   from TransferMatrixSolve instead of the DynamicSolver; nullptr: the matrix method.
+  SpeedSolve(const models::Model& model, Eigen::Index orders,
+             const TransferMatrixTree* transfer = nullptr);
   /// \param orders the scan's orders (for the error). \throws NumericalError when Z(ω) is
   ///   singular or the solution not finite.
   void solve(std::span<const double> orders, const LoadFunction& loads, SpeedAmplitudes& a,
@@ -85,7 +89,8 @@ class SpeedSolve {
 
  private:
   const models::Model& model_;
-  DynamicSolver solver_;
+  std::optional<DynamicSolver> solver_;     // the matrix method
+  std::optional<TransferMatrixSolve> tmm_;  // or the transfer matrices
   Eigen::VectorXcd rhs_;
   Eigen::MatrixXd lanes_re_, lanes_im_;
   // Per station, whether it is the first of its coordinate (solve(): the generalized forces

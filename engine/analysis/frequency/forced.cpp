@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <functional>
+#include <optional>
 #include <thread>
 #include <tuple>
 #include <utility>
@@ -14,6 +15,7 @@
 #include "engine/analysis/frequency/mesh_torques.hpp"
 #include "engine/analysis/frequency/speed_response.hpp"
 #include "engine/analysis/frequency/synthesis.hpp"
+#include "engine/analysis/frequency/transfer_matrix.hpp"
 #include "models/core/errors.hpp"
 #include "models/section_stress.hpp"
 
@@ -93,6 +95,9 @@ struct ScanPlan {
   std::vector<std::vector<Eigen::Index>> shaft_elements;  ///< shaft_element_groups()
   std::vector<Eigen::Index> damped;                       ///< transmitted_torque_elements()
   MeshTorques meshes;
+  /// The shaft tree of ForcedMethod::kTmm (engine/analysis/frequency/transfer_matrix.hpp);
+  /// empty for the matrix method.
+  std::optional<TransferMatrixTree> transfer;
 };
 
 /// One scan thread's state: its synthesis (scratch buffers), solver and buffers; compute()
@@ -102,7 +107,8 @@ class ScanWorker {
   explicit ScanWorker(const ScanPlan& plan)
       : plan_(plan),
         synthesis_(plan.synthesis),
-        solve_(plan.model, static_cast<Eigen::Index>(plan.options.orders.size())),
+        solve_(plan.model, static_cast<Eigen::Index>(plan.options.orders.size()),
+               plan.transfer ? &*plan.transfer : nullptr),
         a_(plan.model, static_cast<Eigen::Index>(plan.options.orders.size())),
         refinement_(plan.model, synthesis_, plan.shaft_elements, plan.inverse_modulus),
         transmitted_(plan.model, plan.damped,
@@ -147,6 +153,14 @@ bool reports_transmitted_torque(const Model& model, std::size_t shaft) {
 ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
                             const LoadFunction& loads) {
   TORSIM_ASSERT(!options.orders.empty());
+  std::optional<TransferMatrixTree> transfer;
+  if (options.method == ForcedMethod::kTmm) {
+    if (std::optional<InputError> why =
+            transfer_matrix_rejection(model, "use the matrix method (ForcedMethod::kMatrix)")) {
+      throw *why;
+    }
+    transfer.emplace(model);
+  }
   const Synthesis synthesis(options.orders, options.revolutions_per_cycle);
   const ScanPlan plan{model,
                       options,
@@ -155,7 +169,8 @@ ForcedResult compute_forced(const Model& model, const ForcedOptions& options,
                       element_stress_factors(model),
                       shaft_element_groups(model),
                       transmitted_torque_elements(model),
-                      MeshTorques(model)};
+                      MeshTorques(model),
+                      std::move(transfer)};
   ForcedResult r = zero_forced_result(model, options, synthesis, plan.damped);
   scan_speeds(static_cast<Eigen::Index>(options.speeds.size()), options.threads,
               [&](const NextBlock& next, Eigen::Index& current) {

@@ -12,14 +12,29 @@
 
 #include <complex>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "models/core/errors.hpp"
 #include "models/model.hpp"
 
 namespace torsim::engine {
+
+/// How compute_forced finds the station amplitudes of every speed and order; everything after
+/// them (torques, synthesis, stresses, powers) is the same code for both.
+enum class ForcedMethod {
+  /// The dynamic stiffness K + iH + iωC − ω²M of the assembled matrices, factored (the tree
+  /// LDLᵀ, sparse LU for looped lines, dense LU with modal damping).
+  kMatrix,
+  /// Damped transfer matrices along the shaft tree from the discs, elements and gears (Tiwari
+  /// eqs. 54–66; engine/analysis/frequency/transfer_matrix.hpp): an independent check of the
+  /// matrix method. Chains and branched gear trees, viscous and hysteretic damping, FE shafts;
+  /// no loops, no modal damping.
+  kTmm,
+};
 
 /// Writes the complex torque amplitudes at one speed: `torque(station, k)` [N·m] of order
 /// orders[k], meaning T_s(t) = Re(T̂ e^{i q θ_ref(t)}). Must only assign entries.
@@ -32,6 +47,7 @@ struct ForcedOptions {
   bool keep_orders = true;           ///< keep per-order amplitudes (for Campbell-like plots, CSV).
   bool keep_phasors = false;         ///< keep complex T̂_q per shaft (time traces; memory!).
   int threads = 0;                   ///< speeds in parallel; 0: all cores. Results are identical.
+  ForcedMethod method = ForcedMethod::kMatrix;
 };
 
 /// Results per shaft, over speeds. Torques [N·m], stresses [Pa], powers [W].
@@ -93,7 +109,13 @@ struct ForcedResult {
   Eigen::MatrixXd dissipated_power;  ///< all dampers, modal damping included (speeds × orders) [W]
 };
 
+/// Why ForcedMethod::kTmm cannot serve `model` (a closed loop of shafts: the path of a shaft
+/// closing it; modal damping), as an InputError with `hint`; nullopt when it can.
+std::optional<InputError> transfer_matrix_rejection(const models::Model& model,
+                                                    const std::string& hint);
+
 /// The steady state at every speed and order.
+/// \throws InputError when options.method is kTmm and transfer_matrix_rejection() says why not.
 /// \throws NumericalError when the dynamic stiffness is singular (an undamped resonance
 ///         exactly on a scan point) or the solution is not finite.
 ForcedResult compute_forced(const models::Model& model, const ForcedOptions& options,

@@ -87,6 +87,7 @@ void print_forced(const models::Model& m, const engine::ForcedResult& r) {
 
 struct ForcedCommand final : ScenarioCommand {
   std::string speeds_text;
+  std::string method = "matrix";
 
   const char* name() const override { return "forced"; }
   const char* description() const override {
@@ -95,15 +96,29 @@ struct ForcedCommand final : ScenarioCommand {
   void add_options(CLI::App& sub) override {
     sub.add_option("--speeds", speeds_text,
                    "FROM:TO:STEP in rpm (default: the operating range, 400 speeds)");
+    sub.add_option("--method", method,
+                   "matrix (default: the dynamic stiffness factored) or tmm (damped transfer "
+                   "matrices, chains and gear trees)")
+        ->check(CLI::IsMember({"matrix", "tmm"}));
   }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
     const engine::SpeedGrid grid = speeds_text.empty() ? engine::default_speed_grid(model, "forced")
                                                        : parse_speed_grid(speeds_text);
+    const engine::ForcedMethod forced_method =
+        method == "tmm" ? engine::ForcedMethod::kTmm : engine::ForcedMethod::kMatrix;
+    // --method tmm needs a tree without modal damping: said with the flag, before the analysis
+    // says it in its own terms.
+    if (forced_method == engine::ForcedMethod::kTmm) {
+      if (std::optional<InputError> why = engine::transfer_matrix_rejection(
+              model, "use --method matrix for looped models and modal damping")) {
+        throw *why;
+      }
+    }
     // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
     // genset6's 400 speeds, 6 MB for shaftline80's).
-    const engine::ForcedResult result =
-        engine::run_forced(model, grid.speeds(), {.threads = 0, .keep_orders = false});
+    const engine::ForcedResult result = engine::run_forced(
+        model, grid.speeds(), {.threads = 0, .keep_orders = false, .method = forced_method});
     if (in.json) {
       engine::write_forced_json(std::cout, model, result);
       std::cout << '\n';
