@@ -7,7 +7,8 @@
 ///   4. time-domain steady state (prescribed angles) = forced;
 ///   5. slow run-up peak = frequency-domain peak;
 ///   6. assessment ratios = ratios recomputed from the forced results and the section geometry;
-///   7. `simulate --duration` with a CSV covers the duration, and its peaks bound the history.
+///   7. `simulate --duration` with a CSV covers the duration, and its peaks bound the history;
+///   8. forced by damped transfer matrices (`--method tmm`) = forced by the matrix method.
 /// Every failure prints the seed, the model index and the scenario JSON.
 
 #include <algorithm>
@@ -36,6 +37,7 @@
 #include "engine/assessment/assessment.hpp"
 #include "models/model.hpp"
 #include "models/section_stress.hpp"
+#include "tests/support/forced_compare.hpp"
 #include "tests/support/random_models.hpp"
 #include "tests/support/sample_models.hpp"
 
@@ -1018,6 +1020,73 @@ TEST(Crosscheck, SimulateDurationCoversTheDuration) {
           << "shaft " << model.shafts[s].id << ": the peak bounds every CSV value";
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// 8. forced by damped transfer matrices = forced by the matrix method
+
+/// The contract of `forced --method tmm` (docs/cli.md), every curve relative to its largest value.
+constexpr double kTransferMatrixAgreement = 1e-8;
+
+TEST(Crosscheck, ForcedTransferMatricesEqualMatrixMethod) {
+  // The forced suite's models and loads (forced_case) without modal damping, which the transfer
+  // matrices do not take; half of them free (no anchoring: the rigid-body mode at ω = 0 is off
+  // the scan), all with FE shafts, zero-inertia hubs (viscous too), gears, branches, ground.
+  constexpr std::uint64_t kSeed = 0x3c6ef372fe94f82bULL;
+  double worst = 0;
+  int worst_model = -1;
+  for (int i = 0; i < kModels; ++i) {
+    RandomModelOptions o = forced_options(i);
+    o.modal = false;
+    o.modal_lists = false;
+    o.anchored = i % 2 == 0;
+    o.viscous_at_hubs = i % 4 == 1;
+    RandomModel rm = testing::random_model(kSeed, i, o);
+    SCOPED_TRACE(rm.describe());
+    ForcedCase c = forced_case(kSeed, i);
+    c.rm = std::move(rm);
+    c.model = build(c.rm);
+    // forced_case's loads were drawn for its own model: redraw them for this one's stations.
+    testing::Random rng(kSeed ^ 0x510e527fade682d1ULL, i);
+    const auto ns = static_cast<Eigen::Index>(c.model.stations.size());
+    c.loads = Eigen::MatrixXcd::Zero(ns, static_cast<Eigen::Index>(c.options.orders.size()));
+    for (Eigen::Index k = 0; k < c.loads.cols(); ++k) {
+      for (int j = rng.integer(1, 3); j > 0; --j) {
+        c.loads(rng.integer(0, static_cast<int>(ns) - 1), k) +=
+            std::polar(rng.log_uniform(10, 1e4), rng.uniform(-M_PI, M_PI));
+      }
+    }
+    c.options.keep_phasors = true;
+    const ForcedResult matrix = run_case(c);
+    c.options.method = ForcedMethod::kTmm;
+    const ForcedResult tmm = run_case(c);
+    // Residual-type curves against the scale of what forms them (testing::CurveFloors): a mesh
+    // torque against the line's largest shaft torque (a zero-inertia wheel's mesh carries
+    // nothing, and both methods give the rounding of its wheel's equilibrium, 1e-11 of it), the
+    // input power against ½ω·Σ_s|T̂_s|·max_d|θ̂_d| (loads at several stations whose work cancels).
+    testing::CurveFloors floors;
+    for (const ShaftResponse& s : matrix.shafts)
+      floors.mesh_torque = std::max(floors.mesh_torque, s.vibratory_torque.maxCoeff());
+    floors.input_power.setZero(static_cast<Eigen::Index>(c.options.orders.size()));
+    for (Eigen::Index k = 0; k < floors.input_power.size(); ++k) {
+      for (std::size_t v = 0; v < c.options.speeds.size(); ++v) {
+        double theta = 0;
+        for (const DiscResponse& disc : matrix.discs)
+          theta = std::max(theta, disc.order_amplitude(static_cast<Eigen::Index>(v), k));
+        const double omega = c.options.orders[static_cast<std::size_t>(k)] * c.options.speeds[v];
+        floors.input_power[k] =
+            std::max(floors.input_power[k], 0.5 * omega * c.loads.col(k).cwiseAbs().sum() * theta);
+      }
+    }
+    const testing::CurveDifference d = testing::forced_difference(matrix, tmm, floors);
+    EXPECT_LE(d.relative, kTransferMatrixAgreement) << d.curve;
+    if (d.relative > worst) {
+      worst = d.relative;
+      worst_model = i;
+    }
+  }
+  std::printf("worst |tmm − matrix| / curve max %.3g (model %d; tolerance %.3g)\n", worst,
+              worst_model, kTransferMatrixAgreement);
 }
 
 }  // namespace

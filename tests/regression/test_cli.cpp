@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -168,6 +170,122 @@ TEST(Cli, RunupShorterThanOneWorkingCycleIsBadInput) {
   EXPECT_NE(r.err.find("--rate: expected a ramp of at least one window of the results"),
             std::string::npos)
       << r.err;
+}
+/// The largest |a − b| over one curve (an array of numbers) relative to that curve's largest
+/// |a|, the worst over the whole document; every key and every non-numeric value must be the
+/// same (the contract's "same keys"). `where` receives the JSON pointer of the worst curve.
+double worst_curve_difference(const nlohmann::json& a, const nlohmann::json& b,
+                              const std::string& path, std::string& where) {
+  if (a.type() != b.type() && !(a.is_number() && b.is_number())) {
+    where = path + " (types differ)";
+    return INFINITY;
+  }
+  double worst = 0;
+  const auto take = [&](double d, const std::string& p) {
+    if (!(d <= worst)) {
+      worst = d;
+      where = p;
+    }
+  };
+  if (a.is_object()) {
+    if (a.size() != b.size()) {
+      where = path + " (keys differ)";
+      return INFINITY;
+    }
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (!b.contains(it.key())) {
+        where = path + "/" + it.key() + " (missing)";
+        return INFINITY;
+      }
+      std::string w;
+      take(worst_curve_difference(*it, b[it.key()], path + "/" + it.key(), w), w);
+    }
+    return worst;
+  }
+  if (a.is_array()) {
+    if (a.size() != b.size()) {
+      where = path + " (lengths differ)";
+      return INFINITY;
+    }
+    const bool curve =
+        !a.empty() && std::all_of(a.begin(), a.end(), [](const auto& x) { return x.is_number(); });
+    if (curve) {
+      double top = 0, diff = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        top = std::max(top, std::abs(a[i].get<double>()));
+        diff = std::max(diff, std::abs(a[i].get<double>() - b[i].get<double>()));
+      }
+      take(top > 0 ? diff / top : (diff > 0 ? INFINITY : 0.0), path);
+      return worst;
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      std::string w;
+      take(worst_curve_difference(a[i], b[i], path + "/" + std::to_string(i), w), w);
+    }
+    return worst;
+  }
+  if (a.is_number()) {  // a single number: relative to itself
+    const double x = a.get<double>(), y = b.get<double>();
+    take(x == y ? 0.0 : std::abs(x - y) / std::max(std::abs(x), std::abs(y)), path);
+    return worst;
+  }
+  if (a != b) {
+    where = path + " (values differ)";
+    return INFINITY;
+  }
+  return 0;
+}
+
+TEST(Cli, ForcedTmmEqualsMatrix) {
+  // `forced --method tmm` (damped transfer matrices) against the default matrix method: the
+  // same keys, every curve within 1e-8 of its largest value (the contract, docs/cli.md) on the
+  // shipped scenarios and the benchmark models.
+  for (const std::string& file : {testing::source_dir() + "/scenarios/genset_6l.json",
+                                  testing::source_dir() + "/scenarios/marine_propulsion.json",
+                                  testing::source_dir() + "/scenarios/genset_mwm6_trace.json",
+                                  bench("genset6.json"), bench("shaftline80.json")}) {
+    const CommandResult matrix = run("forced " + file + " --json");
+    const CommandResult tmm = run("forced " + file + " --method tmm --json");
+    ASSERT_EQ(matrix.exit_code, 0) << file << ": " << matrix.err;
+    ASSERT_EQ(tmm.exit_code, 0) << file << ": " << tmm.err;
+    std::string where;
+    const double worst = worst_curve_difference(nlohmann::json::parse(matrix.out),
+                                                nlohmann::json::parse(tmm.out), "", where);
+    EXPECT_LE(worst, 1e-8) << file << " at " << where;
+    std::printf("%s: worst |tmm − matrix| / curve max %.3g at %s\n", file.c_str(), worst,
+                where.c_str());
+  }
+  // Spelt out: the explicit default is the default.
+  const CommandResult given = run("forced " + bench("genset6.json") + " --method matrix --json");
+  const CommandResult plain = run("forced " + bench("genset6.json") + " --json");
+  EXPECT_EQ(given.out, plain.out);
+}
+
+TEST(Cli, ForcedMethodBadInput) {
+  // An unknown method: CLI11's check, exit 2.
+  CommandResult r = run("forced " + bench("genset6.json") + " --method x");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--method: x not in {matrix,tmm}"), std::string::npos) << r.err;
+  // A ring of shafts: exit 2 at the shaft that closes it (breadth first from the reference disc
+  // a, s1 and s3 reach b and c, s2 closes the ring; as `modes --method holzer` says), with the
+  // flag to use instead; the matrix method serves it.
+  const std::string file = ::testing::TempDir() + "/tmm_ring.json";
+  std::ofstream(file) << R"({"torsim": 1, "name": "ring",
+    "discs": [{"id": "a", "inertia": 1.0}, {"id": "b", "inertia": 1.0}, {"id": "c", "inertia": 1.0}],
+    "shafts": [{"id": "s1", "from": "a", "to": "b", "stiffness": 1e5, "damping": 1},
+               {"id": "s2", "from": "b", "to": "c", "stiffness": 1e5},
+               {"id": "s3", "from": "c", "to": "a", "stiffness": 1e5}],
+    "excitations": [{"disc": "a", "order": 1, "amplitude": 100}],
+    "operating": {"reference_disc": "a", "speed_min_rpm": 300, "speed_max_rpm": 1200,
+                  "rated_speed_rpm": 1000}})";
+  r = run("forced " + file + " --method tmm");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find("/shafts/1: expected a shaft line without closed loops"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("found shaft \"s2\" closing a loop"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("use --method matrix"), std::string::npos) << r.err;
+  EXPECT_EQ(run("forced " + file).exit_code, 0);
 }
 }  // namespace
 }  // namespace torsim
