@@ -27,8 +27,8 @@ struct CurveDifference {
 /// none) and the input power (a sum of ½ω·Re(T̂·conj(iθ̂)) over loaded stations that can cancel).
 /// Zero: every curve relative to its own largest value.
 struct CurveFloors {
-  double mesh_torque = 0;      ///< [N·m], for every gear curve.
-  Eigen::VectorXd input_power; ///< [W] per order (empty: 0).
+  double mesh_torque = 0;       ///< [N·m], for every gear curve.
+  Eigen::VectorXd input_power;  ///< [W] per order (empty: 0).
 };
 
 /// Column c of a and b relative to max(its largest |a|, floor(c)).
@@ -85,16 +85,16 @@ inline CurveDifference forced_difference(const engine::ForcedResult& a,
     compare_curves(a.discs[i].amplitude, b.discs[i].amplitude, s + "amplitude", w);
     compare_curves(a.discs[i].cyclic_irregularity, b.discs[i].cyclic_irregularity,
                    s + "cyclic_irregularity", w);
-    compare_curves(a.discs[i].dissipated_power, b.discs[i].dissipated_power,
-                   s + "dissipated_power", w);
-    compare_curves(a.discs[i].order_amplitude, b.discs[i].order_amplitude,
-                   s + "order_amplitude", w);
+    compare_curves(a.discs[i].dissipated_power, b.discs[i].dissipated_power, s + "dissipated_power",
+                   w);
+    compare_curves(a.discs[i].order_amplitude, b.discs[i].order_amplitude, s + "order_amplitude",
+                   w);
   }
   for (std::size_t i = 0; i < a.gears.size(); ++i) {
     const std::string s = fmt::format("gear {} ", i);
     const auto mesh = [&](Eigen::Index) { return floors.mesh_torque; };
-    compare_curves(a.gears[i].vibratory_torque, b.gears[i].vibratory_torque,
-                   s + "vibratory_torque", w, mesh);
+    compare_curves(a.gears[i].vibratory_torque, b.gears[i].vibratory_torque, s + "vibratory_torque",
+                   w, mesh);
     compare_curves(a.gears[i].order_torque, b.gears[i].order_torque, s + "order_torque", w, mesh);
   }
   compare_curves(a.input_power, b.input_power, "input_power", w, [&](Eigen::Index c) {

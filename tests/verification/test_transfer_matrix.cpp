@@ -86,8 +86,10 @@ void expect_equals_matrix(const Model& m, const std::vector<double>& speeds,
                                        0.7 * static_cast<double>(k) - 0.3 * static_cast<double>(j));
     }
   };
-  const ForcedResult matrix = compute_forced(m, options(ForcedMethod::kMatrix, speeds, orders, 2.0), loads);
-  const ForcedResult tmm = compute_forced(m, options(ForcedMethod::kTmm, speeds, orders, 2.0), loads);
+  const ForcedResult matrix =
+      compute_forced(m, options(ForcedMethod::kMatrix, speeds, orders, 2.0), loads);
+  const ForcedResult tmm =
+      compute_forced(m, options(ForcedMethod::kTmm, speeds, orders, 2.0), loads);
   const testing::CurveDifference d = testing::forced_difference(matrix, tmm);
   EXPECT_LE(d.relative, kAgreement) << d.curve;
   std::printf("%s: worst |tmm − matrix| / curve max %.3g (%s)\n", m.name.c_str(), d.relative,
@@ -130,7 +132,8 @@ std::string branched(bool fe_line) {
     {"id": "pinion_g", "inertia": 0.08},
     {"id": "propeller", "inertia": 0.6, "damping": 30},
     {"id": "generator", "inertia": 0.4}],
-  "shafts": [)" + line + R"(,
+  "shafts": [)" +
+         line + R"(,
     {"id": "coupling", "from": "flange", "to": "hub", "stiffness": 4e5, "damping": 150},
     {"id": "hub_shaft", "from": "hub", "to": "bull", "stiffness": 1e6, "damping": 40},
     {"id": "prop_shaft", "from": "pinion_p", "to": "propeller", "stiffness": 8e4, "damping": 20},

@@ -31,7 +31,9 @@ Complex reciprocal(Complex d) {
 }
 
 /// |re| + |im|: within √2 of |d|, enough for the zero tests, without hypot.
-double magnitude(Complex d) { return std::abs(d.real()) + std::abs(d.imag()); }
+double magnitude(Complex d) {
+  return std::abs(d.real()) + std::abs(d.imag());
+}
 
 /// The gear groups of the discs: group[d] the group's first disc, factor[d] = θ_d/θ_first by the
 /// meshes' signed speed ratios (θ_to = ±ratio·θ_from, minus when the mesh reverses).
@@ -227,7 +229,7 @@ Eigen::Index TransferMatrixSolve::solve(const Eigen::VectorXd& omegas,
       const Complex ae = k_star - 2.0 * wm;
       const Complex be = -k_star - wm;
       const Complex difference = 2.0 * k_star - wm;  // a − b
-      const double sum = -3.0 * wm;                   // a + b
+      const double sum = -3.0 * wm;                  // a + b
       const double inv_f = 1.0 / nd.f_child;
       const Complex z = a_[u] * (inv_f * inv_f);
       const Complex g = b_[u] * inv_f;
