@@ -36,6 +36,8 @@ struct ForcedScanOptions {
   double max_engine_order = models::AnalysesSpec{}.max_order;
   /// As ForcedOptions::limited_couplings (models::limited_couplings of the study's limits).
   std::set<std::string> limited_couplings = {};
+  /// As ForcedOptions::method (the matrix method or the transfer matrices).
+  ForcedMethod method = ForcedMethod::kMatrix;
 };
 
 /// Forced response to the model's whole excitation (engine with its misfires, generic
