@@ -43,20 +43,30 @@ std::string shell_output(const std::string& command) {
 }
 
 TEST(Cli, VersionNamesTheCommitBuilt) {
-  // docs/cli.md: "torsim 0.1.0 (commit 1a2b3c4d5e6f)". The commit, independently: git's HEAD
-  // of the source tree this test was built from (describe may prefix a tag; the abbreviated
-  // hash is in it either way).
+  // docs/cli.md: "torsim 0.1.0 (commit 1a2b3c4d5e6f)". Checked against git itself: the named
+  // commit is a commit of the source tree, HEAD or an ancestor of it (a binary built before the
+  // last commit names the commit it was built from).
   const CommandResult r = run("--version");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.rfind(std::string("torsim ") + kVersion, 0), 0u) << r.out;
-  const std::string head =
-      shell_output("git -C '" + testing::source_dir() + "' rev-parse HEAD 2>/dev/null");
-  if (head.size() < 12) {
+  const std::string git = "git -C '" + testing::source_dir() + "' ";
+  if (shell_output(git + "rev-parse HEAD 2>/dev/null").size() < 12) {
     EXPECT_EQ(r.out.find("commit"), std::string::npos) << "not a git checkout: " << r.out;
     return;
   }
-  EXPECT_NE(r.out.find(" (commit "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find(head.substr(0, 12)), std::string::npos) << r.out << " vs HEAD " << head;
+  const std::size_t at = r.out.find(" (commit ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  // describe's form: [TAG-N-g]HASH[-dirty]; the hash is the 12 hex digits before ")" or "-dirty".
+  std::string named = r.out.substr(at + 9, r.out.find(')', at) - at - 9);
+  if (named.size() > 6 && named.compare(named.size() - 6, 6, "-dirty") == 0)
+    named.resize(named.size() - 6);
+  ASSERT_GE(named.size(), 12u) << r.out;
+  const std::string hash = named.substr(named.size() - 12);
+  EXPECT_EQ(hash.find_first_not_of("0123456789abcdef"), std::string::npos) << r.out;
+  const std::string full = shell_output(git + "rev-parse --verify -q " + hash + "^{commit}");
+  EXPECT_EQ(full.rfind(hash, 0), 0u) << hash << " is no commit of " << testing::source_dir();
+  EXPECT_EQ(std::system((git + "merge-base --is-ancestor " + hash + " HEAD").c_str()), 0)
+      << hash << " is neither HEAD nor an ancestor of it";
 }
 
 TEST(Cli, CheckJsonHasContractKeys) {
