@@ -13,6 +13,7 @@
 
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/app/commands/command.hpp"
+#include "engine/app/commands/command_analyses.hpp"
 #include "engine/jobs/study_options.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/errors.hpp"
@@ -87,43 +88,23 @@ void print_forced(const models::Model& m, const engine::ForcedResult& r) {
 }
 
 struct ForcedCommand final : ScenarioCommand {
-  std::string speeds_text;
-  std::string method = "matrix";
+  ForcedArgs args;
 
   const char* name() const override { return "forced"; }
   const char* description() const override {
     return "frequency-domain steady state over the speed range";
   }
   void add_options(CLI::App& sub) override {
-    sub.add_option("--speeds", speeds_text,
+    sub.add_option("--speeds", args.speeds,
                    "FROM:TO:STEP in rpm (default: the operating range, 400 speeds)");
-    sub.add_option("--method", method,
+    sub.add_option("--method", args.method,
                    "matrix (default: the dynamic stiffness factored) or tmm (damped transfer "
                    "matrices, chains and gear trees)")
         ->check(CLI::IsMember({"matrix", "tmm"}));
   }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
-    const engine::SpeedGrid grid = speeds_text.empty()
-                                       ? engine::default_speed_grid(in.study, "forced")
-                                       : parse_speed_grid(speeds_text);
-    const engine::ForcedMethod forced_method =
-        method == "tmm" ? engine::ForcedMethod::kTmm : engine::ForcedMethod::kMatrix;
-    // --method tmm needs a tree without modal damping: said with the flag, before the analysis
-    // says it in its own terms.
-    if (forced_method == engine::ForcedMethod::kTmm) {
-      if (std::optional<InputError> why = engine::transfer_matrix_rejection(
-              model, "use --method matrix for looped models and modal damping")) {
-        throw *why;
-      }
-    }
-    // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
-    // genset6's 400 speeds, 6 MB for shaftline80's).
-    engine::ForcedScanOptions scan = engine::forced_scan_options(in.study);
-    scan.threads = 0;
-    scan.keep_orders = false;
-    scan.method = forced_method;
-    const engine::ForcedResult result = engine::run_forced(model, grid.speeds(), scan);
+    const engine::ForcedResult result = forced_command(model, in.study, args);
     if (in.json) {
       engine::write_forced_json(std::cout, model, result);
       std::cout << '\n';
@@ -135,6 +116,29 @@ struct ForcedCommand final : ScenarioCommand {
 };
 
 }  // namespace
+
+ForcedResult forced_command(const models::Model& model, const models::Study& study,
+                            const ForcedArgs& args) {
+  const engine::SpeedGrid grid = args.speeds.empty() ? engine::default_speed_grid(study, "forced")
+                                                     : parse_speed_grid(args.speeds);
+  const engine::ForcedMethod forced_method =
+      args.method == "tmm" ? engine::ForcedMethod::kTmm : engine::ForcedMethod::kMatrix;
+  // --method tmm needs a tree without modal damping: said with the flag, before the analysis
+  // says it in its own terms.
+  if (forced_method == engine::ForcedMethod::kTmm) {
+    if (std::optional<InputError> why = engine::transfer_matrix_rejection(
+            model, "use --method matrix for looped models and modal damping")) {
+      throw *why;
+    }
+  }
+  // Neither output shows the per-order amplitudes: not kept (2.4 MB of zeroed pages for
+  // genset6's 400 speeds, 6 MB for shaftline80's).
+  engine::ForcedScanOptions scan = engine::forced_scan_options(study);
+  scan.threads = 0;
+  scan.keep_orders = false;
+  scan.method = forced_method;
+  return engine::run_forced(model, grid.speeds(), scan);
+}
 
 std::unique_ptr<ScenarioCommand> make_forced_command() {
   return std::make_unique<ForcedCommand>();

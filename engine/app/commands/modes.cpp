@@ -10,6 +10,7 @@
 
 #include "engine/analysis/modes/modes.hpp"
 #include "engine/app/commands/command.hpp"
+#include "engine/app/commands/command_analyses.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/errors.hpp"
 #include "models/core/json_path.hpp"
@@ -68,26 +69,20 @@ void check_holzer_applies(const models::Model& model) {
 }
 
 struct ModesCommand final : ScenarioCommand {
-  std::string method = "eigen";
-  int count = 0;
+  ModesArgs args;
 
   const char* name() const override { return "modes"; }
   const char* description() const override { return "natural frequencies, mode shapes and nodes"; }
   void add_options(CLI::App& sub) override {
-    sub.add_option("--method", method, "eigen (default) or holzer")
+    sub.add_option("--method", args.method, "eigen (default) or holzer")
         ->check(CLI::IsMember({"eigen", "holzer"}));
-    sub.add_option("--count", count,
+    sub.add_option("--count", args.count,
                    "number of modes, lowest first (default: all, or analyses.mode_count)")
         ->check(CLI::NonNegativeNumber);
   }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
-    engine::ModesOptions options;
-    options.method =
-        method == "holzer" ? engine::ModesMethod::kHolzer : engine::ModesMethod::kEigen;
-    options.count = count > 0 ? count : in.study.analyses.mode_count;
-    if (options.method == engine::ModesMethod::kHolzer) check_holzer_applies(model);
-    const engine::ModesResult result = engine::compute_modes(model, options);
+    const engine::ModesResult result = modes_command(model, in.study, args);
     if (in.json) {
       std::cout << engine::modes_to_json(model, result).dump(2) << '\n';
     } else {
@@ -98,6 +93,16 @@ struct ModesCommand final : ScenarioCommand {
 };
 
 }  // namespace
+
+ModesResult modes_command(const models::Model& model, const models::Study& study,
+                          const ModesArgs& args) {
+  engine::ModesOptions options;
+  options.method =
+      args.method == "holzer" ? engine::ModesMethod::kHolzer : engine::ModesMethod::kEigen;
+  options.count = args.count > 0 ? args.count : study.analyses.mode_count;
+  if (options.method == engine::ModesMethod::kHolzer) check_holzer_applies(model);
+  return engine::compute_modes(model, options);
+}
 
 std::unique_ptr<ScenarioCommand> make_modes_command() {
   return std::make_unique<ModesCommand>();

@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/app/commands/command.hpp"
+#include "engine/app/commands/command_analyses.hpp"
 #include "engine/jobs/interrupt.hpp"
 #include "engine/jobs/run_job.hpp"
 #include "engine/output/results_json.hpp"
@@ -46,6 +47,17 @@ struct RunCommand final : ScenarioCommand {
   double runup_rate_rpm = 0;
   int threads = 0;
 
+  RunArgs args() const {
+    RunArgs a;
+    a.out_dir = out_dir;
+    a.time_domain = !no_time_domain;
+    a.misfire = misfire;
+    a.plots = !no_plots;
+    a.runup_rate_rpm = runup_rate_rpm;
+    a.threads = threads;
+    return a;
+  }
+
   const char* name() const override { return "run"; }
   const char* description() const override {
     return "the whole job: modes, Campbell, forced scan, time domain, assessment, report";
@@ -66,14 +78,7 @@ struct RunCommand final : ScenarioCommand {
   }
   int run(const CommandInput& in) const override {
     install_interrupt_handlers();  // keep finished results on SIGINT/SIGTERM (docs/run.md)
-    RunJobOptions o;
-    o.out_dir = out_dir;
-    o.time_domain = !no_time_domain;
-    o.misfire_cases = misfire;
-    o.plots = !no_plots;
-    o.runup_rate = units::rpm_to_rad_per_s(runup_rate_rpm);
-    o.threads = threads;
-    o.warnings = in.warnings;
+    const RunJobOptions o = run_job_options(args(), in.warnings);
     const RunJobResults r = run_job_to_files(in.model, in.study, o);
     // The stages' warnings (the input's are on stderr already).
     for (std::size_t i = o.warnings.size(); i < r.warnings.size(); ++i)
@@ -81,13 +86,7 @@ struct RunCommand final : ScenarioCommand {
     // The verdict of every case the job computed (normal firing and misfire cases).
     const bool pass = r.verdict.pass();
     if (in.json) {
-      nlohmann::ordered_json j;
-      j["out"] = out_dir;
-      j["pass"] = pass;
-      j["verdict"] = r.verdict.status_name();
-      j["files"] = r.files;
-      j["notes"] = r.notes;
-      std::cout << j.dump(2) << '\n';
+      std::cout << run_to_json(out_dir, r).dump(2) << '\n';
     } else {
       print_run(in.model, out_dir, r);
     }
@@ -96,6 +95,28 @@ struct RunCommand final : ScenarioCommand {
 };
 
 }  // namespace
+
+RunJobOptions run_job_options(const RunArgs& args, const std::vector<std::string>& warnings) {
+  RunJobOptions o;
+  o.out_dir = args.out_dir;
+  o.time_domain = args.time_domain;
+  o.misfire_cases = args.misfire;
+  o.plots = args.plots;
+  o.runup_rate = units::rpm_to_rad_per_s(args.runup_rate_rpm);
+  o.threads = args.threads;
+  o.warnings = warnings;
+  return o;
+}
+
+Json run_to_json(const std::string& out_dir, const RunJobResults& r) {
+  Json j;
+  j["out"] = out_dir;
+  j["pass"] = r.verdict.pass();
+  j["verdict"] = r.verdict.status_name();
+  j["files"] = r.files;
+  j["notes"] = r.notes;
+  return j;
+}
 
 std::unique_ptr<ScenarioCommand> make_run_command() {
   return std::make_unique<RunCommand>();

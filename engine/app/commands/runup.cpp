@@ -3,9 +3,11 @@
 
 #include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -15,6 +17,7 @@
 
 #include "engine/analysis/time/time_domain.hpp"
 #include "engine/app/commands/command.hpp"
+#include "engine/app/commands/command_analyses.hpp"
 #include "engine/app/commands/time_domain_cli.hpp"
 #include "engine/jobs/interrupt.hpp"
 #include "engine/output/results_json.hpp"
@@ -41,63 +44,38 @@ void print_runup(const models::Model& m, const engine::RunupResult& r) {
 }
 
 struct RunupCommand final : ScenarioCommand {
-  TimeDomainCli td;
-  double from_rpm = 0, to_rpm = 0, rate_rpm = 0;
+  RunupArgs args;
   std::string csv_path;
-  int samples_per_cycle = 720;
-  double window_revolutions = 0;
 
   const char* name() const override { return "runup"; }
   const char* description() const override { return "time domain (CVODE) speed ramp FROM → TO"; }
   void add_options(CLI::App& sub) override {
-    td.add(&sub);
-    sub.add_option("--from", from_rpm, "start speed [rpm]")->required()->check(CLI::PositiveNumber);
-    sub.add_option("--to", to_rpm, "end speed [rpm] (below --from: run-down)")
+    args.td.add(&sub);
+    sub.add_option("--from", args.from_rpm, "start speed [rpm]")
         ->required()
         ->check(CLI::PositiveNumber);
-    sub.add_option("--rate", rate_rpm, "speed change [rpm/s]")
+    sub.add_option("--to", args.to_rpm, "end speed [rpm] (below --from: run-down)")
+        ->required()
+        ->check(CLI::PositiveNumber);
+    sub.add_option("--rate", args.rate_rpm, "speed change [rpm/s]")
         ->required()
         ->check(CLI::PositiveNumber);
     sub.add_option("--csv", csv_path, "write the time history (shaft torques, disc speeds) here");
-    sub.add_option("--samples-per-cycle", samples_per_cycle,
+    sub.add_option("--samples-per-cycle", args.samples_per_cycle,
                    "samples per window for the half-ranges (default 720)")
         ->check(CLI::Range(16, 100000));
-    sub.add_option("--window-revolutions", window_revolutions,
+    sub.add_option("--window-revolutions", args.window_revolutions,
                    "window of the half-ranges [reference revolutions] (default: the engine's "
                    "working cycle, one revolution without an engine)")
         ->check(CLI::PositiveNumber);
   }
   std::vector<SpeedOption> speed_options() const override {
-    return {{"--from", from_rpm}, {"--to", to_rpm}};
+    return {{"--from", args.from_rpm}, {"--to", args.to_rpm}};
   }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
     const models::Study& study = in.study;
-    engine::RunupOptions options;
-    options.from = units::rpm_to_rad_per_s(from_rpm);
-    options.to = units::rpm_to_rad_per_s(to_rpm);
-    options.rate = units::rpm_to_rad_per_s(rate_rpm);
-    options.initial = td.initial(model);
-    options.time_domain = td.options(study);
-    options.samples_per_cycle = samples_per_cycle;
-    options.window_revolutions =
-        window_revolutions > 0 ? window_revolutions : study.analyses.runup_window_revolutions;
     StreamedFile csv(csv_path);
-    // The options' problems named by their flags (docs/cli.md).
-    OptionFlags flags;
-    td.add_flags(flags, study);
-    flags.flag("from", "--from");
-    flags.flag("to", "--to");
-    flags.flag("rate", "--rate");
-    flags.flag("samples_per_cycle", "--samples-per-cycle");
-    if (window_revolutions > 0 || study.analyses.runup_window_revolutions <= 0) {
-      flags.flag("window_revolutions", "--window-revolutions");
-    } else {
-      flags.from("window_revolutions", {study.source_file, "/analyses/runup_window_revolutions"},
-                 "--window-revolutions");
-    }
-    flags.check(options.validate(model), "RunupOptions");
-    options.csv = csv.open();
     // SIGINT/SIGTERM stop the run-up after the working cycle in progress.
     install_interrupt_handlers();
     // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).
@@ -107,7 +85,7 @@ struct RunupCommand final : ScenarioCommand {
     const bool terminal = isatty(fileno(stderr)) != 0;
     auto last = started;
     bool shown = false;
-    options.progress = [&](double fraction, double speed) {
+    auto progress = [&](double fraction, double speed) {
       if (const int signal = interrupt_signal(); signal != 0) {
         if (shown) std::fprintf(stderr, "\n");
         throw Interrupted(fmt::format(
@@ -126,7 +104,7 @@ struct RunupCommand final : ScenarioCommand {
                    100.0 * fraction);
       std::fflush(stderr);
     };
-    const engine::RunupResult result = flags.run([&] { return engine::run_runup(model, options); });
+    const engine::RunupResult result = runup_command(model, study, args, csv, progress);
     csv.commit();
     if (shown) std::fprintf(stderr, "\n");
     for (const std::string& w : result.warnings) fmt::print(stderr, "torsim: warning: {}\n", w);
@@ -140,6 +118,38 @@ struct RunupCommand final : ScenarioCommand {
 };
 
 }  // namespace
+
+RunupResult runup_command(const models::Model& model, const models::Study& study,
+                          const RunupArgs& args, StreamedFile& csv,
+                          std::function<void(double fraction, double speed)> progress) {
+  engine::RunupOptions options;
+  options.from = units::rpm_to_rad_per_s(args.from_rpm);
+  options.to = units::rpm_to_rad_per_s(args.to_rpm);
+  options.rate = units::rpm_to_rad_per_s(args.rate_rpm);
+  options.initial = args.td.initial(model);
+  options.time_domain = args.td.options(study);
+  options.samples_per_cycle = args.samples_per_cycle;
+  options.window_revolutions = args.window_revolutions > 0
+                                   ? args.window_revolutions
+                                   : study.analyses.runup_window_revolutions;
+  // The options' problems named by their flags (docs/cli.md).
+  OptionFlags flags;
+  args.td.add_flags(flags, study);
+  flags.flag("from", "--from");
+  flags.flag("to", "--to");
+  flags.flag("rate", "--rate");
+  flags.flag("samples_per_cycle", "--samples-per-cycle");
+  if (args.window_revolutions > 0 || study.analyses.runup_window_revolutions <= 0) {
+    flags.flag("window_revolutions", "--window-revolutions");
+  } else {
+    flags.from("window_revolutions", {study.source_file, "/analyses/runup_window_revolutions"},
+               "--window-revolutions");
+  }
+  flags.check(options.validate(model), "RunupOptions");
+  options.csv = csv.open();
+  options.progress = std::move(progress);
+  return flags.run([&] { return engine::run_runup(model, options); });
+}
 
 std::unique_ptr<ScenarioCommand> make_runup_command() {
   return std::make_unique<RunupCommand>();

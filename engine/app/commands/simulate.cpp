@@ -14,6 +14,7 @@
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/analysis/time/time_domain.hpp"
 #include "engine/app/commands/command.hpp"
+#include "engine/app/commands/command_analyses.hpp"
 #include "engine/app/commands/time_domain_cli.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/units.hpp"
@@ -57,11 +58,7 @@ void print_simulate(const models::Model& m, const engine::SimulateResult& r) {
 }
 
 struct SimulateCommand final : ScenarioCommand {
-  TimeDomainCli td;
-  double speed_rpm = 0;
-  double duration = 0;
-  double cycle_tolerance = 1e-4;
-  int max_cycles = 2000;
+  SimulateArgs args;
   std::string csv_path;
 
   const char* name() const override { return "simulate"; }
@@ -69,51 +66,28 @@ struct SimulateCommand final : ScenarioCommand {
     return "time domain (CVODE) at constant speed until steady state or for --duration";
   }
   void add_options(CLI::App& sub) override {
-    td.add(&sub);
-    sub.add_option("--speed-rpm", speed_rpm, "reference-disc speed (default: rated speed)")
+    args.td.add(&sub);
+    sub.add_option("--speed-rpm", args.speed_rpm, "reference-disc speed (default: rated speed)")
         ->check(CLI::PositiveNumber);
-    sub.add_option("--duration", duration, "integrate exactly this long [s]")
+    sub.add_option("--duration", args.duration, "integrate exactly this long [s]")
         ->check(CLI::PositiveNumber);
-    sub.add_option("--cycle-tolerance", cycle_tolerance,
+    sub.add_option("--cycle-tolerance", args.cycle_tolerance,
                    "steady when the half-ranges of consecutive working cycles agree to this "
                    "(relative, default 1e-4)")
         ->check(CLI::Range(1e-12, 1.0));
     sub.add_option("--csv", csv_path,
                    "write the time history (shaft torques, disc speeds) of every cycle here");
-    sub.add_option("--max-cycles", max_cycles, "give up after this many cycles (default 2000)")
+    sub.add_option("--max-cycles", args.max_cycles, "give up after this many cycles (default 2000)")
         ->check(CLI::Range(2, 100000000));
   }
-  std::vector<SpeedOption> speed_options() const override { return {{"--speed-rpm", speed_rpm}}; }
+  std::vector<SpeedOption> speed_options() const override {
+    return {{"--speed-rpm", args.speed_rpm}};
+  }
   int run(const CommandInput& in) const override {
     const models::Model& model = in.model;
     const models::Study& study = in.study;
-    engine::SimulateOptions options;
-    // A line driven by events only may stand still: without --speed-rpm it does.
-    const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
-    options.speed = speed_rpm > 0 ? units::rpm_to_rad_per_s(speed_rpm)
-                    : event_only  ? 0.0
-                                  : engine::rated_speed(study, "simulate without --speed-rpm");
-    options.duration = duration;
-    options.cycle_tolerance = cycle_tolerance;
-    options.max_cycles = max_cycles;
-    options.initial = td.initial(model);
-    options.time_domain = td.options(study);
     StreamedFile csv(csv_path);
-    // The options' problems named by their flags (docs/cli.md).
-    OptionFlags flags;
-    td.add_flags(flags, study);
-    if (speed_rpm > 0) {
-      flags.flag("speed", "--speed-rpm");
-    } else {
-      flags.from("speed", {study.source_file, "/operating/rated_speed_rpm"}, "--speed-rpm");
-    }
-    flags.flag("duration", "--duration");
-    flags.flag("cycle_tolerance", "--cycle-tolerance");
-    flags.flag("max_cycles", "--max-cycles");
-    flags.check(options.validate(model), "SimulateOptions");
-    options.csv = csv.open();
-    const engine::SimulateResult result =
-        flags.run([&] { return engine::run_simulate(model, options); });
+    const engine::SimulateResult result = simulate_command(model, study, args, csv);
     csv.commit();
     if (in.json) {
       std::cout << engine::simulate_to_json(model, result).dump(2) << '\n';
@@ -125,6 +99,35 @@ struct SimulateCommand final : ScenarioCommand {
 };
 
 }  // namespace
+
+SimulateResult simulate_command(const models::Model& model, const models::Study& study,
+                                const SimulateArgs& args, StreamedFile& csv) {
+  engine::SimulateOptions options;
+  // A line driven by events only may stand still: without --speed-rpm it does.
+  const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
+  options.speed = args.speed_rpm > 0 ? units::rpm_to_rad_per_s(args.speed_rpm)
+                  : event_only       ? 0.0
+                                     : engine::rated_speed(study, "simulate without --speed-rpm");
+  options.duration = args.duration;
+  options.cycle_tolerance = args.cycle_tolerance;
+  options.max_cycles = args.max_cycles;
+  options.initial = args.td.initial(model);
+  options.time_domain = args.td.options(study);
+  // The options' problems named by their flags (docs/cli.md).
+  OptionFlags flags;
+  args.td.add_flags(flags, study);
+  if (args.speed_rpm > 0) {
+    flags.flag("speed", "--speed-rpm");
+  } else {
+    flags.from("speed", {study.source_file, "/operating/rated_speed_rpm"}, "--speed-rpm");
+  }
+  flags.flag("duration", "--duration");
+  flags.flag("cycle_tolerance", "--cycle-tolerance");
+  flags.flag("max_cycles", "--max-cycles");
+  flags.check(options.validate(model), "SimulateOptions");
+  options.csv = csv.open();
+  return flags.run([&] { return engine::run_simulate(model, options); });
+}
 
 std::unique_ptr<ScenarioCommand> make_simulate_command() {
   return std::make_unique<SimulateCommand>();
