@@ -4,6 +4,7 @@ project(torsim VERSION 0.1.0 LANGUAGES CXX)
 # Dependency direction (STYLE.md 3): one library per folder, and dependencies point one way
 # only, from the top of this list down (docs/architecture.md draws it):
 #
+#   python                torsim (Python module)     pybind11 bindings of the commands
 #   engine/app            torsim::app                the torsim command (main, options, text)
 #   engine/output         torsim::output             results JSON, run and sweep files, report/
 #   engine/jobs           torsim::jobs               run job, sweep, load cases, interrupts
@@ -33,6 +34,25 @@ option(BUILD_TESTING "Build the GoogleTest suite (CTest's own switch)" ON)
 option(TORSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(TORSIM_FUZZ "Build the libFuzzer targets (clang; see cmake/fuzz.sh)" OFF)
 option(TORSIM_BUILD_BENCH "Build the benchmark programs in bench/" ON)
+option(TORSIM_BUILD_PYTHON "Build the Python module python/ when pybind11 is found" ON)
+
+# The Python module (python/, docs/python.md): Debian's pybind11-dev for Debian's python3 (the
+# interpreter python3-numpy and python3-pytest are installed for, whatever python3 is first on
+# PATH). Its libraries are linked into a shared object: everything is compiled
+# position-independent then (cmake/TorsimStartup.cmake).
+if(TORSIM_BUILD_PYTHON AND NOT TORSIM_FUZZ)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+  if(Python_FOUND)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  if(pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  endif()
+  message(STATUS "torsim: Python module: ${pybind11_FOUND} (${Python_EXECUTABLE})")
+endif()
 
 include(cmake/TorsimDependencies.cmake)
 include(cmake/TorsimStartup.cmake)
@@ -54,7 +74,7 @@ endif()
 file(GLOB_RECURSE torsim_layer_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/models/*.?pp ${PROJECT_SOURCE_DIR}/models/*.hpp.in
      ${PROJECT_SOURCE_DIR}/excitation/*.?pp ${PROJECT_SOURCE_DIR}/integrators/*.?pp
-     ${PROJECT_SOURCE_DIR}/engine/*.?pp)
+     ${PROJECT_SOURCE_DIR}/engine/*.?pp ${PROJECT_SOURCE_DIR}/python/*.?pp)
 add_custom_command(
   OUTPUT ${PROJECT_BINARY_DIR}/torsim_layers.stamp
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
@@ -71,6 +91,9 @@ add_subdirectory(engine)
 if(BUILD_TESTING)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(pybind11_FOUND)
+  add_subdirectory(python)  # after enable_testing(): its tests
 endif()
 if(TORSIM_BUILD_BENCH)
   add_subdirectory(bench)

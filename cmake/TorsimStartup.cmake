@@ -32,7 +32,14 @@ if(TORSIM_STATIC_EXE)
       # Every object of the executable must be position-independent. GCC on Debian compiles
       # -fPIE by default already, so this changes no code there (and is not -fPIC, which would
       # allow symbol interposition and cost inlining).
-      add_compile_options(-fPIE)
+      # With the Python module (CMAKE_POSITION_INDEPENDENT_CODE): -fPIC for the libraries and
+      # -fPIE for the executables from CMake, and no interposition so that -fPIC inlines as
+      # -fPIE does.
+      if(CMAKE_POSITION_INDEPENDENT_CODE)
+        add_compile_options(-fno-semantic-interposition)
+      else()
+        add_compile_options(-fPIE)
+      endif()
     else()
       message(STATUS "torsim: the toolchain cannot link -static-pie; executable linked dynamically")
     endif()

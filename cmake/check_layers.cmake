@@ -22,7 +22,8 @@ set(layers
   "engine/output|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output/report"
   "engine/output/report|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output"
   "engine/app/commands|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output,engine/output/report"
-  "engine/app|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output,engine/output/report,engine/app/commands")
+  "engine/app|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output,engine/output/report,engine/app/commands"
+  "python|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output,engine/output/report,engine/app/commands,engine/app")
 
 set(failures "")
 foreach(layer IN LISTS layers)

@@ -5,8 +5,10 @@
 torsim_build_packages=(cmake make g++ libeigen3-dev libsundials-dev libfmt-dev nlohmann-json3-dev
                        libgtest-dev libcli11-dev gnuplot-nox)
 # What the tests need on top: chromium renders the report in a test; libopenmpi-dev and
-# openmpi-bin are the MPI backend of `torsim sweep` (torsim-mpi) and its mpirun tests.
-torsim_test_packages=(chromium fonts-dejavu-core libopenmpi-dev openmpi-bin)
+# openmpi-bin are the MPI backend of `torsim sweep` (torsim-mpi) and its mpirun tests;
+# pybind11-dev, python3-numpy and python3-pytest the Python module (python/) and its tests.
+torsim_test_packages=(chromium fonts-dejavu-core libopenmpi-dev openmpi-bin pybind11-dev
+                      python3-numpy python3-pytest)
 
 # torsim_install LABEL PACKAGE...: installs those of the packages that are not installed
 # (apt-get, through sudo unless run as root), saying so on stderr as "torsim LABEL: ...".
