@@ -211,6 +211,35 @@ PYBIND11_MODULE(torsim, m) {
       "Natural frequencies, mode shapes and nodes (torsim modes --json).");
 
   m.def(
+      "excitation",
+      [](const py::object& s, std::optional<double> speed_rpm, bool misfire) {
+        const ScenarioSource src = scenario_source(s);
+        engine::ExcitationArgs args;
+        args.speed_rpm = speed_rpm.value_or(0.0);
+        args.misfire = misfire;
+        return released([&] {
+          const Loaded in = load(src, {{"--speed-rpm", args.speed_rpm}});
+          const engine::ExcitationOutput r = engine::excitation_command(in.model, in.study, args);
+          return std::pair(engine::excitation_to_json(r.harmonics, r.mean_torque), in.warnings);
+        });
+      },
+      py::arg("scenario"), py::arg("speed_rpm") = py::none(), py::arg("misfire") = false,
+      "Per-cylinder gas, inertia and total harmonic torques at one speed (torsim excitation "
+      "--json); speed_rpm default the rated speed.");
+
+  m.def(
+      "campbell",
+      [](const py::object& s) {
+        const ScenarioSource src = scenario_source(s);
+        return released([&] {
+          const Loaded in = load(src);
+          const engine::CampbellResult r = engine::campbell_command(in.model, in.study);
+          return std::pair(engine::campbell_to_json(in.model, r), in.warnings);
+        });
+      },
+      py::arg("scenario"), "Campbell diagram and critical speeds (torsim campbell --json).");
+
+  m.def(
       "forced",
       [](const py::object& s, const std::optional<std::vector<double>>& speeds,
          const std::string& method) {

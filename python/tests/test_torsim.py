@@ -80,6 +80,18 @@ def test_runup():
          cli("runup", s, "--from", 1400, "--to", 1500, "--rate", 200))
 
 
+@pytest.mark.parametrize("scenario", SCENARIOS, ids=lambda p: p.name)
+def test_campbell(scenario):
+    same(torsim.campbell(scenario), cli("campbell", scenario))
+
+
+@pytest.mark.parametrize("scenario", SCENARIOS, ids=lambda p: p.name)
+def test_excitation(scenario):
+    same(torsim.excitation(scenario), cli("excitation", scenario))
+    same(torsim.excitation(scenario, speed_rpm=1100, misfire=True),
+         cli("excitation", scenario, "--speed-rpm", 1100, "--misfire"))
+
+
 def test_dict_equals_path():
     s = SCENARIOS[0]
     d = json.loads(s.read_text())

@@ -8,6 +8,7 @@
 
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/app/commands/command.hpp"
+#include "engine/app/commands/command_analyses.hpp"
 #include "engine/jobs/study_options.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/units.hpp"
@@ -36,8 +37,7 @@ struct CampbellCommand final : ScenarioCommand {
   const char* description() const override { return "critical speeds in the operating range"; }
   void add_options(CLI::App& /*sub*/) override {}
   int run(const CommandInput& in) const override {
-    const engine::CampbellResult result =
-        engine::run_campbell(in.model, engine::campbell_options(in.study, "campbell"));
+    const engine::CampbellResult result = campbell_command(in.model, in.study);
     if (in.json) {
       std::cout << engine::campbell_to_json(in.model, result).dump(2) << '\n';
     } else {
@@ -48,6 +48,10 @@ struct CampbellCommand final : ScenarioCommand {
 };
 
 }  // namespace
+
+CampbellResult campbell_command(const models::Model& model, const models::Study& study) {
+  return engine::run_campbell(model, engine::campbell_options(study, "campbell"));
+}
 
 std::unique_ptr<ScenarioCommand> make_campbell_command() {
   return std::make_unique<CampbellCommand>();

@@ -14,6 +14,7 @@
 #include "engine/app/commands/time_domain_cli.hpp"
 #include "engine/jobs/run_job.hpp"
 #include "engine/output/results_json.hpp"
+#include "excitation/engine_excitation.hpp"
 #include "models/model.hpp"
 #include "models/study.hpp"
 
@@ -27,6 +28,21 @@ struct ModesArgs {
 /// \throws InputError for --method holzer on a looped model.
 ModesResult modes_command(const models::Model& model, const models::Study& study,
                           const ModesArgs& args);
+
+/// `torsim excitation` (engine/app/commands/excitation.cpp).
+struct ExcitationArgs {
+  double speed_rpm = 0;  ///< --speed-rpm; 0: rated speed
+  bool misfire = false;  ///< --misfire
+};
+struct ExcitationOutput {
+  excitation::CylinderHarmonics harmonics;
+  double mean_torque = 0;  ///< of the engine at the speed [N·m]
+};
+ExcitationOutput excitation_command(const models::Model& model, const models::Study& study,
+                                    const ExcitationArgs& args);
+
+/// `torsim campbell` (engine/app/commands/campbell.cpp).
+CampbellResult campbell_command(const models::Model& model, const models::Study& study);
 
 /// `torsim forced` (engine/app/commands/forced.cpp).
 struct ForcedArgs {

@@ -13,6 +13,7 @@
 
 #include "engine/analysis/frequency/analyses.hpp"
 #include "engine/app/commands/command.hpp"
+#include "engine/app/commands/command_analyses.hpp"
 #include "engine/output/results_json.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/core/units.hpp"
@@ -41,28 +42,24 @@ void print_excitation(const excitation::CylinderHarmonics& h, double engine_mean
 }
 
 struct ExcitationCommand final : ScenarioCommand {
-  double speed_rpm = 0;
-  bool misfire = false;
+  ExcitationArgs args;
 
   const char* name() const override { return "excitation"; }
   const char* description() const override {
     return "per-cylinder gas, inertia and total harmonic torques at one speed";
   }
   void add_options(CLI::App& sub) override {
-    sub.add_option("--speed-rpm", speed_rpm, "reference-disc speed (default: rated speed)")
+    sub.add_option("--speed-rpm", args.speed_rpm, "reference-disc speed (default: rated speed)")
         ->check(CLI::PositiveNumber);
-    sub.add_flag("--misfire", misfire, "the misfiring (compression-only) cylinder");
+    sub.add_flag("--misfire", args.misfire, "the misfiring (compression-only) cylinder");
   }
-  std::vector<SpeedOption> speed_options() const override { return {{"--speed-rpm", speed_rpm}}; }
+  std::vector<SpeedOption> speed_options() const override {
+    return {{"--speed-rpm", args.speed_rpm}};
+  }
   int run(const CommandInput& in) const override {
-    const models::Model& model = in.model;
-    const excitation::EngineExcitation engine_excitation(model);
-    const double speed = speed_rpm > 0
-                             ? units::rpm_to_rad_per_s(speed_rpm)
-                             : engine::rated_speed(in.study, "excitation without --speed-rpm");
-    const excitation::CylinderHarmonics h =
-        engine_excitation.cylinder_harmonics(speed, misfire, in.study.analyses.max_order);
-    const double mean = engine_excitation.mean_torque(speed);
+    const ExcitationOutput out = excitation_command(in.model, in.study, args);
+    const excitation::CylinderHarmonics& h = out.harmonics;
+    const double mean = out.mean_torque;
     if (in.json) {
       std::cout << engine::excitation_to_json(h, mean).dump(2) << '\n';
     } else {
@@ -73,6 +70,16 @@ struct ExcitationCommand final : ScenarioCommand {
 };
 
 }  // namespace
+
+ExcitationOutput excitation_command(const models::Model& model, const models::Study& study,
+                                    const ExcitationArgs& args) {
+  const excitation::EngineExcitation engine_excitation(model);
+  const double speed = args.speed_rpm > 0
+                           ? units::rpm_to_rad_per_s(args.speed_rpm)
+                           : engine::rated_speed(study, "excitation without --speed-rpm");
+  return {engine_excitation.cylinder_harmonics(speed, args.misfire, study.analyses.max_order),
+          engine_excitation.mean_torque(speed)};
+}
 
 std::unique_ptr<ScenarioCommand> make_excitation_command() {
   return std::make_unique<ExcitationCommand>();
