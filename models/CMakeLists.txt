@@ -37,7 +37,9 @@ target_link_libraries(torsim_models PUBLIC torsim::core torsim::numerics Eigen3:
 
 add_library(torsim_input STATIC
   input/json_pointer.cpp
+  input/input_file.cpp
   input/json_reader.cpp
+  input/mass_elastic_table.cpp
   input/scenario_loader.cpp
   input/sweep_plan.cpp)
 add_library(torsim::input ALIAS torsim_input)

@@ -6,6 +6,7 @@ torsim_engine_library(app
   commands/check.cpp
   commands/excitation.cpp
   commands/forced.cpp
+  commands/import.cpp
   commands/modes.cpp
   commands/run.cpp
   commands/runup.cpp

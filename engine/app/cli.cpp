@@ -155,6 +155,9 @@ int run_cli(int argc, char** argv) {
   SweepCommand sweep;
   CLI::App* sweep_sub = app.add_subcommand(SweepCommand::kName, SweepCommand::kDescription);
   sweep.add_options(*sweep_sub);
+  ImportCommand import;
+  CLI::App* import_sub = app.add_subcommand(ImportCommand::kName, ImportCommand::kDescription);
+  import.add_options(*import_sub);
 
   try {
     app.parse(argc, argv);
@@ -168,6 +171,7 @@ int run_cli(int argc, char** argv) {
   }
 
   if (sweep_sub->parsed()) return sweep.run(argv);
+  if (import_sub->parsed()) return import.run();
   for (const auto& [sub, command] : subcommands) {
     if (sub->parsed()) return run_scenario_command(*command, common);
   }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -773,21 +772,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
 }
 
 Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "/", "a readable scenario file", "none (cannot open it)");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::streamoff>(in.tellg());
-  if (size < 0) throw InputError(path, "/", "a readable scenario file", "an unreadable file");
-  if (static_cast<std::size_t>(size) > kMaxScenarioBytes) {
-    throw InputError(path, "/",
-                     fmt::format("a scenario file of at most {} MiB", kMaxScenarioBytes >> 20),
-                     fmt::format("{} bytes", size));
-  }
-  in.seekg(0, std::ios::beg);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (!in) throw InputError(path, "/", "a readable scenario file", "a read error");
-  return parse_scenario(text, path);
+  return parse_scenario(read_input_file(path, "scenario file"), path);
 }
 
 }  // namespace torsim::models

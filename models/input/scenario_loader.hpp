@@ -4,12 +4,10 @@
 
 #include <string>
 
+#include "models/input/input_file.hpp"  // kMaxScenarioBytes
 #include "models/scenario.hpp"
 
 namespace torsim::models {
-
-/// Largest scenario file accepted [bytes]; larger files are rejected before parsing.
-inline constexpr std::size_t kMaxScenarioBytes = 64u * 1024u * 1024u;
 
 /// Reads, parses and validates a scenario file; converts every value to SI.
 /// \throws InputError naming the file, JSON path, expected and found value.

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -26,24 +25,6 @@ constexpr double kTwoPi = 6.283185307179586476925286766559;
 constexpr int kMaxAxis = 100000;
 /// Largest sample count of a Monte Carlo sweep.
 constexpr int kMaxSamples = 1000000;
-
-std::string read_text(const std::string& path, const char* what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "/", fmt::format("a readable {}", what), "none (cannot open it)");
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::streamoff>(in.tellg());
-  if (size < 0) throw InputError(path, "/", fmt::format("a readable {}", what), "a read error");
-  if (static_cast<std::size_t>(size) > models::kMaxScenarioBytes) {
-    throw InputError(path, "/",
-                     fmt::format("a {} of at most {} MiB", what, models::kMaxScenarioBytes >> 20),
-                     fmt::format("{} bytes", size));
-  }
-  in.seekg(0, std::ios::beg);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (!in) throw InputError(path, "/", fmt::format("a readable {}", what), "a read error");
-  return text;
-}
 
 /// from..to in `count` equal steps, both ends exact.
 std::vector<double> linspace(const Object& o, const std::string& key) {
@@ -216,7 +197,7 @@ std::uint64_t fnv1a64(const std::string& text) {
 SweepPlan load_sweep(const std::string& path) {
   SweepPlan plan;
   plan.file = path;
-  const std::string text = read_text(path, "sweep file");
+  const std::string text = models::read_input_file(path, "sweep file");
   const models::json::Json doc = models::json::parse_strict(text, path);
   const Value root(doc, "", path);
   const Object o(root, {"torsim_sweep", "name", "description", "scenario", "variations", "samples",
@@ -234,7 +215,7 @@ SweepPlan load_sweep(const std::string& path) {
                            : (fs::path(path).parent_path() / rel).lexically_normal().string();
 
   // The base scenario must itself be valid: the loader's message if not.
-  const std::string scenario_text = read_text(plan.scenario_file, "scenario file");
+  const std::string scenario_text = models::read_input_file(plan.scenario_file, "scenario file");
   const models::Scenario base_scenario = models::parse_scenario(scenario_text, plan.scenario_file);
   const models::Model base_model = models::build_model(base_scenario);
   plan.base = models::json::parse_strict(scenario_text, plan.scenario_file);

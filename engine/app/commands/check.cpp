@@ -7,10 +7,13 @@
 #include <string>
 
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "engine/app/commands/command.hpp"
 #include "engine/output/results_json.hpp"
+#include "models/core/atomic_file.hpp"
 #include "models/core/units.hpp"
+#include "models/input/mass_elastic_table.hpp"
 #include "models/model.hpp"
 #include "models/referred.hpp"
 
@@ -79,8 +82,16 @@ void print_check(const models::Model& m) {
 struct CheckCommand final : ScenarioCommand {
   const char* name() const override { return "check"; }
   const char* description() const override { return "validate and summarise the model"; }
-  void add_options(CLI::App& /*sub*/) override {}
+  void add_options(CLI::App& sub) override {
+    sub.add_option("--csv", csv_path_,
+                   "also write the mass-elastic table (CSV, docs/import.md) to this file");
+  }
   int run(const CommandInput& in) const override {
+    // The table first: a model that no table can hold is an input error before any output.
+    if (!csv_path_.empty()) {
+      write_file_atomically(
+          csv_path_, models::write_mass_elastic_table(models::mass_elastic_table_of(in.model)));
+    }
     if (in.json) {
       std::cout << engine::check_to_json(in.model).dump(2) << '\n';
     } else {
@@ -88,6 +99,9 @@ struct CheckCommand final : ScenarioCommand {
     }
     return kExitOk;
   }
+
+ private:
+  std::string csv_path_;
 };
 
 }  // namespace

@@ -87,4 +87,24 @@ class SweepCommand {
   bool no_plots_ = false;
 };
 
+/// `torsim import` (engine/app/commands/import.cpp): a mass-elastic table (CSV) into a chain
+/// scenario (docs/import.md).
+class ImportCommand {
+ public:
+  static constexpr const char* kName = "import";
+  static constexpr const char* kDescription =
+      "mass-elastic table (CSV, one row per station) into a chain scenario file";
+  void add_options(CLI::App& sub);
+  /// Reads the table, checks the scenario it makes (load and build) and writes it; returns the
+  /// exit code. Input errors are thrown (STYLE.md 9); nothing is written then.
+  int run() const;
+
+ private:
+  std::string table_path_;
+  std::string out_path_;
+  std::string name_;
+  bool force_ = false;
+  bool json_ = false;
+};
+
 }  // namespace torsim::engine
