@@ -248,17 +248,15 @@ void read_shaft_to_next(const RowCells& r, bool last, const Header& h, const std
                      "nothing");
   }
   if (geometry) {
-    if (!r.length || !r.outer_diameter || *r.length <= 0 || *r.outer_diameter <= 0) {
-      const Quantity q =
-          (!r.length || *r.length <= 0) ? Quantity::kLength : Quantity::kOuterDiameter;
+    // Each of the two must be there and > 0; the message names the first that is not.
+    for (const auto& [q, v] : {std::pair{Quantity::kLength, &r.length},
+                               std::pair{Quantity::kOuterDiameter, &r.outer_diameter}}) {
+      if (v->value_or(0) > 0) continue;
       const ColumnKind* k = h.kind(q);
-      throw InputError(
-          file, k != nullptr ? cell_path(r.line, k->header) : fmt::format("row {}", r.line),
-          "a length and an outer diameter > 0 for a shaft given by its geometry",
-          k != nullptr && (q == Quantity::kLength ? r.length : r.outer_diameter)
-              ? fmt::format("{}",
-                            *(q == Quantity::kLength ? r.length : r.outer_diameter) / k->to_si)
-              : std::string("nothing"));
+      throw InputError(file,
+                       k != nullptr ? cell_path(r.line, k->header) : fmt::format("row {}", r.line),
+                       "a length and an outer diameter > 0 for a shaft given by its geometry",
+                       v->has_value() ? fmt::format("{}", **v / k->to_si) : std::string("nothing"));
     }
     const double inner = r.inner_diameter.value_or(0);
     if (inner >= *r.outer_diameter) {
@@ -320,8 +318,9 @@ MassElasticTable parse_mass_elastic_table(const std::string& text, const std::st
   char separator = ',';
   std::vector<RowCells> rows;
   std::map<std::string, int> first_row_of_name;
-  for (const auto& [line_number, raw] : lines_of(text)) {
-    const std::string_view line = trim(raw);
+  for (const auto& numbered : lines_of(text)) {
+    const int line_number = numbered.first;  // not a structured binding: the lambdas capture it
+    const std::string_view line = trim(numbered.second);
     if (line.empty()) continue;
     if (line.front() == '#') {
       if (!header) table.comments.emplace_back(trim(line.substr(1)));
@@ -507,10 +506,9 @@ MassElasticTable mass_elastic_table_of(const Model& model) {
     const std::size_t b = root(static_cast<std::size_t>(s.to));
     const auto [it, inserted] = shaft_between.try_emplace({std::min(a, b), std::max(a, b)}, i);
     if (!inserted) {
-      throw InputError(file, shaft_path(i),
-                       "a chain of stations joined by plain shafts (a mass-elastic table)",
-                       fmt::format("shafts '{}' and '{}' in parallel",
-                                   model.shafts[it->second].id, s.id));
+      throw InputError(
+          file, shaft_path(i), "a chain of stations joined by plain shafts (a mass-elastic table)",
+          fmt::format("shafts '{}' and '{}' in parallel", model.shafts[it->second].id, s.id));
     }
   }
   // Walk the chain from the end that holds the first disc of the file. The model is connected
