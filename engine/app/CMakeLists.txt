@@ -13,6 +13,7 @@ torsim_engine_library(app
   commands/simulate.cpp
   commands/sweep.cpp
   commands/time_domain_cli.cpp
+  commands/progress.cpp
   ${PROJECT_BINARY_DIR}/generated/engine/app/build_info.cpp)
 target_link_libraries(torsim_app PUBLIC torsim::output PRIVATE CLI11::CLI11)
 

@@ -58,7 +58,7 @@ std::vector<MisfireCase> worst_misfire_cases(const RunJobResults& r) {
 
 /// Between stages: on SIGINT/SIGTERM keep what is finished (results.json marked incomplete).
 void check_interrupt(const models::Model& model, const models::Study& study, const RunJobResults& r,
-                     const RunJobOptions& o, RunSink& sink, const char* next) {
+                     const RunJobOptions& o, RunSink& sink, const std::string& next) {
   const int signal = interrupt_signal();
   if (signal == 0) return;
   RunJobResults partial = r;
@@ -69,6 +69,13 @@ void check_interrupt(const models::Model& model, const models::Study& study, con
       fmt::format("interrupted by signal {} before {}: {}/results.json holds what was finished "
                   "(\"complete\": false); the report was not written",
                   signal, next, o.out_dir));
+}
+
+/// The start of stage `next`: check_interrupt, then RunJobOptions::progress.
+void begin_stage(const models::Model& model, const models::Study& study, const RunJobResults& r,
+                 const RunJobOptions& o, RunSink& sink, const std::string& next) {
+  check_interrupt(model, study, r, o, sink, next);
+  if (o.progress) o.progress(next);
 }
 
 /// Where run took a time-domain option from, per field (as validate() names it): the scenario
@@ -161,9 +168,9 @@ void run_stages(const models::Model& model, const models::Study& study,
   ModesOptions mo;
   mo.count = study.analyses.mode_count;
   r.modes = compute_modes(model, mo);
-  check_interrupt(model, study, r, options, sink, "the Campbell diagram");
+  begin_stage(model, study, r, options, sink, "the Campbell diagram");
   r.campbell = run_campbell(model, campbell_options(study, "campbell"));
-  check_interrupt(model, study, r, options, sink, "the forced scan");
+  begin_stage(model, study, r, options, sink, "the forced scan");
 
   r.grid = default_speed_grid(study, "run");
   const std::vector<double> speeds = r.grid.speeds();
@@ -189,6 +196,9 @@ void run_stages(const models::Model& model, const models::Study& study,
       // Each cylinder misfiring, against the misfire limits (docs/assessment.md).
       for (std::size_t j = 1; j <= model.engine->throws.size(); ++j) {
         const std::vector<int> misfiring = {static_cast<int>(j)};
+        if (options.progress) {
+          options.progress(fmt::format("misfire case {} of {}", j, model.engine->throws.size()));
+        }
         LoadCaseResult c = compute_load_case(model, study, speeds, misfiring, options.threads);
         check_interrupt(model, study, r, options, sink, "the next misfire case");
         r.misfire.emplace_back(static_cast<int>(j), std::move(c.assessment));
@@ -216,12 +226,21 @@ void run_stages(const models::Model& model, const models::Study& study,
                                  "operating.rated_speed_rpm"};
     simulate_sources["duration"] = {{study.source_file, "/events"}, "events"};
     check_run_option(so.validate(model), "SimulateOptions", simulate_sources);
-    check_interrupt(model, study, r, options, sink, "the steady state at rated speed");
+    begin_stage(model, study, r, options, sink, "the steady state at rated speed");
+    if (options.progress) {
+      so.progress = [&](double t) {
+        options.progress(fmt::format("the steady state at rated speed, {:.3g} s simulated", t));
+      };
+    }
     r.simulate = run_simulate(model, so);
-    check_interrupt(model, study, r, options, sink, "the run-up");
+    begin_stage(model, study, r, options, sink, "the run-up");
     RunupOptions ro;
-    ro.progress = [&](double, double) {
+    ro.progress = [&](double fraction, double speed) {
       check_interrupt(model, study, r, options, sink, "the run-up's end");
+      if (options.progress) {
+        options.progress(fmt::format("the run-up, {:.0f} rpm, {:.0f} %",
+                                     units::rad_per_s_to_rpm(speed), 100 * fraction));
+      }
     };
     ro.from = op.speed_min;
     ro.to = op.speed_max;
@@ -253,7 +272,7 @@ void run_stages(const models::Model& model, const models::Study& study,
     r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
   }
 
-  check_interrupt(model, study, r, options, sink, "the report");
+  begin_stage(model, study, r, options, sink, "the report");
   r.verdict = job_verdict(r, true);
   // Files: CSVs and the report first, results.json last.
   const WrittenFiles report = sink.write_report(model, study, r);

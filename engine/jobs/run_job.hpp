@@ -8,6 +8,7 @@
 /// Every file is written under a temporary name and renamed when complete; results.json is
 /// written last, so a results.json in DIR always belongs to a finished run.
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -36,6 +37,9 @@ struct RunJobOptions {
   /// Warnings about the input (models::plausibility_warnings), kept in results.json and shown
   /// at the top of the report.
   std::vector<std::string> warnings;
+  /// What the job is doing, as it goes: at the start of each stage ("the forced scan") and
+  /// during the time domain ("the run-up, 1234 rpm, 40 %"); may throw to stop. Empty: none.
+  std::function<void(const std::string& doing)> progress;
 };
 
 /// The worst misfire case of one check (RunJobOptions::misfire_cases).

@@ -184,22 +184,7 @@ MpiSweepOutcome run_sweep_mpi(const std::string& sweep_file, const SweepOptions&
   CaseDispenser dispenser(store, plan->case_count(), options.stop_after);
 
   // One computing thread on rank 0; this thread serves the other ranks.
-  std::jthread local([&] {
-    while (const std::optional<std::size_t> i = dispenser.next()) {
-      try {
-        store.add(compute_case(*plan, *layout, *i));
-        dispenser.finished();
-      } catch (const InputError& e) {
-        dispenser.fail(*i, true,
-                       fmt::format("sweep case {} ({}): {}", *i,
-                                   describe_case(*plan, sweep_case(*plan, *i)), e.what()));
-      } catch (const std::exception& e) {
-        dispenser.fail(*i, false,
-                       fmt::format("sweep case {} ({}): {}", *i,
-                                   describe_case(*plan, sweep_case(*plan, *i)), e.what()));
-      }
-    }
-  });
+  std::jthread local([&] { compute_cases(*plan, *layout, store, dispenser, options); });
 
   int active = mpi.size() - 1;
   std::string buffer;
@@ -226,6 +211,7 @@ MpiSweepOutcome run_sweep_mpi(const std::string& sweep_file, const SweepOptions&
       }
       store.add_serialized(r.index, buffer);
       dispenser.finished();
+      if (options.progress) options.progress(store.finished(), plan->case_count());
     } else if (status.MPI_TAG == kTagFailure) {
       const std::size_t a = buffer.find('\n');
       const std::size_t b = buffer.find('\n', a + 1);

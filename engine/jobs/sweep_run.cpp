@@ -466,6 +466,27 @@ SweepRunInfo finish_sweep(const SweepPlan& plan, const SweepLayout& layout, cons
   return info;
 }
 
+void compute_cases(const SweepPlan& plan, const SweepLayout& layout, SweepStore& store,
+                   CaseDispenser& dispenser, const SweepOptions& options) {
+  while (const std::optional<std::size_t> i = dispenser.next()) {
+    // A failure is kept with its case (the lowest one wins) and stops the pool; it is
+    // reported by finish_sweep after the pool has joined (STYLE.md 9: not caught for good).
+    try {
+      store.add(compute_case(plan, layout, *i));
+      dispenser.finished();
+      if (options.progress) options.progress(store.finished(), plan.case_count());
+    } catch (const InputError& e) {
+      dispenser.fail(*i, true,
+                     fmt::format("sweep case {} ({}): {}", *i,
+                                 describe_case(plan, sweep_case(plan, *i)), e.what()));
+    } catch (const std::exception& e) {
+      dispenser.fail(*i, false,
+                     fmt::format("sweep case {} ({}): {}", *i,
+                                 describe_case(plan, sweep_case(plan, *i)), e.what()));
+    }
+  }
+}
+
 SweepRunInfo run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   validate_sweep_cases(plan);
   const SweepLayout layout = sweep_layout(sweep_case_model(plan, sweep_case(plan, 0)));
@@ -475,24 +496,7 @@ SweepRunInfo run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   const int threads =
       std::max(1, options.threads > 0 ? options.threads
                                       : static_cast<int>(std::thread::hardware_concurrency()));
-  const auto work = [&] {
-    while (const std::optional<std::size_t> i = dispenser.next()) {
-      // A failure is kept with its case (the lowest one wins) and stops the pool; it is
-      // reported by finish_sweep after the pool has joined (STYLE.md 9: not caught for good).
-      try {
-        store.add(compute_case(plan, layout, *i));
-        dispenser.finished();
-      } catch (const InputError& e) {
-        dispenser.fail(*i, true,
-                       fmt::format("sweep case {} ({}): {}", *i,
-                                   describe_case(plan, sweep_case(plan, *i)), e.what()));
-      } catch (const std::exception& e) {
-        dispenser.fail(*i, false,
-                       fmt::format("sweep case {} ({}): {}", *i,
-                                   describe_case(plan, sweep_case(plan, *i)), e.what()));
-      }
-    }
-  };
+  const auto work = [&] { compute_cases(plan, layout, store, dispenser, options); };
   if (threads == 1) {
     work();
   } else {

@@ -86,6 +86,9 @@ struct SweepOptions {
   int threads = 0;            ///< cases in parallel; 0: all cores.
   bool fresh = false;         ///< discard a checkpoint of another sweep instead of refusing it.
   bool plots = true;          ///< draw the envelopes with gnuplot.
+  /// After each case computed here: the cases finished (the checkpoint's included) and the
+  /// total. Called from the worker threads, possibly at the same time. Empty: none.
+  std::function<void(std::size_t finished, std::size_t total)> progress;
   /// Test hook: stop (as on SIGINT) once this many cases have been computed in this run; 0: no.
   std::size_t stop_after = 0;
 };
@@ -157,6 +160,12 @@ class CaseDispenser {
   bool failure_input_ = false;
   std::string failure_;
 };
+
+/// One worker: computes the dispenser's cases into the store until it has none; a failure is
+/// kept with its case by the dispenser (reported by finish_sweep, STYLE.md 9); after each case
+/// SweepOptions::progress. Several workers may share the store and the dispenser.
+void compute_cases(const SweepPlan& plan, const SweepLayout& layout, SweepStore& store,
+                   CaseDispenser& dispenser, const SweepOptions& options);
 
 /// Prepares DIR (created; an earlier sweep.json removed).
 void prepare_sweep_dir(const std::string& out_dir);

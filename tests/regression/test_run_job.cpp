@@ -56,20 +56,49 @@ class RunJob : public ::testing::Test {
     RunJobOptions o;
     o.out_dir = dir_.string();
     o.misfire_cases = true;
+    progress_ = new std::vector<std::string>;
+    o.progress = [](const std::string& doing) { progress_->push_back(doing); };
     results_ = new RunJobResults(run_job_to_files(*model_, models::study_of(sc), o));
   }
   static void TearDownTestSuite() {
     delete results_;
     delete model_;
+    delete progress_;
     if (!std::getenv("TORSIM_KEEP_TEST_OUTPUT")) fs::remove_all(dir_);
   }
   static fs::path dir_;
   static models::Model* model_;
   static RunJobResults* results_;
+  static std::vector<std::string>* progress_;  ///< RunJobOptions::progress, in call order
 };
 fs::path RunJob::dir_;
 models::Model* RunJob::model_ = nullptr;
 RunJobResults* RunJob::results_ = nullptr;
+std::vector<std::string>* RunJob::progress_ = nullptr;
+
+TEST_F(RunJob, ProgressNamesEveryStageInOrder) {
+  // The stages of run_stages (engine/jobs/run_job.cpp) as they begin, the six cylinders of
+  // scenarios/genset_6l.json misfiring in turn; within the time domain, detail lines.
+  std::vector<std::string> stages;
+  bool simulated = false, ramped = false;
+  for (const std::string& p : *progress_) {
+    if (p.find("the steady state at rated speed, ") == 0) {
+      simulated = p.find(" s simulated") != std::string::npos;
+    } else if (p.find("the run-up, ") == 0) {
+      ramped = p.find(" rpm, ") != std::string::npos && p.find(" %") != std::string::npos;
+    } else {
+      stages.push_back(p);
+    }
+  }
+  const std::vector<std::string> expected = {
+      "the Campbell diagram", "the forced scan",     "misfire case 1 of 6",
+      "misfire case 2 of 6",  "misfire case 3 of 6", "misfire case 4 of 6",
+      "misfire case 5 of 6",  "misfire case 6 of 6", "the steady state at rated speed",
+      "the run-up",           "the report"};
+  EXPECT_EQ(stages, expected);
+  EXPECT_TRUE(simulated);
+  EXPECT_TRUE(ramped);
+}
 
 TEST_F(RunJob, WritesEveryFileAndNoTemporaries) {
   for (const std::string& f : results_->files) EXPECT_TRUE(fs::exists(dir_ / f)) << f;

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -392,8 +393,18 @@ TEST_F(SweepRun, TwoThreadsGiveTheSameFiles) {
   o.out_dir = (*dir_ / "t2").string();
   o.write_outputs = write_sweep_outputs;
   o.threads = 2;
+  // SweepOptions::progress: once per case computed, from both workers, up to all 14 finished.
+  std::atomic<std::size_t> calls{0}, most{0};
+  o.progress = [&](std::size_t finished, std::size_t total) {
+    ++calls;
+    EXPECT_EQ(total, 14u);
+    for (std::size_t m = most; m < finished && !most.compare_exchange_weak(m, finished);) {
+    }
+  };
   const SweepRunInfo info = run_sweep(load_sweep(*sweep_), o);
   EXPECT_EQ(info.computed, 14u);
+  EXPECT_EQ(calls, 14u);
+  EXPECT_EQ(most, 14u);
   const auto a = outputs(*dir_ / "t1");
   const auto b = outputs(*dir_ / "t2");
   EXPECT_GE(a.size(), 10u);  // cases, worst cases, envelopes, limits, report, summary

@@ -31,6 +31,8 @@ namespace {
 constexpr int kSteadySamples = 256;
 /// Samples handed to the whole run's extremes at a time (simulate --duration).
 constexpr int kExtremesBlock = 64;
+/// With a duration, SimulateOptions::progress every this many samples (4 working cycles).
+constexpr long kProgressSamples = 4 * kSteadySamples;
 /// Event-only runs (no working cycle): samples per period of the highest natural frequency, so
 /// that the fastest mode's extremes, refined by parabolas, are within ≈ (2π/32)⁴/24 ≈ 6e-5 of
 /// its amplitude.
@@ -186,6 +188,7 @@ void sample_duration(Sampling& s, const SimulateOptions& options, bool event_onl
     const double tk = std::max(0.0, options.duration - static_cast<double>(k) * h);
     const int row = !event_only && k >= 1 && k <= ns ? ns - static_cast<int>(k) : -1;
     s.sample(tk, options.duration, row);
+    if (options.progress && k % kProgressSamples == 0) options.progress(tk);
   }
   s.flush();
   // Working cycles sampled: the whole ones and a leading partial one (none without a cycle).
@@ -206,6 +209,7 @@ void sample_until_steady(Sampling& s, const SimulateOptions& options, double cyc
     if (s.integrator.time() < stop) s.integrator.advance_to(stop);
     result.cycles = c + 1;
     result.duration = stop;
+    if (options.progress) options.progress(stop);
     // Convergence: half-ranges of the element torques, relative to the largest.
     double top = 0, change = 0;
     for (std::size_t e = 0; e < ne; ++e) {

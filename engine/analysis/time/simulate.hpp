@@ -5,6 +5,7 @@
 /// or over a stated duration (events, starts from rest), sampled into half-ranges, peaks and a
 /// CSV time history.
 
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -26,6 +27,10 @@ struct SimulateOptions {
   /// Sink of the time history (CSV: time, shaft torques, disc speeds, transmitted torques);
   /// nullptr: none. The caller owns the stream (a file, a string) and checks it when done.
   std::ostream* csv = nullptr;
+  /// Called with the time reached [s] after each working cycle (without a duration) or every
+  /// 4 working cycles of samples (with one); may throw to stop the run (the command's Interrupted
+  /// on SIGINT). Empty: none.
+  std::function<void(double time)> progress;
 
   /// The first field that cannot serve `model` (speed > 0 unless the line is driven by events
   /// only; a duration of at least one working cycle, required with events; tolerance > 0;

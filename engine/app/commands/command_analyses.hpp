@@ -61,9 +61,11 @@ struct SimulateArgs {
   double cycle_tolerance = 1e-4;
   int max_cycles = 2000;
 };
-/// Validates the options (their problems named by their flags), opens `csv` and runs.
+/// Validates the options (their problems named by their flags), opens `csv` and runs;
+/// `progress` as SimulateOptions::progress (may be empty).
 SimulateResult simulate_command(const models::Model& model, const models::Study& study,
-                                const SimulateArgs& args, StreamedFile& csv);
+                                const SimulateArgs& args, StreamedFile& csv,
+                                std::function<void(double time)> progress = {});
 
 /// `torsim runup` (engine/app/commands/runup.cpp).
 struct RunupArgs {

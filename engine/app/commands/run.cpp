@@ -2,6 +2,7 @@
 /// `torsim run`: the whole job — modes, Campbell, forced scan, time domain, assessment,
 /// report (docs/run.md).
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -12,6 +13,7 @@
 
 #include "engine/app/commands/command.hpp"
 #include "engine/app/commands/command_analyses.hpp"
+#include "engine/app/commands/progress.hpp"
 #include "engine/jobs/interrupt.hpp"
 #include "engine/jobs/run_job.hpp"
 #include "engine/output/results_json.hpp"
@@ -78,8 +80,17 @@ struct RunCommand final : ScenarioCommand {
   }
   int run(const CommandInput& in) const override {
     install_interrupt_handlers();  // keep finished results on SIGINT/SIGTERM (docs/run.md)
-    const RunJobOptions o = run_job_options(args(), in.warnings);
+    RunJobOptions o = run_job_options(args(), in.warnings);
+    ProgressLine line;
+    o.progress = [&](const std::string& doing) {
+      line.update([&] {
+        return fmt::format(
+            "run: {} ({} so far)", doing,
+            progress_duration(std::chrono::duration<double>(line.elapsed()).count()));
+      });
+    };
     const RunJobResults r = run_job_to_files(in.model, in.study, o);
+    line.finish();
     // The stages' warnings (the input's are on stderr already).
     for (std::size_t i = o.warnings.size(); i < r.warnings.size(); ++i)
       fmt::print(stderr, "torsim: warning: {}\n", r.warnings[i]);

@@ -10,8 +10,6 @@
 #include <utility>
 #include <vector>
 
-#include <unistd.h>
-
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
@@ -19,6 +17,7 @@
 #include "engine/app/commands/command.hpp"
 #include "engine/app/commands/command_analyses.hpp"
 #include "engine/app/commands/time_domain_cli.hpp"
+#include "engine/app/commands/progress.hpp"
 #include "engine/jobs/interrupt.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/units.hpp"
@@ -78,16 +77,10 @@ struct RunupCommand final : ScenarioCommand {
     StreamedFile csv(csv_path);
     // SIGINT/SIGTERM stop the run-up after the working cycle in progress.
     install_interrupt_handlers();
-    // Progress on stderr only when it is a terminal and the run lasts (kProgressAfter).
-    constexpr auto kProgressAfter = std::chrono::seconds(2);
-    constexpr auto kProgressEvery = std::chrono::milliseconds(250);
-    const auto started = std::chrono::steady_clock::now();
-    const bool terminal = isatty(fileno(stderr)) != 0;
-    auto last = started;
-    bool shown = false;
+    ProgressLine line;
     auto progress = [&](double fraction, double speed) {
       if (const int signal = interrupt_signal(); signal != 0) {
-        if (shown) std::fprintf(stderr, "\n");
+        line.finish();
         throw Interrupted(fmt::format(
             "interrupted by signal {} during the run-up at {:.1f} rpm ({:.0f} % done): {}", signal,
             units::rad_per_s_to_rpm(speed), 100.0 * fraction,
@@ -96,17 +89,17 @@ struct RunupCommand final : ScenarioCommand {
                                            "cycles; no result printed",
                                            csv.incomplete())));
       }
-      const auto now = std::chrono::steady_clock::now();
-      if (!terminal || now - started < kProgressAfter || now - last < kProgressEvery) return;
-      last = now;
-      shown = true;
-      std::fprintf(stderr, "\rrunup: %6.1f rpm, %3.0f %%", units::rad_per_s_to_rpm(speed),
-                   100.0 * fraction);
-      std::fflush(stderr);
+      line.update([&] {
+        const double seconds = std::chrono::duration<double>(line.elapsed()).count();
+        return fmt::format("runup: {:.1f} rpm, {:.0f} %, {} left", units::rad_per_s_to_rpm(speed),
+                           100.0 * fraction,
+                           fraction > 0 ? progress_duration(seconds * (1 - fraction) / fraction)
+                                        : std::string("?"));
+      });
     };
     const engine::RunupResult result = runup_command(model, study, args, csv, progress);
     csv.commit();
-    if (shown) std::fprintf(stderr, "\n");
+    line.finish();
     for (const std::string& w : result.warnings) fmt::print(stderr, "torsim: warning: {}\n", w);
     if (in.json) {
       std::cout << engine::runup_to_json(model, result).dump(2) << '\n';

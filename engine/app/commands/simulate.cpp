@@ -3,9 +3,11 @@
 /// --duration (docs/cli.md, docs/time-domain.md).
 
 #include <algorithm>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -16,6 +18,8 @@
 #include "engine/app/commands/command.hpp"
 #include "engine/app/commands/command_analyses.hpp"
 #include "engine/app/commands/time_domain_cli.hpp"
+#include "engine/app/commands/progress.hpp"
+#include "engine/jobs/interrupt.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/units.hpp"
 #include "models/model.hpp"
@@ -87,7 +91,28 @@ struct SimulateCommand final : ScenarioCommand {
     const models::Model& model = in.model;
     const models::Study& study = in.study;
     StreamedFile csv(csv_path);
-    const engine::SimulateResult result = simulate_command(model, study, args, csv);
+    // SIGINT/SIGTERM stop the run at the next progress call (every few working cycles).
+    install_interrupt_handlers();
+    ProgressLine line;
+    const double end = args.duration;
+    auto progress = [&](double t) {
+      if (const int signal = interrupt_signal(); signal != 0) {
+        line.finish();
+        throw Interrupted(fmt::format(
+            "interrupted by signal {} during the simulation at t = {:.4g} s: {}", signal, t,
+            csv_path.empty() ? std::string("no result printed")
+                             : fmt::format("{} holds the time history up to there; no result "
+                                           "printed",
+                                           csv.incomplete())));
+      }
+      line.update([&] {
+        return end > 0 ? fmt::format("simulate: t = {:.4g} s of {:.4g} s ({:.0f} %)", t, end,
+                                     100 * t / end)
+                       : fmt::format("simulate: t = {:.4g} s, steady state not yet reached", t);
+      });
+    };
+    const engine::SimulateResult result = simulate_command(model, study, args, csv, progress);
+    line.finish();
     csv.commit();
     if (in.json) {
       std::cout << engine::simulate_to_json(model, result).dump(2) << '\n';
@@ -101,7 +126,8 @@ struct SimulateCommand final : ScenarioCommand {
 }  // namespace
 
 SimulateResult simulate_command(const models::Model& model, const models::Study& study,
-                                const SimulateArgs& args, StreamedFile& csv) {
+                                const SimulateArgs& args, StreamedFile& csv,
+                                std::function<void(double time)> progress) {
   engine::SimulateOptions options;
   // A line driven by events only may stand still: without --speed-rpm it does.
   const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
@@ -126,6 +152,7 @@ SimulateResult simulate_command(const models::Model& model, const models::Study&
   flags.flag("max_cycles", "--max-cycles");
   flags.check(options.validate(model), "SimulateOptions");
   options.csv = csv.open();
+  options.progress = std::move(progress);
   return flags.run([&] { return engine::run_simulate(model, options); });
 }
 

@@ -2,6 +2,8 @@
 /// `torsim sweep`: parameter sweep of a scenario — cases, worst cases, tolerance envelopes,
 /// report (docs/sweep.md).
 
+#include <atomic>
+#include <chrono>
 #include <iostream>
 #include <string>
 #include <utility>
@@ -10,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "engine/app/commands/command.hpp"
+#include "engine/app/commands/progress.hpp"
 #include "engine/jobs/interrupt.hpp"
 #include "engine/jobs/sweep_mpi.hpp"
 #include "engine/jobs/sweep_run.hpp"
@@ -58,6 +61,18 @@ int SweepCommand::run(char** argv) const {
   o.threads = threads_;
   o.fresh = fresh_;
   o.plots = !no_plots_;
+  ProgressLine line;
+  std::atomic<std::size_t> computed_here{0};
+  o.progress = [&](std::size_t finished, std::size_t total) {
+    const std::size_t here = ++computed_here;
+    line.update([&] {
+      const double seconds = std::chrono::duration<double>(line.elapsed()).count();
+      const double rate = seconds > 0 ? static_cast<double>(here) / seconds : 0;
+      return fmt::format("sweep: {} of {} cases, {:.3g} cases/s, {} left", finished, total, rate,
+                         rate > 0 ? progress_duration(static_cast<double>(total - finished) / rate)
+                                  : std::string("?"));
+    });
+  };
   SweepRunInfo info;
   int ranks = 0;
   if (launched_by_mpirun()) {
@@ -68,6 +83,7 @@ int SweepCommand::run(char** argv) const {
   } else {
     info = run_sweep(load_sweep(sweep_path_), o);
   }
+  line.finish();
   if (json_) {
     nlohmann::ordered_json j;
     j["out"] = out_dir_;
