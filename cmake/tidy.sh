@@ -22,8 +22,10 @@ fi
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 # Without a compiler launcher (ccache) in front of the compiler, which clang-tidy would take
-# for the compiler.
-sed -E 's#"command": "[^ "]*ccache #"command": "#' "$db" >"$tmp/compile_commands.json"
+# for the compiler, and without GCC's link-time optimisation flags, which clang rejects
+# (pybind11 adds -flto -fno-fat-lto-objects to the Python module; tidy does not link).
+sed -E 's#"command": "[^ "]*ccache #"command": "#; s# -fno-fat-lto-objects##g; s# -flto(=[a-z0-9]+)?##g' \
+  "$db" >"$tmp/compile_commands.json"
 sources=()
 for f in "${changed[@]}"; do
   case "$f" in
