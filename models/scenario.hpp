@@ -176,6 +176,19 @@ struct ShaftLimit {
   double inner_diameter = 0;    ///< d_i [m] of inner_diameter_mm; >= 0, < d.
   std::optional<double> allowable_stress;  ///< [Pa]; > 0.
   std::optional<double> allowable_torque;  ///< [N·m]; > 0.
+  /// Static check: allowable nominal shear stress of the mean torque [Pa]; > 0
+  /// (allowable_mean_stress_mpa; no rule value, the user's).
+  std::optional<double> allowable_mean_stress;
+  /// Minimum diameter by IACS UR M68.3 (docs/references.md §1.6 [MEM] unverified, hence every
+  /// factor the user's): d >= F·k·[P/(n0·(1 − (dᵢ/d)⁴))·560/(σ_B + 160)]^(1/3). With the rule.
+  struct MinimumDiameter {
+    double f = 0;  ///< F: 95 or 100 by the kind of installation; > 0.
+    double k = 0;  ///< k: by the shaft's design feature; > 0.
+    /// P [W] and n0 [rad/s of the shaft] at maximum continuous rating; absent: the mean
+    /// torque at rated speed times the shaft's rated speed (computed).
+    std::optional<double> power, speed;
+  };
+  std::optional<MinimumDiameter> minimum_diameter;
 };
 
 struct CouplingLimit {

@@ -362,6 +362,8 @@ AssessmentInput make_assessment_input(const models::Model& model, const ForcedRe
     const bool transmitted = r.transmitted_order_torque.rows() == nvi;
     const Eigen::MatrixXd& order_torque = transmitted ? r.transmitted_order_torque : r.order_torque;
     s.dissipated_power = to_std(r.dissipated_power);
+    s.speed_ratio =
+        std::abs(model.stations[static_cast<std::size_t>(model.shafts[i].from)].speed_factor);
     for (const StressSection& where : stress_sections(model, static_cast<int>(i))) {
       const auto c = static_cast<Eigen::Index>(where.section);
       SectionSeries x;
@@ -450,6 +452,7 @@ Assessment assess(const models::LimitsSpec& limits, const DamperLimits& dampers,
   permitted = merge_ranges(std::move(permitted));
 
   for (const RatioSeries& r : series) out.checks.push_back(series_check(r, speeds, permitted));
+  shaft_static_checks(limits, input, out);
 
   // No barred range above λ_max (docs/references.md §1.7 [MEM]: none above 0.8 on M68 shafts).
   for (const auto& [id, ranges] : element_ranges) {

@@ -62,6 +62,14 @@ double m68_continuous_limit(const M68Shaft& shaft, double lambda);
 /// §1.3, [SRC S5]); quiet NaN for λ > 0.8, where no barred range is permitted (§1.7).
 double m68_transient_limit(const M68Shaft& shaft, double lambda);
 
+/// Minimum diameter of IACS UR M68.3 [m] (docs/references.md §1.6, [MEM] unverified; every
+/// factor is the user's):
+///   d = F·k·[P/(n0·(1 − (dᵢ/d)⁴))·560/(σ_B + 160)]^(1/3)   (d mm, P kW, n0 rpm, σ_B N/mm²).
+/// \param power P [W]; \param shaft_speed n0 [rad/s]; \param tensile_strength σ_B [Pa];
+/// \param bore_ratio dᵢ/d of the shaft as built, in [0, 1).
+double m68_minimum_diameter(double f, double k, double power, double shaft_speed,
+                            double tensile_strength, double bore_ratio);
+
 /// M68 limit curves over speed (docs/scenario-format.md "limit_curves").
 struct LimitCurves {
   std::vector<double> speeds;  ///< [rad/s] of the reference disc.
@@ -173,6 +181,7 @@ struct SectionSeries {
 struct ShaftSeries {
   std::vector<double> vibratory_torque;  ///< half-range of the synthesis [N·m]; >= 0.
   std::vector<double> mean_torque;       ///< [N·m], sign free (|·| is used); empty: 0.
+  double speed_ratio = 1;  ///< |ω_shaft/ω_reference| (its stations' speed factor) [-].
   std::vector<double> dissipated_power;  ///< [W]; empty: not available.
   std::vector<double> frequency;  ///< dominant vibration frequency [Hz]; empty: not available.
   /// Half-range of the transmitted torque, elastic plus damping [N·m] (ShaftResponse::

@@ -21,6 +21,12 @@ void scale(std::optional<double>& value, double factor) {
 
 models::LimitsSpec misfire_limits(const models::LimitsSpec& limits, double factor) {
   models::LimitsSpec out = limits;
+  // The static checks (mean stress, M68.3 minimum diameter) are the normal firing case's: a
+  // misfire case relaxes vibratory limits only, and its rescaled σ_B must not enter M68.3.
+  for (auto& [id, s] : out.shafts) {
+    s.allowable_mean_stress.reset();
+    s.minimum_diameter.reset();
+  }
   if (factor == 1.0) return out;
   for (auto& [id, s] : out.shafts) {
     if (s.rule == models::ShaftRule::kIacsM68) {

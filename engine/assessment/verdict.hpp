@@ -19,6 +19,8 @@ namespace torsim::engine {
 /// choice): T_KW, P_KW, T_Kmax, allowable stress and torque, the damper power, the cyclic
 /// irregularity and the electrical angle; M68 τ_C and τ_T through σ_B, since both are
 /// proportional to σ_B + 160 N/mm² (docs/references.md §1.3). Gear hammering has no value to scale.
+/// The static checks (allowable_mean_stress, minimum_diameter) are left out: they are assessed
+/// with normal firing.
 /// \param factor > 0.
 models::LimitsSpec misfire_limits(const models::LimitsSpec& limits, double factor);
 

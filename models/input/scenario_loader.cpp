@@ -559,7 +559,8 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
   };
   each("shafts", IdKind::kShaft, [&](const std::string& id, const Value& e) {
     const Object so(e, {"rule", "tensile_strength_mpa", "ck", "diameter_mm", "inner_diameter_mm",
-                        "allowable_stress_mpa", "allowable_torque_nm"});
+                        "allowable_stress_mpa", "allowable_torque_nm", "allowable_mean_stress_mpa",
+                        "minimum_diameter"});
     ShaftLimit l;
     const ShaftSpec& shaft = *std::find_if(sc.shafts.begin(), sc.shafts.end(),
                                            [&](const ShaftSpec& s) { return s.id == id; });
@@ -577,10 +578,29 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
       l.tensile_strength = so.number("tensile_strength_mpa", json::positive()) * units::kMpaToPa;
       l.ck = so.number_or("ck", 1.0, Bound{0.0, true, 1.0, false});
     }
-    for (const char* key : {"tensile_strength_mpa", "ck"}) {
+    for (const char* key : {"tensile_strength_mpa", "ck", "minimum_diameter"}) {
       if (l.rule == ShaftRule::kNone && so.has(key))
         so.fail_key(key, fmt::format("no {} without \"rule\"", key));
     }
+    if (const auto md = so.optional("minimum_diameter")) {
+      // M68.3 (docs/references.md §1.6): [MEM] unverified, so F and k have no default.
+      const Object mo(*md, {"f", "k", "power_kw", "speed_rpm"});
+      ShaftLimit::MinimumDiameter m;
+      m.f = mo.number("f", json::positive());
+      m.k = mo.number("k", json::positive());
+      if (mo.has("power_kw") != mo.has("speed_rpm")) {
+        mo.fail_key(mo.has("power_kw") ? "speed_rpm" : "power_kw",
+                    "both power_kw and speed_rpm, or neither (then computed at rated speed)");
+      }
+      if (mo.has("power_kw")) {
+        m.power = mo.number("power_kw", json::positive()) * 1e3;
+        m.speed = units::rpm_to_rad_per_s(mo.number("speed_rpm", json::positive()));
+      }
+      mo.finish();
+      l.minimum_diameter = m;
+    }
+    l.allowable_mean_stress = so.optional_number("allowable_mean_stress_mpa", json::positive());
+    if (l.allowable_mean_stress) *l.allowable_mean_stress *= units::kMpaToPa;
     l.allowable_stress = so.optional_number("allowable_stress_mpa", json::positive());
     if (l.allowable_stress) *l.allowable_stress *= units::kMpaToPa;
     l.allowable_torque = so.optional_number("allowable_torque_nm", json::positive());
@@ -592,7 +612,8 @@ LimitsSpec read_limits(const Value& v, const Scenario& sc, const IdTable& ids) {
           so.number_or("inner_diameter_mm", 0.0, json::half_open(0.0, l.diameter / kMm)) * kMm;
     } else if (so.has("inner_diameter_mm")) {
       so.fail_key("inner_diameter_mm", "no inner_diameter_mm without diameter_mm");
-    } else if (shaft.sections.empty() && !l.allowable_torque) {
+    } else if (shaft.sections.empty() &&
+               (!l.allowable_torque || l.allowable_mean_stress || l.minimum_diameter)) {
       so.fail_key("diameter_mm", "the shaft diameter (or \"sections\" on the shaft)",
                   "the nominal stress τ = 16·T·d/(π(d⁴ − dᵢ⁴)) needs it");
     }

@@ -30,6 +30,31 @@ double section_tau(const SectionSeries& x, std::size_t v) {
                               x.where.inner_diameter);
 }
 
+/// The nominal stress of the mean torque at speed v in section x (the whole shaft carries the
+/// same mean torque).
+double section_mean_tau(const SectionSeries& x, const ShaftSeries& s, std::size_t v) {
+  return nominal_shear_stress(std::abs(value_or_zero(s.mean_torque, v)), x.where.outer_diameter,
+                              x.where.inner_diameter);
+}
+
+/// The sections a stress limit of shaft `id` checks: the limit's own diameter (with the shaft's
+/// torques), or every section of the shaft with its own geometry (models/section_stress.hpp).
+/// \throws InputError when there is neither.
+std::vector<SectionSeries> checked_sections(const std::string& id, const models::ShaftLimit& l,
+                                            const ShaftSeries& s) {
+  if (l.diameter > 0) {
+    SectionSeries x;
+    x.where = limit_section(l.diameter, l.inner_diameter);
+    x.vibratory_torque = s.vibratory_torque;
+    return {x};
+  }
+  if (s.sections.empty()) {
+    throw InputError("", "/limits/shafts/" + id,
+                     "a diameter_mm or a shaft with sections for the nominal stress", "neither");
+  }
+  return s.sections;
+}
+
 /// Per speed, the largest of `ratio(x, v)` over the sections, and which one (NaN ignored).
 template <class Ratio>
 void governing(RatioSeries& r, const std::vector<SectionSeries>& sections, std::size_t nv,
@@ -103,21 +128,10 @@ void one_shaft_series(const std::string& id, const models::ShaftLimit& l,
   const std::size_t nv = input.speeds.size();
   const std::string path = "/limits/shafts/" + id;
   const ShaftSeries& s = shaft_series(input, id, path);
-  // The sections checked: the limit's own diameter, or every section of the shaft with its
-  // own geometry and torque (models/section_stress.hpp).
-  std::vector<SectionSeries> own;
-  if (l.diameter > 0) {
-    SectionSeries x;
-    x.where = limit_section(l.diameter, l.inner_diameter);
-    x.vibratory_torque = s.vibratory_torque;
-    own.push_back(std::move(x));
-  }
-  const std::vector<SectionSeries>& sections = l.diameter > 0 ? own : s.sections;
-  const bool stress_limit = l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress;
-  if (stress_limit && sections.empty()) {
-    throw InputError("", path, "a diameter_mm or a shaft with sections for the nominal stress",
-                     "neither");
-  }
+  const bool stress_limit = l.rule == models::ShaftRule::kIacsM68 || l.allowable_stress ||
+                            l.allowable_mean_stress || l.minimum_diameter;
+  const std::vector<SectionSeries> sections =
+      stress_limit ? checked_sections(id, l, s) : std::vector<SectionSeries>{};
   for (const SectionSeries& x : sections) require_size(x.vibratory_torque, nv, path, "torque");
   if (l.rule == models::ShaftRule::kIacsM68) m68_series(id, l, sections, input, out, series, m68);
   if (l.allowable_stress) {
@@ -141,6 +155,62 @@ void one_shaft_series(const std::string& id, const models::ShaftLimit& l,
       a.ratio.push_back(s.vibratory_torque[v] / *l.allowable_torque);
     series.push_back(std::move(a));
   }
+  if (l.allowable_mean_stress) {
+    // Static: the mean torque's nominal stress at every speed (docs/assessment.md).
+    check_optional(s.mean_torque, nv, path, "mean torque");
+    RatioSeries a{"mean_stress", id, {}, false, {}, {}};
+    governing(a, sections, nv, [&](const SectionSeries& x, std::size_t v) {
+      return section_mean_tau(x, s, v) / *l.allowable_mean_stress;
+    });
+    a.note = "static: nominal shear stress of the mean torque";
+    series.push_back(std::move(a));
+  }
+}
+
+/// The mean torque at `speed`, linear between the scan's speeds (end values outside).
+double mean_torque_at(const AssessmentInput& input, const ShaftSeries& s, double speed) {
+  const std::vector<double>& n = input.speeds;
+  if (s.mean_torque.empty()) return 0.0;
+  if (speed <= n.front()) return s.mean_torque.front();
+  if (speed >= n.back()) return s.mean_torque.back();
+  const auto j = static_cast<std::size_t>(std::upper_bound(n.begin(), n.end(), speed) - n.begin());
+  const double t = (speed - n[j - 1]) / (n[j] - n[j - 1]);
+  return s.mean_torque[j - 1] + t * (s.mean_torque[j] - s.mean_torque[j - 1]);
+}
+
+/// The M68.3 minimum-diameter check of one shaft (shaft_static_checks).
+Check minimum_diameter_check(const std::string& id, const models::ShaftLimit& l,
+                             const AssessmentInput& input) {
+  const models::ShaftLimit::MinimumDiameter& md = *l.minimum_diameter;
+  const std::string path = "/limits/shafts/" + id;
+  const ShaftSeries& s = shaft_series(input, id, path);
+  check_optional(s.mean_torque, input.speeds.size(), path, "mean torque");
+  // P and n0: given, or the mean torque at rated speed times the shaft's own rated speed.
+  const double n0 = md.speed ? *md.speed : input.rated_speed * s.speed_ratio;
+  const double power =
+      md.power ? *md.power : std::abs(mean_torque_at(input, s, input.rated_speed)) * n0;
+  Check c;
+  c.kind = "m68_minimum_diameter";
+  c.element = id;
+  c.at_speed = input.rated_speed;
+  c.peak_at_speed = input.rated_speed;
+  for (const SectionSeries& x : checked_sections(id, l, s)) {
+    const double d = x.where.outer_diameter;
+    const double d_min =
+        m68_minimum_diameter(md.f, md.k, power, n0, l.tensile_strength, x.where.inner_diameter / d);
+    if (d_min / d > c.worst_ratio) {
+      c.worst_ratio = d_min / d;
+      c.section = x.where.label;
+      c.note = fmt::format(
+          "static (IACS UR M68.3 [MEM] unverified, F = {}, k = {}): d_min = {:.1f} mm for "
+          "P = {:.1f} kW at n0 = {:.1f} rpm{}, d = {:.1f} mm",
+          md.f, md.k, d_min / units::kMmToM, power / 1e3, units::rad_per_s_to_rpm(n0),
+          md.power ? " (given)" : " (mean torque at rated speed)", d / units::kMmToM);
+    }
+  }
+  c.peak_ratio = c.worst_ratio;
+  c.pass = c.worst_ratio <= 1.0;
+  return c;
 }
 
 }  // namespace
@@ -179,6 +249,25 @@ LimitCurves m68_limit_curves(const M68Shaft& shaft, std::span<const double> spee
     c.tau_t.push_back(m68_transient_limit(shaft, lambda));
   }
   return c;
+}
+
+double m68_minimum_diameter(double f, double k, double power, double shaft_speed,
+                            double tensile_strength, double bore_ratio) {
+  // docs/references.md §1.6 [MEM]: d = F·k·[P/(n0·(1 − (dᵢ/d)⁴))·560/(σ_B + 160)]^(1/3),
+  // d mm, P kW, n0 rpm, σ_B N/mm².
+  const double p_kw = power / 1e3;
+  const double n0_rpm = units::rad_per_s_to_rpm(shaft_speed);
+  const double sigma_b = tensile_strength / units::kMpaToPa;
+  const double r4 = std::pow(bore_ratio, 4);
+  const double d_mm = f * k * std::cbrt(p_kw / (n0_rpm * (1.0 - r4)) * 560.0 / (sigma_b + 160.0));
+  return d_mm * units::kMmToM;
+}
+
+void shaft_static_checks(const models::LimitsSpec& limits, const AssessmentInput& input,
+                         Assessment& out) {
+  for (const auto& [id, l] : limits.shafts) {
+    if (l.minimum_diameter) out.checks.push_back(minimum_diameter_check(id, l, input));
+  }
 }
 
 void shaft_limit_series(const models::LimitsSpec& limits, const AssessmentInput& input,

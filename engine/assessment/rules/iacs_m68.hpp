@@ -23,10 +23,16 @@ struct M68Shafts {
 };
 
 /// The ratio series of every shaft limit (kinds m68_continuous, m68_transient, allowable_stress,
-/// allowable_torque), appended to `series`; the plotted stress into out.section_stress and the
-/// M68 limit curves into out.limit_curves. \throws InputError as assess().
+/// allowable_torque, mean_stress), appended to `series`; the plotted stress into out.section_stress
+/// and the M68 limit curves into out.limit_curves. \throws InputError as assess().
 void shaft_limit_series(const models::LimitsSpec& limits, const AssessmentInput& input,
                         Assessment& out, std::vector<RatioSeries>& series, M68Shafts& m68);
+
+/// The static checks that are not a series over speed: m68_minimum_diameter (M68.3 at the rated
+/// speed, each section with its own d and dᵢ), appended to out.checks. \throws InputError as
+/// assess().
+void shaft_static_checks(const models::LimitsSpec& limits, const AssessmentInput& input,
+                         Assessment& out);
 
 /// The check "barred_range" of one element: no barred range may reach above λ_max
 /// (docs/references.md §1.7 [MEM]: none above 0.8 on M68 shafts). \param ranges non-empty.
