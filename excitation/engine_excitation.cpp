@@ -85,11 +85,14 @@ EngineExcitation::EngineExcitation(const models::Model& model)
     : file_(model.source_file),
       cylinder_(require_engine(model), model.source_file),
       disc_count_(model.discs.size()),
-      throw_discs_(model.throw_discs),
-      firing_angles_(model.engine->firing_angles),
+      cylinders_(model.cylinders),
       scenario_misfire_(model.engine->misfire) {
-  TORSIM_ASSERT(throw_discs_.size() == firing_angles_.size());
-  for (int d : throw_discs_) {
+  TORSIM_ASSERT(cylinders_.size() == models::cylinder_count(*model.engine));
+  // Every cylinder acts on its throw's disc (models/engine_cylinders.hpp).
+  for (const models::CylinderData& c : cylinders_) {
+    const int d = model.throw_discs[static_cast<std::size_t>(c.throw_index)];
+    throw_discs_.push_back(d);
+    firing_angles_.push_back(c.firing_angle);
     speed_factors_.push_back(model.stations[static_cast<std::size_t>(d)].speed_factor);
   }
   check_misfire(scenario_misfire_);
@@ -205,6 +208,37 @@ LoadTable EngineExcitation::load_table(std::span<const int> misfiring, double ma
   }
   table.sort();
   return table;
+}
+
+ThrowHarmonics EngineExcitation::throw_harmonics(double reference_speed,
+                                                 std::span<const int> misfiring,
+                                                 const std::vector<int>& throw_discs,
+                                                 double max_order) const {
+  ThrowHarmonics h;
+  h.reference_speed = reference_speed;
+  h.orders = orders(max_order);
+  h.discs = throw_discs;
+  const std::vector<OrderLoad> loads = harmonic_loads(reference_speed, misfiring, max_order);
+  for (int d : throw_discs) {
+    // The throw's crank speed factor (each of its cylinders has it).
+    double factor = 1;
+    for (std::size_t j = 0; j < throw_discs_.size(); ++j) {
+      if (throw_discs_[j] == d) factor = std::abs(speed_factors_[j]);
+    }
+    std::vector<std::complex<double>> row;
+    for (double q : h.orders) {
+      const double ref = q * factor;
+      std::complex<double> t{};
+      for (const OrderLoad& l : loads) {
+        if (std::abs(l.order - ref) <= kOrderMergeTolerance * std::max(1.0, ref)) {
+          t = l.disc_torque[static_cast<std::size_t>(d)];
+        }
+      }
+      row.push_back(t);
+    }
+    h.total.push_back(std::move(row));
+  }
+  return h;
 }
 
 void EngineExcitation::evaluate_cylinders(double crank_angle, double crank_speed,

@@ -9,14 +9,19 @@
 /// with amplitude T̂ is the torque Re(T̂ e^{i q φ_ref}) = Re(T̂ e^{i q Ω t}), signed in the line's
 /// common positive sense. q is per revolution of the reference disc.
 ///
-/// Engine. Throw j (cylinder j, 1-based in `engine.throws`) has speed factor s_j; its crank
-/// rotation angle is φ = |s_j|·φ_ref and its crank speed |s_j|·Ω (s_j = 1 in the usual set-up
-/// where the reference disc is a throw). Cylinder j fires δ_j after cylinder 1
-/// (EngineSpec::firing_angles), so its angle from its own firing TDC is φ − δ_j and
+/// Engine. Cylinder j (1-based in the cylinder list of models/engine_cylinders.hpp: bank by
+/// bank, throw by throw; cylinder j on throw j for an in-line engine) sits on the throw disc
+/// t(j) with speed factor s_j; its crank rotation angle is φ = |s_j|·φ_ref and its crank speed
+/// |s_j|·Ω (s_j = 1 in the usual set-up where the reference disc is a throw). Cylinder j fires
+/// δ_j after cylinder 1 (EngineSpec::firing_angles), so its angle from its own firing TDC is
+/// φ − δ_j (for a V-engine's bank at β, δ_j ≡ throw angle + β mod 360°: the cylinder's own TDC,
+/// models/engine_cylinders.hpp) and
 ///
-///   T̂_{q,j} = sign(s_j) · T̂_q · e^{−i q δ_j}          (docs/references.md §4.6; engine order q per
-///   crank
-///                                                    revolution, reference order q·|s_j|)
+///   T̂_{q,j} = sign(s_j) · T̂_q · e^{−i q δ_j}     (docs/references.md §4.6; engine order q per
+///                                                   crank revolution, reference order q·|s_j|)
+///
+/// gas and inertia torque alike. A throw disc carries the sum over its cylinders (one per bank):
+/// T̂_{q,t} = Σ_{j on t} T̂_{q,j}, a phasor sum (docs/references.md §4.7).
 ///
 /// The factor sign(s_j) turns the torque "in the sense of rotation" into the common sense for a
 /// crankshaft that turns backwards relative to the reference disc.
@@ -59,6 +64,18 @@ struct CylinderHarmonics {
   std::vector<std::complex<double>> inertia;  ///< T̂_q of the inertia torque [N·m].
   std::vector<std::complex<double>> total;    ///< gas + inertia [N·m].
   double mean_torque = 0;                     ///< mean torque of the cylinder [N·m].
+};
+
+/// Harmonic torques of the throws at one speed: per throw the phasor sum over its cylinders
+/// (one per bank) of their gas and inertia torques with their firing phases, as the throw disc
+/// carries it in the forced response (EngineExcitation::harmonic_loads at the throw discs).
+struct ThrowHarmonics {
+  double reference_speed = 0;  ///< Ω [rad/s].
+  std::vector<double> orders;  ///< engine orders q per crank revolution, ascending.
+  std::vector<int> discs;      ///< throw disc of each throw, throw 1 first.
+  /// T̂ [N·m] per throw and order ([throw][k]), in the line's common sense, referred to φ_ref
+  /// (file doc), with the misfires given.
+  std::vector<std::vector<std::complex<double>>> total;
 };
 
 /// One order of the line's harmonic excitation at one speed.
@@ -105,7 +122,7 @@ class LoadTable {
   std::vector<std::vector<std::complex<double>>> terms_;
 };
 
-/// The reciprocating engine: z equal cylinders on the throw discs.
+/// The reciprocating engine: N equal cylinders (banks × throws) on the throw discs.
 class EngineExcitation {
  public:
   /// \throws InputError when the model has no engine, when the peak-pressure table cannot scale
@@ -113,12 +130,16 @@ class EngineExcitation {
   explicit EngineExcitation(const models::Model& model);
 
   const Cylinder& cylinder() const { return cylinder_; }
+  /// Number of cylinders N (banks × throws).
   int cylinder_count() const { return static_cast<int>(throw_discs_.size()); }
-  /// Throw disc of each cylinder, cylinder 1 first.
+  /// The cylinder list (models/engine_cylinders.hpp): names, banks, throws, firing angles.
+  const std::vector<models::CylinderData>& cylinders() const { return cylinders_; }
+  /// Throw disc of each cylinder, cylinder 1 first (a V-engine's throw disc appears once per
+  /// bank).
   const std::vector<int>& throw_discs() const { return throw_discs_; }
   /// δ_j [rad] after cylinder 1, per cylinder.
   const std::vector<double>& firing_angles() const { return firing_angles_; }
-  /// Signed speed factor s_j of each throw.
+  /// Signed speed factor s_j of each cylinder's throw.
   const std::vector<double>& speed_factors() const { return speed_factors_; }
   /// Cylinders (1-based) that misfire according to the scenario (engine.misfire).
   const std::vector<int>& scenario_misfire() const { return scenario_misfire_; }
@@ -151,6 +172,14 @@ class EngineExcitation {
   /// \throws InputError as harmonic_loads().
   LoadTable load_table(std::span<const int> misfiring, double max_order = kDefaultMaxOrder) const;
 
+  /// The throws' harmonic torques at reference speed Ω [rad/s] (ThrowHarmonics): the loads of
+  /// harmonic_loads() at the throw discs, engine order q read at reference order q·|s_t|.
+  /// \param throw_discs the model's throw discs (models::Model::throw_discs).
+  /// \throws InputError as harmonic_loads().
+  ThrowHarmonics throw_harmonics(double reference_speed, std::span<const int> misfiring,
+                                 const std::vector<int>& throw_discs,
+                                 double max_order = kDefaultMaxOrder) const;
+
   /// Instantaneous torque of each cylinder [N·m], in the crankshaft's sense of rotation, at
   /// crank angle φ [rad] of cylinder 1 (from its firing TDC) and crank speed ω [rad/s].
   /// Full curves (trace interpolation, all tangential harmonics), not truncated series.
@@ -180,6 +209,7 @@ class EngineExcitation {
   std::string file_;
   Cylinder cylinder_;
   std::size_t disc_count_ = 0;
+  std::vector<models::CylinderData> cylinders_;
   std::vector<int> throw_discs_;
   std::vector<double> firing_angles_;
   std::vector<double> speed_factors_;

@@ -157,20 +157,30 @@ DiscIndex index_discs(const Scenario& sc) {
 
 /// Discs, with the throw inertias derived from the engine data.
 void add_discs(Model& m, const Scenario& sc, const DiscIndex& disc_of) {
-  // Discs; throw inertia from engine data: J = J_crank + m_rot·r² + ½·m_rec·r²
-  // (Tiwari, "Modelling of reciprocating machine systems": I = I_rot + ½·m_rec·r²).
+  // Discs; throw inertia from engine data: J = J_crank + Σ over the throw's cylinders of
+  // (m_rot·r² + ½·m_rec·r²) (Tiwari, "Modelling of reciprocating machine systems":
+  // I = I_rot + ½·m_rec·r² per cylinder; a V-engine throw carries one con-rod per bank).
   for (const DiscSpec& d : sc.discs)
     m.discs.push_back(DiscData{d.id, d.inertia.value_or(0.0), d.damping, false});
   if (sc.engine) {
     const double r = 0.5 * sc.engine->stroke;
+    m.cylinders = engine_cylinders(*sc.engine);
     for (const std::string& id : sc.engine->throws) {
-      DiscData& d = m.discs[static_cast<std::size_t>(disc_of.at(id))];
-      d.is_throw = true;
-      if (sc.engine->crank_inertia) {
-        d.inertia = *sc.engine->crank_inertia + sc.engine->rotating_mass * r * r +
-                    0.5 * sc.engine->reciprocating_mass * r * r;
-      }
+      m.discs[static_cast<std::size_t>(disc_of.at(id))].is_throw = true;
       m.throw_discs.push_back(disc_of.at(id));
+    }
+    if (sc.engine->crank_inertia) {
+      for (int disc : m.throw_discs)
+        m.discs[static_cast<std::size_t>(disc)].inertia = *sc.engine->crank_inertia;
+      for (const CylinderData& c : m.cylinders) {
+        // Added term by term: one cylinder per throw gives J_crank + m_rot·r² + ½·m_rec·r²
+        // evaluated left to right, as before V-engines (bit for bit).
+        double& j = m.discs[static_cast<std::size_t>(
+                                m.throw_discs[static_cast<std::size_t>(c.throw_index)])]
+                        .inertia;
+        j += sc.engine->rotating_mass * r * r;
+        j += 0.5 * sc.engine->reciprocating_mass * r * r;
+      }
     }
   }
 }

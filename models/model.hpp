@@ -17,6 +17,7 @@
 
 #include <Eigen/SparseCore>
 
+#include "models/engine_cylinders.hpp"
 #include "models/scenario.hpp"
 
 namespace torsim::models {
@@ -103,7 +104,10 @@ struct Model {
 
   int reference_disc = 0;        ///< speeds are this disc's speed.
   int load_disc = 0;             ///< absorbs the mean engine torque.
-  std::vector<int> throw_discs;  ///< engine throws, cylinder 1 first (empty without engine).
+  std::vector<int> throw_discs;  ///< engine throws, throw 1 first (empty without engine).
+  /// The engine's cylinders (models/engine_cylinders.hpp; empty without engine): every one on
+  /// throw disc throw_discs[throw_index].
+  std::vector<CylinderData> cylinders;
 
   int dof_count = 0;               ///< reduced coordinates (massless ones included).
   std::vector<int> massless_dofs;  ///< zero inertia: condensed out statically.

@@ -105,12 +105,27 @@ struct TangentialHarmonic {
   double phase = 0;      ///< [rad].
 };
 
+/// One bank of cylinders (a V engine has two, an in-line engine one). Side-by-side con-rods: a
+/// cylinder of this bank reaches its TDC `angle` of crank rotation after the cylinder of the same
+/// throw on a bank at angle 0 (docs/scenario-format.md "engine.banks").
+struct BankSpec {
+  std::string name;  ///< non-empty, not ending in a digit, unique among the banks.
+  double angle = 0;  ///< [rad]; in [0, 2π).
+};
+
 struct EngineSpec {
   EngineCycle cycle = EngineCycle::kFourStroke;
-  std::vector<std::string> throws;      ///< disc ids, cylinder 1 first.
-  std::vector<int> firing_order;        ///< cylinder numbers 1..z (empty if firing_angles given).
-  std::vector<double> firing_angles;    ///< [rad] per throw after cylinder 1 (derived from
-                                        ///< firing_order if not given).
+  std::vector<std::string> throws;  ///< disc ids, throw 1 (cylinder 1) first.
+  /// The banks as given (`engine.banks`); empty: one bank "A" at 0 with cylinders numbered
+  /// 1..z, as an in-line engine is described (models/engine_cylinders.hpp names them).
+  std::vector<BankSpec> banks;
+  /// Cylinder numbers 1..N in firing order, N = banks × throws (empty if firing_angles given).
+  /// A cylinder's number is its 1-based position in the cylinder list of
+  /// models/engine_cylinders.hpp: bank by bank, throws in the order of `throws`.
+  std::vector<int> firing_order;
+  /// [rad] per cylinder (same order as the cylinder list) after cylinder 1's firing TDC, in
+  /// [0, cycle) (derived from firing_order if not given).
+  std::vector<double> firing_angles;
   double bore = 0;                      ///< [m]; > 0.
   double stroke = 0;                    ///< [m]; > 0.
   double conrod_length = 0;             ///< [m]; > stroke/2.
@@ -123,7 +138,7 @@ struct EngineSpec {
   /// p_mi [Pa] with tangential_harmonics: the mean (order-0) gas torque p_mi·V_s/(2π·P), P the
   /// revolutions per cycle (docs/references.md §4.4, W_i = p_mi·V_s); absent: mean torque 0.
   std::optional<double> mean_indicated_pressure;
-  std::vector<int> misfire;  ///< cylinder numbers without combustion.
+  std::vector<int> misfire;  ///< cylinder numbers (as firing_order) without combustion.
 };
 
 enum class ExcitationScaling { kConstant, kSpeedSquared };

@@ -220,7 +220,9 @@ PYBIND11_MODULE(torsim, m) {
         return released([&] {
           const Loaded in = load(src, {{"--speed-rpm", args.speed_rpm}});
           const engine::ExcitationOutput r = engine::excitation_command(in.model, in.study, args);
-          return std::pair(engine::excitation_to_json(r.harmonics, r.mean_torque), in.warnings);
+          return std::pair(
+              engine::excitation_to_json(in.model, r.harmonics, r.mean_torque, r.throws),
+              in.warnings);
         });
       },
       py::arg("scenario"), py::arg("speed_rpm") = py::none(), py::arg("misfire") = false,

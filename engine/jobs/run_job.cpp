@@ -32,21 +32,23 @@ std::vector<MisfireCase> worst_misfire_cases(const RunJobResults& r) {
     keys.emplace_back(c.kind, c.element);
   };
   for (const Check& c : r.assessment.checks) add(c);
-  for (const auto& [cylinder, a] : r.misfire) {
-    for (const Check& c : a.checks) add(c);
+  for (const MisfireAssessment& m : r.misfire) {
+    for (const Check& c : m.assessment.checks) add(c);
   }
   std::vector<MisfireCase> cases;
   for (const auto& [kind, element] : keys) {
     MisfireCase m{kind, element,
                   true, -std::numeric_limits<double>::infinity(),
-                  0,    std::numeric_limits<double>::quiet_NaN()};
-    for (const auto& [cylinder, a] : r.misfire) {
-      for (const Check& c : a.checks) {
+                  0,    std::numeric_limits<double>::quiet_NaN(),
+                  {}};
+    for (const MisfireAssessment& mf : r.misfire) {
+      for (const Check& c : mf.assessment.checks) {
         if (c.kind != kind || c.element != element) continue;
         m.pass = m.pass && c.pass;
         if (c.worst_ratio > m.worst_ratio) {
           m.worst_ratio = c.worst_ratio;
-          m.cylinder = cylinder;
+          m.cylinder = mf.cylinder;
+          m.cylinder_name = mf.name;
           m.at_speed = c.at_speed;
         }
       }
@@ -108,8 +110,8 @@ void run_stages(const models::Model& model, const models::Study& study,
 Verdict job_verdict(const RunJobResults& r, bool complete, const std::string& incomplete_reason) {
   std::vector<AssessedCase> cases;
   if (!r.assessment.checks.empty() || complete) cases.push_back({"normal firing", &r.assessment});
-  for (const auto& [cylinder, a] : r.misfire) {
-    cases.push_back({fmt::format("cylinder {} misfiring", cylinder), &a});
+  for (const MisfireAssessment& m : r.misfire) {
+    cases.push_back({fmt::format("cylinder {} misfiring", m.name), &m.assessment});
   }
   return compute_verdict(cases, complete, incomplete_reason);
 }
@@ -187,11 +189,12 @@ void run_stages(const models::Model& model, const models::Study& study,
       r.notes.push_back("misfire cases asked for, but the scenario has no engine: skipped");
     } else {
       // Each cylinder misfiring, against the misfire limits (docs/assessment.md).
-      for (std::size_t j = 1; j <= model.engine->throws.size(); ++j) {
-        const std::vector<int> misfiring = {static_cast<int>(j)};
+      // Every cylinder of every bank (models/engine_cylinders.hpp).
+      for (const models::CylinderData& cyl : model.cylinders) {
+        const std::vector<int> misfiring = {cyl.number};
         LoadCaseResult c = compute_load_case(model, study, speeds, misfiring, options.threads);
         check_interrupt(model, study, r, options, sink, "the next misfire case");
-        r.misfire.emplace_back(static_cast<int>(j), std::move(c.assessment));
+        r.misfire.push_back({cyl.number, cyl.name, std::move(c.assessment)});
       }
       r.misfire_worst = worst_misfire_cases(r);
     }

@@ -42,10 +42,18 @@ struct RunJobOptions {
 struct MisfireCase {
   std::string kind;
   std::string element;
-  bool pass = true;        ///< the check passes with every cylinder misfiring in turn.
-  double worst_ratio = 0;  ///< the largest ratio over the cylinders (+∞ possible).
-  int cylinder = 0;        ///< 1-based, the one that gives it.
-  double at_speed = 0;     ///< [rad/s]; NaN when the check has no speed.
+  bool pass = true;           ///< the check passes with every cylinder misfiring in turn.
+  double worst_ratio = 0;     ///< the largest ratio over the cylinders (+∞ possible).
+  int cylinder = 0;           ///< 1-based number in the cylinder list, the one that gives it.
+  double at_speed = 0;        ///< [rad/s]; NaN when the check has no speed.
+  std::string cylinder_name;  ///< the cylinder's name (models/engine_cylinders.hpp): "3", "B3".
+};
+
+/// One misfire case of the job: the misfiring cylinder and the assessment with it.
+struct MisfireAssessment {
+  int cylinder = 0;  ///< 1-based number in the cylinder list (models/engine_cylinders.hpp).
+  std::string name;  ///< the cylinder's name: "3" (in-line), "B3" (with engine.banks).
+  Assessment assessment;
 };
 
 /// Everything the job computed (kept for the report).
@@ -57,8 +65,8 @@ struct RunJobResults {
   ForcedResult rated;  ///< the forced response at rated speed alone, with phasors.
   std::vector<MeanTorques> mean;
   Assessment assessment;
-  /// Misfire cases: cylinder (1-based) and its assessment; the worst per check is reported.
-  std::vector<std::pair<int, Assessment>> misfire;
+  /// Misfire cases, one per cylinder of every bank; the worst per check is reported.
+  std::vector<MisfireAssessment> misfire;
   std::vector<MisfireCase> misfire_worst;  ///< per check of `assessment`, from `misfire`.
   std::optional<SimulateResult> simulate;
   std::optional<RunupResult> runup;

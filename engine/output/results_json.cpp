@@ -270,6 +270,46 @@ Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engi
   return j;
 }
 
+Json cylinders_to_json(const models::Model& model) {
+  Json a = Json::array();
+  for (const models::CylinderData& c : model.cylinders) {
+    const auto t = static_cast<std::size_t>(c.throw_index);
+    a.push_back({{"name", c.name},
+                 {"bank", c.bank_name},
+                 {"throw", c.throw_index + 1},
+                 {"disc", model.discs[static_cast<std::size_t>(model.throw_discs[t])].id},
+                 {"bank_angle_deg", c.bank_angle / units::kDegToRad},
+                 {"firing_angle_deg", c.firing_angle / units::kDegToRad}});
+  }
+  return a;
+}
+
+Json excitation_to_json(const models::Model& model, const excitation::CylinderHarmonics& h,
+                        double mean_engine_torque,
+                        const std::optional<excitation::ThrowHarmonics>& throws) {
+  Json j = excitation_to_json(h, mean_engine_torque);
+  if (!throws) return j;
+  j["cylinders"] = cylinders_to_json(model);
+  Json a = Json::array();
+  for (std::size_t t = 0; t < throws->discs.size(); ++t) {
+    Json names = Json::array();
+    for (const models::CylinderData& c : model.cylinders) {
+      if (c.throw_index == static_cast<int>(t)) names.push_back(c.name);
+    }
+    std::vector<double> amplitude, phase;
+    for (const auto& z : throws->total[t]) {
+      amplitude.push_back(std::abs(z));
+      phase.push_back(std::arg(z) / units::kDegToRad);
+    }
+    a.push_back({{"disc", model.discs[static_cast<std::size_t>(throws->discs[t])].id},
+                 {"cylinders", names},
+                 {"total_nm", amplitude},
+                 {"total_phase_deg", phase}});
+  }
+  j["throws"] = a;
+  return j;
+}
+
 namespace {
 
 Json solver_to_json(const SolverStatistics& s) {

@@ -2,6 +2,7 @@
 /// \file
 /// The JSON results of docs/cli.md ("JSON results"), with units in the keys.
 
+#include <optional>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
@@ -35,6 +36,14 @@ Json campbell_to_json(const models::Model& model, const CampbellResult& result);
 
 /// `torsim excitation`: one cylinder's harmonics (amplitudes per cylinder) at one speed.
 Json excitation_to_json(const excitation::CylinderHarmonics& h, double mean_engine_torque);
+/// The same, and for an engine with engine.banks (`throws` given) the cylinder list
+/// ("cylinders": name, bank, throw, firing angle) and the throws' harmonics ("throws").
+Json excitation_to_json(const models::Model& model, const excitation::CylinderHarmonics& h,
+                        double mean_engine_torque,
+                        const std::optional<excitation::ThrowHarmonics>& throws);
+/// The cylinder list (models/engine_cylinders.hpp) as JSON: [{"name", "bank", "throw",
+/// "disc", "bank_angle_deg", "firing_angle_deg"}], throw 1-based.
+Json cylinders_to_json(const models::Model& model);
 
 /// `torsim simulate`: the last working cycle of the time-domain steady state (docs/cli.md).
 Json simulate_to_json(const models::Model& model, const SimulateResult& result);

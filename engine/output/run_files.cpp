@@ -18,7 +18,9 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-Json misfire_to_json(const RunJobResults& r) {
+Json misfire_to_json(const models::Model& model, const RunJobResults& r) {
+  // A cylinder as the scenario names it: a number (in-line), a name such as "B3" (engine.banks).
+  const bool named = model.engine && models::has_named_cylinders(*model.engine);
   Json cases = Json::array();
   for (const MisfireCase& m : r.misfire_worst) {
     Json j;
@@ -28,7 +30,7 @@ Json misfire_to_json(const RunJobResults& r) {
     j["worst_ratio"] = std::isfinite(m.worst_ratio) ? Json(m.worst_ratio) : Json(nullptr);
     j["at_rpm"] =
         std::isfinite(m.at_speed) ? Json(units::rad_per_s_to_rpm(m.at_speed)) : Json(nullptr);
-    j["misfiring_cylinder"] = m.cylinder;
+    j["misfiring_cylinder"] = named ? Json(m.cylinder_name) : Json(m.cylinder);
     cases.push_back(j);
   }
   return cases;
@@ -50,7 +52,7 @@ Json run_results_json(const models::Model& model, const RunJobResults& r, bool c
   if (r.runup) j["runup"] = runup_to_json(model, *r.runup);
   if (complete || !r.assessment.checks.empty()) {
     j["assessment"] = assessment_to_json(r.assessment);
-    if (!r.misfire.empty()) j["assessment"]["misfire"] = misfire_to_json(r);
+    if (!r.misfire.empty()) j["assessment"]["misfire"] = misfire_to_json(model, r);
     j["assessment"]["pass"] = r.verdict.pass();
   }
   j["verdict"] = verdict_to_json(r.verdict);

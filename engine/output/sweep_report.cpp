@@ -133,8 +133,8 @@ void write_cases(const SweepPlan& plan, const std::vector<CaseResult>& cases,
       params[plan.variations[v].name] = c.values[v];
     }
     j["parameters"] = params;
-    j["misfire_cylinder"] = c.misfire_cylinder;
-    csv += fmt::format(",{}", c.misfire_cylinder);
+    j["misfire_cylinder"] = misfire_cylinder_json(plan, c);
+    csv += "," + csv_field(misfire_cylinder_text(plan, c));
     std::vector<const CaseCheck*> row(checks.size(), nullptr);
     for (const CaseCheck& k : r.checks) row[table.column.at({k.kind, k.element})] = &k;
     Json jc = Json::array();
@@ -190,10 +190,11 @@ Json write_worst_cases(const SweepPlan& plan, const std::vector<CheckSummary>& c
       params[plan.variations[v].name] = c.values[v];
     }
     j["parameters"] = params;
-    j["misfire_cylinder"] = c.misfire_cylinder;
+    j["misfire_cylinder"] = misfire_cylinder_json(plan, c);
     j["failing_cases"] = s.failing;
     j["cases_with_check"] = s.present;
-    csv += fmt::format(",{},{},{}\n", c.misfire_cylinder, s.failing, s.present);
+    csv +=
+        fmt::format(",{},{},{}\n", csv_field(misfire_cylinder_text(plan, c)), s.failing, s.present);
     worst.push_back(j);
   }
   out.write("worst_cases.csv", csv);

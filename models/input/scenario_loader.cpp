@@ -1,6 +1,7 @@
 #include "models/input/scenario_loader.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -11,6 +12,7 @@
 
 #include "models/core/errors.hpp"
 #include "models/core/units.hpp"
+#include "models/engine_cylinders.hpp"
 #include "models/input/json_reader.hpp"
 
 namespace torsim::models {
@@ -368,11 +370,197 @@ GasPressureTrace read_gas_pressure(const Value& v, double cycle_deg) {
   return g;
 }
 
+/// engine.banks: at least one bank, names unique, non-empty and not ending in a digit (so that
+/// bank name + throw position names one cylinder), angles in [0, 360°).
+std::vector<BankSpec> read_banks(const Value& v) {
+  std::vector<BankSpec> banks;
+  std::map<std::string, std::string> seen;  // name -> path of its definition
+  for (const Value& b : v.array(1)) {
+    const Object bo(b, {"name", "angle_deg"});
+    const Value name = bo.required("name");
+    BankSpec bank;
+    bank.name = name.string();
+    if (std::isdigit(static_cast<unsigned char>(bank.name.back()))) {
+      name.fail("a bank name that does not end in a digit",
+                "cylinder names are bank name + throw position, e.g. \"A1\"");
+    }
+    const auto [it, inserted] = seen.emplace(bank.name, b.path());
+    if (!inserted) {
+      name.fail("a bank name not already used",
+                fmt::format("\"{}\" is already the name of {}", bank.name, it->second));
+    }
+    bank.angle = bo.number("angle_deg", json::half_open(0.0, 360.0)) * units::kDegToRad;
+    bo.finish();
+    banks.push_back(bank);
+  }
+  return banks;
+}
+
+/// All cylinder names, in the cylinder list's order (models/engine_cylinders.hpp).
+std::vector<std::string> cylinder_names(const EngineSpec& e) {
+  std::vector<std::string> names;
+  for (std::size_t b = 0; b < bank_count(e); ++b) {
+    for (std::size_t t = 0; t < e.throws.size(); ++t) names.push_back(cylinder_name(e, b, t));
+  }
+  return names;
+}
+
+/// "A1", "A2", … "B6" or "1".."6", for messages.
+std::string name_list(const EngineSpec& e) {
+  const std::vector<std::string> n = cylinder_names(e);
+  if (n.size() == 1) return fmt::format("\"{}\"", n.front());
+  return fmt::format("\"{}\" … \"{}\"", n.front(), n.back());
+}
+
+/// A cylinder reference: a number 1..z without engine.banks, a name ("B3") with them; returns
+/// the cylinder's number (its 1-based position in the cylinder list).
+int read_cylinder(const Value& item, const EngineSpec& e) {
+  const int n = static_cast<int>(cylinder_count(e));
+  if (e.banks.empty()) return item.integer(1, n);  // numbers, as before engine.banks
+  const std::vector<std::string> names = cylinder_names(e);
+  const std::string expected =
+      fmt::format("a cylinder name (bank name + throw position), one of {}", name_list(e));
+  if (!item.json().is_string()) item.fail(expected);
+  const std::string name = item.json().get<std::string>();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) item.fail(expected, "no such cylinder");
+  return static_cast<int>(it - names.begin()) + 1;
+}
+
+/// firing_order or firing_angles_deg into e.firing_order and e.firing_angles (per cylinder),
+/// then the check of every firing angle against its throw's and bank's angles.
+void read_firing(const Object& o, const Value& v, double cycle_deg, EngineSpec& e) {
+  const std::size_t n = cylinder_count(e);
+  const bool named = !e.banks.empty();
+  const bool has_order = o.has("firing_order");
+  const bool has_angles = o.has("firing_angles_deg");
+  if (has_order == has_angles) {
+    throw InputError(v.file(), v.path(), "exactly one of \"firing_order\" or \"firing_angles_deg\"",
+                     has_order ? std::string("both") : std::string("neither"));
+  }
+  // Where each cylinder's angle came from (for the consistency message).
+  std::vector<std::string> source(n);
+  e.firing_angles.assign(n, 0.0);
+  if (has_order) {
+    const Value fo = o.required("firing_order");
+    const auto items = fo.array();
+    if (items.size() != n) {
+      fo.fail(named ? fmt::format("an array of exactly {} cylinder names, each cylinder once", n)
+                    : fmt::format("an array of exactly {} cylinder numbers, one per throw", n));
+    }
+    std::set<int> used;
+    for (const Value& item : items) {
+      const int c = read_cylinder(item, e);
+      if (!used.insert(c).second) {
+        item.fail(named ? "a cylinder not already in the firing order"
+                        : "a cylinder number not already in the firing order");
+      }
+      e.firing_order.push_back(c);
+    }
+    if (e.firing_order.front() != 1) {
+      items.front().fail(
+          named ? fmt::format("\"{}\" (the firing order starts with cylinder 1, the crank-angle "
+                              "reference)",
+                              cylinder_name(e, 0, 0))
+                : std::string("1 (the firing order starts with cylinder 1, the crank-angle "
+                              "reference)"));
+    }
+    // Even firing intervals: the cylinder at position p fires p·cycle/N after cylinder 1.
+    for (std::size_t p = 0; p < n; ++p) {
+      const auto c = static_cast<std::size_t>(e.firing_order[p] - 1);
+      e.firing_angles[c] =
+          static_cast<double>(p) * cycle_deg / static_cast<double>(n) * units::kDegToRad;
+      source[c] = items[p].path();
+    }
+  } else if (!named) {
+    const Value fa = o.required("firing_angles_deg");
+    const auto items = fa.array();
+    if (items.size() != n)
+      fa.fail(fmt::format("an array of exactly {} firing angles, one per throw", n));
+    for (std::size_t c = 0; c < n; ++c) {
+      e.firing_angles[c] = items[c].number(json::half_open(0.0, cycle_deg)) * units::kDegToRad;
+    }
+    if (e.firing_angles.front() != 0.0) items.front().fail("0 (angles are after cylinder 1)");
+  } else {
+    // With banks: an object cylinder name -> angle, one entry per cylinder.
+    const Value fa = o.required("firing_angles_deg");
+    if (!fa.json().is_object()) {
+      fa.fail("an object of firing angles by cylinder name, e.g. {\"A1\": 0, \"B1\": 420, ...}",
+              "with engine.banks cylinders are named bank + throw position");
+    }
+    const Object ao(fa);
+    const std::vector<std::string> names = cylinder_names(e);
+    for (const auto& item : fa.json().items()) {
+      const Value entry = ao.required(item.key());
+      const auto it = std::find(names.begin(), names.end(), item.key());
+      if (it == names.end()) {
+        throw InputError(v.file(), entry.path(),
+                         fmt::format("a key that is a cylinder name, one of {}", name_list(e)),
+                         fmt::format("\"{}\"", item.key()), "no such cylinder");
+      }
+      const auto c = static_cast<std::size_t>(it - names.begin());
+      e.firing_angles[c] = entry.number(json::half_open(0.0, cycle_deg)) * units::kDegToRad;
+      source[c] = entry.path();
+    }
+    ao.finish();
+    for (std::size_t c = 0; c < n; ++c) {
+      if (source[c].empty()) {
+        fa.fail("a firing angle for every cylinder", fmt::format("no entry for \"{}\"", names[c]));
+      }
+    }
+    if (e.firing_angles.front() != 0.0) {
+      Value(fa.json()[names.front()], source.front(), v.file())
+          .fail(fmt::format("0 (angles are after cylinder {})", names.front()));
+    }
+  }
+  if (!named) return;
+  // Consistency (docs/scenario-format.md "engine.banks"): cylinder c of bank b on throw t
+  // fires at its own TDC, δ_c ≡ throw angle + β_b (mod 360°), the throw angle being the angle of
+  // that throw's cylinder on the first bank less the first bank's angle, δ_(0,t) − β_0.
+  // Angles in degrees; 1e-6° separates rounding of p·cycle/N from a wrong input.
+  constexpr double kSameAngleDeg = 1e-6;
+  const std::size_t z = e.throws.size();
+  for (std::size_t b = 1; b < e.banks.size(); ++b) {
+    for (std::size_t t = 0; t < z; ++t) {
+      const std::size_t c = b * z + t;
+      const double first = e.firing_angles[t] / units::kDegToRad;
+      const double throw_deg = first - e.banks[0].angle / units::kDegToRad;
+      const double want = throw_deg + e.banks[b].angle / units::kDegToRad;
+      const double got = e.firing_angles[c] / units::kDegToRad;
+      double diff = std::fmod(got - want, 360.0);
+      if (diff < 0) diff += 360.0;
+      if (std::min(diff, 360.0 - diff) <= kSameAngleDeg) continue;
+      double want_mod = std::fmod(want, 360.0);
+      if (want_mod < 0) want_mod += 360.0;
+      const std::string allowed = cycle_deg > 360.0
+                                      ? fmt::format("{:g}° or {:g}°", want_mod, want_mod + 360.0)
+                                      : fmt::format("{:g}°", want_mod);
+      const std::string name = cylinder_name(e, b, t);
+      throw InputError(
+          v.file(), source[c],
+          fmt::format("cylinder {} firing at throw angle + bank angle (mod 360°): {}", name,
+                      allowed),
+          has_order ? fmt::format("\"{}\" at this position of the firing order, firing at {:g}°",
+                                  name, got)
+                    : fmt::format("{:g}°", got),
+          fmt::format(
+              "throw {} is at {:g}° ({}'s firing angle mod 360°{}), bank {} at {:g}°: "
+              "with side-by-side con-rods {} reaches TDC {:g}° of crank rotation after {}",
+              t + 1, std::fmod(std::fmod(throw_deg, 360.0) + 360.0, 360.0), cylinder_name(e, 0, t),
+              e.banks[0].angle > 0 ? fmt::format(" less bank {}'s {:g}°", e.banks[0].name,
+                                                 e.banks[0].angle / units::kDegToRad)
+                                   : std::string(),
+              e.banks[b].name, e.banks[b].angle / units::kDegToRad, name,
+              (e.banks[b].angle - e.banks[0].angle) / units::kDegToRad, cylinder_name(e, 0, t)));
+    }
+  }
+}
+
 EngineSpec read_engine(const Value& v, const IdTable& ids) {
-  const Object o(v, {"cycle", "throws", "firing_order", "firing_angles_deg", "bore_mm", "stroke_mm",
-                     "conrod_length_mm", "reciprocating_mass", "crank_inertia", "rotating_mass",
-                     "crankcase_pressure_bar", "gas_pressure", "tangential_harmonics", "misfire",
-                     "mean_indicated_pressure_bar"});
+  const Object o(v, {"cycle", "throws", "banks", "firing_order", "firing_angles_deg", "bore_mm",
+                     "stroke_mm", "conrod_length_mm", "reciprocating_mass", "crank_inertia",
+                     "rotating_mass", "crankcase_pressure_bar", "gas_pressure",
+                     "tangential_harmonics", "misfire", "mean_indicated_pressure_bar"});
   EngineSpec e;
   const std::string cycle = o.string_or("cycle", "four-stroke");
   if (cycle == "four-stroke") {
@@ -391,45 +579,9 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
     if (!seen.insert(id).second) t.fail("a disc not already listed as a throw");
     e.throws.push_back(id);
   }
-  const std::size_t z = e.throws.size();
 
-  const bool has_order = o.has("firing_order");
-  const bool has_angles = o.has("firing_angles_deg");
-  if (has_order == has_angles) {
-    throw InputError(v.file(), v.path(), "exactly one of \"firing_order\" or \"firing_angles_deg\"",
-                     has_order ? std::string("both") : std::string("neither"));
-  }
-  if (has_order) {
-    const Value fo = o.required("firing_order");
-    const auto items = fo.array();
-    if (items.size() != z)
-      fo.fail(fmt::format("an array of exactly {} cylinder numbers, one per throw", z));
-    std::set<int> used;
-    for (const Value& item : items) {
-      const int c = item.integer(1, static_cast<int>(z));
-      if (!used.insert(c).second) item.fail("a cylinder number not already in the firing order");
-      e.firing_order.push_back(c);
-    }
-    if (e.firing_order.front() != 1) {
-      items.front().fail("1 (the firing order starts with cylinder 1, the crank-angle reference)");
-    }
-    // Even firing intervals: cylinder at position p fires p·cycle/z after cylinder 1.
-    e.firing_angles.assign(z, 0.0);
-    for (std::size_t p = 0; p < z; ++p) {
-      e.firing_angles[static_cast<std::size_t>(e.firing_order[p] - 1)] =
-          static_cast<double>(p) * cycle_deg / static_cast<double>(z) * units::kDegToRad;
-    }
-  } else {
-    const Value fa = o.required("firing_angles_deg");
-    const auto items = fa.array();
-    if (items.size() != z)
-      fa.fail(fmt::format("an array of exactly {} firing angles, one per throw", z));
-    for (const Value& item : items) {
-      e.firing_angles.push_back(item.number(json::half_open(0.0, cycle_deg)) * units::kDegToRad);
-    }
-    if (e.firing_angles.front() != 0.0) items.front().fail("0 (angles are after cylinder 1)");
-  }
-
+  if (const auto banks = o.optional("banks")) e.banks = read_banks(*banks);
+  read_firing(o, v, cycle_deg, e);
   e.bore = o.number("bore_mm", json::positive()) * kMm;
   e.stroke = o.number("stroke_mm", json::positive()) * kMm;
   e.conrod_length = o.number("conrod_length_mm", json::positive()) * kMm;
@@ -486,8 +638,11 @@ EngineSpec read_engine(const Value& v, const IdTable& ids) {
   if (const auto mf = o.optional("misfire")) {
     std::set<int> used;
     for (const Value& item : mf->array()) {
-      const int c = item.integer(1, static_cast<int>(z));
-      if (!used.insert(c).second) item.fail("a cylinder number not already listed");
+      const int c = read_cylinder(item, e);
+      if (!used.insert(c).second) {
+        item.fail(e.banks.empty() ? "a cylinder number not already listed"
+                                  : "a cylinder not already listed");
+      }
       e.misfire.push_back(c);
     }
   }

@@ -289,10 +289,16 @@ SweepPlan load_sweep(const std::string& path) {
     plan.misfire = misfire == "each" ? MisfireMode::kEach : MisfireMode::kNoneAndEach;
     plan.misfire_cylinders.clear();
     if (plan.misfire == MisfireMode::kNoneAndEach) plan.misfire_cylinders.push_back(0);
-    for (std::size_t j = 1; j <= base_model.engine->throws.size(); ++j)
-      plan.misfire_cylinders.push_back(static_cast<int>(j));
+    // Every cylinder of every bank (models/engine_cylinders.hpp).
+    for (const models::CylinderData& cyl : base_model.cylinders)
+      plan.misfire_cylinders.push_back(cyl.number);
   } else if (misfire != "none") {
     o.fail_key("misfire", "\"none\", \"each\" or \"none_and_each\"");
+  }
+  if (base_model.engine) {
+    for (const models::CylinderData& cyl : base_model.cylinders)
+      plan.cylinder_names.push_back(cyl.name);
+    plan.named_cylinders = models::has_named_cylinders(*base_model.engine);
   }
   if (plan.case_count() > kMaxSweepCases) {
     throw InputError(path, "/", fmt::format("at most {} cases", kMaxSweepCases),
@@ -368,13 +374,24 @@ SweepCaseModel sweep_case_model(const SweepPlan& plan, const SweepCase& c) {
   return {models::build_model(scenario), models::study_of(scenario)};
 }
 
+nlohmann::json misfire_cylinder_json(const SweepPlan& plan, const SweepCase& c) {
+  if (c.misfire_cylinder == 0 || !plan.named_cylinders) return c.misfire_cylinder;
+  return plan.cylinder_names[static_cast<std::size_t>(c.misfire_cylinder - 1)];
+}
+
+std::string misfire_cylinder_text(const SweepPlan& plan, const SweepCase& c) {
+  if (c.misfire_cylinder == 0 || !plan.named_cylinders) return std::to_string(c.misfire_cylinder);
+  return plan.cylinder_names[static_cast<std::size_t>(c.misfire_cylinder - 1)];
+}
+
 std::string describe_case(const SweepPlan& plan, const SweepCase& c) {
   std::string s;
   for (std::size_t v = 0; v < plan.variations.size(); ++v) {
     s += fmt::format("{}{} = {:.6g}", s.empty() ? "" : ", ", plan.variations[v].name, c.values[v]);
   }
   if (c.misfire_cylinder > 0)
-    s += fmt::format("{}cylinder {} misfiring", s.empty() ? "" : ", ", c.misfire_cylinder);
+    s += fmt::format("{}cylinder {} misfiring", s.empty() ? "" : ", ",
+                     misfire_cylinder_text(plan, c));
   return s.empty() ? std::string("the base scenario") : s;
 }
 

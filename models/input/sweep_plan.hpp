@@ -62,8 +62,13 @@ struct SweepPlan {
   std::size_t samples = 1;     ///< Monte Carlo samples (1 without random variations).
   std::size_t grid_cases = 1;  ///< product of the grid axes' sizes.
   MisfireMode misfire = MisfireMode::kNone;
-  /// Misfire case → misfiring cylinder (1-based), 0 for the scenario's own engine.misfire.
+  /// Misfire case → misfiring cylinder (1-based number in the cylinder list of
+  /// models/engine_cylinders.hpp: every cylinder of every bank), 0 for the scenario's own
+  /// engine.misfire.
   std::vector<int> misfire_cylinders = {0};
+  /// Names of the base engine's cylinders by number − 1 ("3", or "B3" with engine.banks).
+  std::vector<std::string> cylinder_names;
+  bool named_cylinders = false;  ///< the base engine has engine.banks (outputs give names).
   std::vector<std::vector<double>> random_values;  ///< [sample][variation], NaN for grid ones.
   std::string hash;  ///< FNV-1a 64 of the SWEEP and base scenario JSON, 16 hex digits.
 
@@ -97,6 +102,12 @@ struct SweepCaseModel {
 /// named in its messages is "<scenario> (case N of <sweep>: <values>)". \throws InputError as
 /// the loader.
 SweepCaseModel sweep_case_model(const SweepPlan& plan, const SweepCase& c);
+
+/// The misfiring cylinder of case c for the outputs: its name with engine.banks ("B3"), else
+/// its number; 0 for the scenario's own engine.misfire.
+nlohmann::json misfire_cylinder_json(const SweepPlan& plan, const SweepCase& c);
+/// The same as text ("B3", "3", "0").
+std::string misfire_cylinder_text(const SweepPlan& plan, const SweepCase& c);
 
 /// "coupling_k = 6e5, misfire 3" (for messages and the report).
 std::string describe_case(const SweepPlan& plan, const SweepCase& c);

@@ -330,7 +330,7 @@ TEST_F(SweepRun, CasesEqualRunsOfTheSameScenarios) {
   const RunJobResults r = run_job_to_files(m, models::study_of(hand), o);
   // Cases 7..13: factor 1.25, normal firing then cylinders 1..6.
   std::vector<const Assessment*> ref = {&r.assessment};
-  for (const auto& [cyl, a] : r.misfire) ref.push_back(&a);
+  for (const auto& mf : r.misfire) ref.push_back(&mf.assessment);
   for (std::size_t k = 0; k < 7; ++k) {
     const json& c = cases[7 + k];
     EXPECT_EQ(c["misfire_cylinder"], static_cast<int>(k));

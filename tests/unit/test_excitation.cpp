@@ -80,6 +80,7 @@ models::Model engine_model(const models::EngineSpec& engine) {
   }
   m.reference_disc = 0;
   m.engine = engine;
+  m.cylinders = models::engine_cylinders(engine);
   return m;
 }
 

@@ -60,18 +60,17 @@ CampbellResult compute_campbell(const models::Model& model, const ModesResult& m
       if (l.disc >= 0) {
         c.relative_excitation = std::abs(mode.shape[l.disc]);
       } else {
-        // Vector sum over the throws, engine order q per crank revolution (docs/references.md
-        // §4.6).
+        // Vector sum over all cylinders (every bank), each at its throw's mode amplitude,
+        // engine order q per crank revolution (docs/references.md §4.6, §4.7).
         std::complex<double> sum = 0.0, phases = 0.0;
-        for (std::size_t j = 0; j < model.throw_discs.size(); ++j) {
-          const std::complex<double> e =
-              std::polar(1.0, -l.order_own * model.engine->firing_angles[j]);
-          sum += mode.shape[model.throw_discs[j]] * e;
+        for (const models::CylinderData& cyl : model.cylinders) {
+          const std::complex<double> e = std::polar(1.0, -l.order_own * cyl.firing_angle);
+          sum += mode.shape[model.throw_discs[static_cast<std::size_t>(cyl.throw_index)]] * e;
           phases += e;
         }
+        const auto n = static_cast<double>(model.cylinders.size());
         c.relative_excitation = std::abs(sum);
-        c.major = std::abs(std::abs(phases) - static_cast<double>(model.throw_discs.size())) <
-                  kInPhase * static_cast<double>(model.throw_discs.size());
+        c.major = std::abs(std::abs(phases) - n) < kInPhase * n;
       }
       r.critical_speeds.push_back(c);
     }

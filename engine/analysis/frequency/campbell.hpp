@@ -2,9 +2,10 @@
 /// \file
 /// Campbell diagram and critical speeds (docs/references.md §4.6): natural frequency f_m meets
 /// excitation order q at the reference-disc speed n = 60·f_m/q. The strength of the meeting
-/// is the relative excitation, the phase vector sum of the mode-shape amplitudes at the
-/// throws, |Σ_j a_{j,m}·e^{−i q δ_j}| (δ_j the firing angle of cylinder j after cylinder 1);
-/// major orders are those where all cylinders act in phase (|Σ_j e^{−i q δ_j}| = z).
+/// is the relative excitation, the phase vector sum over all cylinders (every bank) of the
+/// mode-shape amplitude at each cylinder's throw, |Σ_j a_{t(j),m}·e^{−i q δ_j}| (δ_j the firing
+/// angle of cylinder j after cylinder 1, t(j) its throw; models/engine_cylinders.hpp); major
+/// orders are those where all N cylinders act in phase (|Σ_j e^{−i q δ_j}| = N).
 
 #include <string>
 #include <vector>

@@ -5,6 +5,7 @@
 /// docs/python.md), so that both give the same result for the same arguments.
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,8 @@ struct ExcitationArgs {
 struct ExcitationOutput {
   excitation::CylinderHarmonics harmonics;
   double mean_torque = 0;  ///< of the engine at the speed [N·m]
+  /// Per throw (the phasor sum of its cylinders), for an engine with engine.banks.
+  std::optional<excitation::ThrowHarmonics> throws;
 };
 ExcitationOutput excitation_command(const models::Model& model, const models::Study& study,
                                     const ExcitationArgs& args);

@@ -41,6 +41,31 @@ void print_excitation(const excitation::CylinderHarmonics& h, double engine_mean
   }
 }
 
+/// The cylinder list and each throw's harmonics (engine.banks: several cylinders per throw).
+void print_throws(const models::Model& m, const excitation::ThrowHarmonics& t) {
+  fmt::print("\n  cylinders: name, bank, throw, firing angle after cylinder {}\n",
+             m.cylinders.front().name);
+  for (const models::CylinderData& c : m.cylinders) {
+    fmt::print("  {:>6} {:>6} {:>6} {:>10.4g}°\n", c.name, c.bank_name, c.throw_index + 1,
+               c.firing_angle / units::kDegToRad);
+  }
+  fmt::print(
+      "\n  throw harmonics (phasor sum of the throw's cylinders, scenario misfires), N·m "
+      "and phase °\n  {:>6}",
+      "order");
+  for (std::size_t i = 0; i < t.discs.size(); ++i)
+    fmt::print(" {:>20}", m.discs[static_cast<std::size_t>(t.discs[i])].id);
+  fmt::print("\n");
+  for (std::size_t k = 0; k < t.orders.size(); ++k) {
+    fmt::print("  {:>6.1f}", t.orders[k]);
+    for (std::size_t i = 0; i < t.discs.size(); ++i) {
+      fmt::print(" {:>11.5g} {:>7.1f}°", std::abs(t.total[i][k]),
+                 std::arg(t.total[i][k]) / units::kDegToRad);
+    }
+    fmt::print("\n");
+  }
+}
+
 struct ExcitationCommand final : ScenarioCommand {
   ExcitationArgs args;
 
@@ -58,12 +83,13 @@ struct ExcitationCommand final : ScenarioCommand {
   }
   int run(const CommandInput& in) const override {
     const ExcitationOutput out = excitation_command(in.model, in.study, args);
-    const excitation::CylinderHarmonics& h = out.harmonics;
+    const excitation::CylinderHarmonics& h = out.harmonics;  // one cylinder, its own phase
     const double mean = out.mean_torque;
     if (in.json) {
-      std::cout << engine::excitation_to_json(h, mean).dump(2) << '\n';
+      std::cout << engine::excitation_to_json(in.model, h, mean, out.throws).dump(2) << '\n';
     } else {
       print_excitation(h, mean);
+      if (out.throws) print_throws(in.model, *out.throws);
     }
     return kExitOk;
   }
@@ -77,8 +103,15 @@ ExcitationOutput excitation_command(const models::Model& model, const models::St
   const double speed = args.speed_rpm > 0
                            ? units::rpm_to_rad_per_s(args.speed_rpm)
                            : engine::rated_speed(study, "excitation without --speed-rpm");
-  return {engine_excitation.cylinder_harmonics(speed, args.misfire, study.analyses.max_order),
-          engine_excitation.mean_torque(speed)};
+  ExcitationOutput out{
+      engine_excitation.cylinder_harmonics(speed, args.misfire, study.analyses.max_order),
+      engine_excitation.mean_torque(speed), std::nullopt};
+  // With engine.banks a throw carries several cylinders: their phasor sum per throw too.
+  if (models::has_named_cylinders(*model.engine)) {
+    out.throws = engine_excitation.throw_harmonics(speed, engine_excitation.scenario_misfire(),
+                                                   model.throw_discs, study.analyses.max_order);
+  }
+  return out;
 }
 
 std::unique_ptr<ScenarioCommand> make_excitation_command() {

@@ -212,7 +212,8 @@ void assessment_section(std::string& h, const RunJobResults& r, const ReportTabl
           "</tr>\n",
           html_escape(m.kind), html_escape(m.element), m.pass ? "pass" : "fail",
           std::isfinite(m.worst_ratio) ? fmt::format("{:.3f}", m.worst_ratio) : "unbounded",
-          m.cylinder, std::isfinite(m.at_speed) ? fmt::format("{:.1f}", rpm(m.at_speed)) : "–");
+          html_escape(m.cylinder_name),
+          std::isfinite(m.at_speed) ? fmt::format("{:.1f}", rpm(m.at_speed)) : "–");
     }
     h += "</table>\n";
   }
