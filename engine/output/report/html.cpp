@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -97,6 +99,84 @@ void referred_table(std::string& h, const models::Model& model) {
   h += "</table>\n";
 }
 
+/// The engine's firing table (every cylinder: bank, throw, firing angle;
+/// models/engine_cylinders.hpp) and its crank star: each cylinder at its own TDC, δ mod 360°
+/// (first-order star, the crank seen from the free end, angles in the sense of rotation,
+/// counter-clockwise from the top), and the 0.5-order star δ/2 of a four-stroke engine (the phases
+/// of the half orders).
+void firing_table(std::string& h, const models::Model& model) {
+  if (!model.engine || model.cylinders.empty()) return;
+  const double cycle_deg = model.engine->cycle == models::EngineCycle::kFourStroke ? 720.0 : 360.0;
+  h += fmt::format(
+      "<p>Engine: {} cylinders on {} throws ({} bank{}), {}, firing angles after cylinder "
+      "{}{}.</p>\n<table><tr><th class=l>cylinder</th><th class=l>bank</th><th>bank angle "
+      "°</th><th>throw</th><th class=l>throw disc</th><th>firing angle °</th><th>TDC angle "
+      "° (mod 360)</th></tr>\n",
+      model.cylinders.size(), model.throw_discs.size(), models::bank_count(*model.engine),
+      models::bank_count(*model.engine) == 1 ? "" : "s",
+      cycle_deg > 360.0 ? "four-stroke" : "two-stroke", html_escape(model.cylinders.front().name),
+      models::bank_count(*model.engine) == 1
+          ? ""
+          : "; a cylinder reaches TDC its bank's angle after the cylinder of the same throw on a "
+            "bank at 0° (side-by-side con-rods, docs/scenario-format.md)");
+  for (const models::CylinderData& c : model.cylinders) {
+    const double delta = c.firing_angle / units::kDegToRad;
+    h += fmt::format(
+        "<tr><td class=l>{}</td><td class=l>{}</td><td>{:g}</td><td>{}</td><td class=l>{}</td>"
+        "<td>{:.6g}</td><td>{:.6g}</td></tr>\n",
+        html_escape(c.name), html_escape(c.bank_name), c.bank_angle / units::kDegToRad,
+        c.throw_index + 1,
+        html_escape(model
+                        .discs[static_cast<std::size_t>(
+                            model.throw_discs[static_cast<std::size_t>(c.throw_index)])]
+                        .id),
+        delta, std::fmod(delta, 360.0));
+  }
+  h += "</table>\n";
+  // Inline SVG: one star per order (1 and, four-stroke, 0.5), names at the same angle joined.
+  auto star = [&](double order, const char* title) {
+    constexpr double kSize = 240, kCentre = 120, kRadius = 80, kLabel = 100;
+    std::vector<std::pair<double, std::string>> rays;  // angle [deg, 0..360), names
+    for (const models::CylinderData& c : model.cylinders) {
+      double a = std::fmod(order * c.firing_angle / units::kDegToRad, 360.0);
+      // Equal within 1e-6° (the firing angles are multiples of the interval up to rounding).
+      if (360.0 - a < 1e-6) a = 0.0;
+      bool found = false;
+      for (auto& [angle, names] : rays) {
+        if (std::abs(angle - a) < 1e-6) {
+          names += "/" + c.name;
+          found = true;
+        }
+      }
+      if (!found) rays.emplace_back(a, c.name);
+    }
+    std::string svg = fmt::format(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0:g}\" height=\"{0:g}\" "
+        "viewBox=\"0 0 {0:g} {0:g}\"><circle cx=\"{1:g}\" cy=\"{1:g}\" r=\"{2:g}\" fill=\"none\" "
+        "stroke=\"#ccc\"/>",
+        kSize, kCentre, kRadius);
+    for (const auto& [angle, names] : rays) {
+      // Counter-clockwise from the top: x = −sin, y = −cos (SVG y points down).
+      const double rad = angle * units::kDegToRad;
+      svg += fmt::format(
+          "<line x1=\"{0:g}\" y1=\"{0:g}\" x2=\"{1:.2f}\" y2=\"{2:.2f}\" stroke=\"#1f5fa8\" "
+          "stroke-width=\"2\"/><text x=\"{3:.2f}\" y=\"{4:.2f}\" font-size=\"10\" "
+          "text-anchor=\"middle\">{5}</text>",
+          kCentre, kCentre - kRadius * std::sin(rad), kCentre - kRadius * std::cos(rad),
+          kCentre - kLabel * std::sin(rad), kCentre - kLabel * std::cos(rad) + 3,
+          html_escape(names));
+    }
+    svg += "</svg>";
+    h += "<figure>" + svg + "<figcaption>" + title + "</figcaption></figure>\n";
+  };
+  star(1.0,
+       "Crank star, first order: the phase of each cylinder's TDC, δ mod 360°, drawn "
+       "counter-clockwise from the top (a phase diagram; cylinders at one angle are joined)");
+  if (cycle_deg > 360.0) {
+    star(0.5, "Star of the 0.5 order: each cylinder at 0.5·δ (its phase in the half orders)");
+  }
+}
+
 void model_section(std::string& h, const models::Model& model, const models::OperatingSpec& op) {
   h += "<h2>1. Model</h2>\n<table><tr><th class=l>disc</th><th>inertia kg·m²</th><th>damping "
        "N·m·s/rad</th><th>speed ×ref</th></tr>\n";
@@ -131,6 +211,7 @@ void model_section(std::string& h, const models::Model& model, const models::Ope
     h += "</table>\n";
   }
   referred_table(h, model);
+  firing_table(h, model);
   h += fmt::format(
       "<p>Operating range {:.0f}–{:.0f} rpm of <code>{}</code>, rated {:.0f} rpm; "
       "load disc <code>{}</code>.</p>\n",
