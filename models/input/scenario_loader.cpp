@@ -505,7 +505,9 @@ void read_firing(const Object& o, const Value& v, double cycle_deg, EngineSpec& 
     ao.finish();
     for (std::size_t c = 0; c < n; ++c) {
       if (source[c].empty()) {
-        fa.fail("a firing angle for every cylinder", fmt::format("no entry for \"{}\"", names[c]));
+        throw InputError(v.file(), fa.path(), "a firing angle for every cylinder",
+                         fmt::format("no entry for \"{}\"", names[c]),
+                         "firing_angles_deg has one entry per cylinder of every bank");
       }
     }
     if (e.firing_angles.front() != 0.0) {
