@@ -306,6 +306,7 @@ TEST(Cli, ForcedTmmEqualsMatrix) {
   for (const std::string& file : {testing::source_dir() + "/scenarios/genset_6l.json",
                                   testing::source_dir() + "/scenarios/marine_propulsion.json",
                                   testing::source_dir() + "/scenarios/genset_mwm6_trace.json",
+                                  testing::source_dir() + "/scenarios/genset_v12_gas.json",
                                   bench("genset6.json"), bench("shaftline80.json")}) {
     const CommandResult matrix = run("forced " + file + " --json");
     const CommandResult tmm = run("forced " + file + " --method tmm --json");

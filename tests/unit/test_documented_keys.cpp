@@ -42,6 +42,7 @@ const std::map<std::string, std::string> kSections = {
     {"`crank_throw`", "/shafts/*/crank_throw"},
     {"`gears[]`", "/gears/*"},
     {"`engine`", "/engine"},
+    {"`banks[]`", "/engine/banks/*"},
     {"`gas_pressure`", "/engine/gas_pressure"},
     {"`peak_pressure_bar_vs_speed`", "/engine/gas_pressure/peak_pressure_bar_vs_speed"},
     {"`tangential_harmonics[]`", "/engine/tangential_harmonics/*"},
@@ -174,7 +175,8 @@ TEST(DocumentedKeys, EveryKeyOfTheScenarioFormatIsAcceptedByTheLoader) {
   const std::map<std::string, int> documented = documented_keys();
   ASSERT_GT(documented.size(), 80u);  // the tables were found (about 100 keys)
   std::vector<std::pair<std::string, std::string>> samples;  // name, text
-  for (const char* f : {"genset_6l.json", "marine_propulsion.json", "genset_mwm6_trace.json"}) {
+  for (const char* f : {"genset_6l.json", "marine_propulsion.json", "genset_mwm6_trace.json",
+                        "genset_v12_gas.json"}) {
     samples.emplace_back(f, testing::read_file(testing::source_dir() + "/scenarios/" + f));
   }
   for (std::size_t i = 0; i < kSamples.size(); ++i) {
@@ -230,7 +232,8 @@ int shaft_index(const Json& j, const std::string& id) {
 }
 
 TEST(Plausibility, TheShippedScenariosGiveNoWarning) {
-  for (const char* f : {"genset_6l.json", "marine_propulsion.json", "genset_mwm6_trace.json"}) {
+  for (const char* f : {"genset_6l.json", "marine_propulsion.json", "genset_mwm6_trace.json",
+                        "genset_v12_gas.json"}) {
     const auto w = models::plausibility_warnings(
         models::load_scenario(testing::source_dir() + "/scenarios/" + f));
     EXPECT_TRUE(w.empty()) << f << ": " << (w.empty() ? "" : w.front());
