@@ -23,8 +23,10 @@ std::string cylinder_name(const EngineSpec& engine, std::size_t bank, std::size_
   return engine.banks.empty() ? position : engine.banks[bank].name + position;
 }
 
-std::vector<CylinderData> engine_cylinders(const EngineSpec& engine) {
-  TORSIM_ASSERT(engine.firing_angles.size() == cylinder_count(engine));
+namespace {
+
+/// Bank by bank, throw by throw, everything but the firing angle (the order of the file doc).
+std::vector<CylinderData> cylinder_list(const EngineSpec& engine) {
   std::vector<CylinderData> out;
   out.reserve(cylinder_count(engine));
   for (std::size_t b = 0; b < bank_count(engine); ++b) {
@@ -36,10 +38,24 @@ std::vector<CylinderData> engine_cylinders(const EngineSpec& engine) {
       c.bank_name = engine.banks.empty() ? kDefaultBankName : engine.banks[b].name;
       c.throw_index = static_cast<int>(t);
       c.bank_angle = engine.banks.empty() ? 0.0 : engine.banks[b].angle;
-      c.firing_angle = engine.firing_angles[out.size()];
       out.push_back(c);
     }
   }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> cylinder_names(const EngineSpec& engine) {
+  std::vector<std::string> names;
+  for (const CylinderData& c : cylinder_list(engine)) names.push_back(c.name);
+  return names;
+}
+
+std::vector<CylinderData> engine_cylinders(const EngineSpec& engine) {
+  TORSIM_ASSERT(engine.firing_angles.size() == cylinder_count(engine));
+  std::vector<CylinderData> out = cylinder_list(engine);
+  for (std::size_t c = 0; c < out.size(); ++c) out[c].firing_angle = engine.firing_angles[c];
   return out;
 }
 

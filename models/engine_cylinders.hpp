@@ -53,6 +53,10 @@ std::size_t cylinder_count(const EngineSpec& engine);
 /// Name of the cylinder of bank `bank` (0-based) on throw `throw_index` (0-based) (file doc).
 std::string cylinder_name(const EngineSpec& engine, std::size_t bank, std::size_t throw_index);
 
+/// The names of all cylinders in the list's order (file doc); needs no firing angles (the loader
+/// resolves names with it before it has them).
+std::vector<std::string> cylinder_names(const EngineSpec& engine);
+
 /// The cylinder list (file doc). Needs engine.firing_angles of size cylinder_count(engine).
 std::vector<CylinderData> engine_cylinders(const EngineSpec& engine);
 

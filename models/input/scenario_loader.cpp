@@ -396,15 +396,6 @@ std::vector<BankSpec> read_banks(const Value& v) {
   return banks;
 }
 
-/// All cylinder names, in the cylinder list's order (models/engine_cylinders.hpp).
-std::vector<std::string> cylinder_names(const EngineSpec& e) {
-  std::vector<std::string> names;
-  for (std::size_t b = 0; b < bank_count(e); ++b) {
-    for (std::size_t t = 0; t < e.throws.size(); ++t) names.push_back(cylinder_name(e, b, t));
-  }
-  return names;
-}
-
 /// "A1", "A2", … "B6" or "1".."6", for messages.
 std::string name_list(const EngineSpec& e) {
   const std::vector<std::string> n = cylinder_names(e);

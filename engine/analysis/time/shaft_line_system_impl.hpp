@@ -70,6 +70,7 @@ struct ShaftLineSystem::Impl {
   // Excitation.
   std::optional<excitation::LineExcitation> line;
   const excitation::Cylinder* cylinder = nullptr;
+  /// One per cylinder (of every bank), on its throw's coordinate.
   struct Throw {
     int dof = 0;
     double factor = 1;  // dof factor f_s
