@@ -6,12 +6,14 @@ torsim_engine_library(app
   commands/check.cpp
   commands/excitation.cpp
   commands/forced.cpp
+  commands/import.cpp
   commands/modes.cpp
   commands/run.cpp
   commands/runup.cpp
   commands/simulate.cpp
   commands/sweep.cpp
   commands/time_domain_cli.cpp
+  commands/progress.cpp
   ${PROJECT_BINARY_DIR}/generated/engine/app/build_info.cpp)
 target_link_libraries(torsim_app PUBLIC torsim::output PRIVATE CLI11::CLI11)
 
