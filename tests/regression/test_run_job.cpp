@@ -90,11 +90,17 @@ TEST_F(RunJob, ProgressNamesEveryStageInOrder) {
       stages.push_back(p);
     }
   }
-  const std::vector<std::string> expected = {
-      "the Campbell diagram", "the forced scan",     "misfire case 1 of 6",
-      "misfire case 2 of 6",  "misfire case 3 of 6", "misfire case 4 of 6",
-      "misfire case 5 of 6",  "misfire case 6 of 6", "the steady state at rated speed",
-      "the run-up",           "the report"};
+  const std::vector<std::string> expected = {"the Campbell diagram",
+                                             "the forced scan",
+                                             "misfire case 1 of 6: cylinder 1",
+                                             "misfire case 2 of 6: cylinder 2",
+                                             "misfire case 3 of 6: cylinder 3",
+                                             "misfire case 4 of 6: cylinder 4",
+                                             "misfire case 5 of 6: cylinder 5",
+                                             "misfire case 6 of 6: cylinder 6",
+                                             "the steady state at rated speed",
+                                             "the run-up",
+                                             "the report"};
   EXPECT_EQ(stages, expected);
   EXPECT_TRUE(simulated);
   EXPECT_TRUE(ramped);
