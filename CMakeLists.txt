@@ -5,6 +5,7 @@ project(torsim VERSION 0.1.0 LANGUAGES CXX)
 # only, from the top of this list down (docs/architecture.md draws it):
 #
 #   python                torsim (Python module)     pybind11 bindings of the commands
+#   torsim                torsim::api, torsim::torsim  the C++ entry of the installed package
 #   engine/app            torsim::app                the torsim command (main, options, text)
 #   engine/output         torsim::output             results JSON, run and sweep files, report/
 #   engine/jobs           torsim::jobs               run job, sweep, load cases, interrupts
@@ -54,6 +55,10 @@ if(TORSIM_BUILD_PYTHON AND NOT TORSIM_FUZZ)
   message(STATUS "torsim: Python module: ${pybind11_FOUND} (${Python_EXECUTABLE})")
 endif()
 
+include(GNUInstallDirs)
+# The headers' include directory in the installed package (cmake/TorsimInstall.cmake).
+set(TORSIM_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/torsim)
+
 include(cmake/TorsimDependencies.cmake)
 include(cmake/TorsimStartup.cmake)
 
@@ -74,7 +79,8 @@ endif()
 file(GLOB_RECURSE torsim_layer_sources CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/models/*.?pp ${PROJECT_SOURCE_DIR}/models/*.hpp.in
      ${PROJECT_SOURCE_DIR}/excitation/*.?pp ${PROJECT_SOURCE_DIR}/integrators/*.?pp
-     ${PROJECT_SOURCE_DIR}/engine/*.?pp ${PROJECT_SOURCE_DIR}/python/*.?pp)
+     ${PROJECT_SOURCE_DIR}/engine/*.?pp ${PROJECT_SOURCE_DIR}/python/*.?pp
+     ${PROJECT_SOURCE_DIR}/torsim/*.?pp)
 add_custom_command(
   OUTPUT ${PROJECT_BINARY_DIR}/torsim_layers.stamp
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
@@ -87,6 +93,9 @@ add_subdirectory(models)
 add_subdirectory(excitation)
 add_subdirectory(integrators)
 add_subdirectory(engine)
+# Built in torsim_api/: build/<preset>/torsim is the executable.
+add_subdirectory(torsim ${PROJECT_BINARY_DIR}/torsim_api)
+include(cmake/TorsimInstall.cmake)  # cmake --install: libraries, headers, package config
 
 if(BUILD_TESTING)
   enable_testing()

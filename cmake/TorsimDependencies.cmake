@@ -14,15 +14,7 @@ torsim_require(fmt libfmt-dev)
 torsim_require(nlohmann_json nlohmann-json3-dev)
 torsim_require(CLI11 libcli11-dev)
 torsim_require(SUNDIALS libsundials-dev)
-# torsim links SUNDIALS' static archives (cmake/TorsimStartup.cmake). Debian 12's exported
-# targets make the static dense and band linear solvers depend on the *shared* matrix
-# libraries, which a static executable cannot link: point them at the static matrices.
-foreach(kind dense band)
-  if(TARGET SUNDIALS::sunlinsol${kind}_static AND TARGET SUNDIALS::sunmatrix${kind}_static)
-    set_target_properties(SUNDIALS::sunlinsol${kind}_static PROPERTIES
-      INTERFACE_LINK_LIBRARIES "SUNDIALS::sunmatrix${kind}_static;$<LINK_ONLY:-lm>")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/TorsimSundialsStatic.cmake)  # its static archives' targets
 if(BUILD_TESTING)
   torsim_require(GTest libgtest-dev)
 endif()

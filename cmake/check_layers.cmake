@@ -23,6 +23,7 @@ set(layers
   "engine/output/report|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output"
   "engine/app/commands|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output,engine/output/report"
   "engine/app|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output,engine/output/report,engine/app/commands"
+  "torsim|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output,engine/output/report,engine/app/commands,engine/app"
   "python|models/core,models/numerics,models,models/input,excitation,integrators,engine/analysis/modes,engine/analysis/frequency,engine/analysis/time,engine/assessment,engine/jobs,engine/output,engine/output/report,engine/app/commands,engine/app")
 
 set(failures "")

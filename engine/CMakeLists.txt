@@ -8,7 +8,7 @@
 function(torsim_engine_library name)
   add_library(torsim_${name} STATIC ${ARGN})
   add_library(torsim::${name} ALIAS torsim_${name})
-  target_link_libraries(torsim_${name} PRIVATE torsim_warnings)
+  target_link_libraries(torsim_${name} PRIVATE $<BUILD_INTERFACE:torsim_warnings>)
   target_compile_options(torsim_${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-ffp-contract=off>)
 endfunction()
 

@@ -7,4 +7,4 @@ add_library(torsim_excitation STATIC
 add_library(torsim::excitation ALIAS torsim_excitation)
 target_link_libraries(torsim_excitation
   PUBLIC torsim::models
-  PRIVATE torsim_warnings)
+  PRIVATE $<BUILD_INTERFACE:torsim_warnings>)

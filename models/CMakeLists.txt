@@ -15,12 +15,16 @@ add_library(torsim_core STATIC
   core/errors.cpp
   core/json_path.cpp)
 add_library(torsim::core ALIAS torsim_core)
-target_include_directories(torsim_core PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(torsim_core PUBLIC fmt::fmt-header-only PRIVATE torsim_warnings)
+# The source root and the generated headers here; the installed tree include/torsim/ (the
+# top-level CMakeLists.txt, "The installed package").
+target_include_directories(torsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                           $<INSTALL_INTERFACE:${TORSIM_INSTALL_INCLUDEDIR}>)
+target_link_libraries(torsim_core PUBLIC fmt::fmt-header-only PRIVATE $<BUILD_INTERFACE:torsim_warnings>)
 
 add_library(torsim_numerics STATIC numerics/tree_solver.cpp)
 add_library(torsim::numerics ALIAS torsim_numerics)
-target_link_libraries(torsim_numerics PUBLIC torsim::core Eigen3::Eigen PRIVATE torsim_warnings)
+target_link_libraries(torsim_numerics PUBLIC torsim::core Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:torsim_warnings>)
 
 add_library(torsim_models STATIC
   assembly.cpp
@@ -33,7 +37,7 @@ add_library(torsim_models STATIC
   study.cpp)
 add_library(torsim::models ALIAS torsim_models)
 target_link_libraries(torsim_models PUBLIC torsim::core torsim::numerics Eigen3::Eigen
-                                    PRIVATE torsim_warnings)
+                                    PRIVATE $<BUILD_INTERFACE:torsim_warnings>)
 
 add_library(torsim_input STATIC
   input/json_pointer.cpp
@@ -42,4 +46,4 @@ add_library(torsim_input STATIC
   input/sweep_plan.cpp)
 add_library(torsim::input ALIAS torsim_input)
 target_link_libraries(torsim_input PUBLIC torsim::models nlohmann_json::nlohmann_json
-                                   PRIVATE torsim_warnings)
+                                   PRIVATE $<BUILD_INTERFACE:torsim_warnings>)

@@ -45,3 +45,18 @@ set_tests_properties(layers.wrong_way_include_fails PROPERTIES
 if(TORSIM_HAVE_MPI AND TARGET test_sweep)
   target_compile_definitions(test_sweep PRIVATE TORSIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# The installed package (cmake/TorsimInstall.cmake): installed into the build tree, then
+# examples/cpp-consumer built against it by a fresh cmake with this build's generator, compiler
+# and flags (the sanitizer build's too: its libraries need the sanitizer runtimes), and its
+# output compared with the torsim command's (tests/package/cpp_consumer.cmake).
+add_test(NAME package.cpp_consumer
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DWORK_DIR=${PROJECT_BINARY_DIR}/package_test -DTORSIM_EXE=$<TARGET_FILE:torsim>
+                 -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/genset_6l.json
+                 -DGENERATOR=${CMAKE_GENERATOR} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
+                 -DCXX_COMPILER=${CMAKE_CXX_COMPILER} -DCXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DCXX_FLAGS=${CMAKE_CXX_FLAGS}
+                 -DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/cpp_consumer.cmake)
+set_tests_properties(package.cpp_consumer PROPERTIES LABELS regression TIMEOUT 900)

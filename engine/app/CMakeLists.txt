@@ -13,7 +13,8 @@ torsim_engine_library(app
   commands/sweep.cpp
   commands/time_domain_cli.cpp
   ${PROJECT_BINARY_DIR}/generated/engine/app/build_info.cpp)
-target_link_libraries(torsim_app PUBLIC torsim::output PRIVATE CLI11::CLI11)
+# CLI11 is header-only and used by the .cpp files only: not a dependency of the installed package.
+target_link_libraries(torsim_app PUBLIC torsim::output PRIVATE $<BUILD_INTERFACE:CLI11::CLI11>)
 
 # The commit for `torsim --version`, looked up at every build (cmake/build_info.cmake): the
 # generated file changes only when the commit does.
