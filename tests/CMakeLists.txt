@@ -60,3 +60,7 @@ add_test(NAME package.cpp_consumer
                  -DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/cpp_consumer.cmake)
 set_tests_properties(package.cpp_consumer PROPERTIES LABELS regression TIMEOUT 900)
+# The C++ entry of the package (torsim/torsim.hpp) against the command (a regression suite).
+if(TARGET test_public_api)
+  target_link_libraries(test_public_api PRIVATE torsim::torsim)
+endif()

@@ -23,7 +23,8 @@ int main(int argc, char** argv) {
     const torsim::engine::ModesResult modes = torsim::modes(s);
     for (std::size_t i = 0; i < modes.modes.size(); ++i) {
       // %.17g: every digit of the double, so that the test compares it exactly.
-      std::printf("mode %zu: %.17g Hz\n", i + 1, torsim::units::rad_per_s_to_hz(modes.modes[i].omega));
+      std::printf("mode %zu: %.17g Hz\n", i + 1,
+                  torsim::units::rad_per_s_to_hz(modes.modes[i].omega));
     }
 
     const torsim::engine::ForcedResult forced = torsim::forced(s);
