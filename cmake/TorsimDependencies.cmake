@@ -7,6 +7,8 @@ function(torsim_require package debian_package)
     message(FATAL_ERROR "torsim needs ${package}: install the Debian package '${debian_package}' "
                         "(apt-get install ${debian_package}), or run 'bash cmake/setup.sh'.")
   endif()
+  # The version found (the installed package's config asks for it: cmake/torsimConfig.cmake.in).
+  set(${package}_VERSION "${${package}_VERSION}" PARENT_SCOPE)
 endfunction()
 
 torsim_require(Eigen3 libeigen3-dev 3.4 NO_MODULE)
