@@ -7,6 +7,8 @@ function(torsim_require package debian_package)
     message(FATAL_ERROR "torsim needs ${package}: install the Debian package '${debian_package}' "
                         "(apt-get install ${debian_package}), or run 'bash cmake/setup.sh'.")
   endif()
+  # The version found (the installed package's config asks for it: cmake/torsimConfig.cmake.in).
+  set(${package}_VERSION "${${package}_VERSION}" PARENT_SCOPE)
 endfunction()
 
 torsim_require(Eigen3 libeigen3-dev 3.4 NO_MODULE)
@@ -14,15 +16,7 @@ torsim_require(fmt libfmt-dev)
 torsim_require(nlohmann_json nlohmann-json3-dev)
 torsim_require(CLI11 libcli11-dev)
 torsim_require(SUNDIALS libsundials-dev)
-# torsim links SUNDIALS' static archives (cmake/TorsimStartup.cmake). Debian 12's exported
-# targets make the static dense and band linear solvers depend on the *shared* matrix
-# libraries, which a static executable cannot link: point them at the static matrices.
-foreach(kind dense band)
-  if(TARGET SUNDIALS::sunlinsol${kind}_static AND TARGET SUNDIALS::sunmatrix${kind}_static)
-    set_target_properties(SUNDIALS::sunlinsol${kind}_static PROPERTIES
-      INTERFACE_LINK_LIBRARIES "SUNDIALS::sunmatrix${kind}_static;$<LINK_ONLY:-lm>")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/TorsimSundialsStatic.cmake)  # its static archives' targets
 if(BUILD_TESTING)
   torsim_require(GTest libgtest-dev)
 endif()
