@@ -1,7 +1,7 @@
-/// The progress line of the long commands (engine/app/commands/progress.hpp, docs/cli.md "Progress"):
-/// nothing before kProgressAfter or without a terminal, redrawn at most every kProgressEvery,
-/// a shorter line blanks the rest of a longer one, one newline at the end; and the callbacks the
-/// commands draw it from are called as documented (simulate, run, sweep).
+/// The progress line of the long commands (engine/app/commands/progress.hpp, docs/cli.md
+/// "Progress"): nothing before kProgressAfter or without a terminal, redrawn at most every
+/// kProgressEvery, a shorter line blanks the rest of a longer one, one newline at the end; and the
+/// callbacks the commands draw it from are called as documented (simulate, run, sweep).
 
 #include <cstdio>
 #include <string>

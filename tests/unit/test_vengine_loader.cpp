@@ -3,7 +3,7 @@
 /// "engine.banks"): `banks`, cylinder names in `firing_order`, `firing_angles_deg` and `misfire`,
 /// the consistency of every firing angle with its throw and bank angles, and the cylinder list
 /// (models/engine_cylinders.hpp) the model carries. Expected values come from the contract
-/// (/work/shared/CONTRACT.md "Engines with several banks", copied into docs/scenario-format.md):
+/// (CONTRACT.md "Engines with several banks", documented in docs/scenario-format.md):
 /// names = bank name + 1-based throw position, even intervals cycle/N with a firing order, a
 /// bank-B cylinder reaching TDC angle_deg after the bank-A cylinder of its throw; every bad
 /// input one InputError naming file, JSON path, what was expected and what was found.
