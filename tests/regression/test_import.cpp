@@ -35,8 +35,8 @@ std::vector<double> frequencies(const std::string& scenario) {
   const CommandResult r = run_torsim("modes " + scenario + " --json");
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::vector<double> f;
-  for (const nlohmann::json& m : nlohmann::json::parse(r.out).at("modes"))
-    f.push_back(m.at("frequency_hz").get<double>());
+  const nlohmann::json doc = nlohmann::json::parse(r.out);  // alive through the loop
+  for (const nlohmann::json& m : doc.at("modes")) f.push_back(m.at("frequency_hz").get<double>());
   return f;
 }
 

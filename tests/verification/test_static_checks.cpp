@@ -77,7 +77,8 @@ TEST(StaticChecks, TheIssuesShaftDoesNotPassSilently) {
   // 100·(13.333·560/760)^(1/3) = 100·9.8246^(1/3) = 214.18 mm → 214.18/150 = 1.42784.
   limits.shafts.at("line").minimum_diameter->power = 2e6;
   limits.shafts.at("line").minimum_diameter->speed = 150 * std::numbers::pi / 30;
-  const Check& given = find_check(engine::assess(limits, {}, in), "m68_minimum_diameter", "line");
+  const Assessment with_power = engine::assess(limits, {}, in);
+  const Check& given = find_check(with_power, "m68_minimum_diameter", "line");
   EXPECT_NEAR(given.worst_ratio, 1.42784, 1e-5);
 }
 
