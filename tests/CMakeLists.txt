@@ -8,7 +8,8 @@
 # shared sample models.
 include(GoogleTest)
 
-add_library(torsim_test_support STATIC support/sample_models.cpp support/random_models.cpp)
+add_library(torsim_test_support STATIC support/sample_models.cpp support/random_models.cpp
+                                       support/input_errors.cpp)
 target_include_directories(torsim_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(torsim_test_support PUBLIC torsim::engine GTest::gtest PRIVATE torsim_warnings)
 target_compile_definitions(torsim_test_support PRIVATE TORSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

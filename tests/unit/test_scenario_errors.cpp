@@ -22,6 +22,7 @@
 
 #include "models/core/errors.hpp"
 #include "models/input/scenario_loader.hpp"
+#include "tests/support/input_errors.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace {
@@ -29,10 +30,12 @@ namespace {
 using Json = nlohmann::json;
 using torsim::InputError;
 namespace ts = torsim::testing;
-
-/// The file name scenario_from_json() and model_from_json() give in messages
-/// (tests/support/sample_models.hpp).
-const std::string kFile = "test.json";
+using ts::check_error;
+using ts::contains;
+using ts::edited;
+using ts::expect_input_error;
+using ts::expect_model_rejected;
+using ts::expect_rejected;
 
 // ---------------------------------------------------------------------------------------------
 // Valid scenarios the cases start from.
@@ -80,65 +83,8 @@ std::string engine_with_trace() {
   return j.dump();
 }
 
-/// `text` with one change applied (through nlohmann::json, so keys come out sorted).
-std::string edited(const std::string& text, const std::function<void(Json&)>& change) {
-  Json j = Json::parse(text);
-  change(j);
-  return j.dump();
-}
-
 // ---------------------------------------------------------------------------------------------
 // Checks.
-
-::testing::AssertionResult contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
-}
-
-/// What the contract asks of every rejection: the file, the exact JSON path, what was expected
-/// and what was found, all in one message (errors.cpp composes "file: path: expected E,
-/// found F").
-void check_error(const InputError& e, const std::string& file, const std::string& path,
-                 const std::string& expected_part, const std::string& found_part) {
-  SCOPED_TRACE(std::string("what(): ") + e.what());
-  EXPECT_EQ(e.file(), file);
-  EXPECT_EQ(e.json_path(), path);
-  EXPECT_TRUE(contains(e.expected(), expected_part));
-  EXPECT_TRUE(contains(e.found(), found_part));
-  EXPECT_FALSE(e.expected().empty());
-  EXPECT_FALSE(e.found().empty());
-  const std::string head =
-      file + ": " + path + ": expected " + e.expected() + ", found " + e.found();
-  EXPECT_EQ(std::string(e.what()).substr(0, head.size()), head);
-}
-
-/// Runs `load`, which must throw an InputError matching the rest of the arguments.
-void expect_input_error(const std::function<void()>& load, const std::string& file,
-                        const std::string& path, const std::string& expected_part,
-                        const std::string& found_part) {
-  try {
-    load();
-  } catch (const InputError& e) {
-    check_error(e, file, path, expected_part, found_part);
-    return;
-  }
-  ADD_FAILURE() << "no InputError was thrown";
-}
-
-/// The loader (parse_scenario) must reject `text`.
-void expect_rejected(const std::string& text, const std::string& path,
-                     const std::string& expected_part, const std::string& found_part) {
-  SCOPED_TRACE("scenario: " + text);
-  expect_input_error([&] { ts::scenario_from_json(text); }, kFile, path, expected_part, found_part);
-}
-
-/// The loader must accept `text` and the model builder (build_model) must reject it.
-void expect_model_rejected(const std::string& text, const std::string& path,
-                           const std::string& expected_part, const std::string& found_part) {
-  SCOPED_TRACE("scenario: " + text);
-  EXPECT_NO_THROW(ts::scenario_from_json(text)) << "the loader, not the builder, rejected it";
-  expect_input_error([&] { ts::model_from_json(text); }, kFile, path, expected_part, found_part);
-}
 
 /// "valid JSON" is what parse_strict() (json_reader.cpp) expects on a syntax error.
 const std::string kValidJson = "valid JSON (RFC 8259, UTF-8)";

@@ -20,6 +20,7 @@
 #include "models/core/units.hpp"
 #include "models/input/scenario_loader.hpp"
 #include "models/model.hpp"
+#include "tests/support/input_errors.hpp"
 #include "tests/support/sample_models.hpp"
 
 namespace {
@@ -27,11 +28,11 @@ namespace {
 using Json = nlohmann::json;
 using torsim::InputError;
 namespace ts = torsim::testing;
+using ts::contains;
+using ts::edited;
+using ts::expect_rejected;
 namespace models = torsim::models;
 constexpr double kDeg = torsim::units::kDegToRad;
-
-/// The file name scenario_from_json() gives in messages (tests/support/sample_models.hpp).
-const std::string kFile = "test.json";
 
 /// A 90° V4, four-stroke, two throws: throw 1 at 0°, throw 2 at 180° (A2 fires at 540°).
 /// B cylinders fire at throw angle + 90° (mod 360°): B1 at 90° or 450°, B2 at 270° or 630°;
@@ -50,33 +51,6 @@ const char* const kV4 = R"({"torsim": 1, "name": "V4",
 
 std::string v12() {
   return ts::read_file(ts::source_dir() + "/scenarios/genset_v12_gas.json");
-}
-
-std::string edited(const std::string& text, const std::function<void(Json&)>& change) {
-  Json j = Json::parse(text);
-  change(j);
-  return j.dump();
-}
-
-::testing::AssertionResult contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "\"" << text << "\" does not contain \"" << part << "\"";
-}
-
-/// The loader must reject `text` with this path and these parts of expected and found.
-void expect_rejected(const std::string& text, const std::string& path,
-                     const std::string& expected_part, const std::string& found_part) {
-  try {
-    ts::scenario_from_json(text);
-  } catch (const InputError& e) {
-    SCOPED_TRACE(std::string("what(): ") + e.what());
-    EXPECT_EQ(e.file(), kFile);
-    EXPECT_EQ(e.json_path(), path);
-    EXPECT_TRUE(contains(e.expected(), expected_part));
-    EXPECT_TRUE(contains(e.found(), found_part));
-    return;
-  }
-  ADD_FAILURE() << "no InputError was thrown for " << text;
 }
 
 TEST(VEngineLoader, V4CylinderListNamesBanksThrowsAndAngles) {
