@@ -50,6 +50,7 @@ add_library(torsim_input STATIC
   input/mass_elastic_table.cpp
   input/generator_loader.cpp
   input/scenario_loader.cpp
+  input/transient_cases_loader.cpp
   input/sweep_plan.cpp)
 add_library(torsim::input ALIAS torsim_input)
 target_link_libraries(torsim_input PUBLIC torsim::models nlohmann_json::nlohmann_json

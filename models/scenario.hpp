@@ -364,6 +364,23 @@ struct LimitsSpec {
   std::map<std::string, double> damper_max_power;
 };
 
+/// One transient case of `torsim run` and `torsim sweep` (`analyses.transient_cases[]`,
+/// docs/run.md "Transient cases"): `simulate` at `speed` for `duration` from the steady state,
+/// with the scenario's `events` and `ice` sequences it names and, unless `governor` is false, the
+/// scenario's `governor` (engine/jobs/transient_cases.hpp).
+struct TransientCaseSpec {
+  std::string name;  ///< [A-Za-z0-9_-]+, unique among the cases; names its files.
+  /// What it is: "ice" (needs an ice sequence), "short_circuit" (a built-in short-circuit
+  /// event), "load_step" (a tabulated event). Open for further kinds (a clutch-in).
+  std::string kind;
+  double speed = 0;     ///< reference-disc speed [rad/s]; > 0 (speed_rpm, default rated speed).
+  double duration = 0;  ///< [s]; > 0.
+  std::vector<std::size_t> events;  ///< indices into Scenario::events (as loaded, not as written).
+  std::vector<std::size_t> ice;     ///< indices into Scenario::ice.
+  bool governor = true;             ///< with the scenario's governor (when it has one).
+  std::string path;                 ///< JSON path of the case, "/analyses/transient_cases/0".
+};
+
 /// Options of the analyses (the scenario key "analyses", torsim's own, docs/scenario-format.md).
 struct AnalysesSpec {
   int mode_count = 0;     ///< modes to report; 0: all.
@@ -391,6 +408,8 @@ struct AnalysesSpec {
   /// p_mi = fraction × p_mi of the load line at rated speed, constant over the continuous range
   /// (engine/jobs/load_case.hpp part_load_model); empty: none.
   std::vector<double> part_load_fractions;
+  /// run, sweep: the transient cases (TransientCaseSpec), in the order given; empty: none.
+  std::vector<TransientCaseSpec> transient_cases;
 };
 
 struct Scenario {

@@ -62,15 +62,15 @@ std::string Verdict::status_name() const {
 
 std::string Verdict::headline() const {
   // The first case is normal firing; the others misfire or part-load cases.
-  const std::size_t misfire = cases > part_load_cases + 1 ? cases - 1 - part_load_cases : 0;
+  const std::size_t extra = part_load_cases + transient_cases;
+  const std::size_t misfire = cases > extra + 1 ? cases - 1 - extra : 0;
+  std::vector<std::string> kinds;
+  if (misfire > 0) kinds.push_back(fmt::format("{} misfire cases", misfire));
+  if (part_load_cases > 0) kinds.push_back(fmt::format("{} part-load cases", part_load_cases));
+  if (transient_cases > 0) kinds.push_back(fmt::format("{} transient cases", transient_cases));
   std::string others;
-  if (misfire > 0 && part_load_cases > 0) {
-    others = fmt::format(", {} misfire cases and {} part-load cases", misfire, part_load_cases);
-  } else if (misfire > 0) {
-    others = fmt::format(" and {} misfire cases", misfire);
-  } else if (part_load_cases > 0) {
-    others = fmt::format(" and {} part-load cases", part_load_cases);
-  }
+  for (std::size_t i = 0; i < kinds.size(); ++i)
+    others += (i == 0 ? (kinds.size() == 1 ? " and " : ", ") : i + 1 == kinds.size() ? " and " : ", ") + kinds[i];
   const std::string what =
       cases <= 1 ? fmt::format("{} checks", checks)
                  : fmt::format("{} checks in {} cases: normal firing{}", checks, cases, others);
@@ -90,6 +90,7 @@ Verdict compute_verdict(std::span<const AssessedCase> cases, bool complete,
   Verdict v;
   v.cases = cases.size();
   for (const AssessedCase& c : cases) v.part_load_cases += c.part_load ? 1 : 0;
+  for (const AssessedCase& c : cases) v.transient_cases += c.transient ? 1 : 0;
   for (const AssessedCase& c : cases) {
     for (const Check& k : c.assessment->checks) {
       ++v.checks;

@@ -29,6 +29,7 @@ struct AssessedCase {
   std::string name;  ///< e.g. "normal firing", "cylinder 4 misfiring", "part load 50 %".
   const Assessment* assessment = nullptr;
   bool part_load = false;  ///< a part-load case (else normal firing or a misfire case).
+  bool transient = false;  ///< a transient case of analyses.transient_cases.
 };
 
 /// A failed check of one case.
@@ -45,6 +46,7 @@ struct Verdict {
   Status status = Status::kIncomplete;
   std::size_t cases = 0;            ///< assessed cases.
   std::size_t part_load_cases = 0;  ///< of `cases`, the part-load ones.
+  std::size_t transient_cases = 0;  ///< of `cases`, the transient ones.
   std::size_t checks = 0;           ///< checks over every case.
   std::size_t failed = 0;           ///< failed checks over every case.
   std::vector<VerdictFailure> failures;

@@ -4,7 +4,8 @@ torsim_engine_library(jobs
   load_case.cpp
   run_job.cpp
   study_options.cpp
-  sweep_run.cpp)
+  sweep_run.cpp
+  transient_cases.cpp)
 target_link_libraries(torsim_jobs PUBLIC torsim::assessment torsim::analysis_time torsim::input)
 
 # The sweep's backend over processes (sweep_mpi.hpp), compiled twice and chosen by what links

@@ -233,6 +233,9 @@ Verdict job_verdict(const RunJobResults& r, bool complete, const std::string& in
   for (const PartLoadAssessment& p : r.part_load) {
     cases.push_back({part_load_case_name(p.fraction), &p.assessment, true});
   }
+  for (const TransientCaseResult& t : r.transient_cases) {
+    cases.push_back({transient_case_title(t.name), &t.assessment, false, true});
+  }
   return compute_verdict(cases, complete, incomplete_reason);
 }
 
@@ -348,6 +351,8 @@ void run_stages(const models::Model& model, const models::Study& study,
 
   before_time_domain = true;
   if (time_domain) {
+    // Without the scenario's events: they are simulate's and the transient cases' content.
+    const models::Model steady_model = without_events(model);
     TimeDomainOptions td = time_domain_options(study);
     td.fe_reduction = study.analyses.fe_reduction;
     td.fe_cutoff_ratio = study.analyses.fe_cutoff_ratio;
@@ -365,14 +370,14 @@ void run_stages(const models::Model& model, const models::Study& study,
     simulate_sources["speed"] = {{study.source_file, "/operating/rated_speed_rpm"},
                                  "operating.rated_speed_rpm"};
     simulate_sources["duration"] = {{study.source_file, "/events"}, "events"};
-    check_run_option(so.validate(model), "SimulateOptions", simulate_sources);
+    check_run_option(so.validate(steady_model), "SimulateOptions", simulate_sources);
     begin_stage(model, study, r, options, sink, "the steady state at rated speed");
     if (options.progress) {
       so.progress = [&](double t) {
         options.progress(fmt::format("the steady state at rated speed, {:.3g} s simulated", t));
       };
     }
-    r.simulate = run_simulate(model, so);
+    r.simulate = run_simulate(steady_model, so);
     begin_stage(model, study, r, options, sink, "the run-up");
     RunupOptions ro;
     ro.progress = [&](double fraction, double speed) {
@@ -404,11 +409,23 @@ void run_stages(const models::Model& model, const models::Study& study,
     runup_sources["window_revolutions"] = {
         {study.source_file, "/analyses/runup_window_revolutions"},
         "analyses.runup_window_revolutions"};
-    check_run_option(ro.validate(model), "RunupOptions", runup_sources);
-    r.runup = run_runup(model, ro);
+    check_run_option(ro.validate(steady_model), "RunupOptions", runup_sources);
+    r.runup = run_runup(steady_model, ro);
     for (const std::string& w : r.runup->warnings) r.warnings.push_back(w);
   } else {
     r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
+  }
+  if (options.time_domain && !study.analyses.transient_cases.empty()) {
+    // The transient cases (engine/jobs/transient_cases.hpp), each from its own steady state.
+    const auto& cases = study.analyses.transient_cases;
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const std::string doing =
+          fmt::format("transient case {} of {}: {}", i + 1, cases.size(), cases[i].name);
+      begin_stage(model, study, r, options, sink, doing);
+      r.transient_cases.push_back(run_transient_case(model, study, cases[i], [&](double t) {
+        if (options.progress) options.progress(fmt::format("{}, {:.3g} s simulated", doing, t));
+      }));
+    }
   }
 
   begin_stage(model, study, r, options, sink, "the report");

@@ -21,6 +21,7 @@
 #include "engine/analysis/time/time_domain.hpp"
 #include "engine/assessment/assessment.hpp"
 #include "engine/assessment/verdict.hpp"
+#include "engine/jobs/transient_cases.hpp"
 #include "models/core/atomic_file.hpp"
 #include "models/model.hpp"
 #include "models/study.hpp"
@@ -121,6 +122,8 @@ struct RunJobResults {
   std::vector<PartLoadCase> part_load_worst;  ///< per check, from `part_load`.
   std::optional<SimulateResult> simulate;
   std::optional<RunupResult> runup;
+  /// The transient cases (analyses.transient_cases, engine/jobs/transient_cases.hpp), in order.
+  std::vector<TransientCaseResult> transient_cases;
   /// Computed once from every assessed case and whether the job finished
   /// (engine/assessment/verdict.hpp); the report's headline, results.json, the summary and
   /// `--strict` all use it.
@@ -164,7 +167,8 @@ RunJobResults run_job(const models::Model& model, const models::Study& study,
 /// How the verdict and the report name a part-load case: "part load 50 %".
 std::string part_load_case_name(double fraction);
 
-/// The verdict over the cases in `r` (normal firing, each misfire case, each part-load case).
+/// The verdict over the cases in `r` (normal firing, each misfire case, each part-load case,
+/// each transient case).
 /// \param complete every stage finished; \param incomplete_reason said otherwise.
 Verdict job_verdict(const RunJobResults& r, bool complete,
                     const std::string& incomplete_reason = {});

@@ -1,4 +1,5 @@
 #include "engine/jobs/sweep_run.hpp"
+#include "engine/jobs/transient_cases.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -206,6 +207,16 @@ CaseResult compute_case(const SweepPlan& plan, const SweepLayout& layout, std::s
   r.index = index;
   for (const Check& k : a.checks) {
     r.checks.push_back({k.kind, k.element, k.worst_ratio, k.at_speed, k.pass});
+  }
+  if (plan.transient_cases) {
+    // The scenario's transient cases on this worker (engine/jobs/transient_cases.hpp), their
+    // checks named "CASE/SHAFT".
+    for (const models::TransientCaseSpec& tc : loaded.study.analyses.transient_cases) {
+      const TransientCaseResult t = run_transient_case(loaded.model, loaded.study, tc);
+      for (const Check& k : t.assessment.checks) {
+        r.checks.push_back({k.kind, tc.name + "/" + k.element, k.worst_ratio, k.at_speed, k.pass});
+      }
+    }
   }
   for (const ShaftResponse& s : forced.shafts) r.torque.push_back(to_vector(s.vibratory_torque));
   for (std::size_t k = 0; k < layout.stress_shafts.size(); ++k) {

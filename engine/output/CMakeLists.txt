@@ -8,6 +8,7 @@ torsim_engine_library(output
   report/plots.cpp
   report/report.cpp
   report/report_files.cpp
+  report/transient_section.cpp
   results_json.cpp
   run_files.cpp
   sweep_report.cpp)

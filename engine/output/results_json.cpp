@@ -503,6 +503,24 @@ Json solver_to_json(const SolverStatistics& s) {
 
 }  // namespace
 
+Json transient_checks_to_json(const std::vector<TransientCheck>& checks) {
+  Json out = Json::array();
+  for (const TransientCheck& t : checks) {
+    // Torques in N·m, M68 stresses in MPa.
+    const double unit = t.stress ? 1e-6 : 1.0;
+    const char* suffix = t.stress ? "_mpa" : "_nm";
+    Json j = {{"shaft", t.check.element}, {"limit", t.limit}, {"kind", t.check.kind}};
+    j[std::string("allowed") + suffix] = t.allowed * unit;
+    j[std::string(t.stress ? "stress" : "peak") + suffix] = t.actual * unit;
+    j["peak_time_s"] = t.time >= 0 ? Json(t.time) : Json(nullptr);
+    j["ratio"] = t.check.worst_ratio;
+    j["pass"] = t.check.pass;
+    if (!t.check.section.empty()) j["section"] = t.check.section;
+    out.push_back(j);
+  }
+  return out;
+}
+
 Json simulate_to_json(const Model& model, const SimulateResult& r,
                       const models::LimitsSpec* limits) {
   Json j;
@@ -532,7 +550,7 @@ Json simulate_to_json(const Model& model, const SimulateResult& r,
     shafts[model.shafts[i].id] = e;
   }
   j["shafts"] = shafts;
-  if (r.governor || !r.ice.empty()) {
+  if (r.governor || !r.ice.empty() || !model.events.empty()) {
     Json tr = Json::object();
     if (r.governor) {
       const GovernorHistory& g = *r.governor;
@@ -554,35 +572,10 @@ Json simulate_to_json(const Model& model, const SimulateResult& r,
     }
     if (!r.ice.empty()) tr["ice"] = ice;
     if (limits != nullptr) {
-      // The peaks against the limits that hold for transients: coupling T_Kmax (of the
-      // transmitted torque where it is reported) and allowable_peak_torque_nm.
-      Json checks = Json::array();
-      for (std::size_t i = 0; i < model.shafts.size(); ++i) {
-        const ShaftSteady& s = r.shafts[i];
-        const std::string& id = model.shafts[i].id;
-        auto add = [&](const char* limit, double allowed, double peak, double time) {
-          checks.push_back({{"shaft", id},
-                            {"limit", limit},
-                            {"allowed_nm", allowed},
-                            {"peak_nm", peak},
-                            {"peak_time_s", time},
-                            {"ratio", peak / allowed},
-                            {"pass", peak <= allowed}});
-        };
-        const auto c = limits->couplings.find(id);
-        if (c != limits->couplings.end() && c->second.tkmax) {
-          const bool transmitted = s.peak_transmitted_torque >= 0;
-          add("coupling T_Kmax", *c->second.tkmax,
-              transmitted ? s.peak_transmitted_torque : s.peak_torque,
-              transmitted ? s.peak_transmitted_time : s.peak_time);
-        }
-        const auto l = limits->shafts.find(id);
-        if (l != limits->shafts.end() && l->second.allowable_peak_torque) {
-          add("allowable peak torque", *l->second.allowable_peak_torque, s.peak_torque,
-              s.peak_time);
-        }
-      }
-      tr["assessment"] = checks;
+      // The peaks against the limits that hold for transients (engine/jobs/transient_cases.hpp
+      // transient_peak_checks; without the study's rated speed no M68 τ_T).
+      tr["assessment"] =
+          transient_checks_to_json(transient_peak_checks(model, *limits, r, std::nan("")));
     }
     j["transient"] = tr;
   }

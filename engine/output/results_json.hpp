@@ -12,6 +12,7 @@
 #include "engine/analysis/frequency/forced.hpp"
 #include "engine/analysis/modes/modes.hpp"
 #include "engine/analysis/time/time_domain.hpp"
+#include "engine/jobs/transient_cases.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/model.hpp"
 
@@ -59,6 +60,11 @@ Json cylinders_to_json(const models::Model& model);
 /// peak against its coupling T_Kmax and its allowable_peak_torque_nm (docs/time-domain.md).
 Json simulate_to_json(const models::Model& model, const SimulateResult& result,
                       const models::LimitsSpec* limits = nullptr);
+
+/// The checks of transient peaks (transient_peak_checks) as JSON: [{"shaft", "limit", "kind",
+/// "allowed_nm", "peak_nm" (M68: "allowed_mpa", "stress_mpa", "section"), "peak_time_s" (null
+/// when not tracked), "ratio", "pass"}].
+Json transient_checks_to_json(const std::vector<TransientCheck>& checks);
 
 /// `torsim runup`: per working cycle vs its mean speed, peaks per shaft (docs/cli.md).
 Json runup_to_json(const models::Model& model, const RunupResult& result);

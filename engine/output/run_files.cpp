@@ -6,6 +6,7 @@
 
 #include "engine/output/assessment_json.hpp"
 #include "engine/output/report/report.hpp"
+#include "engine/output/report/transient_section.hpp"
 #include "engine/output/results_json.hpp"
 #include "models/core/atomic_file.hpp"
 #include "models/core/errors.hpp"
@@ -66,6 +67,35 @@ Json part_load_to_json(const RunJobResults& r) {
   return j;
 }
 
+/// The transient cases (docs/run.md "Transient cases").
+Json transient_cases_to_json(const models::Model& model, const RunJobResults& r) {
+  Json out = Json::array();
+  for (const TransientCaseResult& t : r.transient_cases) {
+    Json j;
+    j["name"] = t.name;
+    j["kind"] = t.kind;
+    j["speed_rpm"] = units::rad_per_s_to_rpm(t.speed);
+    j["duration_s"] = t.duration;
+    j["governor"] = t.governor;
+    j["events"] = t.events.size();
+    j["ice_sequences"] = t.ice.size();
+    j["pass"] = t.assessment.pass();
+    j["checks"] = transient_checks_to_json(t.checks);
+    Json speeds = Json::object();
+    for (const SpeedExtremes& s : t.speeds) {
+      speeds[s.disc] = {{"min_rpm", units::rad_per_s_to_rpm(s.min)},
+                        {"min_time_s", s.min_time},
+                        {"max_rpm", units::rad_per_s_to_rpm(s.max)},
+                        {"max_time_s", s.max_time}};
+    }
+    j["speeds"] = speeds;
+    j["history_csv"] = transient_history_file(t.name);
+    j["simulate"] = simulate_to_json(model, t.simulate);
+    out.push_back(j);
+  }
+  return out;
+}
+
 }  // namespace
 
 Json run_results_json(const models::Model& model, const RunJobResults& r, bool complete) {
@@ -80,6 +110,7 @@ Json run_results_json(const models::Model& model, const RunJobResults& r, bool c
   if (!r.forced.speeds.empty()) j["forced"] = forced_to_json(model, r.forced);
   if (r.simulate) j["simulate"] = simulate_to_json(model, *r.simulate);
   if (r.runup) j["runup"] = runup_to_json(model, *r.runup);
+  if (!r.transient_cases.empty()) j["transient_cases"] = transient_cases_to_json(model, r);
   if (complete || !r.assessment.checks.empty()) {
     j["assessment"] = assessment_to_json(r.assessment);
     if (!r.misfire.empty()) j["assessment"]["misfire"] = misfire_to_json(model, r);

@@ -14,6 +14,7 @@
 #include "models/core/units.hpp"
 #include "models/engine_cylinders.hpp"
 #include "models/input/generator_loader.hpp"
+#include "models/input/transient_cases_loader.hpp"
 #include "models/input/json_reader.hpp"
 
 namespace torsim::models {
@@ -1233,7 +1234,7 @@ AnalysesSpec read_analyses(const Value& v) {
   const Object o(v, {"mode_count", "speed_step_rpm", "max_order", "misfire_cases", "time_domain",
                      "runup_rate_rpm_per_s", "barred_speed_margin", "time_domain_max_steps",
                      "fe_reduction", "fe_cutoff_ratio", "max_barred_lambda", "misfire_limit_factor",
-                     "runup_window_revolutions", "part_load_percent"});
+                     "runup_window_revolutions", "part_load_percent", "transient_cases"});
   AnalysesSpec a;
   a.mode_count = o.integer_or("mode_count", 0, 0, 1000000);
   a.speed_step = units::rpm_to_rad_per_s(o.number_or("speed_step_rpm", 0.0, json::positive()));
@@ -1256,6 +1257,7 @@ AnalysesSpec read_analyses(const Value& v) {
     check_ascending(*pl, percent, "a percentage");
     for (const double p : percent) a.part_load_fractions.push_back(p / 100.0);
   }
+  (void)o.optional("transient_cases");  // read by read_transient_cases (parse_scenario)
   o.finish();
   return a;
 }
@@ -1384,7 +1386,10 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   }
   read_generator(o, sc);  // `generator` and the built-in events (models/input/generator_loader)
   if (const auto lim = o.optional("limits")) sc.limits = read_limits(*lim, sc, ids);
-  if (const auto an = o.optional("analyses")) sc.analyses = read_analyses(*an);
+  if (const auto an = o.optional("analyses")) {
+    sc.analyses = read_analyses(*an);
+    read_transient_cases(o, Object(*an), sc);  // models/input/transient_cases_loader.hpp
+  }
   if (!sc.analyses.part_load_fractions.empty()) {
     // A part-load case sets p_mi (engine/jobs/load_case.hpp part_load_model): the excitation must
     // depend on it, through a load line or a p_mi grid of the harmonics.

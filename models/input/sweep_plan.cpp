@@ -201,7 +201,7 @@ SweepPlan load_sweep(const std::string& path) {
   const models::json::Json doc = models::json::parse_strict(text, path);
   const Value root(doc, "", path);
   const Object o(root, {"torsim_sweep", "name", "description", "scenario", "variations", "samples",
-                        "seed", "misfire"});
+                        "seed", "misfire", "transient_cases"});
   const Value version = o.required("torsim_sweep");
   if (!version.json().is_number() || version.json().get<double>() != 1.0) {
     version.fail("1 (the sweep format version this torsim reads)");
@@ -275,6 +275,12 @@ SweepPlan load_sweep(const std::string& path) {
       plan.misfire_cylinders.push_back(cyl.number);
   } else if (misfire != "none") {
     o.fail_key("misfire", "\"none\", \"each\" or \"none_and_each\"");
+  }
+  // The base scenario's analyses.transient_cases in every case (docs/sweep.md).
+  plan.transient_cases = o.boolean_or("transient_cases", false);
+  if (plan.transient_cases && base_scenario.analyses.transient_cases.empty()) {
+    o.fail_key("transient_cases",
+               "false: the base scenario has no analyses.transient_cases to run");
   }
   if (base_model.engine) {
     for (const models::CylinderData& cyl : base_model.cylinders)

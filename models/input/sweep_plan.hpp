@@ -62,6 +62,9 @@ struct SweepPlan {
   std::size_t samples = 1;     ///< Monte Carlo samples (1 without random variations).
   std::size_t grid_cases = 1;  ///< product of the grid axes' sizes.
   MisfireMode misfire = MisfireMode::kNone;
+  /// Every case also runs its scenario's analyses.transient_cases (`"transient_cases": true`);
+  /// their checks join the case's, element "CASE/SHAFT" (docs/sweep.md).
+  bool transient_cases = false;
   /// Misfire case → misfiring cylinder (1-based number in the cylinder list of
   /// models/engine_cylinders.hpp: every cylinder of every bank), 0 for the scenario's own
   /// engine.misfire.

@@ -93,7 +93,7 @@ struct Sampling {
   bool rate = false;
   std::vector<double> ydot;
   // Governor and ice sequences (ShaftLineSystem::transient_outputs): their signals, the
-  // histories, and the time of each shaft's largest sampled |torque|.
+  // histories, and the time of each shaft's largest sampled |torque| (also with events).
   bool transients = false;
   std::vector<double> transient;
   std::vector<double> sample_peak, sample_peak_transmitted;  // largest sampled |T| per shaft
@@ -124,7 +124,7 @@ struct Sampling {
         extremes(fixed ? stride : 0),
         rate(s.outputs_need_rate()),
         ydot(rate ? states : 0),
-        transients(s.has_governor() || s.ice_count() > 0),
+        transients(s.has_governor() || s.ice_count() > 0 || !m.events.empty()),
         transient(2 + s.ice_count(), 0.0),
         sample_peak(transients ? m.shafts.size() : 0, -1.0),
         sample_peak_transmitted(transients ? nt : 0, -1.0),

@@ -52,7 +52,7 @@ struct ShaftSteady {
   double peak_transmitted_torque = -1;  ///< max |transmitted| over the whole run [N·m], where
                                         ///< peak_torque is tracked; else < 0.
   /// Time of the sample with the largest |k·Δθ| [s] (within half a sample interval of the peak's
-  /// time), and that torque's sign (±1); with a governor or ice sequences, else < 0 / 0.
+  /// time), and that torque's sign (±1); with a governor, ice or events, else < 0 / 0.
   double peak_time = -1;
   double peak_sign = 0;
   double peak_transmitted_time = -1;  ///< the same for the transmitted torque [s].

@@ -10,6 +10,7 @@
 
 #include "engine/output/report/coupling_section.hpp"
 #include "engine/output/report/report_files.hpp"
+#include "engine/output/report/transient_section.hpp"
 #include "models/core/units.hpp"
 #include "models/core/version.hpp"
 #include "models/referred.hpp"
@@ -502,6 +503,10 @@ void assumptions_section(std::string& h, const RunJobResults& r,
 
 }  // namespace
 
+void html_figure(std::string& h, const ReportFigures& figures, const std::string& name) {
+  figure(h, figures, name);
+}
+
 std::string report_html(const models::Model& model, const models::OperatingSpec& operating,
                         const RunJobResults& r, const ReportTables& tables,
                         const ReportFigures& figures, const std::vector<std::string>& notes) {
@@ -517,6 +522,7 @@ std::string report_html(const models::Model& model, const models::OperatingSpec&
   if (r.simulate) simulate_section(h, model, r);
   if (r.runup) runup_section(h, model, operating, r, figures);
   figure(h, figures, "cyclic_irregularity.svg");
+  transient_section(h, model, r, figures);  // transient cases only (transient_section.hpp)
   assumptions_section(h, r, notes);
   return h;
 }

@@ -20,6 +20,10 @@ struct ReportFigures {
   const std::string& dir;
 };
 
+/// The figure `name` of `figures` in its own frame with its caption (nothing when the plots
+/// were not drawn), for the report's sections.
+void html_figure(std::string& h, const ReportFigures& figures, const std::string& name);
+
 /// The text of report.html (`operating`: the study's speed range); `notes` are the report's own
 /// (why plots are missing).
 std::string report_html(const models::Model& model, const models::OperatingSpec& operating,

@@ -12,6 +12,7 @@
 #include "engine/output/report/html.hpp"
 #include "engine/output/report/plots.hpp"
 #include "engine/output/report/report_files.hpp"
+#include "engine/output/report/transient_section.hpp"
 #include "models/core/atomic_file.hpp"
 
 namespace torsim::engine {
@@ -29,8 +30,13 @@ ReportFiles write_report(const models::Model& model, const models::Study& study,
   const ReportTables tables = make_report_tables(model, study.limits, r);
   for (const CsvTable* t : tables.files()) file(t->file(), t->text());
 
+  // The transient cases' histories (transient_section.hpp).
+  for (const TransientCaseResult& t : r.transient_cases)
+    file(transient_history_file(t.name), t.history_csv);
+
   // ---- Plots ----
-  const PlotScript script = plot_script(model, study, r, tables, dir);
+  PlotScript script = plot_script(model, study, r, tables, dir);
+  transient_plots(script, model, r, dir);
   file("plots.gp", script.gnuplot);
   std::string why;
   if (plots) {
