@@ -67,6 +67,7 @@ const std::map<std::string, std::string> kSections = {
     {"`limits.discs.<disc id>`", "/limits/discs/*"},
     {"`limits.dampers.<shaft or disc id>`", "/limits/dampers/*"},
     {"`analyses`", "/analyses"},
+    {"`transient_cases[]`", "/analyses/transient_cases/*"},
 };
 
 /// The documented keys as JSON locations ("/shafts/*/crank_throw/pin_bore_mm"), each with the
