@@ -70,7 +70,10 @@ std::string Verdict::headline() const {
   if (transient_cases > 0) kinds.push_back(fmt::format("{} transient cases", transient_cases));
   std::string others;
   for (std::size_t i = 0; i < kinds.size(); ++i)
-    others += (i == 0 ? (kinds.size() == 1 ? " and " : ", ") : i + 1 == kinds.size() ? " and " : ", ") + kinds[i];
+    others += (i == 0                  ? (kinds.size() == 1 ? " and " : ", ")
+               : i + 1 == kinds.size() ? " and "
+                                       : ", ") +
+              kinds[i];
   const std::string what =
       cases <= 1 ? fmt::format("{} checks", checks)
                  : fmt::format("{} checks in {} cases: normal firing{}", checks, cases, others);

@@ -104,20 +104,17 @@ std::vector<TransientCheck> transient_peak_checks(const models::Model& model,
     if (l->second.rule == models::ShaftRule::kIacsM68 && std::isfinite(lambda) &&
         lambda <= kM68TransientEnd) {
       // Each checked section against its own τ_T (its own C_D); the worst one.
-      std::vector<StressSection> sections =
-          l->second.diameter > 0
-              ? std::vector<StressSection>{limit_section(l->second.diameter,
-                                                         l->second.inner_diameter)}
-              : stress_sections(model, static_cast<int>(i));
+      std::vector<StressSection> sections = l->second.diameter > 0
+                                                ? std::vector<StressSection>{limit_section(
+                                                      l->second.diameter, l->second.inner_diameter)}
+                                                : stress_sections(model, static_cast<int>(i));
       double worst = -1, tau = 0, allowed = 0;
       std::string where;
       for (const StressSection& x : sections) {
         const double t =
             nominal_shear_stress(s.vibratory_torque, x.outer_diameter, x.inner_diameter);
-        const double a =
-            m68_transient_limit(M68Shaft{l->second.tensile_strength, l->second.ck,
-                                         x.outer_diameter},
-                                lambda);
+        const double a = m68_transient_limit(
+            M68Shaft{l->second.tensile_strength, l->second.ck, x.outer_diameter}, lambda);
         if (t / a > worst) worst = t / a, tau = t, allowed = a, where = x.label;
       }
       if (worst >= 0) {
@@ -139,8 +136,7 @@ models::Model without_events(const models::Model& model) {
   return m;
 }
 
-models::Model transient_case_model(const models::Model& model,
-                                   const models::TransientCaseSpec& c) {
+models::Model transient_case_model(const models::Model& model, const models::TransientCaseSpec& c) {
   models::Model m = model;
   m.events.clear();
   for (const std::size_t i : c.events) m.events.push_back(model.events.at(i));
@@ -179,17 +175,16 @@ TransientCaseResult run_transient_case(const models::Model& model, const models:
   }
   if (const auto p = so.validate(m)) {
     // Named at the case (its speed and duration) or at the scenario key the option came from.
-    static const std::map<std::string, std::string> keys = {
-        {"speed", "/speed_rpm"}, {"duration", "/duration_s"}};
+    static const std::map<std::string, std::string> keys = {{"speed", "/speed_rpm"},
+                                                            {"duration", "/duration_s"}};
     const auto k = keys.find(p->field);
     const std::string path =
-        k != keys.end()                               ? c.path + k->second
-        : p->field == "time_domain.max_steps"         ? "/analyses/time_domain_max_steps"
-        : p->field == "time_domain.fe_cutoff_ratio"   ? "/analyses/fe_cutoff_ratio"
-                                                      : c.path;
-    throw option_input_error(*p, {study.source_file, path}, [&](const std::string& field) {
-      return "SimulateOptions." + field;
-    });
+        k != keys.end()                             ? c.path + k->second
+        : p->field == "time_domain.max_steps"       ? "/analyses/time_domain_max_steps"
+        : p->field == "time_domain.fe_cutoff_ratio" ? "/analyses/fe_cutoff_ratio"
+                                                    : c.path;
+    throw option_input_error(*p, {study.source_file, path},
+                             [&](const std::string& field) { return "SimulateOptions." + field; });
   }
   std::ostringstream csv;
   so.csv = &csv;

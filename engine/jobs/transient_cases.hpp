@@ -20,13 +20,13 @@ namespace torsim::engine {
 
 /// One check of a transient peak, with what it compared (for results.json and the report).
 struct TransientCheck {
-  Check check;            ///< kind, element (the shaft), ratio, pass; at_speed the run's speed.
-  std::string limit;      ///< "coupling T_Kmax", "allowable peak torque", "M68 tau_T".
-  std::string quantity;   ///< what was compared: "peak transmitted torque", "peak torque", ...
-  double allowed = 0;     ///< [N·m] (torque limits) or [Pa] (M68 τ_T).
-  double actual = 0;      ///< the same unit.
-  double time = -1;       ///< of the peak [s]; < 0 when not tracked (M68: the half-range).
-  bool stress = false;    ///< allowed/actual are stresses [Pa] (else torques [N·m]).
+  Check check;           ///< kind, element (the shaft), ratio, pass; at_speed the run's speed.
+  std::string limit;     ///< "coupling T_Kmax", "allowable peak torque", "M68 tau_T".
+  std::string quantity;  ///< what was compared: "peak transmitted torque", "peak torque", ...
+  double allowed = 0;    ///< [N·m] (torque limits) or [Pa] (M68 τ_T).
+  double actual = 0;     ///< the same unit.
+  double time = -1;      ///< of the peak [s]; < 0 when not tracked (M68: the half-range).
+  bool stress = false;   ///< allowed/actual are stresses [Pa] (else torques [N·m]).
 };
 
 /// The peaks of a time-domain run (SimulateResult with a duration) against the limits that hold
@@ -63,8 +63,8 @@ struct SpeedExtremes {
 struct TransientCaseResult {
   std::string name;
   std::string kind;
-  double speed = 0;     ///< [rad/s] of the reference disc.
-  double duration = 0;  ///< [s]
+  double speed = 0;                      ///< [rad/s] of the reference disc.
+  double duration = 0;                   ///< [s]
   std::vector<std::size_t> events, ice;  ///< as TransientCaseSpec.
   bool governor = false;                 ///< the scenario's governor took part.
   SimulateResult simulate;

@@ -14,8 +14,8 @@
 #include "models/core/units.hpp"
 #include "models/engine_cylinders.hpp"
 #include "models/input/generator_loader.hpp"
-#include "models/input/transient_cases_loader.hpp"
 #include "models/input/json_reader.hpp"
+#include "models/input/transient_cases_loader.hpp"
 
 namespace torsim::models {
 

@@ -40,22 +40,22 @@ void transient_plots(PlotScript& script, const models::Model& model, const RunJo
     gp += fmt::format(
         "set title {}\nset xlabel 'time [s]'\nset ylabel 'shaft torque [N·m]'\nset y2label {}\n"
         "set y2tics\nset ytics nomirror\nset xrange [0:{}]\nplot ",
-        gp_string(fmt::format("Transient case {} ({}) at {} rpm", t.name, t.kind,
-                              rpm_text(t.speed))),
-        gp_string("speed of " + model.discs[reference].id + " [rpm]"),
-        report_number(t.duration));
+        gp_string(
+            fmt::format("Transient case {} ({}) at {} rpm", t.name, t.kind, rpm_text(t.speed))),
+        gp_string("speed of " + model.discs[reference].id + " [rpm]"), report_number(t.duration));
     const std::string data = gp_string(report_path(dir, transient_history_file(t.name)));
     for (std::size_t s = 0; s < model.shafts.size(); ++s) {
       fig.styles.push_back(curve_style(fig.styles.size()));
-      gp += fmt::format("{}{} skip 1 using 1:{} with lines lw 1.5 {} title {}", s ? ", " : "",
-                        data, 2 + s, fig.styles.back(), gp_string(model.shafts[s].id));
+      gp += fmt::format("{}{} skip 1 using 1:{} with lines lw 1.5 {} title {}", s ? ", " : "", data,
+                        2 + s, fig.styles.back(), gp_string(model.shafts[s].id));
     }
     fig.styles.push_back(curve_style(fig.styles.size()));
     gp += fmt::format(", {} skip 1 using 1:{} axes x1y2 with lines lw 2 {} title {}\n", data,
                       speed_column, fig.styles.back(),
                       gp_string("speed " + model.discs[reference].id));
-    gp += "unset y2tics\nunset y2label\nset ytics mirror\nunset object\nunset label\nset "
-          "autoscale\n";
+    gp +=
+        "unset y2tics\nunset y2label\nset ytics mirror\nunset object\nunset label\nset "
+        "autoscale\n";
     fig.caption = fmt::format(
         "Transient case {}: the torque k·Δθ of every shaft (left axis; the first element of an "
         "FE shaft) and the speed of {} (right axis) over the run, sampled as in "
@@ -75,10 +75,9 @@ void transient_section(std::string& h, const models::Model& model, const RunJobR
        "largest sample; checked against coupling T<sub>Kmax</sub>, the allowable peak torque and, "
        "at λ ≤ 0.8, M68 τ<sub>T</sub>.</p>\n";
   for (const TransientCaseResult& t : r.transient_cases) {
-    h += fmt::format(
-        "<h3>{}: {} at {} rpm, {:g} s{}</h3>\n", html_escape(t.name), html_escape(t.kind),
-        rpm_text(t.speed), t.duration,
-        t.governor ? ", with the governor" : ", without a governor");
+    h += fmt::format("<h3>{}: {} at {} rpm, {:g} s{}</h3>\n", html_escape(t.name),
+                     html_escape(t.kind), rpm_text(t.speed), t.duration,
+                     t.governor ? ", with the governor" : ", without a governor");
     if (t.checks.empty()) {
       h += "<p>No transient limit applies (no T<sub>Kmax</sub>, allowable peak torque or M68 "
            "shaft at λ ≤ 0.8).</p>\n";
