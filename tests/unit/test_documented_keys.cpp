@@ -227,7 +227,7 @@ TEST(DocumentedKeys, EveryKeyOfTheScenarioFormatIsAcceptedByTheLoader) {
   std::vector<std::pair<std::string, std::string>> samples;  // name, text
   for (const char* f :
        {"genset_6l.json", "marine_propulsion.json", "genset_mwm6_trace.json", "genset_v12_gas.json",
-        "genset_6l_short_circuit.json", "genset_6l_rubber.json"}) {
+        "genset_6l_short_circuit.json", "genset_6l_rubber.json", "marine_propulsion_ice.json"}) {
     samples.emplace_back(f, testing::read_file(testing::source_dir() + "/scenarios/" + f));
   }
   for (std::size_t i = 0; i < kSamples.size(); ++i) {
@@ -285,7 +285,7 @@ int shaft_index(const Json& j, const std::string& id) {
 TEST(Plausibility, TheShippedScenariosGiveNoWarning) {
   for (const char* f :
        {"genset_6l.json", "marine_propulsion.json", "genset_mwm6_trace.json", "genset_v12_gas.json",
-        "genset_6l_short_circuit.json", "genset_6l_rubber.json"}) {
+        "genset_6l_short_circuit.json", "genset_6l_rubber.json", "marine_propulsion_ice.json"}) {
     const auto w = models::plausibility_warnings(
         models::load_scenario(testing::source_dir() + "/scenarios/" + f));
     EXPECT_TRUE(w.empty()) << f << ": " << (w.empty() ? "" : w.front());
