@@ -5,6 +5,7 @@
 /// the verdict, M68 τ_T by hand, the sweep's cases on 2 threads equal those on one, bad input.
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
