@@ -147,14 +147,18 @@ TEST(TransientCases, ChecksByHandAndTheirVerdict) {
   EXPECT_NE(pass.verdict.headline().find("and 1 transient cases"), std::string::npos)
       << pass.verdict.headline();
 
-  // T_Kmax below the peak: the case fails it and the verdict is a failure naming the case.
-  const engine::RunJobResults fail = run_cases(step_scenario(200));
+  // T_Kmax between the steady state's largest |mean| + vibratory torque (about 500 N·m at the
+  // order-2 resonance near 955 rpm) and the case's peak (about 1200 N·m): the normal-firing
+  // case passes, the transient case fails, and the verdict is a failure naming it.
+  const engine::RunJobResults fail = run_cases(step_scenario(800));
   EXPECT_EQ(fail.verdict.status, engine::Verdict::Status::kFail);
   ASSERT_EQ(fail.verdict.failures.size(), 1u);
   EXPECT_EQ(fail.verdict.failures[0].case_name, "transient case step");
   EXPECT_EQ(fail.verdict.failures[0].kind, "transient_tkmax");
   EXPECT_EQ(fail.verdict.failures[0].element, "s");
-  EXPECT_GT(fail.verdict.failures[0].worst_ratio, 500.0 / 200);
+  EXPECT_DOUBLE_EQ(fail.verdict.failures[0].worst_ratio,
+                   fail.transient_cases[0].simulate.shafts[0].peak_transmitted_torque / 800);
+  EXPECT_GT(fail.verdict.failures[0].worst_ratio, 1.0);
   // The normal-firing assessment is the same in both (T_Kmax of the steady state passes).
   EXPECT_TRUE(fail.assessment.pass());
 }
