@@ -181,6 +181,29 @@ TEST(TransientCases, BadInputExitsTwoWithThePath) {
         "a reference to a built-in short-circuit event");
 }
 
+TEST(TransientCases, EventReferencesAreIndicesAsWritten) {
+  // The loader keeps tabulated events first and built-in ones after them (Scenario::events); a
+  // case names them by their place in `events` as written. The shipped short-circuit scenario
+  // with a load step written after its fault: event 1 is the load step, event 0 the fault.
+  json j = json::parse(
+      testing::read_file(testing::source_dir() + "/scenarios/genset_6l_short_circuit.json"));
+  j["events"].push_back(json::parse(
+      R"({"disc": "generator_rotor", "start_s": 0.1, "time_s": [0, 0.01], "torque_nm": [0, -500]})"));
+  j["analyses"]["transient_cases"].push_back(
+      json::parse(R"({"name": "step", "kind": "load_step", "duration_s": 0.5, "events": [1]})"));
+  const models::Scenario sc = testing::scenario_from_json(j.dump());
+  const auto& cases = sc.analyses.transient_cases;
+  ASSERT_EQ(cases.size(), 2u);
+  ASSERT_EQ(cases[0].events.size(), 1u);
+  ASSERT_EQ(cases[1].events.size(), 1u);
+  EXPECT_TRUE(sc.events[cases[0].events[0]].short_circuit.has_value());
+  EXPECT_FALSE(sc.events[cases[1].events[0]].short_circuit.has_value());
+  EXPECT_EQ(sc.events[cases[1].events[0]].torque.back(), -500.0);
+  // Default speed: the rated speed; all keys as given.
+  EXPECT_DOUBLE_EQ(cases[1].speed, units::rpm_to_rad_per_s(1500));
+  EXPECT_EQ(cases[1].path, "/analyses/transient_cases/1");
+}
+
 TEST(TransientCases, SweepOnTwoThreadsEqualsOne) {
   const fs::path dir = fs::path(::testing::TempDir()) / "transient_case_sweep";
   fs::remove_all(dir);
