@@ -67,6 +67,7 @@ const std::map<std::string, std::string> kSections = {
     {"`limits.discs.<disc id>`", "/limits/discs/*"},
     {"`limits.dampers.<shaft or disc id>`", "/limits/dampers/*"},
     {"`analyses`", "/analyses"},
+    {"`transient_cases[]`", "/analyses/transient_cases/*"},
 };
 
 /// The documented keys as JSON locations ("/shafts/*/crank_throw/pin_bore_mm"), each with the
@@ -226,7 +227,7 @@ TEST(DocumentedKeys, EveryKeyOfTheScenarioFormatIsAcceptedByTheLoader) {
   std::vector<std::pair<std::string, std::string>> samples;  // name, text
   for (const char* f :
        {"genset_6l.json", "marine_propulsion.json", "genset_mwm6_trace.json", "genset_v12_gas.json",
-        "genset_6l_short_circuit.json", "genset_6l_rubber.json"}) {
+        "genset_6l_short_circuit.json", "genset_6l_rubber.json", "marine_propulsion_ice.json"}) {
     samples.emplace_back(f, testing::read_file(testing::source_dir() + "/scenarios/" + f));
   }
   for (std::size_t i = 0; i < kSamples.size(); ++i) {
@@ -284,7 +285,7 @@ int shaft_index(const Json& j, const std::string& id) {
 TEST(Plausibility, TheShippedScenariosGiveNoWarning) {
   for (const char* f :
        {"genset_6l.json", "marine_propulsion.json", "genset_mwm6_trace.json", "genset_v12_gas.json",
-        "genset_6l_short_circuit.json", "genset_6l_rubber.json"}) {
+        "genset_6l_short_circuit.json", "genset_6l_rubber.json", "marine_propulsion_ice.json"}) {
     const auto w = models::plausibility_warnings(
         models::load_scenario(testing::source_dir() + "/scenarios/" + f));
     EXPECT_TRUE(w.empty()) << f << ": " << (w.empty() ? "" : w.front());
