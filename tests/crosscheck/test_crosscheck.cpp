@@ -1183,6 +1183,9 @@ TEST(Crosscheck, ForcedTransferMatricesEqualMatrixMethodWithCatalogueCouplings) 
     }
   }
   ASSERT_GT(thermal, 20);  // the draw gives couplings and thermal ones in many models
+  // A fixed point exists for every model (the factors are bounded), and the root search finds it
+  // (the relaxed iteration before it stalled on 2 of these models).
+  EXPECT_EQ(not_converged, 0);
   std::printf(
       "%d couplings, %d thermal (%d models not converged in both): worst |tmm − matrix| / curve "
       "max %.3g (model %d)\n",

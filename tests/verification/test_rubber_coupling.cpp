@@ -4,6 +4,7 @@
 /// damping power against the energy dissipated per cycle, each against a closed form or a hand
 /// computation written out here.
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -197,6 +198,64 @@ TEST(RubberCoupling, ThermalFixedPointByHandBisection) {
     // One damping-power formula: the reported temperature is T_amb + R_th times the reported
     // dissipated power (the P_KW check's power).
     EXPECT_NEAR(r.shafts[0].temperature[0], 313.15 + 0.05 * r.shafts[0].dissipated_power[0], 1e-9);
+  }
+}
+
+TEST(RubberCoupling, ThermalRunawayToTheEndOfTheFactorCurves) {
+  // The coupling of ThermalFixedPointByHandBisection at 10 Hz (below its resonance: the
+  // softening coupling approaches it as it heats), φ_C 1 → 0.5 and φ_ψ 1 → 0.8 from 20 to
+  // 100 °C, R_th = 0.05 K/W, T̂ = 3000 N·m. r(T) = T_amb + R·P(T) − T stays positive from T_amb to
+  // 100 °C (checked below on a 0.01 K grid: the heat grows faster than the temperature), and
+  // above 100 °C the factors are their end values, so P is constant there and the only fixed
+  // point is T* = T_amb + R·P(≥ 100 °C), in closed form. (The relaxed iteration before the root
+  // search halved its step on every growing residual and stopped 60 K short, exit 3.)
+  const Model m = testing::model_from_json(sdof(R"(, "thermal": {
+      "thermal_resistance_k_per_w": 0.05, "ambient_temperature_c": 40,
+      "stiffness_factor_vs_temperature": {"temperature_c": [20, 100], "factor": [1.0, 0.5]},
+      "relative_damping_factor_vs_temperature": {"temperature_c": [20, 100], "factor": [1.0, 0.8]}})"));
+  const double w = 2 * kPi * 10, amp = 3000;
+  const auto power = [&](double t_c) {
+    const double x = std::clamp((t_c - 20) / 80, 0.0, 1.0);
+    const double k = k_of(10) * (1.0 - 0.5 * x);
+    const double eta = psi_of(10) * (1.0 - 0.2 * x) / (2 * kPi);
+    const Complex theta = amp / Complex(k - w * w * 20, eta * k);
+    return 0.5 * w * eta * k * std::norm(theta);
+  };
+  for (double t_c = 40; t_c <= 100; t_c += 0.01) ASSERT_GT(40 + 0.05 * power(t_c) - t_c, 0);
+  const double t_star = 40 + 0.05 * power(100);
+  ASSERT_GT(t_star, 150.0);  // far above the end of the curves
+  for (ForcedMethod method : {ForcedMethod::kMatrix, ForcedMethod::kTmm}) {
+    ForcedOptions o = options(w, {1});
+    o.method = method;
+    const ForcedResult r = compute_forced(m, o, load_on_disc0(amp));
+    // The reported T_amb + R·P(T) at a T above 100 °C is T* itself.
+    EXPECT_NEAR(r.shafts[0].temperature[0] - 273.15, t_star, kExact * t_star);
+  }
+}
+
+TEST(RubberCoupling, ThermalFixedPointBelowDoublePrecisionIsANumericalFailure) {
+  // φ_ψ 1 → 0 from 20 to 100 °C: the damping power vanishes at 100 °C, so with R_th = 1e12 K/W
+  // the fixed point lies within 60 K/(R_th·|dP/dT|) of 100 °C, where r(T) changes by more than
+  // 0.01 K from one double to the next (ulp 5.7e-14 K at 373 K): no temperature meets
+  // kThermalTolerance, and after kThermalMaxIterations solves the scan stops with a
+  // NumericalError naming the coupling and the speed (exit 3), in both methods.
+  const Model m = testing::model_from_json(sdof(R"(, "thermal": {
+      "thermal_resistance_k_per_w": 1e12, "ambient_temperature_c": 40,
+      "relative_damping_factor_vs_temperature": {"temperature_c": [20, 100], "factor": [1.0, 0.0]}})"));
+  for (ForcedMethod method : {ForcedMethod::kMatrix, ForcedMethod::kTmm}) {
+    ForcedOptions o = options(2 * kPi * 12, {1});
+    o.method = method;
+    try {
+      compute_forced(m, o, load_on_disc0(3000));
+      ADD_FAILURE() << "expected a NumericalError";
+    } catch (const NumericalError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("thermal iteration of coupling \"c\" did not converge at 720 rpm"),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find(fmt::format("after {} solves", kThermalMaxIterations)), std::string::npos)
+          << what;
+    }
   }
 }
 

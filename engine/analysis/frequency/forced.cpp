@@ -170,10 +170,14 @@ class ScanWorker {
     const models::Model& model = plan_.model;
     const std::size_t nc = a_.coupling_shaft.size();
     temperature_.resize(nc);
-    for (std::size_t c = 0; c < nc; ++c)
-      temperature_[c] = models::nominal_temperature(
-          *model.shafts[static_cast<std::size_t>(a_.coupling_shaft[c])].coupling);
-    double alpha = 1.0, last_residual = std::numeric_limits<double>::infinity();
+    search_.assign(nc, RootSearch{});
+    for (std::size_t c = 0; c < nc; ++c) {
+      const models::CouplingData& cd =
+          *model.shafts[static_cast<std::size_t>(a_.coupling_shaft[c])].coupling;
+      temperature_[c] = models::nominal_temperature(cd);
+      if (cd.thermal_dependent())
+        search_[c].lo = search_[c].ambient = cd.thermal->ambient_temperature;
+    }
     for (int iteration = 1;; ++iteration) {
       set_coupling_orders();
       solve_.solve(plan_.options.orders, plan_.loads, a_, r);
@@ -222,14 +226,95 @@ class ScanWorker {
             std::abs(next_[worst] - temperature_[worst]), kThermalTolerance,
             temperature_[worst] - units::kCelsiusToKelvin, next_[worst] - units::kCelsiusToKelvin));
       }
-      if (residual > kThermalContraction * last_residual) alpha *= 0.5;
-      last_residual = residual;
-      for (std::size_t c = 0; c < nc; ++c) temperature_[c] += alpha * (next_[c] - temperature_[c]);
+      // The largest and second largest temperature change of the last update: the other
+      // couplings' largest for each coupling. A bracket found while others moved by more than
+      // the tolerance is not one of the function r has now.
+      double largest = 0, second = 0;
+      for (std::size_t c = 0; c < nc; ++c) {
+        const double d = std::abs(search_[c].change);
+        if (d > largest) {
+          second = largest;
+          largest = d;
+        } else {
+          second = std::max(second, d);
+        }
+      }
+      for (std::size_t c = 0; c < nc; ++c) {
+        if (!model.shafts[static_cast<std::size_t>(a_.coupling_shaft[c])]
+                 .coupling->thermal_dependent()) {
+          continue;
+        }
+        const double others = std::abs(search_[c].change) == largest ? second : largest;
+        const double t = search_[c].next(temperature_[c], next_[c] - temperature_[c],
+                                         others > kThermalTolerance);
+        search_[c].change = t - temperature_[c];
+        temperature_[c] = t;
+      }
     }
   }
 
+  /// The root search of one thermal coupling's r(T) = T_amb + R_th·P(T) − T (forced.hpp,
+  /// kThermalTolerance): the others' temperatures are held at their current values.
+  struct RootSearch {
+    /// [K]: a bracket this narrow without |r| < kThermalTolerance holds no root of today's r.
+    static constexpr double kCollapsedBracket = 1e-6 * kThermalTolerance;
+    double ambient = 0;  ///< T_amb [K]: r(T) ≥ T_amb − T, so every root lies above it
+    double lo = 0;  ///< the largest iterate with r ≥ 0 (T_amb at first, where r = R_th·P ≥ 0)
+    double hi = std::numeric_limits<double>::infinity();  ///< the smallest iterate with r < 0
+    double t_last = 0, r_last = 0;                        ///< the previous iterate
+    bool has_last = false;
+    /// hi − lo after the previous two iterates.
+    double width_before_last = std::numeric_limits<double>::infinity();
+    double width_last = std::numeric_limits<double>::infinity();
+
+    double change = 0;  ///< of the temperature in the last update [K]
+
+    /// The next temperature after the iterate (t, r); `others_moved`: the other couplings'
+    /// temperatures changed by more than kThermalTolerance since the last iterate.
+    double next(double t, double r, bool others_moved) {
+      // The bracket from iterates of another function r (the others' temperatures moved), or
+      // closed to below any tolerance without a root (the same): start one at t.
+      if (others_moved || hi - lo < kCollapsedBracket) {
+        lo = ambient;
+        hi = std::numeric_limits<double>::infinity();
+        width_before_last = width_last = std::numeric_limits<double>::infinity();
+      }
+      if (r >= 0) {
+        lo = std::max(lo, t);
+      } else {
+        hi = std::min(hi, t);
+      }
+      if (!(lo < hi)) {  // t on the wrong side of the bracket: r changed all the same
+        lo = r >= 0 ? std::max(ambient, t) : ambient;
+        hi = r >= 0 ? std::numeric_limits<double>::infinity() : t;
+        width_before_last = width_last = std::numeric_limits<double>::infinity();
+      }
+      double step = t + r;  // the plain step T ← T_amb + R_th·P(T)
+      if (has_last && t != t_last && (r - r_last) / (t - t_last) < 0) {
+        step = t - r * (t - t_last) / (r - r_last);  // secant through the last two iterates
+      }
+      // Bisection when the step leaves the bracket or the bracket has not halved in two steps
+      // (secant steps that keep landing at one end; Dekker's safeguard).
+      const double width = hi - lo;
+      if (!(step >= lo && step <= hi) || width > 0.5 * width_before_last) {
+        if (std::isfinite(width)) {
+          step = 0.5 * (lo + hi);
+        } else {
+          step = std::max(step, t + r);  // hi unknown, so r ≥ 0: upwards
+        }
+      }
+      width_before_last = width_last;
+      width_last = width;
+      t_last = t;
+      r_last = r;
+      has_last = true;
+      return step;
+    }
+  };
+
   const ScanPlan& plan_;
   std::vector<double> temperature_, next_;
+  std::vector<RootSearch> search_;
   const Synthesis synthesis_;  // its scratch buffers are per thread
   SpeedSolve solve_;
   SpeedAmplitudes a_;

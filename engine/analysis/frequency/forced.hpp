@@ -93,12 +93,18 @@ struct ShaftResponse {
 };
 
 /// The thermal iteration of catalogue couplings (compute_forced): at each speed the fixed point
-/// T = T_amb + R_th·P(T) by the relaxed iteration T ← T + α·(T_amb + R_th·P(T) − T), α = 1 halved
-/// whenever the residual does not shrink to below kThermalContraction of the last one, until
-/// the largest |T_amb + R_th·P(T) − T| over the couplings is below kThermalTolerance.
+/// T = T_amb + R_th·P(T) of every thermal coupling, as the root of r(T) = T_amb + R_th·P(T) − T
+/// searched per coupling (the others at their current temperatures): the first step is the
+/// plain one T ← T + r(T), then secant steps on the last two (T, r) while r decreases through
+/// them, inside the bracket [lo, hi] of the iterates with r > 0 and r < 0 (lo starts at T_amb,
+/// where r = R_th·P ≥ 0), bisection of the bracket when a step leaves it or the bracket has not
+/// halved in two steps (Dekker's safeguard). With the factor curves held at their end values
+/// P(T) is bounded and continuous, so a root exists in [T_amb, T_amb + R_th·max P] and the
+/// bracket closes on one. A coupling's bracket starts again when the others' temperatures moved
+/// by more than the tolerance (it bracketed another function). Until the largest |r| over the
+/// couplings is below kThermalTolerance.
 inline constexpr double kThermalTolerance = 0.01;  ///< [K], of a coupling temperature
 inline constexpr int kThermalMaxIterations = 100;  ///< solves per speed; then NumericalError
-inline constexpr double kThermalContraction = 0.9;
 
 struct DiscResponse {
   Eigen::VectorXd amplitude;            ///< half-range of the angle [rad], own coordinates
