@@ -1,6 +1,7 @@
 # Assessment of the computed series against the limits, and the verdict over the cases.
 torsim_engine_library(assessment
   assessment.cpp
+  passage.cpp
   rules/coupling.cpp
   rules/damper.cpp
   rules/gear_hammering.cpp

@@ -275,6 +275,10 @@ struct Check {
   std::string speed_range;
   /// Stress checks: the section where the ratio is worst (StressSection::label); else empty.
   std::string section;
+  /// Checks of a time-domain passage (engine/assessment/passage.hpp): "run-up" or "run-down",
+  /// the passage of the worst point, and the time of that point in it [s]; else empty, NaN.
+  std::string passage;
+  double at_time = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The stress a stress limit compared, over speed: for M68 that of the section with the largest

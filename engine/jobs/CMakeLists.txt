@@ -2,6 +2,7 @@
 torsim_engine_library(jobs
   interrupt.cpp
   load_case.cpp
+  passage_case.cpp
   run_job.cpp
   study_options.cpp
   sweep_run.cpp)

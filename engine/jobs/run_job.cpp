@@ -12,6 +12,7 @@
 
 #include "engine/jobs/interrupt.hpp"
 #include "engine/jobs/load_case.hpp"
+#include "engine/jobs/passage_case.hpp"
 #include "engine/jobs/study_options.hpp"
 #include "excitation/engine_excitation.hpp"
 #include "models/core/errors.hpp"
@@ -212,6 +213,34 @@ std::pair<OptionSource, std::string> passage_source(const models::Study& study, 
   return {{study.source_file, "/operating/" + key}, dotted};
 }
 
+/// The run-down (with a barred range in normal firing: the passage range top to bottom at the
+/// run-up's rate, options `up` otherwise) and the transient assessment of the passages
+/// (docs/run.md "Passages"): into r.rundown, r.passage and r.assessment.checks.
+void run_passages(const models::Model& model, const models::Study& study,
+                  const RunJobOptions& options, RunSink& sink, const RunupOptions& up,
+                  RunJobResults& r) {
+  std::vector<PassageSeries> passages{passage_series(model, *r.runup, "run-up")};
+  if (!r.assessment.barred_ranges.empty()) {
+    begin_stage(model, study, r, options, sink, "the run-down");
+    RunupOptions down = up;
+    std::swap(down.from, down.to);
+    down.progress = [&](double fraction, double speed) {
+      check_interrupt(model, study, r, options, sink, "the run-down's end");
+      if (options.progress) {
+        options.progress(fmt::format("the run-down, {:.0f} rpm, {:.0f} %",
+                                     units::rad_per_s_to_rpm(speed), 100 * fraction));
+      }
+    };
+    // The same ramp reversed: the run-up's options were validated (validate() is symmetric in
+    // from and to).
+    r.rundown = run_runup(model, down);
+    for (const std::string& w : r.rundown->warnings) r.warnings.push_back("run-down: " + w);
+    passages.push_back(passage_series(model, *r.rundown, "run-down"));
+  }
+  r.passage = assess_passages(study.limits, passages, study.operating->rated_speed);
+  for (const Check& c : r.passage->checks) r.assessment.checks.push_back(c);
+}
+
 /// The stages of the job, filling r as they finish (run_job keeps r when one fails);
 /// `before_time_domain` is set when every stage before the time domain has finished.
 void run_stages(const models::Model& model, const models::Study& study,
@@ -407,6 +436,7 @@ void run_stages(const models::Model& model, const models::Study& study,
     check_run_option(ro.validate(model), "RunupOptions", runup_sources);
     r.runup = run_runup(model, ro);
     for (const std::string& w : r.runup->warnings) r.warnings.push_back(w);
+    run_passages(model, study, options, sink, ro, r);
   } else {
     r.notes.push_back("time domain (steady state at rated speed, run-up) not run: disabled");
   }

@@ -20,6 +20,7 @@
 #include "engine/analysis/modes/modes.hpp"
 #include "engine/analysis/time/time_domain.hpp"
 #include "engine/assessment/assessment.hpp"
+#include "engine/assessment/passage.hpp"
 #include "engine/assessment/verdict.hpp"
 #include "models/core/atomic_file.hpp"
 #include "models/model.hpp"
@@ -121,6 +122,12 @@ struct RunJobResults {
   std::vector<PartLoadCase> part_load_worst;  ///< per check, from `part_load`.
   std::optional<SimulateResult> simulate;
   std::optional<RunupResult> runup;
+  /// The run-down over the passage range (its highest speed to its lowest at the run-up's
+  /// rate), run when normal firing has a barred range (docs/run.md "Passages").
+  std::optional<RunupResult> rundown;
+  /// The transient assessment of the run-up and run-down (engine/assessment/passage.hpp); its
+  /// checks are also appended to `assessment` (normal firing), so the verdict counts them.
+  std::optional<PassageAssessment> passage;
   /// Computed once from every assessed case and whether the job finished
   /// (engine/assessment/verdict.hpp); the report's headline, results.json, the summary and
   /// `--strict` all use it.

@@ -5,6 +5,7 @@ torsim_engine_library(output
   report/coupling_section.cpp
   report/csv_tables.cpp
   report/html.cpp
+  report/passage_section.cpp
   report/plots.cpp
   report/report.cpp
   report/report_files.cpp

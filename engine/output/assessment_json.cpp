@@ -24,6 +24,10 @@ nlohmann::ordered_json assessment_to_json(const Assessment& a) {
     if (!c.section.empty()) j["section"] = c.section;
     j["note"] = c.note;
     if (!c.speed_range.empty()) j["speed_range"] = c.speed_range;
+    if (!c.passage.empty()) {
+      j["passage"] = c.passage;
+      j["at_time_s"] = number(c.at_time);
+    }
     checks.push_back(std::move(j));
   }
   ordered_json ranges = ordered_json::array();
@@ -80,6 +84,29 @@ nlohmann::ordered_json verdict_to_json(const Verdict& v) {
   }
   j["failures"] = failures;
   return j;
+}
+
+nlohmann::ordered_json passages_to_json(const PassageAssessment& passage) {
+  using nlohmann::ordered_json;
+  const auto number = [](double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(); };
+  ordered_json points = ordered_json::array();
+  for (const PassagePoint& p : passage.points) {
+    // Stresses in MPa, torques in N·m (as the checks' kinds say).
+    const bool stress = p.kind == "m68_transient_passage";
+    const double unit = stress ? 1e-6 : 1.0;
+    ordered_json j;
+    j["kind"] = p.kind;
+    j["element"] = p.element;
+    j["passage"] = p.direction;
+    j["ratio"] = number(p.ratio);
+    j[stress ? "stress_mpa" : "torque_nm"] = number(p.actual * unit);
+    j[stress ? "allowable_mpa" : "allowable_nm"] = number(p.allowable * unit);
+    j["at_rpm"] = number(units::rad_per_s_to_rpm(p.speed));
+    j["at_time_s"] = number(p.time);
+    if (!p.section.empty()) j["section"] = p.section;
+    points.push_back(std::move(j));
+  }
+  return points;
 }
 
 }  // namespace torsim::engine

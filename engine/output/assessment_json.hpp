@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/assessment/assessment.hpp"
+#include "engine/assessment/passage.hpp"
 #include "engine/assessment/verdict.hpp"
 
 namespace torsim::engine {
@@ -15,6 +16,12 @@ namespace torsim::engine {
 /// "tau_c_mpa", "tau_t_mpa"}}, "assumptions": [...]}; speeds in rpm, stresses in MPa, every
 /// non-finite number (NaN τ_T above λ = 0.8, an infinite hammering ratio) as null.
 nlohmann::ordered_json assessment_to_json(const Assessment& assessment);
+
+/// The worst window of every passage check in every passage (docs/run.md "Passages"):
+/// [{"kind", "element", "passage", "ratio", "stress_mpa" and "allowable_mpa" (M68) or
+/// "torque_nm" and "allowable_nm" (T_Kmax), "at_rpm", "at_time_s", "section"}] (non-finite
+/// numbers as null).
+nlohmann::ordered_json passages_to_json(const PassageAssessment& passage);
 
 /// {"status", "pass", "complete", "cases", "checks", "failed", "headline", "failures": [{"case",
 /// "kind", "element", "worst_ratio", "at_rpm"}]} (non-finite numbers as null).

@@ -80,10 +80,12 @@ Json run_results_json(const models::Model& model, const RunJobResults& r, bool c
   if (!r.forced.speeds.empty()) j["forced"] = forced_to_json(model, r.forced);
   if (r.simulate) j["simulate"] = simulate_to_json(model, *r.simulate);
   if (r.runup) j["runup"] = runup_to_json(model, *r.runup);
+  if (r.rundown) j["rundown"] = runup_to_json(model, *r.rundown);
   if (complete || !r.assessment.checks.empty()) {
     j["assessment"] = assessment_to_json(r.assessment);
     if (!r.misfire.empty()) j["assessment"]["misfire"] = misfire_to_json(model, r);
     if (!r.part_load.empty()) j["assessment"]["part_load"] = part_load_to_json(r);
+    if (r.passage) j["assessment"]["passages"] = passages_to_json(*r.passage);
     j["assessment"]["pass"] = r.verdict.pass();
   }
   j["verdict"] = verdict_to_json(r.verdict);

@@ -84,23 +84,28 @@ void write_csv_header(std::ostream& csv, const Model& model,
 /// torques: its results (half-ranges, stresses, irregularity, peaks) into `result`.
 void add_window(const Model& model, const std::vector<double>& buffer, std::size_t width, int ns,
                 std::size_t nt, const std::vector<int>& transmitted_shafts,
-                const std::vector<double>& inverse_modulus, double mean_speed,
+                const std::vector<double>& inverse_modulus, double mean_speed, double mid_time,
                 RunupResult& result) {
   const std::size_t ne = model.elements.size(), nd = model.discs.size();
   result.speeds.push_back(mean_speed);
+  result.times.push_back(mid_time);
   const auto stride = static_cast<int>(width);
-  std::vector<double> shaft_hr(model.shafts.size(), 0.0), shaft_stress(model.shafts.size(), 0.0);
+  std::vector<double> shaft_hr(model.shafts.size(), 0.0), shaft_stress(model.shafts.size(), 0.0),
+      shaft_abs(model.shafts.size(), 0.0);
   for (std::size_t e = 0; e < ne; ++e) {
     const auto [hi, lo] = refined_extremes(buffer.data() + e, ns + 1, stride);
     const double hr = 0.5 * (hi - lo);
     const auto s = static_cast<std::size_t>(model.elements[e].shaft);
     shaft_hr[s] = std::max(shaft_hr[s], hr);
     shaft_stress[s] = std::max(shaft_stress[s], hr * inverse_modulus[e]);
+    shaft_abs[s] = std::max({shaft_abs[s], std::abs(hi), std::abs(lo)});
+    result.element_vibratory_torque[e].push_back(hr);
   }
   for (std::size_t s = 0; s < model.shafts.size(); ++s) {
     RunupResult::Shaft& sh = result.shafts[s];
     sh.vibratory_torque.push_back(shaft_hr[s]);
     if (model.shafts[s].has_geometry()) sh.stress.push_back(shaft_stress[s]);
+    sh.peak_torque.push_back(shaft_abs[s]);
     if (shaft_hr[s] > sh.peak) {
       sh.peak = shaft_hr[s];
       sh.peak_speed = mean_speed;
@@ -115,6 +120,8 @@ void add_window(const Model& model, const std::vector<double>& buffer, std::size
     const auto [hi, lo] = refined_extremes(buffer.data() + ne + nd + j, ns + 1, stride);
     RunupResult::Shaft& sh = result.shafts[static_cast<std::size_t>(transmitted_shafts[j])];
     sh.transmitted_torque.push_back(0.5 * (hi - lo));
+    // The transmitted torque replaces the elastic one's peak (pushed above).
+    sh.peak_torque.back() = std::max(std::abs(hi), std::abs(lo));
     if (0.5 * (hi - lo) > sh.peak_transmitted) {
       sh.peak_transmitted = 0.5 * (hi - lo);
       sh.peak_transmitted_speed = mean_speed;
@@ -203,6 +210,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   result.duration = end_time;
   result.shafts.resize(model.shafts.size());
   result.cyclic_irregularity.assign(nd, {});
+  result.element_vibratory_torque.assign(ne, {});
   const std::vector<int>& transmitted_shafts = system.transmitted_shafts();
   const std::size_t nt = transmitted_shafts.size();
   for (const int sh : transmitted_shafts) {
@@ -253,7 +261,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
     }
     const double mean_speed = cycle_angle / (t1 - t0);
     add_window(model, buffer, width, ns, nt, transmitted_shafts, inverse_modulus, mean_speed,
-               result);
+               0.5 * (t0 + t1), result);
     if (options.progress) options.progress(static_cast<double>(c + 1) / cycles, mean_speed);
   }
   result.solver = statistics(integrator, system, options.time_domain);

@@ -42,6 +42,7 @@ struct RunupOptions {
 
 struct RunupResult {
   std::vector<double> speeds;        ///< mean speed of each window [rad/s]
+  std::vector<double> times;         ///< mid time (t₀ + t₁)/2 of each window [s]
   double revolutions_per_cycle = 1;  ///< the window [reference revolutions].
   /// What the user should know about the result, e.g. windows too long for the ramp.
   std::vector<std::string> warnings;
@@ -56,9 +57,16 @@ struct RunupResult {
     std::vector<double> transmitted_torque;
     double peak_transmitted = -1;       ///< largest of transmitted_torque [N·m]; < 0: none
     double peak_transmitted_speed = 0;  ///< [rad/s]
+    /// Per window, the largest |T| of the torque (the transmitted torque where
+    /// transmitted_torque is reported, else the elastic torque of every element of the shaft):
+    /// mean plus vibratory, max(|T_max|, |T_min|) [N·m].
+    std::vector<double> peak_torque;
   };
   std::vector<Shaft> shafts;
   std::vector<std::vector<double>> cyclic_irregularity;  ///< per disc, per cycle [-]
+  /// Per model element, the half-range of its elastic torque per window [N·m] (an FE shaft's
+  /// elements each carry their own section's torque; models/section_stress.hpp).
+  std::vector<std::vector<double>> element_vibratory_torque;
   SolverStatistics solver;
 };
 

@@ -37,24 +37,6 @@ double section_mean_tau(const SectionSeries& x, const ShaftSeries& s, std::size_
                               x.where.inner_diameter);
 }
 
-/// The sections a stress limit of shaft `id` checks: the limit's own diameter (with the shaft's
-/// torques), or every section of the shaft with its own geometry (models/section_stress.hpp).
-/// \throws InputError when there is neither.
-std::vector<SectionSeries> checked_sections(const std::string& id, const models::ShaftLimit& l,
-                                            const ShaftSeries& s) {
-  if (l.diameter > 0) {
-    SectionSeries x;
-    x.where = limit_section(l.diameter, l.inner_diameter);
-    x.vibratory_torque = s.vibratory_torque;
-    return {x};
-  }
-  if (s.sections.empty()) {
-    throw InputError("", "/limits/shafts/" + id,
-                     "a diameter_mm or a shaft with sections for the nominal stress", "neither");
-  }
-  return s.sections;
-}
-
 /// Per speed, the largest of `ratio(x, v)` over the sections, and which one (NaN ignored).
 template <class Ratio>
 void governing(RatioSeries& r, const std::vector<SectionSeries>& sections, std::size_t nv,
@@ -217,6 +199,21 @@ Check minimum_diameter_check(const std::string& id, const models::ShaftLimit& l,
 }
 
 }  // namespace
+
+std::vector<SectionSeries> checked_sections(const std::string& id, const models::ShaftLimit& l,
+                                            const ShaftSeries& s) {
+  if (l.diameter > 0) {
+    SectionSeries x;
+    x.where = limit_section(l.diameter, l.inner_diameter);
+    x.vibratory_torque = s.vibratory_torque;
+    return {x};
+  }
+  if (s.sections.empty()) {
+    throw InputError("", "/limits/shafts/" + id,
+                     "a diameter_mm or a shaft with sections for the nominal stress", "neither");
+  }
+  return s.sections;
+}
 
 // ---------------------------------------------------------------------------------------------
 // IACS UR M68 (assessment.hpp)

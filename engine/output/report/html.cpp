@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "engine/output/report/coupling_section.hpp"
+#include "engine/output/report/passage_section.hpp"
 #include "engine/output/report/report_files.hpp"
 #include "models/core/units.hpp"
 #include "models/core/version.hpp"
@@ -516,6 +517,7 @@ std::string report_html(const models::Model& model, const models::OperatingSpec&
   figure(h, figures, "rated_cycle.svg");
   if (r.simulate) simulate_section(h, model, r);
   if (r.runup) runup_section(h, model, operating, r, figures);
+  passage_section(h, operating, r);  // the passages' transient checks (passage_section.hpp)
   figure(h, figures, "cyclic_irregularity.svg");
   assumptions_section(h, r, notes);
   return h;
