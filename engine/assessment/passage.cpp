@@ -118,7 +118,12 @@ PassageAssessment assess_passages(const models::LimitsSpec& limits,
   TORSIM_ASSERT(rated_speed > 0);
   PassageAssessment out;
   if (passages.empty()) return out;
-  for (const PassageSeries& p : passages) TORSIM_ASSERT(p.times.size() == p.speeds.size());
+  for (const PassageSeries& p : passages) {
+    if (p.times.size() != p.speeds.size()) {
+      throw NumericalError(fmt::format("passage {}: {} window times for {} window speeds",
+                                       p.direction, p.times.size(), p.speeds.size()));
+    }
+  }
   const auto add = [&](std::vector<PassagePoint> points, const std::string& what) {
     out.checks.push_back(passage_check(points, what));
     for (PassagePoint& pt : points) out.points.push_back(std::move(pt));

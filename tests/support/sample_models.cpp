@@ -119,11 +119,11 @@ class NoFiles : public engine::RunSink {
 
 }  // namespace
 
-engine::RunJobResults run_job_without_files(const std::string& text) {
+engine::RunJobResults run_job_without_files(const std::string& text, bool time_domain) {
   const models::Model m = model_from_json(text);
   const models::Study s = study_from_json(text);
   engine::RunJobOptions o;
-  o.time_domain = false;
+  o.time_domain = time_domain;
   o.plots = false;
   o.threads = 1;
   NoFiles sink;

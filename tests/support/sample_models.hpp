@@ -18,9 +18,9 @@ namespace torsim::testing {
 /// Δ = θ1 − θ2 obeys J_r Δ̈ + cΔ̇ + kΔ = (J2/(J1 + J2))·T, J_r = J1·J2/(J1 + J2).
 double one_cylinder_line_shaft_torque(double torque, double omega);
 
-/// `run_job` of scenario text without the time domain and plots, one thread, writing no file
-/// (the job's numbers are what the caller reads).
-engine::RunJobResults run_job_without_files(const std::string& text);
+/// `run_job` of scenario text without plots (and without the time domain unless asked), one
+/// thread, writing no file (the job's numbers are what the caller reads).
+engine::RunJobResults run_job_without_files(const std::string& text, bool time_domain = false);
 
 /// Parses scenario text (file name "test.json" in messages) and builds the model.
 models::Model model_from_json(const std::string& text);

@@ -1,11 +1,10 @@
 /// Verification of the speed ramp (engine/analysis/time/time_domain.hpp, run_runup) on a
 /// single-degree-of- freedom line: passage through resonance against the undamped asymptote of
 /// docs/references.md §5 (run-up and run-down), and a damped passage against an
-/// independent fixed-step RK4 integration of the same equation.
+/// independent fixed-step RK4 integration of the same equation (tests/support/sdof_rk4.hpp).
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <string>
 #include <vector>
 
@@ -14,6 +13,7 @@
 
 #include "engine/analysis/time/time_domain.hpp"
 #include "tests/support/sample_models.hpp"
+#include "tests/support/sdof_rk4.hpp"
 
 namespace torsim::engine {
 namespace {
@@ -72,42 +72,6 @@ TEST(RunupUndamped, RunDownPeaksBelowTheNaturalFrequency) {
   EXPECT_LT(r.shafts[0].peak_speed, kOmegaN);
 }
 
-/// Independent reference: x'' + (c/J)x' + (k/J)x = (F/J)·cos φ(t), φ = Ω₀t + ½αt², classical RK4
-/// with a fixed step, started from the steady state at Ω₀; per revolution of φ the half-range
-/// (max − min)/2 of k·x over the steps in it.
-std::vector<double> rk4_half_ranges(double damping, double from, double alpha, double t_end,
-                                    double dt) {
-  const double w0 = from;
-  // Steady state at Ω₀ (frequency response of the SDOF).
-  const std::complex<double> x0 = kF / std::complex<double>(kK - kJ * w0 * w0, damping * w0);
-  double x = x0.real(), v = (std::complex<double>(0, w0) * x0).real();
-  auto accel = [&](double t, double xx, double vv) {
-    const double phi = w0 * t + 0.5 * alpha * t * t;
-    return (kF * std::cos(phi) - damping * vv - kK * xx) / kJ;
-  };
-  std::vector<double> out;
-  double hi = kK * x, lo = kK * x;
-  int revolution = 0;
-  for (double t = 0; t < t_end; t += dt) {
-    const double k1x = v, k1v = accel(t, x, v);
-    const double k2x = v + 0.5 * dt * k1v, k2v = accel(t + 0.5 * dt, x + 0.5 * dt * k1x, k2x);
-    const double k3x = v + 0.5 * dt * k2v, k3v = accel(t + 0.5 * dt, x + 0.5 * dt * k2x, k3x);
-    const double k4x = v + dt * k3v, k4v = accel(t + dt, x + dt * k3x, k4x);
-    x += dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
-    v += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
-    const double tn = t + dt;
-    const auto rev = static_cast<int>(std::floor((w0 * tn + 0.5 * alpha * tn * tn) / (2 * M_PI)));
-    if (rev != revolution) {
-      out.push_back(0.5 * (hi - lo));
-      revolution = rev;
-      hi = lo = kK * x;
-    }
-    hi = std::max(hi, kK * x);
-    lo = std::min(lo, kK * x);
-  }
-  return out;
-}
-
 TEST(RunupDamped, AgreesWithAnIndependentRk4IntegrationAndLowersAndShiftsThePeak) {
   // ζ = 2 %: c = 2ζ·sqrt(kJ) = 4 N·m·s/rad; steady resonance peak 1/(2ζ√(1−ζ²)) = 25.01·F.
   const double zeta = 0.02, c = 2 * zeta * std::sqrt(kK * kJ);
@@ -116,7 +80,8 @@ TEST(RunupDamped, AgreesWithAnIndependentRk4IntegrationAndLowersAndShiftsThePeak
   const RunupResult r = run_runup(model, o);
   const double t_end = (o.to - o.from) / o.rate;
   // RK4 at dt = 2e-5 s (ω_n·dt = 2e-3): local error (ω dt)^5 ≈ 3e-14, far below the check.
-  const std::vector<double> ref = rk4_half_ranges(c, o.from, o.rate, t_end, 2e-5);
+  const std::vector<double> ref =
+      testing::sdof_rk4_revolutions({kJ, kK, c, kF}, o.from, o.rate, t_end, 2e-5).half_range;
   ASSERT_GE(ref.size(), r.speeds.size());
   const double ref_peak = *std::max_element(ref.begin(), ref.end());
   // Both sample the same revolutions; CVODE at rtol 1e-7 and its parabolic refinement of the
