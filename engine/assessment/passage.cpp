@@ -31,8 +31,8 @@ const PassageShaft& passage_shaft(const PassageSeries& p, const std::string& id,
 }
 
 /// Window w of point `pt` when its ratio q is the worst so far (NaN never is).
-void keep_worst(PassagePoint& pt, double q, double actual, double allowable,
-                const PassageSeries& p, std::size_t w, const std::string& section) {
+void keep_worst(PassagePoint& pt, double q, double actual, double allowable, const PassageSeries& p,
+                std::size_t w, const std::string& section) {
   if (std::isnan(q) || (!std::isnan(pt.ratio) && !(q > pt.ratio))) return;
   pt.ratio = q;
   pt.actual = actual;
@@ -44,12 +44,19 @@ void keep_worst(PassagePoint& pt, double q, double actual, double allowable,
 
 /// M68 τ_T of shaft `id` in passage `p` (passage.hpp): every section in every window with
 /// λ <= 0.8 against its own τ_T.
-PassagePoint m68_point(const std::string& id, const models::ShaftLimit& l,
-                       const PassageSeries& p, double rated_speed) {
+PassagePoint m68_point(const std::string& id, const models::ShaftLimit& l, const PassageSeries& p,
+                       double rated_speed) {
   const std::string path = "/limits/shafts/" + id;
   const PassageShaft& s = passage_shaft(p, id, path);
-  PassagePoint pt{"m68_transient_passage", id, p.direction, {}, kRuleNaN, kRuleNaN,
-                  kRuleNaN,                kRuleNaN, kRuleNaN};
+  PassagePoint pt{"m68_transient_passage",
+                  id,
+                  p.direction,
+                  {},
+                  kRuleNaN,
+                  kRuleNaN,
+                  kRuleNaN,
+                  kRuleNaN,
+                  kRuleNaN};
   const std::size_t nw = p.speeds.size();
   for (const SectionSeries& x : checked_sections(id, l, s.series)) {
     require_size(x.vibratory_torque, nw, path, "torque per window");
@@ -70,8 +77,15 @@ PassagePoint tkmax_point(const std::string& id, double tkmax, const PassageSerie
   const std::string path = "/limits/couplings/" + id;
   const PassageShaft& s = passage_shaft(p, id, path);
   require_size(s.peak_torque, p.speeds.size(), path, "peak torque per window");
-  PassagePoint pt{"coupling_peak_torque_passage", id, p.direction, {}, kRuleNaN, kRuleNaN,
-                  kRuleNaN,                       kRuleNaN, kRuleNaN};
+  PassagePoint pt{"coupling_peak_torque_passage",
+                  id,
+                  p.direction,
+                  {},
+                  kRuleNaN,
+                  kRuleNaN,
+                  kRuleNaN,
+                  kRuleNaN,
+                  kRuleNaN};
   for (std::size_t w = 0; w < p.speeds.size(); ++w) {
     keep_worst(pt, s.peak_torque[w] / tkmax, s.peak_torque[w], tkmax, p, w, {});
   }
@@ -88,12 +102,11 @@ Check passage_check(std::span<const PassagePoint> points, const std::string& wha
   std::string each;
   for (const PassagePoint& pt : points) {
     if (!std::isnan(pt.ratio) && (worst == nullptr || pt.ratio > worst->ratio)) worst = &pt;
-    each += fmt::format(
-        "{}{} {}", each.empty() ? "" : ", ", pt.direction,
-        std::isnan(pt.ratio)
-            ? std::string("not evaluated")
-            : fmt::format("{:.3g} at {:.1f} rpm, t = {:.3f} s", pt.ratio,
-                          units::rad_per_s_to_rpm(pt.speed), pt.time));
+    each += fmt::format("{}{} {}", each.empty() ? "" : ", ", pt.direction,
+                        std::isnan(pt.ratio)
+                            ? std::string("not evaluated")
+                            : fmt::format("{:.3g} at {:.1f} rpm, t = {:.3f} s", pt.ratio,
+                                          units::rad_per_s_to_rpm(pt.speed), pt.time));
   }
   c.note = fmt::format("time domain, {}: {}", what, each);
   if (worst != nullptr) {
@@ -139,8 +152,8 @@ PassageAssessment assess_passages(const models::LimitsSpec& limits,
     if (!l.tkmax) continue;
     std::vector<PassagePoint> points;
     for (const PassageSeries& p : passages) points.push_back(tkmax_point(id, *l.tkmax, p));
-    const bool transmitted = passages.front().shafts.count(id) > 0 &&
-                             passages.front().shafts.at(id).transmitted;
+    const bool transmitted =
+        passages.front().shafts.count(id) > 0 && passages.front().shafts.at(id).transmitted;
     add(std::move(points), fmt::format("largest |T| of the {} (mean plus vibratory) against "
                                        "T_Kmax",
                                        transmitted ? "transmitted torque" : "elastic torque"));

@@ -5,11 +5,17 @@
 /// an independent RK4 integration of the same ramps (tests/support/sdof_rk4.hpp) with τ_T and
 /// W_p by hand.
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "engine/output/assessment_json.hpp"
 #include "models/core/units.hpp"
@@ -99,8 +105,8 @@ TEST(PassageRun, SteadyPeakBelowTauTThePassagesAreAssessedAndReported) {
   const Check* c = find(r.assessment, "m68_transient_passage");
   ASSERT_NE(c, nullptr);
   EXPECT_TRUE(c->pass);
-  EXPECT_DOUBLE_EQ(c->worst_ratio, std::max(r.passage->points[0].ratio,
-                                            r.passage->points[1].ratio));
+  EXPECT_DOUBLE_EQ(c->worst_ratio,
+                   std::max(r.passage->points[0].ratio, r.passage->points[1].ratio));
   EXPECT_TRUE(r.verdict.pass());
   // results.json: the check with its passage and time, and each passage's worst window.
   const auto checks = assessment_to_json(r.assessment)["checks"];
@@ -146,6 +152,39 @@ TEST(PassageRun, WithoutABarredRangeOnlyTheRunUpIsAssessed) {
   EXPECT_EQ(r.passage->points[0].direction, "run-up");
   const double up = rk4_ratio(0.2, true);
   EXPECT_NEAR(r.passage->points[0].ratio, up, kAgreement * up);
+}
+
+TEST(PassageRun, TorsimRunWritesThePassagesToResultsJsonAndTheReport) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("torsim_passage_run_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "scenario.json") << scenario(1.5);
+  const testing::CommandResult run =
+      testing::run_torsim("run " + (dir / "scenario.json").string() + " --out " +
+                          (dir / "out").string() + " --no-plots");
+  // Exit 0: done, a failed check without --strict (docs/run.md "Exit codes").
+  ASSERT_EQ(run.exit_code, 0) << run.out << run.err;
+  const nlohmann::json j =
+      nlohmann::json::parse(testing::read_file((dir / "out" / "results.json").string()));
+  ASSERT_TRUE(j.contains("rundown"));
+  EXPECT_FALSE(j["rundown"]["speeds_rpm"].empty());
+  const nlohmann::json& passages = j["assessment"]["passages"];
+  ASSERT_EQ(passages.size(), 2u);
+  EXPECT_EQ(passages[0]["passage"], "run-up");
+  EXPECT_EQ(passages[1]["passage"], "run-down");
+  const double worst =
+      std::max(passages[0]["ratio"].get<double>(), passages[1]["ratio"].get<double>());
+  EXPECT_NEAR(worst, std::max(rk4_ratio(1.5, true), rk4_ratio(1.5, false)), kAgreement * worst);
+  bool failed = false;
+  for (const nlohmann::json& f : j["verdict"]["failures"])
+    failed = failed || f["kind"] == "m68_transient_passage";
+  EXPECT_TRUE(failed);
+  const std::string html = testing::read_file((dir / "out" / "report.html").string());
+  EXPECT_NE(html.find("Transient assessment of the passages"), std::string::npos);
+  EXPECT_NE(html.find("run-down"), std::string::npos);
+  if (!std::getenv("TORSIM_KEEP_TEST_OUTPUT")) fs::remove_all(dir);
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 /// shaft k, c to ground, torque F·cos φ(t) at the disc, φ = Ω₀t + ½αt²): a classical fixed-step
 /// RK4 integration of J·x'' + c·x' + k·x = F·cos φ(t), started from the steady state at Ω₀, with
 /// per revolution of φ the half-range (max − min)/2 of the shaft torque k·x over the steps in it
-/// and the revolution's mean speed 2π/Δt from the closed form of φ(t). Used by
+/// and the largest |k·x + c·x'|, and the revolution's mean speed 2π/Δt from the closed form of
+/// φ(t). Used by
 /// tests/verification/test_runup.cpp and test_passage.cpp; it shares no code with torsim.
 
 #include <algorithm>
@@ -24,6 +25,8 @@ struct SdofLine {
 struct SdofRevolutions {
   std::vector<double> half_range;  ///< of k·x per revolution [N·m]
   std::vector<double> mean_speed;  ///< 2π/Δt of each revolution [rad/s]
+  /// The largest |k·x + c·x'| (the transmitted torque) over the steps of each revolution [N·m]
+  std::vector<double> peak_transmitted;
 };
 
 /// The ramp from `from` [rad/s] at `alpha` [rad/s², signed] for `t_end` s, RK4 step dt [s].
@@ -45,6 +48,7 @@ inline SdofRevolutions sdof_rk4_revolutions(const SdofLine& l, double from, doub
   };
   SdofRevolutions out;
   double hi = l.stiffness * x, lo = l.stiffness * x;
+  double peak = std::abs(l.stiffness * x + l.damping * v);
   int revolution = 0;
   for (double t = 0; t < t_end; t += dt) {
     const double k1x = v, k1v = accel(t, x, v);
@@ -58,11 +62,14 @@ inline SdofRevolutions sdof_rk4_revolutions(const SdofLine& l, double from, doub
     if (rev != revolution) {
       out.half_range.push_back(0.5 * (hi - lo));
       out.mean_speed.push_back(2 * M_PI / (time_at(revolution + 1) - time_at(revolution)));
+      out.peak_transmitted.push_back(peak);
       revolution = rev;
       hi = lo = l.stiffness * x;
+      peak = std::abs(l.stiffness * x + l.damping * v);
     }
     hi = std::max(hi, l.stiffness * x);
     lo = std::min(lo, l.stiffness * x);
+    peak = std::max(peak, std::abs(l.stiffness * x + l.damping * v));
   }
   return out;
 }

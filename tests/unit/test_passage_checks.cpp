@@ -108,8 +108,7 @@ TEST(PassageChecks, WorstSectionWindowAndPassageWithLambdaAboveTransientEndIgnor
 TEST(PassageChecks, NoWindowAtOrBelowLambdaPointEightIsNotEvaluatedAndPasses) {
   PassageSeries p = passage("run-up", 1.0);
   p.speeds = {85.0, 90.0, 95.0};
-  const PassageAssessment a =
-      assess_passages(limits(), std::vector<PassageSeries>{p}, kRated);
+  const PassageAssessment a = assess_passages(limits(), std::vector<PassageSeries>{p}, kRated);
   EXPECT_TRUE(std::isnan(a.points[0].ratio));
   EXPECT_TRUE(a.checks[0].pass);
   EXPECT_NE(a.checks[0].note.find("no window"), std::string::npos);

@@ -57,7 +57,9 @@ double tau_t_by_hand(double sigma_b_mpa, double d_mm, double lambda) {
 }
 
 /// W_p of a solid round section, π·d³/16 [m³].
-double solid_modulus(double d_mm) { return M_PI * std::pow(d_mm * 1e-3, 3) / 16; }
+double solid_modulus(double d_mm) {
+  return M_PI * std::pow(d_mm * 1e-3, 3) / 16;
+}
 
 RunupOptions ramp(double from, double to, double eta) {
   RunupOptions o;
@@ -159,12 +161,17 @@ TEST(PassageM68, SlowPassageApproachesTheSteadyStatePeakRatio) {
   // η = α/ω_n² = 1e-5 with ζ = 2 %. Near resonance the response envelope A (x = Re(A·e^{iφ})),
   // in units of its steady peak, obeys dA/dτ = 1 − (1 + is)·A with τ = ζω_n·t and
   // s = (Ω − ω_n)/(ζω_n) = ε·τ, ε = η/ζ² = 0.025. Its quasi-static expansion
-  // A = 1/(1+is) + ε·i/(1+is)³ − 3ε²/(1+is)⁵ + O(ε³) gives |A|² = 1 − s² + 4εs − 5ε² near s = 0:
-  // the peak lies at s = 2ε (2ε·ζω_n above the steady peak's speed on a run-up) and is
-  // 1 − ε²/2 of the steady peak. Neglected: the ramp's iJα term (a damping change of
-  // η/(2ζ) = 2.5e-4) and O(ε³): allowed ε² = 6.3e-4 on the ratio, ε/4 of ζω_n on the speed.
-  // Steady state: the closed-form frequency response |T_s| = k·F/|k − JΩ² + icΩ| (the shaft
-  // torque), its ratio to τ_T(Ω/Ω_rated) maximised on a grid of 1e-5·ω_n.
+  // A = 1/(1+is) + ε·i/(1+is)³ − 3ε²/(1+is)⁵ + O(ε³) gives |A| = 1 − (s − 2ε)²/2 − ε²/2 near
+  // s = 0: the passage's peak is 1 − ε²/2 of the steady one, 2ε·ζω_n above it. Two more terms of
+  // the same order: (1) the ratio divides by τ_T(λ), which falls with speed, 1/τ_T ∝ 1 + β·s with
+  // β = 4λ/(3 − 2λ²)·ζω_n/Ω_rated (λ = ω_n/Ω_rated); maximising |A|·(1 + βs) gives the steady
+  // ratio at s = β and the passage's at s = 2ε + β, their quotient 1 − ε²/2 + 2βε; (2) the ramp
+  // adds iJα to icΩ in the envelope equation (ẍ of x = Re(A·e^{iφ}) has iΩ̇·A), a damping
+  // larger by Jα/(cω_n) = η/(2ζ) that lowers the peak by as much. Expected quotient
+  // 1 − ε²/2 + 2βε − η/(2ζ) = 1 + 2.8e-4; allowed 1e-4 (O(ε³) = 1.6e-5, the non-resonant part,
+  // the window of one revolution). Steady state: the closed-form frequency response
+  // |T_s| = k·F/|k − JΩ² + icΩ| (the shaft torque), its ratio to τ_T(Ω/Ω_rated) maximised on a
+  // grid of 1e-5·ω_n.
   const models::Model model = testing::model_from_json(sdof());
   const double sigma_b = 400.0, d = 10.0, eta = 1e-5;
   const RunupOptions o = ramp(0.9 * kOmegaN, 1.1 * kOmegaN, eta);
@@ -180,10 +187,56 @@ TEST(PassageM68, SlowPassageApproachesTheSteadyStatePeakRatio) {
     }
   }
   const double eps = eta / (kZeta * kZeta);
+  const double lambda = kOmegaN / kRated;
+  const double beta = 4 * lambda / (3 - 2 * lambda * lambda) * kZeta * kOmegaN / kRated;
+  const double expected = steady * (1 - 0.5 * eps * eps + 2 * beta * eps - eta / (2 * kZeta));
   ASSERT_EQ(a.points.size(), 1u);
-  EXPECT_NEAR(a.points[0].ratio, steady * (1 - 0.5 * eps * eps), eps * eps * steady);
+  EXPECT_NEAR(a.points[0].ratio, expected, 1e-4 * steady);
+  // Windows are 2π/Ω·α = 6e-3 rad/s apart; the O(ε²) shift of the peak ~ε²·ζω_n = 2.5e-3 rad/s.
   EXPECT_NEAR(a.points[0].speed, steady_speed + 2 * eps * kZeta * kOmegaN,
               0.25 * eps * kZeta * kOmegaN);
+}
+
+TEST(PassageCoupling, PeakTransmittedTorqueOfRunUpAndRunDownAgreesWithAnIndependentRk4) {
+  // The damped shaft as a coupling with T_Kmax = 20 N·m: per window the largest |k·x + c·x'|
+  // (the transmitted torque, elastic plus damping; no mean torque on this line) over T_Kmax, at
+  // every λ; the reference the largest over the RK4 steps of each revolution. The RK4's
+  // step-wise maximum lies below the true one by up to (ω·dt)²/8 = 1e-6 relative, CVODE
+  // agrees per revolution to 1e-4 of the peak (test_runup.cpp): 2e-4.
+  const models::Model model = testing::model_from_json(sdof());
+  // A limited coupling reports its transmitted torque (run's time_domain_options sets this from
+  // limits.couplings).
+  Passages p;
+  for (const bool up : {true, false}) {
+    RunupOptions o =
+        up ? ramp(0.6 * kOmegaN, 1.4 * kOmegaN, 1e-3) : ramp(1.4 * kOmegaN, 0.6 * kOmegaN, 1e-3);
+    o.time_domain.limited_couplings = {"s"};
+    p.series.push_back(passage_series(model, run_runup(model, o), up ? "run-up" : "run-down"));
+    p.options.push_back(o);
+  }
+  ASSERT_TRUE(p.series[0].shafts.at("s").transmitted);
+  models::LimitsSpec limits;
+  models::CouplingLimit c;
+  c.tkmax = 20.0;
+  limits.couplings["s"] = c;
+  const PassageAssessment a = assess_passages(limits, p.series, kRated);
+  ASSERT_EQ(a.points.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const RunupOptions& o = p.options[i];
+    const double alpha = o.to > o.from ? o.rate : -o.rate;
+    const testing::SdofRevolutions ref = testing::sdof_rk4_revolutions(
+        {kJ, kK, kC, kF}, o.from, alpha, (o.to - o.from) / alpha, 2e-5);
+    const auto top = std::max_element(ref.peak_transmitted.begin(), ref.peak_transmitted.end());
+    const double expected = *top / 20.0;
+    EXPECT_EQ(a.points[i].kind, "coupling_peak_torque_passage");
+    EXPECT_NEAR(a.points[i].ratio, expected, 2e-4 * expected) << a.points[i].direction;
+    const double speed =
+        ref.mean_speed[static_cast<std::size_t>(top - ref.peak_transmitted.begin())];
+    EXPECT_NEAR(a.points[i].speed, speed, 1e-9 * speed);
+  }
+  // The check: the worse passage, failed when its ratio is above 1.
+  EXPECT_DOUBLE_EQ(a.checks[0].worst_ratio, std::max(a.points[0].ratio, a.points[1].ratio));
+  EXPECT_EQ(a.checks[0].pass, a.checks[0].worst_ratio <= 1.0);
 }
 
 }  // namespace

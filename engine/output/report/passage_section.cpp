@@ -31,10 +31,10 @@ void passage_section(std::string& h, const models::OperatingSpec& op, const RunJ
       "λ ≤ 0.8; T<sub>Kmax</sub> is compared with the largest |T| of the coupling's torque "
       "(mean plus vibratory). The worst window of each check and passage:</p>\n",
       rpm_text(op.passage_from()), rpm_text(op.passage_to()), r.runup->duration,
-      r.rundown ? fmt::format(", run-down {} → {} rpm in {:.1f} s (a barred range is passed)",
-                              rpm_text(op.passage_to()), rpm_text(op.passage_from()),
-                              r.rundown->duration)
-                : std::string(", no run-down (no barred range)"));
+      r.rundown
+          ? fmt::format(", run-down {} → {} rpm in {:.1f} s (a barred range is passed)",
+                        rpm_text(op.passage_to()), rpm_text(op.passage_from()), r.rundown->duration)
+          : std::string(", no run-down (no barred range)"));
   h += "<table><tr><th class=l>check</th><th class=l>element</th><th class=l>passage</th>"
        "<th class=l>section</th><th>actual</th><th>allowable</th><th>ratio</th><th>at rpm</th>"
        "<th>at s</th><th class=l>result</th></tr>\n";
@@ -50,7 +50,9 @@ void passage_section(std::string& h, const models::OperatingSpec& op, const RunJ
         html_escape(p.section), cell(p.actual * unit, "{:.4g}"), evaluated ? what : "",
         cell(p.allowable * unit, "{:.4g}"), evaluated ? what : "", cell(p.ratio, "{:.3f}"),
         evaluated ? rpm_text(p.speed) : std::string("–"), cell(p.time, "{:.3f}"),
-        !evaluated ? "not evaluated (λ > 0.8 throughout)" : p.ratio <= 1.0 ? "pass" : "FAIL");
+        !evaluated       ? "not evaluated (λ > 0.8 throughout)"
+        : p.ratio <= 1.0 ? "pass"
+                         : "FAIL");
   }
   h += "</table>\n";
 }
