@@ -105,7 +105,7 @@ Check passage_check(std::span<const PassagePoint> points, const std::string& wha
     each += fmt::format("{}{} {}", each.empty() ? "" : ", ", pt.direction,
                         std::isnan(pt.ratio)
                             ? std::string("not evaluated")
-                            : fmt::format("{:.3g} at {:.1f} rpm, t = {:.3f} s", pt.ratio,
+                            : fmt::format("{:.3f} at {:.1f} rpm, t = {:.3f} s", pt.ratio,
                                           units::rad_per_s_to_rpm(pt.speed), pt.time));
   }
   c.note = fmt::format("time domain, {}: {}", what, each);

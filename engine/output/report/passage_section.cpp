@@ -25,8 +25,8 @@ void passage_section(std::string& h, const models::OperatingSpec& op, const RunJ
   if (!r.passage || !r.runup) return;
   h += "<h3>Transient assessment of the passages</h3>\n";
   h += fmt::format(
-      "<p>Run-up {} → {} rpm in {:.1f} s{}. Per window of the time history (the working cycle, "
-      "or the stated window), M68 compares the half-range of each section's torque over W<sub>p"
+      "<p>Run-up {} → {} rpm in {:.1f} s{}. Per window of the time history ({:g} revolutions "
+      "of the reference disc), M68 compares the half-range of each section's torque over W<sub>p"
       "</sub> with that section's τ<sub>T</sub>(λ), λ from the window's mean speed, where "
       "λ ≤ 0.8; T<sub>Kmax</sub> is compared with the largest |T| of the coupling's torque "
       "(mean plus vibratory). The worst window of each check and passage:</p>\n",
@@ -34,7 +34,8 @@ void passage_section(std::string& h, const models::OperatingSpec& op, const RunJ
       r.rundown
           ? fmt::format(", run-down {} → {} rpm in {:.1f} s (a barred range is passed)",
                         rpm_text(op.passage_to()), rpm_text(op.passage_from()), r.rundown->duration)
-          : std::string(", no run-down (no barred range)"));
+          : std::string(", no run-down (no barred range)"),
+      r.runup->revolutions_per_cycle);
   h += "<table><tr><th class=l>check</th><th class=l>element</th><th class=l>passage</th>"
        "<th class=l>section</th><th>actual</th><th>allowable</th><th>ratio</th><th>at rpm</th>"
        "<th>at s</th><th class=l>result</th></tr>\n";
