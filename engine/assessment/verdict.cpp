@@ -62,7 +62,8 @@ std::string Verdict::status_name() const {
 
 std::string Verdict::headline() const {
   // The first case is normal firing; the others misfire or part-load cases.
-  const std::size_t misfire = cases > part_load_cases + 1 ? cases - 1 - part_load_cases : 0;
+  const std::size_t fixed = part_load_cases + 1 + (passages ? 1 : 0);
+  const std::size_t misfire = cases > fixed ? cases - fixed : 0;
   std::string others;
   if (misfire > 0 && part_load_cases > 0) {
     others = fmt::format(", {} misfire cases and {} part-load cases", misfire, part_load_cases);
@@ -71,6 +72,7 @@ std::string Verdict::headline() const {
   } else if (part_load_cases > 0) {
     others = fmt::format(" and {} part-load cases", part_load_cases);
   }
+  if (passages) others += others.empty() ? " and the passages" : ", and the passages";
   const std::string what =
       cases <= 1 ? fmt::format("{} checks", checks)
                  : fmt::format("{} checks in {} cases: normal firing{}", checks, cases, others);
@@ -89,7 +91,10 @@ Verdict compute_verdict(std::span<const AssessedCase> cases, bool complete,
                         const std::string& incomplete_reason) {
   Verdict v;
   v.cases = cases.size();
-  for (const AssessedCase& c : cases) v.part_load_cases += c.part_load ? 1 : 0;
+  for (const AssessedCase& c : cases) {
+    v.part_load_cases += c.part_load ? 1 : 0;
+    v.passages = v.passages || c.passage;
+  }
   for (const AssessedCase& c : cases) {
     for (const Check& k : c.assessment->checks) {
       ++v.checks;

@@ -29,6 +29,8 @@ struct AssessedCase {
   std::string name;  ///< e.g. "normal firing", "cylinder 4 misfiring", "part load 50 %".
   const Assessment* assessment = nullptr;
   bool part_load = false;  ///< a part-load case (else normal firing or a misfire case).
+  /// The passages of the time domain (engine/assessment/passage.hpp; one case, normal firing).
+  bool passage = false;
 };
 
 /// A failed check of one case.
@@ -45,6 +47,7 @@ struct Verdict {
   Status status = Status::kIncomplete;
   std::size_t cases = 0;            ///< assessed cases.
   std::size_t part_load_cases = 0;  ///< of `cases`, the part-load ones.
+  bool passages = false;            ///< one of `cases` is the passages' (AssessedCase::passage).
   std::size_t checks = 0;           ///< checks over every case.
   std::size_t failed = 0;           ///< failed checks over every case.
   std::vector<VerdictFailure> failures;

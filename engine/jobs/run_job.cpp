@@ -215,7 +215,7 @@ std::pair<OptionSource, std::string> passage_source(const models::Study& study, 
 
 /// The run-down (with a barred range in normal firing: the passage range top to bottom at the
 /// run-up's rate, options `up` otherwise) and the transient assessment of the passages
-/// (docs/run.md "Passages"): into r.rundown, r.passage and r.assessment.checks.
+/// (docs/run.md "Passages"): into r.rundown and r.passage.
 void run_passages(const models::Model& model, const models::Study& study,
                   const RunJobOptions& options, RunSink& sink, const RunupOptions& up,
                   RunJobResults& r) {
@@ -238,7 +238,6 @@ void run_passages(const models::Model& model, const models::Study& study,
     passages.push_back(passage_series(model, *r.rundown, "run-down"));
   }
   r.passage = assess_passages(study.limits, passages, study.operating->rated_speed);
-  for (const Check& c : r.passage->checks) r.assessment.checks.push_back(c);
 }
 
 /// The stages of the job, filling r as they finish (run_job keeps r when one fails);
@@ -261,6 +260,12 @@ Verdict job_verdict(const RunJobResults& r, bool complete, const std::string& in
   }
   for (const PartLoadAssessment& p : r.part_load) {
     cases.push_back({part_load_case_name(p.fraction), &p.assessment, true});
+  }
+  // The passages' checks (run-up and run-down in the time domain) as one case.
+  Assessment passages;
+  if (r.passage) {
+    passages.checks = r.passage->checks;
+    cases.push_back({kPassageCaseName, &passages, false, true});
   }
   return compute_verdict(cases, complete, incomplete_reason);
 }

@@ -125,8 +125,8 @@ struct RunJobResults {
   /// The run-down over the passage range (its highest speed to its lowest at the run-up's
   /// rate), run when normal firing has a barred range (docs/run.md "Passages").
   std::optional<RunupResult> rundown;
-  /// The transient assessment of the run-up and run-down (engine/assessment/passage.hpp); its
-  /// checks are also appended to `assessment` (normal firing), so the verdict counts them.
+  /// The transient assessment of the run-up and run-down (engine/assessment/passage.hpp); one
+  /// case of the verdict (kPassageCaseName).
   std::optional<PassageAssessment> passage;
   /// Computed once from every assessed case and whether the job finished
   /// (engine/assessment/verdict.hpp); the report's headline, results.json, the summary and
@@ -170,6 +170,9 @@ RunJobResults run_job(const models::Model& model, const models::Study& study,
 
 /// How the verdict and the report name a part-load case: "part load 50 %".
 std::string part_load_case_name(double fraction);
+
+/// The verdict's name of the passages' case (docs/run.md "Passages").
+inline constexpr const char* kPassageCaseName = "passages (time domain)";
 
 /// The verdict over the cases in `r` (normal firing, each misfire case, each part-load case).
 /// \param complete every stage finished; \param incomplete_reason said otherwise.

@@ -88,6 +88,11 @@ nlohmann::ordered_json verdict_to_json(const Verdict& v) {
 
 nlohmann::ordered_json passages_to_json(const PassageAssessment& passage) {
   using nlohmann::ordered_json;
+  // The checks in the format of every other check (assessment_to_json's "checks").
+  Assessment checks;
+  checks.checks = passage.checks;
+  ordered_json out;
+  out["checks"] = assessment_to_json(checks)["checks"];
   const auto number = [](double x) { return std::isfinite(x) ? ordered_json(x) : ordered_json(); };
   ordered_json points = ordered_json::array();
   for (const PassagePoint& p : passage.points) {
@@ -106,7 +111,8 @@ nlohmann::ordered_json passages_to_json(const PassageAssessment& passage) {
     if (!p.section.empty()) j["section"] = p.section;
     points.push_back(std::move(j));
   }
-  return points;
+  out["windows"] = points;
+  return out;
 }
 
 }  // namespace torsim::engine

@@ -17,9 +17,10 @@ namespace torsim::engine {
 /// non-finite number (NaN τ_T above λ = 0.8, an infinite hammering ratio) as null.
 nlohmann::ordered_json assessment_to_json(const Assessment& assessment);
 
-/// The worst window of every passage check in every passage (docs/run.md "Passages"):
+/// The passages' assessment (docs/run.md "Passages"): {"checks": [as assessment_to_json's, with
+/// "passage" and "at_time_s"], "windows": the worst window of every check in each passage,
 /// [{"kind", "element", "passage", "ratio", "stress_mpa" and "allowable_mpa" (M68) or
-/// "torque_nm" and "allowable_nm" (T_Kmax), "at_rpm", "at_time_s", "section"}] (non-finite
+/// "torque_nm" and "allowable_nm" (T_Kmax), "at_rpm", "at_time_s", "section"}]} (non-finite
 /// numbers as null).
 nlohmann::ordered_json passages_to_json(const PassageAssessment& passage);
 

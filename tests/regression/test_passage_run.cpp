@@ -78,8 +78,8 @@ double rk4_ratio(double amplitude, bool up) {
 /// non-resonant orders of relative size x ≈ 4e-3 rad at the peak) against the linear RK4: 1e-3.
 constexpr double kAgreement = 1e-3;
 
-const Check* find(const Assessment& a, const std::string& kind) {
-  for (const Check& c : a.checks) {
+const Check* find(const std::vector<Check>& checks, const std::string& kind) {
+  for (const Check& c : checks) {
     if (c.kind == kind) return &c;
   }
   return nullptr;
@@ -88,7 +88,7 @@ const Check* find(const Assessment& a, const std::string& kind) {
 TEST(PassageRun, SteadyPeakBelowTauTThePassagesAreAssessedAndReported) {
   const RunJobResults r = testing::run_job_without_files(scenario(0.7), true);
   // The steady state: τ_T not exceeded (127.4·0.7 = 89 MPa < 104.6), τ_C is: a barred range.
-  const Check* steady = find(r.assessment, "m68_transient");
+  const Check* steady = find(r.assessment.checks, "m68_transient");
   ASSERT_NE(steady, nullptr);
   EXPECT_TRUE(steady->pass);
   EXPECT_NEAR(steady->worst_ratio, 127.4 * 0.7 / 104.6, 0.01);
@@ -102,14 +102,16 @@ TEST(PassageRun, SteadyPeakBelowTauTThePassagesAreAssessedAndReported) {
   EXPECT_NEAR(r.passage->points[1].ratio, down, kAgreement * down);
   // Below the steady-state ratio (a damped passage never reaches the steady peak).
   EXPECT_LT(std::max(up, down), steady->worst_ratio);
-  const Check* c = find(r.assessment, "m68_transient_passage");
+  const Check* c = find(r.passage->checks, "m68_transient_passage");
   ASSERT_NE(c, nullptr);
   EXPECT_TRUE(c->pass);
   EXPECT_DOUBLE_EQ(c->worst_ratio,
                    std::max(r.passage->points[0].ratio, r.passage->points[1].ratio));
   EXPECT_TRUE(r.verdict.pass());
+  EXPECT_NE(r.verdict.headline().find("normal firing and the passages"), std::string::npos)
+      << r.verdict.headline();
   // results.json: the check with its passage and time, and each passage's worst window.
-  const auto checks = assessment_to_json(r.assessment)["checks"];
+  const auto checks = passages_to_json(*r.passage)["checks"];
   bool written = false;
   for (const auto& j : checks) {
     if (j["kind"] != "m68_transient_passage") continue;
@@ -119,7 +121,7 @@ TEST(PassageRun, SteadyPeakBelowTauTThePassagesAreAssessedAndReported) {
     EXPECT_EQ(j["speed_range"], "passage");
   }
   EXPECT_TRUE(written);
-  const auto points = passages_to_json(*r.passage);
+  const auto points = passages_to_json(*r.passage)["windows"];
   ASSERT_EQ(points.size(), 2u);
   EXPECT_EQ(points[1]["passage"], "run-down");
   EXPECT_NEAR(points[0]["stress_mpa"].get<double>(),
@@ -131,14 +133,15 @@ TEST(PassageRun, PassageAboveTauTFailsTheVerdict) {
   ASSERT_TRUE(r.passage.has_value());
   const double up = rk4_ratio(1.5, true), down = rk4_ratio(1.5, false);
   ASSERT_GT(std::max(up, down), 1.1);  // meant to fail clearly
-  const Check* c = find(r.assessment, "m68_transient_passage");
+  const Check* c = find(r.passage->checks, "m68_transient_passage");
   ASSERT_NE(c, nullptr);
   EXPECT_FALSE(c->pass);
   EXPECT_NEAR(c->worst_ratio, std::max(up, down), kAgreement * std::max(up, down));
   EXPECT_FALSE(r.verdict.pass());
   bool listed = false;
   for (const VerdictFailure& f : r.verdict.failures)
-    listed = listed || (f.kind == "m68_transient_passage" && f.element == "s");
+    listed = listed || (f.kind == "m68_transient_passage" && f.element == "s" &&
+                        f.case_name == kPassageCaseName);
   EXPECT_TRUE(listed);
 }
 
@@ -170,7 +173,7 @@ TEST(PassageRun, TorsimRunWritesThePassagesToResultsJsonAndTheReport) {
       nlohmann::json::parse(testing::read_file((dir / "out" / "results.json").string()));
   ASSERT_TRUE(j.contains("rundown"));
   EXPECT_FALSE(j["rundown"]["speeds_rpm"].empty());
-  const nlohmann::json& passages = j["assessment"]["passages"];
+  const nlohmann::json& passages = j["assessment"]["passages"]["windows"];
   ASSERT_EQ(passages.size(), 2u);
   EXPECT_EQ(passages[0]["passage"], "run-up");
   EXPECT_EQ(passages[1]["passage"], "run-down");
@@ -179,7 +182,7 @@ TEST(PassageRun, TorsimRunWritesThePassagesToResultsJsonAndTheReport) {
   EXPECT_NEAR(worst, std::max(rk4_ratio(1.5, true), rk4_ratio(1.5, false)), kAgreement * worst);
   bool failed = false;
   for (const nlohmann::json& f : j["verdict"]["failures"])
-    failed = failed || f["kind"] == "m68_transient_passage";
+    failed = failed || (f["kind"] == "m68_transient_passage" && f["case"] == kPassageCaseName);
   EXPECT_TRUE(failed);
   const std::string html = testing::read_file((dir / "out" / "report.html").string());
   EXPECT_NE(html.find("Transient assessment of the passages"), std::string::npos);

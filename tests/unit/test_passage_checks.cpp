@@ -98,7 +98,7 @@ TEST(PassageChecks, WorstSectionWindowAndPassageWithLambdaAboveTransientEndIgnor
   EXPECT_DOUBLE_EQ(k.at_speed, 70.0);
   EXPECT_NE(k.note.find("transmitted torque"), std::string::npos);
   // JSON: the worst window per check and passage, stresses in MPa.
-  const auto j = passages_to_json(a);
+  const auto j = passages_to_json(a)["windows"];
   ASSERT_EQ(j.size(), 4u);
   EXPECT_NEAR(j[0]["stress_mpa"].get<double>(), m_up.actual * 1e-6, 1e-12);
   EXPECT_DOUBLE_EQ(j[3]["torque_nm"].get<double>(), 1320.0);
