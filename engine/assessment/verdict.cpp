@@ -62,11 +62,12 @@ std::string Verdict::status_name() const {
 
 std::string Verdict::headline() const {
   // The first case is normal firing; the others misfire or part-load cases.
-  const std::size_t extra = part_load_cases + transient_cases;
+  const std::size_t extra = part_load_cases + transient_cases + (passages ? 1 : 0);
   const std::size_t misfire = cases > extra + 1 ? cases - 1 - extra : 0;
   std::vector<std::string> kinds;
   if (misfire > 0) kinds.push_back(fmt::format("{} misfire cases", misfire));
   if (part_load_cases > 0) kinds.push_back(fmt::format("{} part-load cases", part_load_cases));
+  if (passages) kinds.emplace_back("the passages");
   if (transient_cases > 0) kinds.push_back(fmt::format("{} transient cases", transient_cases));
   std::string others;
   for (std::size_t i = 0; i < kinds.size(); ++i)
@@ -92,8 +93,11 @@ Verdict compute_verdict(std::span<const AssessedCase> cases, bool complete,
                         const std::string& incomplete_reason) {
   Verdict v;
   v.cases = cases.size();
-  for (const AssessedCase& c : cases) v.part_load_cases += c.part_load ? 1 : 0;
-  for (const AssessedCase& c : cases) v.transient_cases += c.transient ? 1 : 0;
+  for (const AssessedCase& c : cases) {
+    v.part_load_cases += c.part_load ? 1 : 0;
+    v.transient_cases += c.transient ? 1 : 0;
+    v.passages = v.passages || c.passage;
+  }
   for (const AssessedCase& c : cases) {
     for (const Check& k : c.assessment->checks) {
       ++v.checks;

@@ -30,6 +30,8 @@ struct AssessedCase {
   const Assessment* assessment = nullptr;
   bool part_load = false;  ///< a part-load case (else normal firing or a misfire case).
   bool transient = false;  ///< a transient case of analyses.transient_cases.
+  /// The passages of the time domain (engine/assessment/passage.hpp; one case, normal firing).
+  bool passage = false;
 };
 
 /// A failed check of one case.
@@ -47,6 +49,7 @@ struct Verdict {
   std::size_t cases = 0;            ///< assessed cases.
   std::size_t part_load_cases = 0;  ///< of `cases`, the part-load ones.
   std::size_t transient_cases = 0;  ///< of `cases`, the transient ones.
+  bool passages = false;            ///< one of `cases` is the passages' (AssessedCase::passage).
   std::size_t checks = 0;           ///< checks over every case.
   std::size_t failed = 0;           ///< failed checks over every case.
   std::vector<VerdictFailure> failures;

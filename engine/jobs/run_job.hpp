@@ -20,6 +20,7 @@
 #include "engine/analysis/modes/modes.hpp"
 #include "engine/analysis/time/time_domain.hpp"
 #include "engine/assessment/assessment.hpp"
+#include "engine/assessment/passage.hpp"
 #include "engine/assessment/verdict.hpp"
 #include "engine/jobs/transient_cases.hpp"
 #include "models/core/atomic_file.hpp"
@@ -124,6 +125,12 @@ struct RunJobResults {
   std::optional<RunupResult> runup;
   /// The transient cases (analyses.transient_cases, engine/jobs/transient_cases.hpp), in order.
   std::vector<TransientCaseResult> transient_cases;
+  /// The run-down over the passage range (its highest speed to its lowest at the run-up's
+  /// rate), run when normal firing has a barred range (docs/run.md "Passages").
+  std::optional<RunupResult> rundown;
+  /// The transient assessment of the run-up and run-down (engine/assessment/passage.hpp); one
+  /// case of the verdict (kPassageCaseName).
+  std::optional<PassageAssessment> passage;
   /// Computed once from every assessed case and whether the job finished
   /// (engine/assessment/verdict.hpp); the report's headline, results.json, the summary and
   /// `--strict` all use it.
@@ -167,8 +174,11 @@ RunJobResults run_job(const models::Model& model, const models::Study& study,
 /// How the verdict and the report name a part-load case: "part load 50 %".
 std::string part_load_case_name(double fraction);
 
+/// The verdict's name of the passages' case (docs/run.md "Passages").
+inline constexpr const char* kPassageCaseName = "passages (time domain)";
+
 /// The verdict over the cases in `r` (normal firing, each misfire case, each part-load case,
-/// each transient case).
+/// the passages, each transient case).
 /// \param complete every stage finished; \param incomplete_reason said otherwise.
 Verdict job_verdict(const RunJobResults& r, bool complete,
                     const std::string& incomplete_reason = {});
