@@ -28,6 +28,7 @@ target_link_libraries(torsim_numerics PUBLIC torsim::core Eigen3::Eigen PRIVATE 
 
 add_library(torsim_models STATIC
   assembly.cpp
+  clutch.cpp
   coupling_tables.cpp
   engine_cylinders.cpp
   interpolation.cpp
@@ -48,6 +49,7 @@ add_library(torsim_input STATIC
   input/input_file.cpp
   input/json_reader.cpp
   input/mass_elastic_table.cpp
+  input/clutch_loader.cpp
   input/generator_loader.cpp
   input/scenario_loader.cpp
   input/sweep_plan.cpp)

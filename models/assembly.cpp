@@ -720,6 +720,7 @@ Model build_model(const Scenario& sc) {
   m.initial = sc.initial;
   m.governor = sc.governor;
   m.ice = sc.ice;
+  m.clutches = sc.clutches;
   check_initial_state(m, sc);
   return m;
 }

@@ -161,6 +161,7 @@ struct Model {
   std::optional<InitialSpec> initial;    ///< time-domain initial state (InitialSpec).
   std::optional<GovernorSpec> governor;  ///< time-domain speed governor (GovernorSpec).
   std::vector<IceSpec> ice;              ///< propeller ice impact sequences (IceSpec).
+  std::vector<ClutchSpec> clutches;      ///< friction clutches on shafts (ClutchSpec).
   // The scenario's "operating", "limits" and "analyses" are the study (models/study.hpp).
 
   /// Moment of inertia of the whole line referred to the reference disc's speed,

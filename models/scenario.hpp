@@ -270,6 +270,23 @@ struct IceSpec {
   double blade_phase = 0;  ///< [rad]; in [0, 2π).
 };
 
+/// A friction clutch on a shaft (`clutches[]`, time domain; docs/time-domain.md "Clutch"): the
+/// shaft's spring (stiffness k, the engaged clutch's torsional stiffness) in series with a
+/// friction interface of capacity T_c(t) = T_max·φ(t − start): φ = 0 before the start, then the
+/// ramp (linear over `engagement_time`, or the table), then 1. The frequency domain and the modes
+/// see the shaft (the clutch engaged).
+struct ClutchSpec {
+  std::string shaft;              ///< the shaft carrying the clutch (a lumped spring, both ends discs).
+  double capacity = 0;            ///< T_max [N·m]; > 0.
+  double engagement_start = 0;    ///< [s]; >= 0.
+  double engagement_time = 0;     ///< linear ramp [s]; >= 0 (0: a step); not with the table.
+  std::vector<double> ramp_time;      ///< table: times after the start [s], first 0, ascending.
+  std::vector<double> ramp_fraction;  ///< table: φ in [0, 1] at each time (the last holds).
+  bool engaged = false;           ///< initially engaged: T_max from t = 0 (no ramp).
+  /// φ(τ) at τ = t − engagement_start (0 before; 1 when engaged from the start).
+  double fraction(double tau) const;
+};
+
 /// Initial state of a time-domain run other than rest or the steady state (`initial`): the
 /// vibratory angles and speeds of discs about the prescribed rotation, in each disc's own
 /// coordinates (docs/notation.md). Discs not named start at rest; FE inner nodes and zero-inertia
@@ -410,6 +427,7 @@ struct Scenario {
   std::optional<GovernorSpec>
       governor;              ///< time domain's speed governor; none: docs/time-domain.md.
   std::vector<IceSpec> ice;  ///< propeller ice impact sequences (time domain).
+  std::vector<ClutchSpec> clutches;  ///< friction clutches on shafts (time domain).
   std::optional<OperatingSpec> operating;
   std::optional<GeneratorSpec> generator;  ///< electrical machine data (`generator`).
   LimitsSpec limits;

@@ -532,7 +532,7 @@ Json simulate_to_json(const Model& model, const SimulateResult& r,
     shafts[model.shafts[i].id] = e;
   }
   j["shafts"] = shafts;
-  if (r.governor || !r.ice.empty()) {
+  if (r.governor || !r.ice.empty() || !r.clutches.empty()) {
     Json tr = Json::object();
     if (r.governor) {
       const GovernorHistory& g = *r.governor;
@@ -553,6 +553,27 @@ Json simulate_to_json(const Model& model, const SimulateResult& r,
       ice.push_back({{"peak_torque_nm", h.peak_torque}, {"mean_torque_nm", h.mean_torque}});
     }
     if (!r.ice.empty()) tr["ice"] = ice;
+    if (!r.clutches.empty()) {  // docs/time-domain.md "Clutch"
+      Json clutches = Json::array();
+      auto time_or_null = [](double t) { return t >= 0 ? Json(t) : Json(nullptr); };
+      for (const ClutchHistory& c : r.clutches) {
+        clutches.push_back(
+            {{"shaft", model.shafts[static_cast<std::size_t>(c.shaft)].id},
+             {"torque_capacity_nm", c.capacity},
+             {"engagement_start_s", c.engagement_start},
+             {"lock_up_s", time_or_null(c.first_lock_up)},
+             {"slip_time_s", c.first_lock_up >= 0 ? Json(c.first_lock_up - c.engagement_start)
+                                                  : Json(nullptr)},
+             {"last_lock_up_s", time_or_null(c.last_lock_up)},
+             {"slip_phases", c.slip_phases},
+             {"slipping_at_end", c.slipping_at_end},
+             {"peak_torque_nm", c.peak_torque},
+             {"peak_time_s", c.peak_time},
+             {"max_slip_speed_rpm", units::rad_per_s_to_rpm(c.max_slip_speed)},
+             {"dissipated_energy_j", c.dissipated_energy}});
+      }
+      tr["clutches"] = clutches;
+    }
     if (limits != nullptr) {
       // The peaks against the limits that hold for transients: coupling T_Kmax (of the
       // transmitted torque where it is reported) and allowable_peak_torque_nm.

@@ -13,6 +13,7 @@
 #include "models/core/errors.hpp"
 #include "models/core/units.hpp"
 #include "models/engine_cylinders.hpp"
+#include "models/input/clutch_loader.hpp"
 #include "models/input/generator_loader.hpp"
 #include "models/input/json_reader.hpp"
 
@@ -1273,7 +1274,8 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
   const Value root(doc, "", file);
   const Object o(root, {"torsim", "name", "description", "discs", "shafts", "gears",
                         "modal_damping_ratio", "engine", "excitations", "events", "initial",
-                        "governor", "ice", "operating", "generator", "limits", "analyses"});
+                        "governor", "ice", "clutches", "operating", "generator", "limits",
+                        "analyses"});
   Scenario sc;
   sc.source_file = file;
 
@@ -1383,6 +1385,7 @@ Scenario parse_scenario(const std::string& text, const std::string& file) {
     sc.engine->load_line->rated_speed = sc.operating->rated_speed;
   }
   read_generator(o, sc);  // `generator` and the built-in events (models/input/generator_loader)
+  read_clutches(o, sc);   // `clutches` (models/input/clutch_loader)
   if (const auto lim = o.optional("limits")) sc.limits = read_limits(*lim, sc, ids);
   if (const auto an = o.optional("analyses")) sc.analyses = read_analyses(*an);
   if (!sc.analyses.part_load_fractions.empty()) {

@@ -59,6 +59,9 @@ const std::map<std::string, std::string> kSections = {
     {"`governor`", "/governor"},
     {"`ice[]`", "/ice/*"},
     {"`excitation`", "/ice/*/excitation"},
+    {"`clutches[]`", "/clutches/*"},
+    {"`friction`", "/clutches/*/friction"},
+    {"`engagement_profile`", "/clutches/*/engagement_profile"},
     {"`operating`", "/operating"},
     {"`constant_speed`", "/operating/constant_speed"},
     {"`limits.shafts.<shaft id>`", "/limits/shafts/*"},
@@ -218,6 +221,20 @@ const std::vector<std::string> kSamples = {
                 {"disc": "p", "blades": 4, "q_max_nm": 1e4,
                  "excitation": {"cq": 0.75, "alpha_deg": 90}}],
         "limits": {"shafts": {"s": {"allowable_peak_torque_nm": 2e4}}}})",
+    // Clutches in all three forms of capacity and ramp.
+    R"({"torsim": 1, "name": "clutches",
+        "discs": [{"id": "m", "inertia": 10}, {"id": "h", "inertia": 1}, {"id": "p", "inertia": 5},
+                  {"id": "q", "inertia": 5}],
+        "shafts": [{"id": "c1", "from": "m", "to": "h", "stiffness": 1e7, "damping": 100},
+                   {"id": "c2", "from": "h", "to": "p", "stiffness": 1e7},
+                   {"id": "c3", "from": "p", "to": "q", "stiffness": 1e7}],
+        "initial": {"speeds_rad_s": {"m": 100}},
+        "clutches": [{"shaft": "c1", "torque_capacity_nm": 5000, "engagement_start_s": 0.1,
+                      "engagement_time_s": 0.5},
+                     {"shaft": "c2", "friction": {"coefficient": 0.3, "clamp_force_n": 2e4,
+                      "inner_radius_mm": 100, "outer_radius_mm": 150, "surfaces": 4},
+                      "engagement_profile": {"time_s": [0, 0.2, 0.4], "fraction": [0, 0.3, 1]}},
+                     {"shaft": "c3", "torque_capacity_nm": 1e4, "initial": "engaged"}]})",
 };
 
 TEST(DocumentedKeys, EveryKeyOfTheScenarioFormatIsAcceptedByTheLoader) {

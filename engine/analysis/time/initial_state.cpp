@@ -145,8 +145,10 @@ void ShaftLineSystem::initial_state(std::vector<double>& y0, std::vector<double>
   const Model& m = s.model;
   y0.assign(static_cast<std::size_t>(2 * s.n), 0.0);
   scale.resize(static_cast<std::size_t>(2 * s.n));
-  transient_initial_state(y0, scale);
-  if (!m.initial) return;
+  if (!m.initial) {
+    transient_initial_state(y0, scale);
+    return;
+  }
   const int nd = m.dof_count;
   for (const bool speeds : {false, true}) {
     const std::map<std::string, double>& given = speeds ? m.initial->speed : m.initial->angle;
@@ -211,6 +213,8 @@ void ShaftLineSystem::initial_state(std::vector<double>& y0, std::vector<double>
       scale[slot] = std::max(scale[slot], std::abs(q[i]));
     }
   }
+  // After the mechanical state: an engaged clutch's extension starts at its shaft's twist.
+  transient_initial_state(y0, scale);
 }
 
 }  // namespace torsim::engine

@@ -178,6 +178,7 @@ RunupResult run_runup(const Model& model, const RunupOptions& options) {
   TimeDomainOptions td = options.time_domain;
   td.governor = false;
   td.ice = false;
+  td.clutches = false;  // engaged: the clutches' shafts (docs/time-domain.md "Clutch")
   ShaftLineSystem system(model, td, profile, plan.setup.max_order * plan.top_speed);
   std::vector<double> y0, scale;
   system.steady_state(y0, scale);

@@ -527,6 +527,77 @@ void ShaftLineSystem::Impl::set_up_transients() {
                         sense * st.dof_factor, nz++, excitation::IceSequence(spec)});
     }
   }
+  if (options.clutches && !m.clutches.empty()) {
+    // A clutch separates the line's halves; what is formulated on the engaged line would
+    // couple them (docs/time-domain.md "Clutch"): the loss factors' modal representation and
+    // modal damping (modes of the engaged line), and absolute dampers (and a generator's
+    // electromagnetic spring and damper) of a disc that does not start at its prescribed speed
+    // (they act about the prescribed rotation, (1), and would drive a disc at rest).
+    if (rank() > 0 || m.has_modal_damping()) {
+      throw InputError(m.source_file, "/clutches",
+                       "a line without modal_damping_ratio and, with loss factors, their "
+                       "element-wise equivalent viscous model in a run with clutches",
+                       rank() > 0 ? "loss factors in the modal representation (2), which "
+                                    "couples the clutch's halves through the engaged line's modes"
+                                  : "modal_damping_ratio (modes of the engaged line)",
+                       "run simulate with --hysteretic-frequency-hz F (c = η·k/(2πF) on each "
+                       "element), F the frequency that matters, e.g. the lowest natural frequency");
+    }
+    if (profile.initial_speed != 0 && m.initial) {
+      for (const auto& [id, speed] : m.initial->speed) {
+        const int d = m.disc_index(id);
+        const models::DiscData& disc = m.discs[static_cast<std::size_t>(d)];
+        const bool propeller =
+            std::any_of(m.load_line_damping.begin(), m.load_line_damping.end(),
+                        [&](const models::LoadLineDamping& l) { return l.disc == d; });
+        if (speed != 0 && (disc.damping > 0 || disc.electromagnetic_damping > 0 ||
+                           disc.electromagnetic_stiffness > 0 || propeller)) {
+          throw InputError(
+              m.source_file, "/initial/speeds_rad_s/" + id,
+              "no initial speed of a disc with absolute damping (or a generator's "
+              "electromagnetic spring and damper) in a run with clutches at a speed > 0",
+              fmt::format("{:g} rad/s at disc \"{}\"", speed, id),
+              "the time domain's absolute dampers act on the speed about the prescribed "
+              "rotation (docs/time-domain.md (1)): at rest the disc would be driven; remove "
+              "the damper or run at speed 0 with the speeds as initial speeds");
+        }
+      }
+    }
+  }
+  if (options.clutches) {
+    // The slip speed scale of the regularisation: the clutch's prescribed speed, every initial
+    // disc speed (a clutch-in of a line at rest) and 1 rad/s.
+    double omega_ref = 1.0;
+    if (m.initial) {
+      for (const auto& entry : m.initial->speed)
+        omega_ref = std::max(omega_ref, std::abs(entry.second));
+    }
+    for (const models::ClutchSpec& spec : m.clutches) {
+      const auto it = std::find_if(m.shafts.begin(), m.shafts.end(),
+                                   [&](const models::ShaftData& sd) { return sd.id == spec.shaft; });
+      TORSIM_ASSERT(it != m.shafts.end());  // the loader checked the id
+      const models::Element& el = m.elements[static_cast<std::size_t>(it->first_element)];
+      TORSIM_ASSERT(el.b != models::kGround && it->element_count == 1);
+      const models::Station& a = m.stations[static_cast<std::size_t>(el.a)];
+      const models::Station& b = m.stations[static_cast<std::size_t>(el.b)];
+      Clutch c;
+      c.da = coordinate(a.dof);
+      c.db = coordinate(b.dof);
+      c.fa = a.dof_factor;
+      c.fb = b.dof_factor;
+      c.k = el.k;
+      c.c = el.c;
+      c.element = static_cast<std::size_t>(it->first_element);
+      if (tree) c.off = parent[static_cast<std::size_t>(c.da)] == c.db ? c.da : c.db;
+      const double omega =
+          std::max(omega_ref, std::abs(a.speed_factor) * std::abs(profile.initial_speed));
+      c.c_reg = kClutchRegularisation * spec.capacity / omega;
+      c.state = nz;
+      nz += 2;
+      c.spec = &spec;
+      clutches.push_back(c);
+    }
+  }
   if (nz == 0) return;
   z_force.setZero(n, nz + 1);
   z_gain.setZero(n);

@@ -65,7 +65,7 @@ double SpeedProfile::time_at_angle(double angle) const {
 
 /// Tangent stiffness at the state y (interleaved) into kd_t/ke_t or k_dense_t.
 inline void ShaftLineSystem::Impl::update_tangent(const double* y) {
-  if (nonlinear.empty()) return;
+  if (nonlinear.empty() && clutches.empty()) return;
   if (tree) {
     kd_t = kd;
     ke_t = ke;
@@ -88,6 +88,19 @@ inline void ShaftLineSystem::Impl::update_tangent(const double* y) {
         k_dense_t(e.da, e.db) -= dk * e.fa * e.fb;
         k_dense_t(e.db, e.da) -= dk * e.fa * e.fb;
       }
+    }
+  }
+  for (const Clutch& c : clutches) {
+    // The clutch's torque k·e depends on its extension state, not on the twist: tangent 0.
+    if (tree) {
+      kd_t[c.da] -= c.k * c.fa * c.fa;
+      kd_t[c.db] -= c.k * c.fb * c.fb;
+      ke_t[c.off] += c.k * c.fa * c.fb;
+    } else {
+      k_dense_t(c.da, c.da) -= c.k * c.fa * c.fa;
+      k_dense_t(c.db, c.db) -= c.k * c.fb * c.fb;
+      k_dense_t(c.da, c.db) += c.k * c.fa * c.fb;
+      k_dense_t(c.db, c.da) += c.k * c.fa * c.fb;
     }
   }
 }
@@ -297,6 +310,18 @@ inline void ShaftLineSystem::Impl::transient_forces(double t, const double* y, E
       zdot[g.filter] = (sensor - z[g.filter]) / g.tau_f;
     }
   }
+  for (const Clutch& c : clutches) {
+    // T instead of the shaft's k·Δθ + c·w (in K and C): the difference with the shaft's signs
+    // (−T·f_a on a, +T·f_b on b); ė = w − ṡ, Ė = T·ṡ.
+    const double twist = c.fa * y[2 * c.da] - c.fb * y[2 * c.db];
+    const double slip_speed = clutch_slip_speed(c, y);
+    const ClutchPoint p = clutch_point(c, z[c.state], slip_speed, c.capacity(t));
+    const double correction = c.k * twist + c.c * slip_speed - p.torque;
+    out[c.da] += c.fa * correction;
+    out[c.db] -= c.fb * correction;
+    zdot[c.state] = slip_speed - p.slip;
+    zdot[c.state + 1] = p.torque * p.slip;
+  }
   const bool actual = options.excitation_angle == ExcitationAngle::kActual;
   for (const Ice& c : ice) {
     out[c.dof] += c.force * c.sequence.torque(z[c.state]).first;
@@ -369,6 +394,22 @@ void ShaftLineSystem::Impl::linearise_transients(double t, const double* y) {
       z_zv(g.filter, g.sensor_dof) += g.sensor_factor / g.tau_f;
       z_zz(g.filter, g.filter) -= 1.0 / g.tau_f;
     }
+  }
+  for (const Clutch& c : clutches) {
+    // ∂f/∂e (the twist part of the torque is out of the tangent K), ∂ė/∂q̇, ∂ė/∂e, ∂Ė/∂e,
+    // ∂Ė/∂q̇. (∂f/∂q̇ = c·∂ṡ/∂w while slipping is not modelled: the Newton matrix keeps C.)
+    const ClutchPoint p = clutch_point(c, z[c.state], clutch_slip_speed(c, y), c.capacity(t));
+    const double dt_de = c.k - c.c * p.dslip_de, dt_dw = c.c - c.c * p.dslip_dw;
+    z_force(c.da, c.state) -= c.fa * dt_de;
+    z_force(c.db, c.state) += c.fb * dt_de;
+    const double de_dw = 1.0 - p.dslip_dw;
+    z_zv(c.state, c.da) += c.fa * de_dw;
+    z_zv(c.state, c.db) -= c.fb * de_dw;
+    z_zz(c.state, c.state) -= p.dslip_de;
+    z_zz(c.state + 1, c.state) += dt_de * p.slip + p.torque * p.dslip_de;
+    const double dE_dw = dt_dw * p.slip + p.torque * p.dslip_dw;
+    z_zv(c.state + 1, c.da) += c.fa * dE_dw;
+    z_zv(c.state + 1, c.db) -= c.fb * dE_dw;
   }
   const bool actual = options.excitation_angle == ExcitationAngle::kActual;
   for (const Ice& c : ice) {
@@ -716,7 +757,7 @@ integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested)
       if (impl_->has_transients()) {
         throw OptionError("TimeDomainOptions",
                           {"solver", "a banded Newton matrix for the band solver",
-                           "a governor or ice impacts (their states couple distant coordinates)",
+                           "a governor, ice impacts or clutches (their states couple distant coordinates)",
                            "use `solver` structured or dense"});
       }
       if (impl_->rank() > 0) {
@@ -781,6 +822,11 @@ void ShaftLineSystem::outputs(double t, const double* y, const double* ydot,
     if (nl.db >= 0) d -= nl.fb * y[2 * nl.db];
     torque[nl.element] = Impl::nonlinear_torque(nl, d).first;
   }
+  for (const Impl::Clutch& c : s.clutches) {
+    // The elastic part of the clutch's torque, k·e (the transmitted torque adds c·w below);
+    // T = k·e + c·(w − ṡ) is clutch_outputs()'s.
+    torque[c.element] = c.k * y[2 * s.n + c.state];
+  }
   double* angle = torque + ne;
   double* velocity = angle + nd;
   for (std::size_t d = 0; d < nd; ++d) {
@@ -798,6 +844,15 @@ void ShaftLineSystem::outputs(double t, const double* y, const double* ydot,
   for (const Impl::Twist& o : s.grounded_transmitted) {
     transmitted[o.out] =
         torque[s.transmitted_element[static_cast<std::size_t>(o.out)]] + o.k * (o.fa * y[o.ya + 1]);
+  }
+  for (const Impl::Clutch& c : s.clutches) {
+    // A clutch's transmitted torque is its T (k·e + c·(w − ṡ)), not k·e + c·w.
+    for (std::size_t j = 0; j < s.transmitted_element.size(); ++j) {
+      if (s.transmitted_element[j] != c.element) continue;
+      transmitted[j] =
+          Impl::clutch_point(c, y[2 * s.n + c.state], Impl::clutch_slip_speed(c, y), c.capacity(t))
+              .torque;
+    }
   }
   if (s.transmitted_modal.size() > 0) {
     s.unpack(y);
@@ -854,6 +909,39 @@ void ShaftLineSystem::transient_initial_state(std::vector<double>& y0,
   for (const Impl::Ice& c : s.ice) {
     scale[top + static_cast<std::size_t>(c.state)] = 2.0 * units::kPi;  // ψ [rad]
   }
+  for (const Impl::Clutch& c : s.clutches) {
+    // e: the shaft's twist when engaged (its torque as K gives it), else 0 (open); scale
+    // T_max/k [rad]. E: 0; scale T_max·2π [J] (one revolution of slip at the capacity).
+    const auto ie = top + static_cast<std::size_t>(c.state);
+    y0[ie] = c.spec->engaged ? c.fa * y0[static_cast<std::size_t>(2 * c.da)] -
+                                   c.fb * y0[static_cast<std::size_t>(2 * c.db)]
+                             : 0.0;
+    scale[ie] = c.spec->capacity / c.k;
+    y0[ie + 1] = 0.0;
+    scale[ie + 1] = 2.0 * units::kPi * c.spec->capacity;
+  }
+}
+
+std::size_t ShaftLineSystem::clutch_count() const {
+  return impl_->clutches.size();
+}
+
+int ShaftLineSystem::clutch_shaft(std::size_t i) const {
+  return impl_->model.elements[impl_->clutches[i].element].shaft;
+}
+
+void ShaftLineSystem::clutch_outputs(std::size_t i, double t, const double* y,
+                                     std::span<double> signals) const {
+  const Impl& s = *impl_;
+  const Impl::Clutch& c = s.clutches[i];
+  const double w = Impl::clutch_slip_speed(c, y);
+  const double capacity = c.capacity(t);
+  const Impl::ClutchPoint p = Impl::clutch_point(c, y[2 * s.n + c.state], w, capacity);
+  signals[0] = p.torque;
+  signals[1] = w;
+  signals[2] = p.slip;
+  signals[3] = capacity;
+  signals[4] = y[2 * s.n + c.state + 1];
 }
 
 const std::vector<int>& ShaftLineSystem::transmitted_shafts() const {

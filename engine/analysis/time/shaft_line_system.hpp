@@ -56,6 +56,12 @@ inline constexpr double kRegularisationRatio = 1000.0;
 /// magnitude, of the rigid-body part only; the drift decays in 1/ω_g (about 16 working cycles).
 inline constexpr double kGovernorRatio = 0.01;
 
+/// Regularisation of a friction clutch's slip (docs/time-domain.md "Clutch"): while it slips,
+/// the interface transmits T_c + c_reg·|ṡ| with c_reg = kClutchRegularisation·T_max/ω_ref, so the
+/// slip torque is high by at most this fraction of T_max at the slip speed ω_ref (the larger of
+/// the clutch's prescribed speed, every initial disc speed and 1 rad/s).
+inline constexpr double kClutchRegularisation = 1e-6;
+
 /// Highest BDF order for models with FE shafts. BDF orders 3, 4, 5 are A(α)-stable with
 /// α = 86.0°, 73.4°, 51.8° (Hairer & Wanner II, §V.2, Table 2.3): a mode λ = ω(−ζ ± i√(1−ζ²))
 /// with ζ < cos α can be unstable at some h|λ|. The internal modes of an FE shaft are lightly
@@ -135,6 +141,10 @@ struct TimeDomainOptions {
   bool governor = true;
   /// Use the scenario's `ice` sequences; false: none (a steady state, a run-up).
   bool ice = true;
+  /// Simulate the scenario's `clutches` (slip and stick); false: each clutch's shaft as it is
+  /// (the clutch engaged: the frequency domain's model). run_simulate sets it false without a
+  /// duration (the periodic steady state), runup always.
+  bool clutches = true;
 
   /// The first field out of range (relative tolerance > 0, highest order 1–5, steps > 0, cutoff
   /// ratio ≥ 1, ω_eq ≥ 0), or nullopt. Pure; the linear solver's fit to the model is checked
@@ -233,8 +243,18 @@ class ShaftLineSystem : public integrators::OdeSystem {
   /// governor), then each ice sequence's torque [N·m, the disc's own sense] at (t, y), into
   /// `signals` (2 + ice_count()). No allocation.
   void transient_outputs(double t, const double* y, std::span<double> signals) const;
-  /// The extra states' initial values (governor at the balance of the start, ice angles 0) and
-  /// tolerance scales, appended to the mechanical ones (y0, scale resized to size()).
+  /// Clutches simulated (TimeDomainOptions::clutches and the scenario's `clutches`).
+  std::size_t clutch_count() const;
+  /// Clutch i's signals at (t, y) into `signals` (kClutchSignals): its torque T [N·m] (the
+  /// shaft's sense), slip speed Δθ̇ of its shaft [rad/s], interface slip rate ṡ [rad/s] (0 while
+  /// it sticks), capacity T_c(t) [N·m] and dissipated energy E [J].
+  void clutch_outputs(std::size_t i, double t, const double* y, std::span<double> signals) const;
+  static constexpr std::size_t kClutchSignals = 5;
+  /// The index of clutch i's shaft in Model::shafts.
+  int clutch_shaft(std::size_t i) const;
+  /// The extra states' initial values (governor at the balance of the start, ice angles 0,
+  /// clutch extensions: the shaft's twist if engaged, else 0; energies 0) and tolerance scales,
+  /// appended to the mechanical ones (y0, scale resized to size()).
   void transient_initial_state(std::vector<double>& y0, std::vector<double>& scale) const;
 
  private:

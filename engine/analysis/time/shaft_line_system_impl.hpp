@@ -7,6 +7,7 @@
 /// initial_state.cpp.
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
 #include <cstddef>
 #include <optional>
@@ -181,6 +182,54 @@ struct ShaftLineSystem::Impl {
     excitation::IceSequence sequence;
   };
   std::vector<Ice> ice;
+  // Friction clutches (models::ClutchSpec; docs/time-domain.md "Clutch"): the shaft's spring k
+  // and damper c (the engaged clutch's) in series with a friction interface of capacity T_c(t).
+  // Two extra states each: the spring's extension e [rad] and the energy dissipated at the
+  // interface E [J]. With the trial torque T* = k·e + c·w (w = Δθ̇, the slip speed of the shaft):
+  //   stuck (|T*| <= T_c): ṡ = 0, T = T*;  slipping: ṡ = sign(T*)(|T*| − T_c)/(c_reg + c),
+  //   T = T* − c·ṡ = sign(T*)(T_c + c_reg|ṡ|);   ė = w − ṡ,  Ė = T·ṡ
+  // (ṡ the interface's slip rate; c_reg = kClutchRegularisation·T_max/ω_ref). T replaces the
+  // shaft's k·Δθ + c·w of K and C: its tangent stiffness in the Newton matrix is 0 (the torque
+  // depends on e, not on Δθ), its damping stays c (exact while stuck; slipping, the exact
+  // c·c_reg/(c + c_reg) ≈ 0: the Newton matrix is then approximate, docs/time-domain.md).
+  struct Clutch {
+    int da = 0, db = 0;  // coordinates of the shaft's ends
+    double fa = 1, fb = 1;
+    double k = 0, c = 0;  // the shaft's stiffness [N·m/rad] and damping [N·m·s/rad]
+    int off = -1;         // tree: index of the coupling in ke (the child's)
+    std::size_t element = 0;
+    double c_reg = 0;  // [N·m·s/rad]
+    int state = 0;     // e; E at state + 1 (in the extra states)
+    const models::ClutchSpec* spec = nullptr;
+    double capacity(double t) const {
+      return spec->capacity * spec->fraction(t - spec->engagement_start);
+    }
+  };
+  std::vector<Clutch> clutches;
+  /// A clutch's law at extension e, slip speed w and capacity tc: T, ṡ and their derivatives.
+  struct ClutchPoint {
+    double torque = 0, slip = 0;
+    double dslip_de = 0, dslip_dw = 0;
+  };
+  static ClutchPoint clutch_point(const Clutch& c, double e, double w, double tc) {
+    ClutchPoint p;
+    const double trial = c.k * e + c.c * w;
+    const double excess = std::abs(trial) - tc;
+    if (excess <= 0) {
+      p.torque = trial;
+      return p;
+    }
+    const double g = 1.0 / (c.c_reg + c.c);
+    p.slip = (trial < 0 ? -excess : excess) * g;
+    p.dslip_de = c.k * g;
+    p.dslip_dw = c.c * g;
+    p.torque = trial - c.c * p.slip;
+    return p;
+  }
+  /// Slip speed w = Δθ̇ of clutch c's shaft at the state y.
+  static double clutch_slip_speed(const Clutch& c, const double* y) {
+    return c.fa * y[2 * c.da + 1] - c.fb * y[2 * c.db + 1];
+  }
   int nz = 0;  // extra states
   int nt() const { return 2 * n + nz; }
   bool has_transients() const { return nz > 0; }

@@ -9,6 +9,8 @@
 #include <complex>
 #include <limits>
 #include <ostream>
+#include <span>
+#include <string>
 
 #include <fmt/format.h>
 #include <Eigen/Core>
@@ -101,6 +103,15 @@ struct Sampling {
   std::optional<GovernorHistory> governor;
   std::vector<double> ice_peak, ice_sum;
   long transient_samples = 0;
+  // Clutches (ShaftLineSystem::clutch_outputs): signals of the sample, their histories, and
+  // the slip rate and time of each clutch's last two slipping samples (lock-up extrapolation).
+  std::vector<double> clutch_signal;
+  std::vector<ClutchHistory> clutches;
+  struct SlipTrack {
+    bool slipping = false;
+    double t1 = -1, r1 = 0, t0 = -1, r0 = 0;  // last and previous slipping sample
+  };
+  std::vector<SlipTrack> slip;
   double system_initial_torque = 0;  // u₀ (the state at t = 0)
 
   Sampling(const Model& m, ShaftLineSystem& s, integrators::Integrator& i, double run_speed,
@@ -124,7 +135,7 @@ struct Sampling {
         extremes(fixed ? stride : 0),
         rate(s.outputs_need_rate()),
         ydot(rate ? states : 0),
-        transients(s.has_governor() || s.ice_count() > 0),
+        transients(s.has_governor() || s.ice_count() > 0 || s.clutch_count() > 0),
         transient(2 + s.ice_count(), 0.0),
         sample_peak(transients ? m.shafts.size() : 0, -1.0),
         sample_peak_transmitted(transients ? nt : 0, -1.0),
@@ -132,7 +143,18 @@ struct Sampling {
         peak_sign(sample_peak.size(), 0.0),
         peak_transmitted_time(nt, -1.0),
         ice_peak(s.ice_count(), 0.0),
-        ice_sum(s.ice_count(), 0.0) {}
+        ice_sum(s.ice_count(), 0.0),
+        clutch_signal(ShaftLineSystem::kClutchSignals * s.clutch_count()),
+        slip(s.clutch_count()) {
+    for (std::size_t c = 0; c < s.clutch_count(); ++c) {
+      const models::ClutchSpec& spec = m.clutches[c];
+      ClutchHistory h;
+      h.shaft = s.clutch_shaft(c);
+      h.capacity = spec.capacity;
+      h.engagement_start = spec.engaged ? 0.0 : spec.engagement_start;
+      clutches.push_back(h);
+    }
+  }
 
   /// The CSV time history (time, shaft torques, disc speeds, transmitted torques) into `sink`.
   void start_csv(std::ostream* sink) {
@@ -146,6 +168,11 @@ struct Sampling {
     }
     if (system.has_governor()) *csv << ",governor_torque_nm,governor_speed_rpm";
     for (std::size_t i = 0; i < system.ice_count(); ++i) *csv << ",ice_torque_" << i + 1 << "_nm";
+    for (const ClutchHistory& c : clutches) {
+      const std::string& id = model.shafts[static_cast<std::size_t>(c.shaft)].id;
+      *csv << ",clutch_" << id << "_torque_nm,clutch_" << id << "_slip_rpm,clutch_" << id
+           << "_capacity_nm,clutch_" << id << "_energy_j";
+    }
     *csv << '\n';
   }
 
@@ -165,6 +192,11 @@ struct Sampling {
     }
     for (std::size_t i = 0; i < system.ice_count(); ++i) {
       *csv << fmt::format(",{:.6g}", transient[2 + i]);
+    }
+    for (std::size_t i = 0; i < clutches.size(); ++i) {
+      const double* c = clutch_signal.data() + ShaftLineSystem::kClutchSignals * i;
+      *csv << fmt::format(",{:.6g},{:.9g},{:.6g},{:.9g}", c[0], units::rad_per_s_to_rpm(c[1]), c[3],
+                          c[4]);
     }
     *csv << '\n';
   }
@@ -204,7 +236,40 @@ struct Sampling {
       ice_peak[i] = std::max(ice_peak[i], std::abs(transient[2 + i]));
       ice_sum[i] += transient[2 + i];
     }
+    for (std::size_t i = 0; i < clutches.size(); ++i) track_clutch(i, tk);
     ++transient_samples;
+  }
+
+  /// Clutch i at sample tk: peak torque, slip phases and their lock-up times, energy.
+  void track_clutch(std::size_t i, double tk) {
+    const std::span<double> c(clutch_signal.data() + ShaftLineSystem::kClutchSignals * i,
+                              ShaftLineSystem::kClutchSignals);
+    system.clutch_outputs(i, tk, y.data(), c);
+    ClutchHistory& h = clutches[i];
+    SlipTrack& st = slip[i];
+    if (std::abs(c[0]) > h.peak_torque) h.peak_torque = std::abs(c[0]), h.peak_time = tk;
+    h.dissipated_energy = c[4];
+    const bool slipping = c[3] > 0 && c[2] != 0;
+    if (slipping) {
+      if (!st.slipping) {
+        ++h.slip_phases;
+        st.t0 = -1;
+      } else {
+        st.t0 = st.t1, st.r0 = st.r1;
+      }
+      st.t1 = tk, st.r1 = c[2];
+      h.max_slip_speed = std::max(h.max_slip_speed, std::abs(c[1]));
+    } else if (st.slipping) {
+      // Lock-up: ṡ extrapolated to 0 from the last two slipping samples, within (t1, tk].
+      double lock = tk;
+      if (st.t0 >= 0 && st.r0 != st.r1 && st.r1 / (st.r0 - st.r1) >= 0) {
+        lock = std::min(tk, st.t1 + st.r1 * (st.t1 - st.t0) / (st.r0 - st.r1));
+      }
+      if (h.first_lock_up < 0) h.first_lock_up = lock;
+      h.last_lock_up = lock;
+    }
+    st.slipping = slipping;
+    h.slipping_at_end = slipping;
   }
 
   void sample(double tk, double stop, int row) {
@@ -401,6 +466,7 @@ void fill_result(const Sampling& s, const Eigen::VectorXd& half_range, const Eig
     }
     result.governor = s.governor;
     if (result.governor) result.governor->initial_torque = s.system_initial_torque;
+    result.clutches = s.clutches;
     for (std::size_t i = 0; i < s.ice_peak.size(); ++i) {
       result.ice.push_back(IceHistory{
           s.ice_peak[i],
@@ -416,7 +482,8 @@ namespace {
 /// still.
 bool driven_by_events_only(const Model& model, const TimeDomainOptions& td) {
   return !model.engine && model.excitations.empty() &&
-         (!model.events.empty() || (td.ice && !model.ice.empty()));
+         (!model.events.empty() || (td.ice && !model.ice.empty()) ||
+          (td.clutches && !model.clutches.empty()));
 }
 }  // namespace
 
@@ -433,7 +500,8 @@ std::optional<OptionProblem> SimulateOptions::validate(const Model& model) const
     return OptionProblem{"duration", "a duration >= 0 s", fmt::format("{:g} s", duration), {}};
   if (event_only && duration <= 0)
     return OptionProblem{
-        "duration", "a duration (the scenario is driven by \"events\" only)", "none", {}};
+        "duration", "a duration (the scenario is driven by \"events\", \"ice\" or \"clutches\" only)",
+        "none", {}};
   // Without engine and excitations run_setup names the missing drive (run_simulate).
   if (!event_only && (model.engine || !model.excitations.empty()) && duration > 0) {
     const RunSetup setup = run_setup(model, speed, time_domain.max_engine_order, "simulate");
@@ -477,6 +545,10 @@ std::optional<OptionProblem> SimulateOptions::validate(const Model& model) const
 SimulateResult run_simulate(const Model& model, const SimulateOptions& options) {
   if (auto p = options.validate(model)) throw OptionError("SimulateOptions", *p);
   const double speed = options.speed;
+  // Clutches slip and stick in runs with a duration; the periodic steady state has them engaged
+  // (their shafts, as the frequency domain; docs/time-domain.md "Clutch").
+  TimeDomainOptions td = options.time_domain;
+  if (!(options.duration > 0)) td.clutches = false;
   // A line driven by events only (no engine, no excitations) has no working cycle and may stand
   // still: the duration is sampled at kEventSamplesPerPeriod per period of the highest natural
   // frequency (a bound), and the system's highest frequency is that bound.
@@ -496,7 +568,7 @@ SimulateResult run_simulate(const Model& model, const SimulateOptions& options) 
           std::max(max_frequency, kShortCircuitHarmonics * ev.short_circuit->electrical_frequency);
   }
   const SpeedProfile profile{speed, 0.0};
-  ShaftLineSystem system(model, options.time_domain, profile, max_frequency);
+  ShaftLineSystem system(model, td, profile, max_frequency);
   std::vector<double> y0, scale;
   system.steady_state(y0, scale);
   if (options.initial == InitialState::kRest) {

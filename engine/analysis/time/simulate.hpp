@@ -24,7 +24,8 @@ struct SimulateOptions {
   int max_cycles = 2000;  ///< without duration: stop (not converged) after this many cycles.
   InitialState initial = InitialState::kSteadyState;
   TimeDomainOptions time_domain;
-  /// Sink of the time history (CSV: time, shaft torques, disc speeds, transmitted torques);
+  /// Sink of the time history (CSV: time, shaft torques, disc speeds, transmitted torques, the
+  /// governor's, ice sequences' and clutches' signals);
   /// nullptr: none. The caller owns the stream (a file, a string) and checks it when done.
   std::ostream* csv = nullptr;
   /// Called with the time reached [s] after each working cycle (without a duration) or every
@@ -75,6 +76,23 @@ struct IceHistory {
   double mean_torque = 0;  ///< mean of Q over the run [N·m] (< 0: against the rotation).
 };
 
+/// One friction clutch over a run with a duration (SimulateResult::clutches; docs/time-domain.md
+/// "Clutch"). A sample slips when the capacity is > 0 and the interface's slip rate ṡ ≠ 0; a slip
+/// phase ends at its lock-up time, where ṡ, extrapolated linearly from the phase's last two
+/// samples, reaches 0 (at most at the first stuck sample).
+struct ClutchHistory {
+  int shaft = 0;                ///< index into Model::shafts.
+  double capacity = 0;          ///< T_max [N·m].
+  double engagement_start = 0;  ///< [s] (0 for a clutch engaged from the start).
+  double first_lock_up = -1;    ///< end of the first slip phase [s]; < 0: none ended.
+  double last_lock_up = -1;     ///< end of the last slip phase that ended [s]; < 0: none.
+  int slip_phases = 0;          ///< slip phases (a re-slip after a lock-up starts another).
+  bool slipping_at_end = false;
+  double peak_torque = 0, peak_time = 0;  ///< max |T| of the sampled clutch torque [N·m], at [s].
+  double max_slip_speed = 0;              ///< max |Δθ̇| of the clutch's shaft while slipping [rad/s].
+  double dissipated_energy = 0;           ///< E at the end of the run [J].
+};
+
 struct DiscSteady {
   double amplitude = 0;            ///< half-range of the vibratory angle [rad], own coordinates.
   double cyclic_irregularity = 0;  ///< (ω_max − ω_min)/ω_mean [-].
@@ -93,6 +111,7 @@ struct SimulateResult {
   std::vector<DiscSteady> discs;
   std::optional<GovernorHistory> governor;  ///< with the scenario's governor and a duration.
   std::vector<IceHistory> ice;              ///< one per ice sequence (in the scenario's order).
+  std::vector<ClutchHistory> clutches;      ///< one per clutch, with a duration (else empty).
   SolverStatistics solver;
 };
 
