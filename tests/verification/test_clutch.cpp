@@ -92,7 +92,10 @@ TEST(Clutch, FreeInertiasConstantCapacityLockUpTimeAndEnergyAreTheClosedForms) {
   EXPECT_FALSE(c.slipping_at_end);
   EXPECT_NEAR(c.dissipated_energy, 37500.0 - 0.25, 0.05);
   EXPECT_NEAR(c.capacity, 5000.0, 0.0);
-  EXPECT_NEAR(c.max_slip_speed, 100.0, 1e-3);  // the first slipping sample's, < 1e-3 s in
+  // The first slipping sample's: at most one sample interval h (2π/(32·√(2k/J1)) = 4.4e-5 s)
+  // after t_on, where Δω has dropped by T_c/J_eq·h = 0.029 rad/s.
+  EXPECT_LE(c.max_slip_speed, 100.0);
+  EXPECT_GE(c.max_slip_speed, 100.0 - 5000.0 / 7.5 * 4.4e-5);
   // The stuck oscillation after the lock-up (ζ ≈ 0.18 at 580 Hz) has decayed at 0.4 s.
   EXPECT_NEAR(units::rpm_to_rad_per_s(last_value(csv.str(), "speed_a_rpm")), 25.0, 1e-6);
   EXPECT_NEAR(units::rpm_to_rad_per_s(last_value(csv.str(), "speed_b_rpm")), 25.0, 1e-6);
@@ -137,29 +140,33 @@ TEST(Clutch, LinearCapacityRampSlipTimeFromTheIntegralOfTheCapacity) {
   }
   // Free (J1 = 10, J2 = 30, Δω₀ = 100, T_max = 5000) with t_r = 0.2 s from 10 ms: J_eqΔω₀ = 750 >
   // T_max·t_r/2 = 500, so t_s = 0.1 + 750/5000 = 0.25 s (docs/research/transients.md §4: 0.250 s),
-  // and E = ½J_eqΔω₀² = 37 500 J still (less T_c²/k = 0.25 J, above).
+  // and E = ½J_eqΔω₀² = 37 500 J still, less ½T_c²/k = 0.125 J, the spring's energy at the
+  // lock-up: the ramp charges the spring quasi-statically (its damper takes
+  // c·(T_max/(k·t_r))²·t_r = 1.25e-4 J, not the ½T_c²/k of a step).
   const models::Model m = testing::model_from_json(two_discs(10, 30, 100, R"(
       "torque_capacity_nm": 5000, "engagement_start_s": 0.01, "engagement_time_s": 0.2)"));
   const SimulateResult r = run_simulate(m, run_for(0.4));
   EXPECT_NEAR(r.clutches[0].first_lock_up - r.clutches[0].engagement_start, 0.25, 1e-6);
-  EXPECT_NEAR(r.clutches[0].dissipated_energy, 37500.0 - 0.25, 0.05);
+  EXPECT_NEAR(r.clutches[0].dissipated_energy, 37500.0 - 0.125, 0.05);
 }
 
 TEST(Clutch, StickHoldsBelowTheCapacityAndBreaksAwayAboveIt) {
   // After the free lock-up of the first test (0.16 s, 25 rad/s), a braking torque T_ev at b from
-  // 0.3 s (ramped over 1 ms). Stuck, the pair decelerates as one body, ω̇ = T_ev/(J1 + J2), and
+  // 0.3 s, ramped over 20 ms (12 periods of the stuck mode, √(k/J_eq) = 3651 rad/s, ζ = 0.18). Stuck, the pair decelerates as one body, ω̇ = T_ev/(J1 + J2), and
   // the clutch must transmit the torque that decelerates J1: T = −J1·T_ev/(J1 + J2).
   //   T_ev = −8000 N·m: T = 2000 N·m < T_c = 5000 N·m, it holds (one slip phase, T = 2000 at the
   //   end);
   //   T_ev = −24000 N·m: T would be 6000 > T_c: it breaks away when −J1·T_ev(t)/40 reaches
-  //   5000, at T_ev = −20000 N·m, 0.3 s + (20000/24000)·1 ms = 0.3008333 s, and slips on at
-  //   T = T_c: ω̇1 = −T_c/J1 = −500, ω̇2 = (T_c + T_ev)/J2 = −633.33 rad/s², so the slip speed
-  //   grows at 133.33 rad/s², to 133.33·(0.5 − 0.3008333) = 26.556 rad/s at 0.5 s.
+  //   5000, at T_ev = −20000 N·m, 0.3 s + (20000/24000)·20 ms = 0.3166667 s, plus the stuck
+  //   mode's lag behind a ramp, 2ζ/ω_n = 1.0e-4 s: at t_b = 0.3167667 s; then it slips on at
+  //   T = T_c: ω̇1 = −T_c/J1 = −500, ω̇2 = (T_c + T_ev)/J2, so the slip speed's rate is
+  //   ẇ = −500 − 166.67 − T_ev/30: 40000·(t − 0.3) − 666.67 on the ramp (4.0 at t_b), 133.33
+  //   rad/s² after it (0.32 s): w(0.5) = ½·(4.0 + 133.33)·(0.32 − t_b) + 133.33·0.18 = 24.222.
   for (const double brake : {-8000.0, -24000.0}) {
     std::ostringstream csv;
     const models::Model m = testing::model_from_json(two_discs(
         10, 30, 100, R"("torque_capacity_nm": 5000, "engagement_start_s": 0.01)",
-        fmt::format(R"(, "events": [{{"disc": "b", "start_s": 0.3, "time_s": [0, 1e-3, 1],
+        fmt::format(R"(, "events": [{{"disc": "b", "start_s": 0.3, "time_s": [0, 0.02, 1],
                                      "torque_nm": [0, {0}, {0}]}}])",
                     brake)));
     const SimulateResult r = run_simulate(m, run_for(0.5, &csv));
@@ -175,7 +182,7 @@ TEST(Clutch, StickHoldsBelowTheCapacityAndBreaksAwayAboveIt) {
       EXPECT_TRUE(c.slipping_at_end);
       EXPECT_DOUBLE_EQ(c.last_lock_up, c.first_lock_up);  // the second phase does not end
       EXPECT_NEAR(last_value(csv.str(), "clutch_cl_torque_nm"), 5000.0, 0.01);
-      const double slip = 400.0 / 3.0 * (0.5 - 0.3008333);
+      const double slip = 0.5 * (4.0 + 400.0 / 3.0) * (0.32 - 0.3167667) + 400.0 / 3.0 * 0.18;
       EXPECT_NEAR(units::rpm_to_rad_per_s(last_value(csv.str(), "clutch_cl_slip_rpm")), slip,
                   1e-3 * slip);
     }
@@ -183,19 +190,19 @@ TEST(Clutch, StickHoldsBelowTheCapacityAndBreaksAwayAboveIt) {
 }
 
 TEST(Clutch, PeakShaftTorqueAfterLockUpIsTheFreeVibrationStartedThere) {
-  // A drive at constant speed (J1 = 1e9 kg·m² at Ω = 50 rad/s), the clutch (k_c = 1e9 N·m/rad,
+  // A drive at constant speed (J1 = 1e9 kg·m² at Ω = 30 rad/s), the clutch (k_c = 1e9 N·m/rad,
   // c_c = 1.8e4 N·m·s/rad, stiff and damped), the driven hub J2 = 2 and, on the undamped shaft
-  // k_s = 2e4 N·m/rad, J3 = 8 kg·m², both at rest. Capacity ramp T_c = r·t, r = 2e4 N·m/s.
+  // k_s = 5e3 N·m/rad, J3 = 8 kg·m², both at rest. Capacity ramp T_c = r·t, r = 1e5 N·m/s.
   // Independent computation (the twist x = θ2 − θ3 from rest under the torque r·t at J2):
   //   x'' + ω_n²x = r·t/J2, ω_n² = k_s(J2 + J3)/(J2·J3):  x = r/(J2ω_n²)·(t − sin(ω_n t)/ω_n),
   //   v = ẋ = r/(J2ω_n²)·(1 − cos ω_n t); J2's speed ω2 = r·t²/(2(J2 + J3)) + J3/(J2 + J3)·v.
   // Lock-up at ω2(t_s) = Ω (first root, bisection below). Then J2 turns at Ω and J3 swings on
-  // k_s: x'' = −(k_s/J3)·x from (x0, v0), amplitude √(x0² + (v0/ω3)²), ω3 = √(k_s/J3); the
-  // clutch holds (its torque k_s·x <= 3.7e3 N·m below T_c(t_s) ≈ 4.5e3 N·m and rising). The
-  // peak shaft torque is the larger of k_s·√(x0² + (v0/ω3)²) and the largest |k_s·x| while
-  // slipping. Departures: J1's speed drops by (J2 + J3)·Ω/J1 = 5e-7 rad/s; the clutch's
-  // compliance k_s/k_c = 2e-5.
-  const double j2 = 2, j3 = 8, ks = 2e4, omega = 50, rate = 2e4;
+  // k_s: x'' = −(k_s/J3)·x from (x0, v0), amplitude √(x0² + (v0/ω3)²), ω3 = √(k_s/J3), if the
+  // clutch holds (its torque is then k_s·x, below T_c(t) = r·t: one slip phase, checked). Here
+  // t_s ≈ 0.041 s and the swing after the lock-up, ≈ 5.8e3 N·m, is 2.6 × the largest |k_s·x|
+  // while slipping: the lock-up sets the peak. Departures: J1's speed drops by
+  // (J2 + J3)·Ω/J1 = 3e-7 rad/s; the clutch's compliance k_s/k_c = 5e-6.
+  const double j2 = 2, j3 = 8, ks = 5e3, omega = 30, rate = 1e5;
   const double wn = std::sqrt(ks * (j2 + j3) / (j2 * j3)), w3 = std::sqrt(ks / j3);
   const double amp = rate / (j2 * wn * wn);
   auto twist = [&](double t) { return amp * (t - std::sin(wn * t) / wn); };
@@ -216,10 +223,10 @@ TEST(Clutch, PeakShaftTorqueAfterLockUpIsTheFreeVibrationStartedThere) {
     "discs": [{"id": "drive", "inertia": 1e9}, {"id": "hub", "inertia": 2},
               {"id": "load", "inertia": 8}],
     "shafts": [{"id": "cl", "from": "drive", "to": "hub", "stiffness": 1e9, "damping": 1.8e4},
-               {"id": "s", "from": "hub", "to": "load", "stiffness": 2e4}],
-    "initial": {"speeds_rad_s": {"drive": 50}},
-    "clutches": [{"shaft": "cl", "torque_capacity_nm": 20000, "engagement_time_s": 1}]})");
-  const SimulateResult r = run_simulate(m, run_for(0.6));
+               {"id": "s", "from": "hub", "to": "load", "stiffness": 5e3}],
+    "initial": {"speeds_rad_s": {"drive": 30}},
+    "clutches": [{"shaft": "cl", "torque_capacity_nm": 1e5, "engagement_time_s": 1}]})");
+  const SimulateResult r = run_simulate(m, run_for(0.4));
   ASSERT_EQ(r.clutches.size(), 1u);
   EXPECT_NEAR(r.clutches[0].first_lock_up, ts, 1e-5);
   EXPECT_EQ(r.clutches[0].slip_phases, 1);
