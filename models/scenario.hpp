@@ -276,13 +276,13 @@ struct IceSpec {
 /// ramp (linear over `engagement_time`, or the table), then 1. The frequency domain and the modes
 /// see the shaft (the clutch engaged).
 struct ClutchSpec {
-  std::string shaft;              ///< the shaft carrying the clutch (a lumped spring, both ends discs).
-  double capacity = 0;            ///< T_max [N·m]; > 0.
-  double engagement_start = 0;    ///< [s]; >= 0.
-  double engagement_time = 0;     ///< linear ramp [s]; >= 0 (0: a step); not with the table.
+  std::string shaft;    ///< the shaft carrying the clutch (a lumped spring, both ends discs).
+  double capacity = 0;  ///< T_max [N·m]; > 0.
+  double engagement_start = 0;        ///< [s]; >= 0.
+  double engagement_time = 0;         ///< linear ramp [s]; >= 0 (0: a step); not with the table.
   std::vector<double> ramp_time;      ///< table: times after the start [s], first 0, ascending.
   std::vector<double> ramp_fraction;  ///< table: φ in [0, 1] at each time (the last holds).
-  bool engaged = false;           ///< initially engaged: T_max from t = 0 (no ramp).
+  bool engaged = false;               ///< initially engaged: T_max from t = 0 (no ramp).
   /// φ(τ) at τ = t − engagement_start (0 before; 1 when engaged from the start).
   double fraction(double tau) const;
 };
@@ -425,8 +425,8 @@ struct Scenario {
   std::vector<EventSpec> events;       ///< transient torques (time domain).
   std::optional<InitialSpec> initial;  ///< time domain's initial state; none: rest or steady.
   std::optional<GovernorSpec>
-      governor;              ///< time domain's speed governor; none: docs/time-domain.md.
-  std::vector<IceSpec> ice;  ///< propeller ice impact sequences (time domain).
+      governor;                      ///< time domain's speed governor; none: docs/time-domain.md.
+  std::vector<IceSpec> ice;          ///< propeller ice impact sequences (time domain).
   std::vector<ClutchSpec> clutches;  ///< friction clutches on shafts (time domain).
   std::optional<OperatingSpec> operating;
   std::optional<GeneratorSpec> generator;  ///< electrical machine data (`generator`).

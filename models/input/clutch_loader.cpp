@@ -21,11 +21,12 @@ using json::Value;
 /// the clutch slips (docs/time-domain.md "Clutch").
 void check_shaft(const Value& ref, const ShaftSpec& sh) {
   auto fail = [&](const std::string& found) {
-    ref.fail("a shaft with a \"stiffness\" > 0 between two discs, without loss factor, "
-             "relative damping, sections, crank throw, catalogue curves, backlash or characteristic",
-             fmt::format("shaft \"{}\" has {} (its stiffness is the engaged clutch's; the clutch "
-                         "replaces its elastic torque in the time domain)",
-                         sh.id, found));
+    ref.fail(
+        "a shaft with a \"stiffness\" > 0 between two discs, without loss factor, "
+        "relative damping, sections, crank throw, catalogue curves, backlash or characteristic",
+        fmt::format("shaft \"{}\" has {} (its stiffness is the engaged clutch's; the clutch "
+                    "replaces its elastic torque in the time domain)",
+                    sh.id, found));
   };
   if (!sh.stiffness || !sh.sections.empty() || sh.crank_throw) fail("no plain \"stiffness\"");
   if (!(*sh.stiffness > 0)) fail("stiffness 0");

@@ -1272,10 +1272,10 @@ std::string resolve_end(const Value& shaft, const char* key, const IdTable& ids,
 Scenario parse_scenario(const std::string& text, const std::string& file) {
   const json::Json doc = json::parse_strict(text, file);
   const Value root(doc, "", file);
-  const Object o(root, {"torsim", "name", "description", "discs", "shafts", "gears",
-                        "modal_damping_ratio", "engine", "excitations", "events", "initial",
-                        "governor", "ice", "clutches", "operating", "generator", "limits",
-                        "analyses"});
+  const Object o(
+      root, {"torsim", "name", "description", "discs", "shafts", "gears", "modal_damping_ratio",
+             "engine", "excitations", "events", "initial", "governor", "ice", "clutches",
+             "operating", "generator", "limits", "analyses"});
   Scenario sc;
   sc.source_file = file;
 

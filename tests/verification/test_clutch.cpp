@@ -131,8 +131,9 @@ TEST(Clutch, LinearCapacityRampSlipTimeFromTheIntegralOfTheCapacity) {
   // as a table (0, 1, 2 s → 0, 0.5, 1) gives the same.
   const double within = std::sqrt(2.0 * 3000.0 * 2.0 / 5000.0) * (1 - 5e-7);
   EXPECT_NEAR(within, 1.5491926, 1e-7);
-  for (const char* ramp : {R"("engagement_time_s": 2)",
-                           R"("engagement_profile": {"time_s": [0, 1, 2], "fraction": [0, 0.5, 1]})"}) {
+  for (const char* ramp :
+       {R"("engagement_time_s": 2)",
+        R"("engagement_profile": {"time_s": [0, 1, 2], "fraction": [0, 0.5, 1]})"}) {
     const models::Model m = testing::model_from_json(
         two_discs(3e7, 30, 100, std::string(R"("torque_capacity_nm": 5000, )") + ramp));
     const SimulateResult r = run_simulate(m, run_for(1.8));
@@ -152,8 +153,9 @@ TEST(Clutch, LinearCapacityRampSlipTimeFromTheIntegralOfTheCapacity) {
 
 TEST(Clutch, StickHoldsBelowTheCapacityAndBreaksAwayAboveIt) {
   // After the free lock-up of the first test (0.16 s, 25 rad/s), a braking torque T_ev at b from
-  // 0.3 s, ramped over 20 ms (12 periods of the stuck mode, √(k/J_eq) = 3651 rad/s, ζ = 0.18). Stuck, the pair decelerates as one body, ω̇ = T_ev/(J1 + J2), and
-  // the clutch must transmit the torque that decelerates J1: T = −J1·T_ev/(J1 + J2).
+  // 0.3 s, ramped over 20 ms (12 periods of the stuck mode, √(k/J_eq) = 3651 rad/s, ζ = 0.18).
+  // Stuck, the pair decelerates as one body, ω̇ = T_ev/(J1 + J2), and the clutch must transmit the
+  // torque that decelerates J1: T = −J1·T_ev/(J1 + J2).
   //   T_ev = −8000 N·m: T = 2000 N·m < T_c = 5000 N·m, it holds (one slip phase, T = 2000 at the
   //   end);
   //   T_ev = −24000 N·m: T would be 6000 > T_c: it breaks away when −J1·T_ev(t)/40 reaches
@@ -164,11 +166,11 @@ TEST(Clutch, StickHoldsBelowTheCapacityAndBreaksAwayAboveIt) {
   //   rad/s² after it (0.32 s): w(0.5) = ½·(4.0 + 133.33)·(0.32 − t_b) + 133.33·0.18 = 24.222.
   for (const double brake : {-8000.0, -24000.0}) {
     std::ostringstream csv;
-    const models::Model m = testing::model_from_json(two_discs(
-        10, 30, 100, R"("torque_capacity_nm": 5000, "engagement_start_s": 0.01)",
-        fmt::format(R"(, "events": [{{"disc": "b", "start_s": 0.3, "time_s": [0, 0.02, 1],
+    const models::Model m = testing::model_from_json(
+        two_discs(10, 30, 100, R"("torque_capacity_nm": 5000, "engagement_start_s": 0.01)",
+                  fmt::format(R"(, "events": [{{"disc": "b", "start_s": 0.3, "time_s": [0, 0.02, 1],
                                      "torque_nm": [0, {0}, {0}]}}])",
-                    brake)));
+                              brake)));
     const SimulateResult r = run_simulate(m, run_for(0.5, &csv));
     const ClutchHistory& c = r.clutches[0];
     EXPECT_NEAR(c.first_lock_up, 0.16, 1e-6);
@@ -363,7 +365,8 @@ TEST(ClutchInput, BadKeysAreInputErrorsWithTheirPaths) {
   EXPECT_EQ(with(R"({"shaft": "s", "torque_capacity_nm": 100}, {"shaft": "s",
                      "torque_capacity_nm": 100})"),
             "/clutches/1/shaft");
-  EXPECT_EQ(with(R"({"shaft": "s", "torque_capacity_nm": 100, "colour": 1})"), "/clutches/0/colour");
+  EXPECT_EQ(with(R"({"shaft": "s", "torque_capacity_nm": 100, "colour": 1})"),
+            "/clutches/0/colour");
   // The friction data: T = N·μ·F·(r_o + r_i)/2 = 4·0.3·1e4·0.125 = 1500 N·m.
   const models::Scenario sc = models::parse_scenario(
       base + R"(, "clutches": [{"shaft": "s", "friction": {"coefficient": 0.3,

@@ -573,8 +573,9 @@ void ShaftLineSystem::Impl::set_up_transients() {
         omega_ref = std::max(omega_ref, std::abs(entry.second));
     }
     for (const models::ClutchSpec& spec : m.clutches) {
-      const auto it = std::find_if(m.shafts.begin(), m.shafts.end(),
-                                   [&](const models::ShaftData& sd) { return sd.id == spec.shaft; });
+      const auto it =
+          std::find_if(m.shafts.begin(), m.shafts.end(),
+                       [&](const models::ShaftData& sd) { return sd.id == spec.shaft; });
       TORSIM_ASSERT(it != m.shafts.end());  // the loader checked the id
       const models::Element& el = m.elements[static_cast<std::size_t>(it->first_element)];
       TORSIM_ASSERT(el.b != models::kGround && it->element_count == 1);

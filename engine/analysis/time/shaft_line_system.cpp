@@ -755,10 +755,11 @@ integrators::LinearSolverKind ShaftLineSystem::solver_kind(TimeSolver requested)
       return K::kDense;
     case TimeSolver::kBand:
       if (impl_->has_transients()) {
-        throw OptionError("TimeDomainOptions",
-                          {"solver", "a banded Newton matrix for the band solver",
-                           "a governor, ice impacts or clutches (their states couple distant coordinates)",
-                           "use `solver` structured or dense"});
+        throw OptionError(
+            "TimeDomainOptions",
+            {"solver", "a banded Newton matrix for the band solver",
+             "a governor, ice impacts or clutches (their states couple distant coordinates)",
+             "use `solver` structured or dense"});
       }
       if (impl_->rank() > 0) {
         throw OptionError(

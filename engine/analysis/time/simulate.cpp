@@ -500,8 +500,10 @@ std::optional<OptionProblem> SimulateOptions::validate(const Model& model) const
     return OptionProblem{"duration", "a duration >= 0 s", fmt::format("{:g} s", duration), {}};
   if (event_only && duration <= 0)
     return OptionProblem{
-        "duration", "a duration (the scenario is driven by \"events\", \"ice\" or \"clutches\" only)",
-        "none", {}};
+        "duration",
+        "a duration (the scenario is driven by \"events\", \"ice\" or \"clutches\" only)",
+        "none",
+        {}};
   // Without engine and excitations run_setup names the missing drive (run_simulate).
   if (!event_only && (model.engine || !model.excitations.empty()) && duration > 0) {
     const RunSetup setup = run_setup(model, speed, time_domain.max_engine_order, "simulate");

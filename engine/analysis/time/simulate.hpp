@@ -89,8 +89,8 @@ struct ClutchHistory {
   int slip_phases = 0;          ///< slip phases (a re-slip after a lock-up starts another).
   bool slipping_at_end = false;
   double peak_torque = 0, peak_time = 0;  ///< max |T| of the sampled clutch torque [N·m], at [s].
-  double max_slip_speed = 0;              ///< max |Δθ̇| of the clutch's shaft while slipping [rad/s].
-  double dissipated_energy = 0;           ///< E at the end of the run [J].
+  double max_slip_speed = 0;     ///< max |Δθ̇| of the clutch's shaft while slipping [rad/s].
+  double dissipated_energy = 0;  ///< E at the end of the run [J].
 };
 
 struct DiscSteady {
