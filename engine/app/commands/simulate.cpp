@@ -129,8 +129,9 @@ SimulateResult simulate_command(const models::Model& model, const models::Study&
                                 const SimulateArgs& args, StreamedFile& csv,
                                 std::function<void(double time)> progress) {
   engine::SimulateOptions options;
-  // A line driven by events only may stand still: without --speed-rpm it does.
-  const bool event_only = !model.engine && model.excitations.empty() && !model.events.empty();
+  // A line driven by events (or clutches) only may stand still: without --speed-rpm it does.
+  const bool event_only = !model.engine && model.excitations.empty() &&
+                          (!model.events.empty() || !model.clutches.empty());
   options.speed = args.speed_rpm > 0 ? units::rpm_to_rad_per_s(args.speed_rpm)
                   : event_only       ? 0.0
                                      : engine::rated_speed(study, "simulate without --speed-rpm");
