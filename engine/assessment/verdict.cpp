@@ -61,14 +61,17 @@ std::string Verdict::status_name() const {
 }
 
 std::string Verdict::headline() const {
-  // The first case is normal firing; the others misfire or part-load cases.
+  // The first case is normal firing; the others misfire, part-load, passage, transient cases.
   const std::size_t extra = part_load_cases + transient_cases + (passages ? 1 : 0);
   const std::size_t misfire = cases > extra + 1 ? cases - 1 - extra : 0;
+  const auto count = [](std::size_t n, const char* what) {
+    return fmt::format("{} {} case{}", n, what, n == 1 ? "" : "s");
+  };
   std::vector<std::string> kinds;
-  if (misfire > 0) kinds.push_back(fmt::format("{} misfire cases", misfire));
-  if (part_load_cases > 0) kinds.push_back(fmt::format("{} part-load cases", part_load_cases));
+  if (misfire > 0) kinds.push_back(count(misfire, "misfire"));
+  if (part_load_cases > 0) kinds.push_back(count(part_load_cases, "part-load"));
   if (passages) kinds.emplace_back("the passages");
-  if (transient_cases > 0) kinds.push_back(fmt::format("{} transient cases", transient_cases));
+  if (transient_cases > 0) kinds.push_back(count(transient_cases, "transient"));
   std::string others;
   for (std::size_t i = 0; i < kinds.size(); ++i)
     others += (i == 0                  ? (kinds.size() == 1 ? " and " : ", ")

@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "engine/assessment/rules/iacs_m68.hpp"
 #include "engine/jobs/study_options.hpp"
 #include "models/core/errors.hpp"
 #include "models/core/units.hpp"
@@ -103,19 +104,20 @@ std::vector<TransientCheck> transient_peak_checks(const models::Model& model,
     }
     if (l->second.rule == models::ShaftRule::kIacsM68 && std::isfinite(lambda) &&
         lambda <= kM68TransientEnd) {
-      // Each checked section against its own τ_T (its own C_D); the worst one.
-      std::vector<StressSection> sections = l->second.diameter > 0
-                                                ? std::vector<StressSection>{limit_section(
-                                                      l->second.diameter, l->second.inner_diameter)}
-                                                : stress_sections(model, static_cast<int>(i));
+      // Each checked section (the frequency domain's choice, checked_sections) against its own
+      // τ_T (its own C_D); the worst one. Every section with the shaft's half-range.
+      ShaftSeries series;
+      series.vibratory_torque = {s.vibratory_torque};
+      for (const StressSection& x : stress_sections(model, static_cast<int>(i)))
+        series.sections.push_back({x, {s.vibratory_torque}});
       double worst = -1, tau = 0, allowed = 0;
       std::string where;
-      for (const StressSection& x : sections) {
-        const double t =
-            nominal_shear_stress(s.vibratory_torque, x.outer_diameter, x.inner_diameter);
+      for (const SectionSeries& x : checked_sections(id, l->second, series)) {
+        const double t = nominal_shear_stress(x.vibratory_torque.front(), x.where.outer_diameter,
+                                              x.where.inner_diameter);
         const double a = m68_transient_limit(
-            M68Shaft{l->second.tensile_strength, l->second.ck, x.outer_diameter}, lambda);
-        if (t / a > worst) worst = t / a, tau = t, allowed = a, where = x.label;
+            M68Shaft{l->second.tensile_strength, l->second.ck, x.where.outer_diameter}, lambda);
+        if (t / a > worst) worst = t / a, tau = t, allowed = a, where = x.where.label;
       }
       if (worst >= 0) {
         add(id, "m68_transient", "M68 tau_T", "half-range stress of the run", allowed, tau, -1,

@@ -144,7 +144,7 @@ TEST(TransientCases, ChecksByHandAndTheirVerdict) {
   EXPECT_NEAR(c.checks[2].check.worst_ratio, tau / tau_t, 1e-12 * tau / tau_t);
   EXPECT_EQ(pass.verdict.status, engine::Verdict::Status::kPass);
   EXPECT_EQ(pass.verdict.transient_cases, 1u);
-  EXPECT_NE(pass.verdict.headline().find("and 1 transient cases"), std::string::npos)
+  EXPECT_NE(pass.verdict.headline().find("and 1 transient case"), std::string::npos)
       << pass.verdict.headline();
 
   // T_Kmax between the steady state's largest |mean| + vibratory torque (about 500 N·m at the
