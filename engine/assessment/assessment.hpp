@@ -197,6 +197,14 @@ struct ShaftSeries {
   double ambient_temperature = 0;
 };
 
+/// The sections a stress limit of shaft `id` checks: the limit's own diameter (with the shaft's
+/// vibratory torque), or every section of the shaft with its own geometry and torque
+/// (models/section_stress.hpp); the frequency domain's, the passages' and the transient cases'
+/// choice (defined with the M68 rule, engine/assessment/rules/iacs_m68.cpp). \throws InputError
+/// when there is neither.
+std::vector<SectionSeries> checked_sections(const std::string& id, const models::ShaftLimit& l,
+                                            const ShaftSeries& s);
+
 /// Per-speed results of one disc.
 struct DiscSeries {
   std::vector<double> amplitude;            ///< half-range of the angle [rad], own coordinates.

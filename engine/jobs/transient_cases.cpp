@@ -12,7 +12,6 @@
 
 #include <fmt/format.h>
 
-#include "engine/assessment/rules/iacs_m68.hpp"
 #include "engine/jobs/study_options.hpp"
 #include "models/core/errors.hpp"
 #include "models/core/units.hpp"

@@ -28,12 +28,6 @@ struct M68Shafts {
 void shaft_limit_series(const models::LimitsSpec& limits, const AssessmentInput& input,
                         Assessment& out, std::vector<RatioSeries>& series, M68Shafts& m68);
 
-/// The sections a stress limit of shaft `id` checks: the limit's own diameter (with the shaft's
-/// vibratory torque), or every section of the shaft with its own geometry and torque
-/// (models/section_stress.hpp). \throws InputError when there is neither.
-std::vector<SectionSeries> checked_sections(const std::string& id, const models::ShaftLimit& l,
-                                            const ShaftSeries& s);
-
 /// The static checks that are not a series over speed: m68_minimum_diameter (M68.3 at the rated
 /// speed, each section with its own d and dᵢ), appended to out.checks. \throws InputError as
 /// assess().
