@@ -482,7 +482,9 @@ void runup_section(std::string& h, const models::Model& model, const models::Ope
 void assumptions_section(std::string& h, const RunJobResults& r,
                          const std::vector<std::string>& notes) {
   const std::size_t nv = r.forced.speeds.size();
-  h += "<h2>6. Assumptions, methods and rules used</h2>\n<ul>\n";
+  // After "6. Transient cases" when the job has some (transient_section.cpp).
+  h += fmt::format("<h2>{}. Assumptions, methods and rules used</h2>\n<ul>\n",
+                   r.transient_cases.empty() ? 6 : 7);
   h += fmt::format(
       "<li>Forced response: {} speeds {}, {} orders up to {:g} per "
       "reference revolution, phase-correct synthesis over {:g} revolution(s) "

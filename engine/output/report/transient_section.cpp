@@ -68,7 +68,7 @@ void transient_plots(PlotScript& script, const models::Model& model, const RunJo
 void transient_section(std::string& h, const models::Model& model, const RunJobResults& r,
                        const ReportFigures& figures) {
   if (r.transient_cases.empty()) return;
-  h += "<h2>Transient cases</h2>\n<p>Each case is <code>torsim simulate</code> at its speed for "
+  h += "<h2>6. Transient cases</h2>\n<p>Each case is <code>torsim simulate</code> at its speed for "
        "its duration from the steady state, with the scenario's events and ice sequences it "
        "names and its governor (analyses.transient_cases, docs/run.md). Peaks are the largest "
        "|torque| over the whole run (refined between samples), their times those of the "
