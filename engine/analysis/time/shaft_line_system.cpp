@@ -407,9 +407,9 @@ void ShaftLineSystem::Impl::linearise_transients(double t, const double* y) {
     z_zv(c.state, c.db) -= c.fb * de_dw;
     z_zz(c.state, c.state) -= p.dslip_de;
     z_zz(c.state + 1, c.state) += dt_de * p.slip + p.torque * p.dslip_de;
-    const double dE_dw = dt_dw * p.slip + p.torque * p.dslip_dw;
-    z_zv(c.state + 1, c.da) += c.fa * dE_dw;
-    z_zv(c.state + 1, c.db) -= c.fb * dE_dw;
+    const double denergy_dw = dt_dw * p.slip + p.torque * p.dslip_dw;
+    z_zv(c.state + 1, c.da) += c.fa * denergy_dw;
+    z_zv(c.state + 1, c.db) -= c.fb * denergy_dw;
   }
   const bool actual = options.excitation_angle == ExcitationAngle::kActual;
   for (const Ice& c : ice) {
