@@ -389,13 +389,7 @@ void run_stages(const models::Model& model, const models::Study& study,
   if (time_domain) {
     // Without the scenario's events: they are simulate's and the transient cases' content.
     const models::Model steady_model = without_events(model);
-    TimeDomainOptions td = time_domain_options(study);
-    td.fe_reduction = study.analyses.fe_reduction;
-    td.fe_cutoff_ratio = study.analyses.fe_cutoff_ratio;
-    if (study.analyses.time_domain_max_steps > 0) {
-      td.max_steps = study.analyses.time_domain_max_steps;
-      td.max_steps_source = "analyses.time_domain_max_steps";
-    }
+    const TimeDomainOptions td = time_domain_options(study);
     SimulateOptions so;
     so.speed = op.rated_speed;
     so.time_domain = td;

@@ -25,6 +25,12 @@ TimeDomainOptions time_domain_options(const models::Study& study) {
   TimeDomainOptions o;
   o.max_engine_order = study.analyses.max_order;
   o.limited_couplings = models::limited_couplings(study.limits);
+  o.fe_reduction = study.analyses.fe_reduction;
+  o.fe_cutoff_ratio = study.analyses.fe_cutoff_ratio;
+  if (study.analyses.time_domain_max_steps > 0) {
+    o.max_steps = study.analyses.time_domain_max_steps;
+    o.max_steps_source = "analyses.time_domain_max_steps";
+  }
   return o;
 }
 

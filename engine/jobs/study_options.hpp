@@ -20,9 +20,11 @@ ForcedScanOptions forced_scan_options(const models::Study& study);
 /// \throws InputError when the study has no "operating" (`command` needs it).
 CampbellOptions campbell_options(const models::Study& study, const char* command);
 
-/// Time-domain options with what the analyses take from the study, max_engine_order
-/// (analyses.max_order) and limited_couplings (limits.couplings); the others at their defaults
-/// (the commands and the job set analyses' time-domain keys themselves, with their sources).
+/// Time-domain options with what the analyses take from the study: max_engine_order
+/// (analyses.max_order), limited_couplings (limits.couplings), fe_reduction and fe_cutoff_ratio
+/// (analyses), max_steps with its source when analyses.time_domain_max_steps is given; the others
+/// at their defaults. The commands override these with their flags; `run` and its transient cases
+/// take them as they are.
 TimeDomainOptions time_domain_options(const models::Study& study);
 
 /// The assessment's input of a forced scan (make_assessment_input) with the study's operating

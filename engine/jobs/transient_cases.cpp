@@ -168,12 +168,6 @@ TransientCaseResult run_transient_case(const models::Model& model, const models:
   so.speed = c.speed;
   so.duration = c.duration;
   so.time_domain = time_domain_options(study);
-  so.time_domain.fe_reduction = study.analyses.fe_reduction;
-  so.time_domain.fe_cutoff_ratio = study.analyses.fe_cutoff_ratio;
-  if (study.analyses.time_domain_max_steps > 0) {
-    so.time_domain.max_steps = study.analyses.time_domain_max_steps;
-    so.time_domain.max_steps_source = "analyses.time_domain_max_steps";
-  }
   if (const auto p = so.validate(m)) {
     // Named at the case (its speed and duration) or at the scenario key the option came from.
     static const std::map<std::string, std::string> keys = {{"speed", "/speed_rpm"},

@@ -57,9 +57,6 @@ engine::TimeDomainOptions TimeDomainCli::options(const models::Study& study) con
   if (max_steps > 0) {
     o.max_steps = max_steps;
     o.max_steps_source = "--max-steps";
-  } else if (study.analyses.time_domain_max_steps > 0) {
-    o.max_steps = study.analyses.time_domain_max_steps;
-    o.max_steps_source = "analyses.time_domain_max_steps";
   }
   if (max_order > 0) o.max_order = max_order;
   if (stald != "auto") o.stability_limit_detection = stald == "on";
@@ -70,8 +67,8 @@ engine::TimeDomainOptions TimeDomainCli::options(const models::Study& study) con
   o.excitation_angle = angle == "prescribed" ? engine::ExcitationAngle::kPrescribed
                                              : engine::ExcitationAngle::kActual;
   o.hysteretic_frequency = 2.0 * units::kPi * hysteretic_hz;
-  o.fe_reduction = fe_reduction.empty() ? study.analyses.fe_reduction : fe_reduction == "on";
-  o.fe_cutoff_ratio = fe_cutoff_ratio > 0 ? fe_cutoff_ratio : study.analyses.fe_cutoff_ratio;
+  if (!fe_reduction.empty()) o.fe_reduction = fe_reduction == "on";
+  if (fe_cutoff_ratio > 0) o.fe_cutoff_ratio = fe_cutoff_ratio;
   return o;
 }
 
